@@ -1,0 +1,42 @@
+#pragma once
+// Sensor noise models, all off by default, seeded, each stage switchable on its own.
+#include <cstdint>
+#include <string>
+
+#include "ceilsim/core/image.h"
+#include "ceilsim/core/intrinsics.h"
+
+namespace ceilsim {
+
+struct SensorNoise {
+  uint64_t seed = 0;
+  // Axial Gaussian on depth: sigma(z) = a + b (z - c)^2 (Nguyen, Izadi & Lovell 2012).
+  bool axial = false;
+  double axial_a = 0.0012;  // m
+  double axial_b = 0.0019;  // 1/m
+  double axial_c = 0.4;     // m
+  // Lateral noise: the pixel's ray is displaced by a Gaussian of this many pixels.
+  bool lateral = false;
+  double lateral_sigma_px = 0.8;
+  // Depth quantisation (Kinect-style disparity steps): z quantised so that the step grows as
+  // z^2 * quant_coefficient (m per m^2); a fixed step when quant_coefficient == 0.
+  bool quantize = false;
+  double quant_coefficient = 0.00285;  // m per m^2
+  double quant_step = 0.001;           // m, fixed step when quant_coefficient == 0
+  // Independent dropout of valid pixels.
+  bool dropout = false;
+  double dropout_probability = 0.01;
+  // Depth discontinuities (jump > edge_threshold between 4-neighbours): pixels on the far side
+  // are missing with edge_missing_probability; the rest become "flying" pixels, their range
+  // blended between the two surfaces.
+  bool edges = false;
+  double edge_threshold = 0.1;  // m
+  double edge_missing_probability = 0.5;
+
+  // The Kinect-like preset used by --noise kinect and the default scenario: every stage on.
+  static SensorNoise Kinect(uint64_t seed);
+  bool AnyOn() const { return axial || lateral || quantize || dropout || edges; }
+  void Validate(const std::string& what) const;
+};
+
+}  // namespace ceilsim

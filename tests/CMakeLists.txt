@@ -1,0 +1,21 @@
+# Tests mirror the engine's folders: tests/<module>/CMakeLists.txt, each calling ceilsim_test().
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ceilsim_test(NAME name SOURCES ... DEPS ...): one GoogleTest executable, tests found by CTest.
+function(ceilsim_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main ${T_DEPS})
+  target_compile_definitions(${T_NAME} PRIVATE
+    CEILSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CEILSIM_BINARY="$<TARGET_FILE:ceilsim>")
+  ceilsim_warnings(${T_NAME})
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+file(GLOB CEILSIM_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${CEILSIM_TEST_DIRS})
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
