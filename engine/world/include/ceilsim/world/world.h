@@ -65,6 +65,10 @@ class World {
   bool Occupied(const Eigen::Vector3d& p) const;
   // Free floor area in m^2 (cells that are not wall).
   double FreeArea() const;
+  // Unsigned distance from p to the boundary of the filled set (walls as their cell squares,
+  // the floor surface, the ceiling, filled voxels), searched up to `max_search` metres; returns
+  // max_search when nothing is nearer. Used to score maps against the true surface.
+  double SurfaceDistance(const Eigen::Vector3d& p, double max_search = 0.5) const;
 };
 
 }  // namespace ceilsim

@@ -1,0 +1,120 @@
+#include "ceilsim/world/world.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ceilsim/core/error.h"
+
+namespace ceilsim {
+
+void World::Finalize() {
+  const size_t n = size_t(cols) * size_t(rows);
+  if (cols <= 0 || rows <= 0 || wall.size() != n)
+    throw InputError(source + ": wall grid is empty or has the wrong size");
+  if (!floor_offset.empty() && floor_offset.size() != n)
+    throw InputError(source + ": floor height map has the wrong size");
+  // Chebyshev distance transform, two passes (Rosenfeld & Pfaltz 1966), outside = wall.
+  clearance.assign(n, 0);
+  const uint16_t kMax = 65535;
+  auto at = [&](int ix, int iy) -> uint16_t {
+    return InGrid(ix, iy) ? clearance[size_t(iy) * cols + ix] : 0;
+  };
+  for (int iy = 0; iy < rows; ++iy) {
+    for (int ix = 0; ix < cols; ++ix) {
+      if (wall[size_t(iy) * cols + ix]) continue;
+      int d = kMax;
+      d = std::min<int>(d, at(ix - 1, iy) + 1);
+      d = std::min<int>(d, at(ix - 1, iy - 1) + 1);
+      d = std::min<int>(d, at(ix, iy - 1) + 1);
+      d = std::min<int>(d, at(ix + 1, iy - 1) + 1);
+      clearance[size_t(iy) * cols + ix] = uint16_t(std::min(d, int(kMax)));
+    }
+  }
+  for (int iy = rows - 1; iy >= 0; --iy) {
+    for (int ix = cols - 1; ix >= 0; --ix) {
+      if (wall[size_t(iy) * cols + ix]) continue;
+      int d = clearance[size_t(iy) * cols + ix];
+      d = std::min<int>(d, at(ix + 1, iy) + 1);
+      d = std::min<int>(d, at(ix + 1, iy + 1) + 1);
+      d = std::min<int>(d, at(ix, iy + 1) + 1);
+      d = std::min<int>(d, at(ix - 1, iy + 1) + 1);
+      clearance[size_t(iy) * cols + ix] = uint16_t(d);
+    }
+  }
+  floor_min = floor_max = floor;
+  if (!floor_offset.empty()) {
+    const auto [lo, hi] = std::minmax_element(floor_offset.begin(), floor_offset.end());
+    floor_min = floor + *lo;
+    floor_max = floor + *hi;
+  }
+  if (FreeArea() <= 0.0) throw InputError(source + ": the world has no free space (every cell is wall)");
+  if (floor_max >= ceiling)
+    throw InputError(source + ": the floor height map reaches the ceiling");
+}
+
+Eigen::Vector2i World::CellOf(double x, double y) const {
+  return {int(std::floor((x - origin.x()) / scale)), int(std::floor((y - origin.y()) / scale))};
+}
+
+bool World::Occupied(const Eigen::Vector3d& p) const {
+  const Eigen::Vector2i c = CellOf(p.x(), p.y());
+  if (IsWall(c.x(), c.y())) return true;
+  if (p.z() <= FloorAt(c.x(), c.y()) || p.z() >= ceiling) return true;
+  for (const VoxelObject& o : objects) {
+    const Eigen::Vector3d q = (p - o.position) / o.voxel;
+    if (o.Filled(int(std::floor(q.x())), int(std::floor(q.y())), int(std::floor(q.z())))) return true;
+  }
+  return false;
+}
+
+double World::FreeArea() const {
+  const size_t free = size_t(std::count(wall.begin(), wall.end(), uint8_t(0)));
+  return double(free) * scale * scale;
+}
+
+double World::SurfaceDistance(const Eigen::Vector3d& p, double max_search) const {
+  double best = max_search;
+  const Eigen::Vector2i c = CellOf(p.x(), p.y());
+  const bool inside_wall = IsWall(c.x(), c.y());
+  const int reach = int(std::ceil(max_search / scale)) + 1;
+  // Walls (and floor steps), as the boundaries of cell squares.
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int ix = c.x() + dx, iy = c.y() + dy;
+      const bool w = IsWall(ix, iy);
+      if (w == inside_wall) continue;  // the boundary lies between cells of different kind
+      const Eigen::Vector2d lo = CellMin(ix, iy), hi = lo + Eigen::Vector2d(scale, scale);
+      const double ex = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+      const double ey = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+      double d2 = std::hypot(ex, ey);
+      if (!inside_wall) {
+        // Only the part of the wall between floor and ceiling is a visible surface.
+        const double fz = FloorAt(c.x(), c.y());
+        const double ez = std::max({fz - p.z(), 0.0, p.z() - ceiling});
+        d2 = std::hypot(d2, ez);
+      }
+      best = std::min(best, d2);
+    }
+  }
+  if (!inside_wall) {
+    best = std::min(best, std::abs(p.z() - FloorAt(c.x(), c.y())));
+    best = std::min(best, std::abs(ceiling - p.z()));
+    for (const VoxelObject& o : objects) {
+      // Distance to the nearest filled voxel box (upper bound for inside points is 0).
+      const Eigen::Vector3d lo = o.position, hi = o.Max();
+      const Eigen::Vector3d e = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+      if (e.norm() >= best) continue;
+      for (int k = 0; k < o.nz; ++k)
+        for (int iy = 0; iy < o.ny; ++iy)
+          for (int ix = 0; ix < o.nx; ++ix) {
+            if (!o.Filled(ix, iy, k)) continue;
+            const Eigen::Vector3d vlo = lo + o.voxel * Eigen::Vector3d(ix, iy, k);
+            const Eigen::Vector3d vhi = vlo + Eigen::Vector3d::Constant(o.voxel);
+            best = std::min(best, (vlo - p).cwiseMax(p - vhi).cwiseMax(0.0).norm());
+          }
+    }
+  }
+  return best;
+}
+
+}  // namespace ceilsim
