@@ -1,0 +1,2 @@
+ceilsim_test(NAME core_tests SOURCES pose_test.cpp intrinsics_test.cpp io_test.cpp random_test.cpp
+  DEPS ceilsim_core)

@@ -1,0 +1,98 @@
+#include "ceilsim/core/io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ceilsim/core/error.h"
+
+namespace ceilsim {
+namespace {
+
+std::string Tmp(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "ceilsim_core_io_test";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+TEST(IoTest, PfmRoundTripAndBottomToTopRows) {
+  ImageF img(3, 2);
+  for (size_t i = 0; i < img.data.size(); ++i) img.data[i] = float(i) + 0.25f;
+  WritePfm(Tmp("a.pfm"), img);
+  const ImageF back = ReadPfm(Tmp("a.pfm"));
+  ASSERT_EQ(back.width, 3);
+  ASSERT_EQ(back.height, 2);
+  EXPECT_EQ(back.data, img.data);
+  // The first stored row is the image's bottom row (PFM order).
+  std::ifstream in(Tmp("a.pfm"), std::ios::binary);
+  std::string header((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(header.substr(0, 11), "Pf\n3 2\n-1\n");
+  float first;
+  std::memcpy(&first, header.data() + 10, 4);
+  EXPECT_EQ(first, img.at(0, 1));
+}
+
+TEST(IoTest, Png16RoundTripIn5000thsOfAMetre) {
+  ImageF img(4, 3, 0.0f);
+  img.at(0, 0) = 1.0f;
+  img.at(3, 2) = 2.5f;
+  img.at(1, 1) = 0.0002f;  // one unit
+  WritePng16(Tmp("d.png"), img);
+  const ImageF back = ReadPng16(Tmp("d.png"));
+  ASSERT_EQ(back.width, 4);
+  EXPECT_NEAR(back.at(0, 0), 1.0, 1e-7);
+  EXPECT_NEAR(back.at(3, 2), 2.5, 1e-7);
+  EXPECT_NEAR(back.at(1, 1), 0.0002, 1e-7);
+  EXPECT_EQ(back.at(2, 0), 0.0f);
+}
+
+TEST(IoTest, Png16LargeImageSpansSeveralDeflateBlocks) {
+  ImageF img(640, 480);
+  for (int row = 0; row < 480; ++row)
+    for (int u = 0; u < 640; ++u) img.at(u, row) = float((u + row) % 13000) / 5000.0f;
+  WritePng16(Tmp("big.png"), img);
+  const ImageF back = ReadPng16(Tmp("big.png"));
+  for (size_t i = 0; i < img.data.size(); i += 997) ASSERT_NEAR(back.data[i], img.data[i], 1e-4);
+}
+
+TEST(IoTest, PlyRoundTripWithNormalsAndCounts) {
+  PointCloud c;
+  c.points = {{1, 2, 3}, {-1, 0.5, 2}};
+  c.normals = {{0, 0, 1}, {1, 0, 0}};
+  c.counts = {3, 7};
+  WritePly(Tmp("c.ply"), c);
+  const PointCloud b = ReadPly(Tmp("c.ply"));
+  ASSERT_EQ(b.points.size(), 2u);
+  EXPECT_NEAR((b.points[1] - c.points[1]).norm(), 0.0, 1e-6);
+  ASSERT_EQ(b.normals.size(), 2u);
+  EXPECT_NEAR((b.normals[1] - c.normals[1]).norm(), 0.0, 1e-6);
+  EXPECT_EQ(b.counts, c.counts);
+}
+
+TEST(IoTest, TumRoundTrip) {
+  std::vector<StampedPose> t(2);
+  t[1].timestamp = 0.1;
+  t[1].pose = Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  WriteTum(Tmp("t.txt"), t);
+  const auto b = ReadTum(Tmp("t.txt"));
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_NEAR(b[1].timestamp, 0.1, 1e-9);
+  EXPECT_NEAR((b[1].pose.matrix() - t[1].pose.matrix()).norm(), 0.0, 1e-8);
+}
+
+TEST(IoTest, BadFilesNameTheFile) {
+  std::ofstream(Tmp("bad.txt")) << "0 1 2 3\n";
+  try {
+    ReadTum(Tmp("bad.txt"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.txt:1"), std::string::npos);
+  }
+  EXPECT_THROW(ReadPfm(Tmp("missing.pfm")), InputError);
+  std::ofstream(Tmp("bad.ply")) << "ply\nformat ascii 1.0\nend_header\n";
+  EXPECT_THROW(ReadPly(Tmp("bad.ply")), InputError);
+}
+
+}  // namespace
+}  // namespace ceilsim
