@@ -1,0 +1,67 @@
+#pragma once
+// Scan-to-map registration by ICP: Gauss-Newton on SE(3) with a Geman-McClure robust kernel.
+//   point-to-point: r_i = T s_i - q_i                 (Besl & McKay 1992)
+//   point-to-plane: r_i = n_i . (T s_i - q_i)         (Chen & Medioni 1992)
+// q_i is the target point nearest to T s_i (within max_correspondence_distance), n_i its
+// normal. See docs/localization.md for the equations and their sources.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "ceilsim/localization/target_index.h"
+
+namespace ceilsim::localization {
+
+enum class IcpMethod { kPointToPoint, kPointToPlane };
+
+// When to stop, and which correspondences count.
+struct ConvergenceCriteria {
+  int max_iterations = 30;
+  double translation_epsilon = 1e-5;  // metres: stop when the step's |rho| is below this...
+  double rotation_epsilon = 1e-6;     // radians: ...and its |phi| below this
+  // Correspondences farther than this (metres) are dropped; also the inlier radius for
+  // fitness and inlier_rmse. KISS-ICP's tau: 3 sigma of AdaptiveThreshold in odometry.
+  double max_correspondence_distance = 0.5;
+};
+
+struct RegistrationOptions {
+  IcpMethod method = IcpMethod::kPointToPlane;
+  ConvergenceCriteria convergence;
+  // Geman-McClure scale k (metres): IRLS weight (k^2 / (k^2 + r^2))^2. 0 = k = tau / 3 with
+  // tau = max_correspondence_distance (measured: converges in fewer steps from a fixed tau
+  // than KISS-ICP's k = sigma / 3 = tau / 9, which AdaptiveThreshold::KernelScale() gives).
+  double kernel_scale = 0.0;
+  // Threads for correspondence search and normal equations; the result is bit-identical
+  // for every value (fixed chunks summed in chunk order).
+  int threads = 2;
+  // Throws InputError naming the field when a value is out of range.
+  void Validate() const;
+};
+
+struct RegistrationResult {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // T(target <- source)
+  double fitness = 0.0;      // share of source points with a target point within the radius
+  double inlier_rmse = 0.0;  // RMS distance (metres) of those inlier pairs, at `pose`
+  int iterations = 0;        // Gauss-Newton steps taken
+  bool converged = false;    // step fell below both epsilons before max_iterations
+  size_t inliers = 0;        // number of inlier pairs behind fitness and inlier_rmse
+};
+
+// Aligns `source` (points in the source frame) to the target: finds T(target <- source)
+// starting from T_init. Point-to-plane needs target normals (TargetIndex computes them unless
+// told not to) and throws std::logic_error without them. Never throws on a bad alignment:
+// a failed registration comes back with converged = false / low fitness (see RegistrationGuard).
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
+                            const Eigen::Isometry3d& T_init, const RegistrationOptions& options = {});
+
+// Fitness and inlier RMSE of `pose` without moving it (the evaluation Register ends with).
+RegistrationResult EvaluateRegistration(const std::vector<Eigen::Vector3d>& source,
+                                        const TargetIndex& target, const Eigen::Isometry3d& pose,
+                                        double max_correspondence_distance, int threads = 2);
+
+// "point2plane" / "point2point"; throws InputError naming `what` otherwise.
+IcpMethod ParseIcpMethod(const std::string& text, const std::string& what);
+const char* IcpMethodName(IcpMethod method);
+
+}  // namespace ceilsim::localization

@@ -1,0 +1,82 @@
+#pragma once
+// The registration target: a map (or a previous scan) with normals and a nearest-neighbour
+// search structure (a nanoflann KD-tree, Blanco & Rai 2014). Built once and reused by every
+// Register() call; rebuild or extend it as the map grows. Build time is reported separately
+// from registration time.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ceilsim/core/io.h"
+
+namespace ceilsim::localization {
+
+struct TargetIndexOptions {
+  int leaf_size = 20;            // KD-tree leaf size (nanoflann leaf_max_size; 20 measured fastest)
+  bool compute_normals = true;   // estimate normals by PCA when the cloud has none
+  int normal_neighbours = 10;    // k of the k-nearest-neighbour PCA
+  int threads = 2;               // threads for normal estimation (result independent of it)
+  // Throws InputError naming the field when a value is out of range.
+  void Validate() const;
+};
+
+// Measured cost of the last Build()/Add(), milliseconds.
+struct TargetIndexTiming {
+  double tree_ms = 0.0;
+  double normals_ms = 0.0;
+};
+
+class TargetIndex {
+ public:
+  TargetIndex();
+  // Builds from a cloud's points and, when given (one per point), its normals.
+  explicit TargetIndex(const PointCloud& cloud, const TargetIndexOptions& options = {});
+  TargetIndex(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
+              const TargetIndexOptions& options = {});
+  ~TargetIndex();
+  TargetIndex(TargetIndex&&) noexcept;
+  TargetIndex& operator=(TargetIndex&&) noexcept;
+
+  // Replaces the target. `normals` is empty or one per point; empty -> PCA normals when
+  // options.compute_normals. Non-finite points are dropped.
+  void Build(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals = {});
+  // Appends points (e.g. a registered scan moved into the map frame) and rebuilds the tree.
+  // Points added without normals get PCA normals computed over the whole grown map.
+  void Add(const std::vector<Eigen::Vector3d>& points,
+           const std::vector<Eigen::Vector3d>& normals = {});
+
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  const std::vector<Eigen::Vector3d>& normals() const { return normals_; }  // empty or one each
+  size_t size() const { return points_.size(); }
+  bool empty() const { return points_.empty(); }
+  bool has_normals() const { return !normals_.empty(); }
+  const TargetIndexTiming& timing() const { return timing_; }
+  const TargetIndexOptions& options() const { return options_; }
+
+  // Index of the nearest point strictly closer than max_distance, or -1; writes its squared
+  // distance. Thread-safe (const).
+  int64_t Nearest(const Eigen::Vector3d& query, double max_distance,
+                  double* squared_distance) const;
+  // The k nearest points (fewer when the target is smaller), nearest first.
+  std::vector<size_t> KNearest(const Eigen::Vector3d& query, int k) const;
+
+ private:
+  struct Tree;
+  void RebuildTree();
+  void EstimateNormalsFrom(size_t first);
+
+  TargetIndexOptions options_;
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<Eigen::Vector3d> normals_;
+  std::unique_ptr<Tree> tree_;
+  TargetIndexTiming timing_;
+};
+
+// PCA normal of a neighbourhood: the eigenvector of the smallest eigenvalue of the
+// covariance (Hoppe et al. 1992, "Surface reconstruction from unorganized points").
+// Zero vector when fewer than 3 points. The sign is arbitrary (point-to-plane ignores it).
+Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
+                          const std::vector<size_t>& neighbours);
+
+}  // namespace ceilsim::localization

@@ -1,0 +1,174 @@
+#include "ceilsim/localization/registration.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/localization/se3.h"
+#include "parallel_chunks.h"
+
+namespace ceilsim::localization {
+namespace {
+
+// Fixed chunk size: part of the arithmetic's definition (sums are formed per chunk), so it
+// must not depend on the thread count.
+constexpr size_t kChunk = 256;
+
+inline double Square(double x) { return x * x; }
+
+struct ChunkSum {
+  Matrix6d JTJ = Matrix6d::Zero();
+  Vector6d JTr = Vector6d::Zero();
+  double squared_distance = 0.0;  // of inlier pairs
+  size_t inliers = 0;
+
+  void operator+=(const ChunkSum& o) {
+    JTJ += o.JTJ;
+    JTr += o.JTr;
+    squared_distance += o.squared_distance;
+    inliers += o.inliers;
+  }
+};
+
+// One pass over the source at pose T: correspondences and, when `linearize`, the weighted
+// normal equations J^T W J, J^T W r with left-perturbation Jacobians (docs Eq. 5-6).
+ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
+                   const Eigen::Isometry3d& T, double max_distance, double kernel_scale,
+                   IcpMethod method, bool linearize, int threads, std::vector<int64_t>* hint) {
+  const double mu = kernel_scale * kernel_scale;
+  std::vector<ChunkSum> sums(detail::ChunkCount(source.size(), kChunk));
+  const auto& tp = target.points();
+  const auto& tn = target.normals();
+  detail::ForEachChunk(source.size(), kChunk, threads, [&](size_t c, size_t begin, size_t end) {
+    ChunkSum s;
+    for (size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3d p = T * source[i];
+      // The previous iteration's partner bounds the nearest distance from above, so the search
+      // starts with that radius (exact: the bound is only widened by a rounding margin).
+      double radius = max_distance;
+      if ((*hint)[i] >= 0)
+        radius = std::min(radius, (p - tp[size_t((*hint)[i])]).norm() * (1.0 + 1e-9) + 1e-12);
+      double d2 = 0.0;
+      const int64_t j = target.Nearest(p, radius, &d2);
+      (*hint)[i] = j;
+      if (j < 0) continue;
+      ++s.inliers;
+      s.squared_distance += d2;
+      if (!linearize) continue;
+      if (method == IcpMethod::kPointToPlane) {
+        const Eigen::Vector3d& n = tn[size_t(j)];
+        const double r = n.dot(p - tp[size_t(j)]);
+        Vector6d J;
+        J.head<3>() = n;
+        J.tail<3>() = p.cross(n);
+        const double w = Square(mu / (mu + r * r));
+        s.JTJ.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
+        s.JTr += J * (w * r);
+      } else {
+        const Eigen::Vector3d r = p - tp[size_t(j)];
+        Eigen::Matrix<double, 3, 6> J;
+        J.leftCols<3>().setIdentity();
+        J.rightCols<3>() = -Hat(p);
+        const double w = Square(mu / (mu + d2));
+        s.JTJ.selfadjointView<Eigen::Upper>().rankUpdate(J.transpose(), w);
+        s.JTr += J.transpose() * (w * r);
+      }
+    }
+    sums[c] = s;
+  });
+  ChunkSum total;
+  for (const ChunkSum& s : sums) total += s;  // chunk order: deterministic
+  total.JTJ = total.JTJ.selfadjointView<Eigen::Upper>();
+  return total;
+}
+
+void Summarize(const ChunkSum& s, size_t n, RegistrationResult* out) {
+  out->inliers = s.inliers;
+  out->fitness = n ? double(s.inliers) / double(n) : 0.0;
+  out->inlier_rmse = s.inliers ? std::sqrt(s.squared_distance / double(s.inliers)) : 0.0;
+}
+
+}  // namespace
+
+void RegistrationOptions::Validate() const {
+  const auto& c = convergence;
+  if (c.max_iterations < 1 || c.max_iterations > 10000)
+    throw InputError("max_iterations: " + std::to_string(c.max_iterations) + " not in 1..10000");
+  if (!(c.translation_epsilon >= 0.0) || !std::isfinite(c.translation_epsilon))
+    throw InputError("translation_epsilon: " + std::to_string(c.translation_epsilon) +
+                     " is not a length >= 0");
+  if (!(c.rotation_epsilon >= 0.0) || !std::isfinite(c.rotation_epsilon))
+    throw InputError("rotation_epsilon: " + std::to_string(c.rotation_epsilon) +
+                     " is not an angle >= 0");
+  if (!(c.max_correspondence_distance > 0.0) || !std::isfinite(c.max_correspondence_distance))
+    throw InputError("max_correspondence_distance: " +
+                     std::to_string(c.max_correspondence_distance) + " is not a length > 0");
+  if (!(kernel_scale >= 0.0) || !std::isfinite(kernel_scale))
+    throw InputError("kernel_scale: " + std::to_string(kernel_scale) + " is not a length >= 0");
+  if (threads < 1 || threads > 256)
+    throw InputError("threads: " + std::to_string(threads) + " not in 1..256");
+}
+
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
+                            const Eigen::Isometry3d& T_init, const RegistrationOptions& options) {
+  options.Validate();
+  if (options.method == IcpMethod::kPointToPlane && !target.has_normals())
+    throw std::logic_error("Register: point-to-plane needs target normals");
+  const auto& c = options.convergence;
+  const double tau = c.max_correspondence_distance;
+  const double k = options.kernel_scale > 0.0 ? options.kernel_scale : tau / 3.0;
+  RegistrationResult out;
+  out.pose = T_init;
+  std::vector<int64_t> hint(source.size(), -1);
+  for (int it = 0; it < c.max_iterations; ++it) {
+    const ChunkSum s = Linearize(source, target, out.pose, tau, k, options.method, true,
+                                 options.threads, &hint);
+    if (s.inliers < 6) break;  // too few pairs to fix 6 degrees of freedom
+    // Gauss-Newton step (docs Eq. 7): (J^T W J) xi = -J^T W r, then T <- Exp(xi) T.
+    const Eigen::LDLT<Matrix6d> ldlt(s.JTJ);
+    if (ldlt.info() != Eigen::Success) break;
+    const Vector6d xi = ldlt.solve(-s.JTr);
+    if (!xi.allFinite()) break;
+    out.pose = ExpSE3(xi) * out.pose;
+    out.iterations = it + 1;
+    if (xi.head<3>().norm() < c.translation_epsilon && xi.tail<3>().norm() < c.rotation_epsilon) {
+      out.converged = true;
+      break;
+    }
+  }
+  const ChunkSum final_pass =
+      Linearize(source, target, out.pose, tau, k, options.method, false, options.threads, &hint);
+  Summarize(final_pass, source.size(), &out);
+  return out;
+}
+
+RegistrationResult EvaluateRegistration(const std::vector<Eigen::Vector3d>& source,
+                                        const TargetIndex& target, const Eigen::Isometry3d& pose,
+                                        double max_correspondence_distance, int threads) {
+  RegistrationOptions check;
+  check.convergence.max_correspondence_distance = max_correspondence_distance;
+  check.threads = threads;
+  check.Validate();
+  RegistrationResult out;
+  out.pose = pose;
+  std::vector<int64_t> hint(source.size(), -1);
+  Summarize(Linearize(source, target, pose, max_correspondence_distance, 1.0,
+                      IcpMethod::kPointToPoint, false, threads, &hint),
+            source.size(), &out);
+  return out;
+}
+
+IcpMethod ParseIcpMethod(const std::string& text, const std::string& what) {
+  if (text == "point2plane") return IcpMethod::kPointToPlane;
+  if (text == "point2point") return IcpMethod::kPointToPoint;
+  throw InputError(what + ": '" + text + "' is not a method (point2plane or point2point)");
+}
+
+const char* IcpMethodName(IcpMethod method) {
+  return method == IcpMethod::kPointToPlane ? "point2plane" : "point2point";
+}
+
+}  // namespace ceilsim::localization
