@@ -11,17 +11,17 @@
 
 namespace {
 
-struct Run {
+struct CliRun {
   int exit_code = -1;
   std::string out, err;
 };
 
-Run Ceilsim(const std::string& args) {
+CliRun Ceilsim(const std::string& args) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   const std::string out = (dir / "ceilsim_info_test.out").string(), err = (dir / "ceilsim_info_test.err").string();
   const std::string cmd = std::string("'") + CEILSIM_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
-  Run r;
+  CliRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   auto slurp = [](const std::string& p) {
     std::ifstream in(p);
@@ -37,7 +37,7 @@ Run Ceilsim(const std::string& args) {
 }
 
 TEST(InfoCli, DefaultWorld) {
-  const Run r = Ceilsim("info --world default");
+  const CliRun r = Ceilsim("info --world default");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("400 x 320 cells"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("0.025 m"), std::string::npos) << r.out;
@@ -48,14 +48,14 @@ TEST(InfoCli, DefaultWorld) {
 }
 
 TEST(InfoCli, MissingFileIsExitCode2) {
-  const Run r = Ceilsim("info --world /nonexistent/world.yaml");
+  const CliRun r = Ceilsim("info --world /nonexistent/world.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/nonexistent/world.yaml"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 TEST(InfoCli, WorldOptionIsRequired) {
-  const Run r = Ceilsim("info");
+  const CliRun r = Ceilsim("info");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--world"), std::string::npos) << r.err;
 }
@@ -66,7 +66,7 @@ TEST(InfoCli, WarningsArePrinted) {
   std::ofstream(dir / "w.pgm", std::ios::binary) << "P5\n2 2\n255\n" << std::string(4, char(254));
   std::ofstream(dir / "w.yaml") << "image: w.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\n"
                                    "occupied_thresh: 0.65\nfree_thresh: 0.196\ncolour: red\n";
-  const Run r = Ceilsim("info --world '" + (dir / "w.yaml").string() + "'");
+  const CliRun r = Ceilsim("info --world '" + (dir / "w.yaml").string() + "'");
   std::filesystem::remove_all(dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("unknown key 'colour' ignored"), std::string::npos) << r.out;
