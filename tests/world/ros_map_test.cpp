@@ -76,9 +76,10 @@ TEST(RosMap, NegateFloorCeilingAndYaw) {
   EXPECT_NE(w.warnings[0].find("yaw 0.5"), std::string::npos) << w.warnings[0];
 }
 
-TEST(RosMap, RawModeZeroIsFree) {
+TEST(RosMap, RawModeIsPercentOccupancy) {
   WorldFiles f;
-  f.Gray("raw.png", {{0, 100, 0}, {255, 0, 50}});
+  // Occupancy in percent: 0 and 10 are below free_thresh 19.6 %, 50 and 100 are not, 255 unknown.
+  f.Gray("raw.png", {{0, 100, 10}, {255, 0, 50}});
   const World w = LoadWorld(f.Text("map.yaml",
                                    "image: raw.png\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
                                    "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: raw\n"));

@@ -152,6 +152,20 @@ TEST(WorldLoader, VoxelObjectSlicesAndPosition) {
   EXPECT_FALSE(w.Occupied({0.95, 2.15, 0.55}));  // just west of the object
 }
 
+TEST(WorldLoader, ObjectWarnings) {
+  WorldFiles f;
+  f.Png("walls.png", {"...", "..."});
+  f.Png("empty.png", {"..", ".."});
+  f.Png("cube.png", {"##", "##"});
+  const World w = LoadWorld(f.Text("w.yaml",
+                                   "walls: walls.png\nscale: 1\nobjects:\n"
+                                   "  - {slices: [empty.png], voxel: 0.1, position: [1, 1, 0]}\n"
+                                   "  - {slices: [cube.png], voxel: 0.5, position: [2.5, 1, 0]}\n"));
+  ASSERT_EQ(w.warnings.size(), 2u);
+  EXPECT_NE(w.warnings[0].find("objects[0]: no filled voxel"), std::string::npos) << w.warnings[0];
+  EXPECT_NE(w.warnings[1].find("objects[1]: extends outside the wall grid"), std::string::npos) << w.warnings[1];
+}
+
 TEST(WorldLoader, UnknownKeysAreWarnings) {
   WorldFiles f;
   f.Png("walls.png", {"..", ".."});

@@ -21,15 +21,12 @@ std::optional<GrayImage> DecodeGray(std::span<const uint8_t> bytes, std::string*
   img.width = w;
   img.height = h;
   img.gray.resize(size_t(w) * h);
-  const bool has_alpha = channels == 2 || channels == 4;
   const int colour = channels >= 3 ? 3 : 1;
-  if (has_alpha) img.alpha.resize(img.gray.size());
   for (size_t i = 0; i < img.gray.size(); ++i) {
     const stbi_uc* px = data + i * channels;
     int sum = 0;
     for (int c = 0; c < colour; ++c) sum += px[c];
     img.gray[i] = uint8_t((sum + colour / 2) / colour);
-    if (has_alpha) img.alpha[i] = px[channels - 1];
   }
   stbi_image_free(data);
   return img;

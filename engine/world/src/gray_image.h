@@ -11,13 +11,12 @@ namespace ceilsim::detail {
 struct GrayImage {
   int width = 0, height = 0;
   std::vector<uint8_t> gray;   // width*height, row 0 at the TOP (as stored in the file)
-  std::vector<uint8_t> alpha;  // empty when the file has no alpha channel
   uint8_t at(int col, int row) const { return gray[size_t(row) * width + col]; }
 };
 
 // Any format stb_image reads (PNG, BMP, PGM, TGA, JPEG...); 16-bit files are reduced to 8 bits.
-// Gray is the mean of the colour channels (what ROS map_server uses). Returns nullopt and sets
-// *why (stb_image's reason) when the bytes are not an image.
+// Gray is the mean of the colour channels (what ROS map_server uses); alpha is ignored.
+// Returns nullopt and sets *why (stb_image's reason) when the bytes are not an image.
 std::optional<GrayImage> DecodeGray(std::span<const uint8_t> bytes, std::string* why);
 
 }  // namespace ceilsim::detail

@@ -212,8 +212,19 @@ World LoadCeilsim(const YAML::Node& root, const std::string& name, const FileRea
   if (f.Has("objects")) {
     const YAML::Node objects = f.Node("objects");
     if (!objects.IsSequence()) throw InputError(f.Where("objects") + ": expected a list, found " + Describe(objects));
-    for (size_t i = 0; i < objects.size(); ++i)
-      w.objects.push_back(ReadObject(objects[i], name, "objects[" + std::to_string(i) + "].", read, &w.warnings));
+    for (size_t i = 0; i < objects.size(); ++i) {
+      const VoxelObject& o =
+          w.objects.emplace_back(ReadObject(objects[i], name, "objects[" + std::to_string(i) + "].", read, &w.warnings));
+      const Eigen::Vector3d hi = o.Max();
+      const Eigen::Vector2d lo = w.origin, top = w.origin + w.Extent();
+      const std::string what = name + ": objects[" + std::to_string(i) + "]";
+      if (std::find(o.filled.begin(), o.filled.end(), uint8_t(1)) == o.filled.end())
+        w.warnings.push_back(what + ": no filled voxel (every slice is black)");
+      if (o.position.x() < lo.x() || o.position.y() < lo.y() || hi.x() > top.x() || hi.y() > top.y())
+        w.warnings.push_back(what + ": extends outside the wall grid (" + FormatNumber(lo.x()) + ".." +
+                             FormatNumber(top.x()) + " x " + FormatNumber(lo.y()) + ".." + FormatNumber(top.y()) +
+                             " m), where everything is filled anyway");
+    }
   }
   return w;
 }
@@ -253,7 +264,8 @@ World LoadRos(const YAML::Node& root, const std::string& name, const FileReader&
   const detail::GrayImage img = ReadImage(read, f.Where("image"), image);
   SetWalls(w, img, [&](size_t i) {
     const int g = img.gray[i];
-    if (mode == "raw") return g != 0;  // raw: the pixel is the occupancy value, 0 = free
+    // raw: the pixel is the occupancy in percent (values above 100 are unknown).
+    if (mode == "raw") return g > 100 || !(g / 100.0 < free);
     const double p = negate ? g / 255.0 : (255 - g) / 255.0;
     return !(p < free);  // occupied and unknown are both filled
   });
