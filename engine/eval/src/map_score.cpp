@@ -1,0 +1,108 @@
+#include "ceilsim/eval/map_score.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <unordered_map>
+
+namespace ceilsim::eval {
+namespace {
+
+struct KeyHash {
+  size_t operator()(const Eigen::Vector3i& k) const {
+    // Teschner et al. (2003) spatial hash.
+    return size_t(k.x()) * 73856093u ^ size_t(k.y()) * 19349669u ^ size_t(k.z()) * 83492791u;
+  }
+};
+struct KeyEq {
+  bool operator()(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const { return a == b; }
+};
+
+Eigen::Vector3i KeyOf(const Eigen::Vector3d& p, double side) {
+  return {int(std::floor(p.x() / side)), int(std::floor(p.y() / side)), int(std::floor(p.z() / side))};
+}
+
+}  // namespace
+
+MapAccuracyResult MapAccuracy(const World& world, const std::vector<Eigen::Vector3d>& points, double max_search) {
+  MapAccuracyResult r;
+  r.count = points.size();
+  if (points.empty()) return r;
+  double sum = 0.0, sum2 = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    const double d = world.SurfaceDistance(p, max_search);
+    sum += d;
+    sum2 += d * d;
+    r.max = std::max(r.max, d);
+  }
+  r.mean = sum / double(points.size());
+  r.rmse = std::sqrt(sum2 / double(points.size()));
+  return r;
+}
+
+double Completeness(const std::vector<Eigen::Vector3d>& truth_samples,
+                    const std::vector<Eigen::Vector3d>& map_points, double distance) {
+  assert(distance > 0);
+  if (truth_samples.empty()) return 0.0;
+  std::unordered_multimap<Eigen::Vector3i, size_t, KeyHash, KeyEq> grid;
+  grid.reserve(map_points.size());
+  for (size_t i = 0; i < map_points.size(); ++i) grid.emplace(KeyOf(map_points[i], distance), i);
+  const double d2 = distance * distance;
+  size_t covered = 0;
+  for (const Eigen::Vector3d& s : truth_samples) {
+    const Eigen::Vector3i k = KeyOf(s, distance);
+    bool found = false;
+    for (int dz = -1; dz <= 1 && !found; ++dz)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dx = -1; dx <= 1 && !found; ++dx) {
+          const auto [lo, hi] = grid.equal_range(k + Eigen::Vector3i(dx, dy, dz));
+          for (auto it = lo; it != hi; ++it)
+            if ((map_points[it->second] - s).squaredNorm() <= d2) {
+              found = true;
+              break;
+            }
+        }
+    covered += found;
+  }
+  return double(covered) / double(truth_samples.size());
+}
+
+std::vector<Eigen::Vector3d> SampleTrueSurface(const World& w, double spacing) {
+  assert(spacing > 0);
+  std::vector<Eigen::Vector3d> out;
+  const int per_cell = std::max(1, int(std::round(w.scale / spacing)));  // samples per cell side
+  const int stride = std::max(1, int(std::round(spacing / w.scale)));    // cells between samples
+  const double step = w.scale / per_cell;
+  const double height = w.ceiling;
+  for (int iy = 0; iy < w.rows; ++iy)
+    for (int ix = 0; ix < w.cols; ++ix) {
+      if (w.IsWall(ix, iy)) continue;
+      const Eigen::Vector2d lo = w.CellMin(ix, iy);
+      const double fz = w.FloorAt(ix, iy);
+      // Floor and ceiling over the cell (every `stride`-th cell when spacing > scale).
+      if (ix % stride == 0 && iy % stride == 0)
+        for (int a = 0; a < per_cell; ++a)
+          for (int b = 0; b < per_cell; ++b) {
+            const double x = lo.x() + (a + 0.5) * step, y = lo.y() + (b + 0.5) * step;
+            out.emplace_back(x, y, fz);
+            out.emplace_back(x, y, height);
+          }
+      // Wall faces of this free cell.
+      const int nz = std::max(1, int(std::round((height - fz) / spacing)));
+      const int nbr[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+      for (const auto& n : nbr) {
+        if (!w.IsWall(ix + n[0], iy + n[1])) continue;
+        const int along = n[0] != 0 ? iy : ix;  // thin out faces with the same stride
+        if (along % stride != 0) continue;
+        for (int a = 0; a < per_cell; ++a) {
+          const double t = (a + 0.5) * step;
+          const double x = n[0] > 0 ? lo.x() + w.scale : n[0] < 0 ? lo.x() : lo.x() + t;
+          const double y = n[1] > 0 ? lo.y() + w.scale : n[1] < 0 ? lo.y() : lo.y() + t;
+          for (int k = 0; k < nz; ++k) out.emplace_back(x, y, fz + (k + 0.5) * (height - fz) / nz);
+        }
+      }
+    }
+  return out;
+}
+
+}  // namespace ceilsim::eval
