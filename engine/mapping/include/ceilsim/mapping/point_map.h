@@ -1,0 +1,126 @@
+#pragma once
+// The report's point map (docs/mapping.md): a sparse grid of cubic cells of side L, created on
+// demand. A new point meets the points of its cell (and, with merge_across_borders, of the
+// neighbouring cells); all within r of it are replaced, with it, by one point at their
+// (count-weighted) average. Afterwards no two points of the map (of a cell, with borders off)
+// are within r of each other when remerge is on.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "ceilsim/core/intrinsics.h"
+#include "ceilsim/core/io.h"
+#include "ceilsim/mapping/cell_hash_table.h"
+#include "ceilsim/mapping/point_map_options.h"
+
+namespace ceilsim {
+
+struct MapPoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world frame, metres
+  uint32_t count = 0;                                  // observations merged into it
+};
+
+// What InsertFrame did with a frame's points. received = invalid + near-filtered + far;
+// inserted_new + merged = the points handed to Insert (far points, plus the near points
+// themselves for kNone, or the pre-averaged points for kPreaverage).
+struct InsertStats {
+  size_t received = 0;
+  size_t invalid = 0;       // non-finite, or outside the map's index range
+  size_t near = 0;          // nearer than the critical distance (body-frame range)
+  size_t dropped = 0;       // near points dropped (kDrop)
+  size_t preaveraged = 0;   // points the near points became (kPreaverage)
+  size_t inserted_new = 0;  // points that met no point within r
+  size_t merged = 0;        // points merged into existing ones
+  double critical_distance = 0.0;
+};
+
+enum class InsertOutcome { kNew, kMerged, kInvalid };
+
+struct MapStatistics {
+  size_t points = 0;
+  size_t cells = 0;   // cells holding at least one point
+  size_t voxels = 0;  // search voxels allocated
+  size_t bytes = 0;   // as Bytes()
+  // points_per_cell[k] = number of cells holding exactly k points (k = 0 is always 0: a cell
+  // that loses its last point is removed).
+  std::vector<size_t> points_per_cell;
+};
+
+class PointMap {
+ public:
+  // Throws InputError when the options are invalid.
+  explicit PointMap(PointMapOptions options = {});
+
+  // Applies the near filter with the body-frame range and CriticalDistance(K, threshold),
+  // transforms to the world and inserts each point in order. Throws InputError for invalid K.
+  InsertStats InsertFrame(const std::vector<Eigen::Vector3d>& body_points,
+                          const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K);
+  // Inserts one world point standing for `count` observations (count >= 1).
+  InsertOutcome Insert(const Eigen::Vector3d& world_point, uint32_t count = 1);
+  void Clear();
+
+  size_t NumPoints() const { return num_points_; }
+  size_t NumCells() const { return cells_.size(); }
+  // Memory held: hash tables, voxel records and point storage at their capacity, plus 16 bytes
+  // of allocator overhead per heap block.
+  size_t Bytes() const;
+  MapStatistics Statistics() const;
+  // Every point, sorted by cell (i, j, k) and then by when the point was first created.
+  std::vector<MapPoint> Points() const;
+  // Points() as a PLY-ready cloud with counts.
+  PointCloud ToCloud() const;
+
+  const PointMapOptions& options() const { return options_; }
+  // Side of the search voxels: cell_size / ResolvedSubdivision().
+  double voxel_size() const { return voxel_; }
+
+ private:
+  struct Record {
+    double x, y, z;
+    uint32_t count;
+    uint32_t seq;  // creation order of the oldest point merged into this one
+  };
+  struct Voxel {
+    uint64_t key;
+    uint64_t cell_key;
+    std::vector<Record> points;
+  };
+  struct Match {
+    uint32_t voxel;
+    uint32_t slot;
+  };
+  struct CellDelta {
+    uint64_t cell_key;
+    int delta;
+  };
+
+  bool VoxelOf(const Eigen::Vector3d& p, Eigen::Vector3i* v) const;
+  uint64_t CellKeyOfVoxel(const Eigen::Vector3i& v) const;
+  void Gather(const Eigen::Vector3d& p, const Eigen::Vector3i& v);
+  uint32_t VoxelIndex(const Eigen::Vector3i& v);
+  void AddCellDelta(uint64_t cell_key, int delta);
+
+  PointMapOptions options_;
+  int n_ = 1;          // voxels per cell edge
+  double voxel_ = 0;   // L / n
+  double inv_voxel_ = 0;
+  double r2_ = 0;
+  double reach_ = 0;   // r plus a margin for the voxel range of a query
+
+  CellHashTable voxel_index_;  // voxel key -> index into voxels_
+  std::vector<Voxel> voxels_;
+  CellHashTable cells_;        // cell key -> points in the cell
+  size_t num_points_ = 0;
+  uint32_t next_seq_ = 0;
+
+  // Scratch reused across insertions (no allocation per point).
+  std::vector<Match> matches_;
+  std::vector<CellDelta> deltas_;
+  std::vector<uint32_t> nearby_;  // voxels of the last query range
+  Eigen::Vector3i nearby_lo_{1, 1, 1}, nearby_hi_{0, 0, 0};
+  std::vector<Eigen::Vector3d> near_points_;
+};
+
+}  // namespace ceilsim
