@@ -2,6 +2,7 @@
 // The range camera: takes a const World& and a pose, returns a RANGE image (CONVENTIONS.md
 // "Measurements"). Nothing else: no simulation, no robot.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "ceilsim/core/image.h"
@@ -36,6 +37,31 @@ double CastRay(const World& world, const Eigen::Vector3d& origin, const Eigen::V
 
 // Renders the noiseless RANGE image: 0 where nothing is hit within [min_range, max_range].
 ImageF RenderRangeExact(const World& world, const Pose& pose, const CameraOptions& options);
+
+// The same image, every pixel cast on its own with CastRay (no shared columns): the
+// reference the fast path is tested against, and the path non-level poses take.
+ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOptions& options);
+
+// World-frame unit ray through pixel (u, row) (fractional for lateral noise), exactly as the
+// renderers compute it: R * normalize(f, W/2 - (u + 0.5), H/2 - (row + 0.5)).
+class PixelRays {
+ public:
+  PixelRays(const Pose& pose, const CameraIntrinsics& intrinsics);
+  Eigen::Vector3d Dir(double u, double row) const {
+    return R_ * Eigen::Vector3d(f_, half_w_ - (u + 0.5), half_h_ - (row + 0.5)).normalized();
+  }
+  const Eigen::Matrix3d& R() const { return R_; }
+  double focal() const { return f_; }
+  // Pitch 0 and roll 0: every pixel of an image column lies in one vertical plane.
+  bool Level() const { return R_(0, 2) == 0.0 && R_(1, 2) == 0.0 && R_(2, 0) == 0.0 && R_(2, 1) == 0.0; }
+
+ private:
+  Eigen::Matrix3d R_;
+  double f_, half_w_, half_h_;
+};
+
+// Runs fn(i) for i in [0, n) on `threads` threads (0 = hardware concurrency).
+void ParallelFor(int n, int threads, const std::function<void(int)>& fn);
 
 // Renders and then applies options.noise; `frame` selects the noise stream so that every frame
 // of a run gets its own noise and the same (seed, frame) gives the same bytes.

@@ -39,4 +39,16 @@ struct SensorNoise {
   void Validate(const std::string& what) const;
 };
 
+// The random streams, one per stage: a draw is a pure function of (seed, frame, stage, pixel
+// index) (core/random.h), so noise does not depend on the thread count or visiting order.
+enum class NoiseStage : uint64_t { kLateralU = 1, kLateralV, kEdgeMissing, kEdgeBlend, kAxial, kDropout };
+double NoiseGaussian(const SensorNoise& n, uint64_t frame, NoiseStage stage, uint64_t index);
+double NoiseUniform(const SensorNoise& n, uint64_t frame, NoiseStage stage, uint64_t index);
+
+// Applies the stages that need no world, in this order: edges, axial, quantisation, dropout
+// (lateral noise is applied by RenderRange, which re-casts the rays). `range` is a RANGE image
+// taken with `intrinsics`; pixels pushed outside [min_range, max_range] become 0.
+void ApplyImageNoise(const CameraIntrinsics& intrinsics, const SensorNoise& noise, uint64_t frame,
+                     ImageF* range);
+
 }  // namespace ceilsim

@@ -1,0 +1,66 @@
+#pragma once
+// Exact ray casting in the 2.5-D world (docs/sensor.md "Exact traversal"). The world splits
+// into four kinds of surface, each found by its own exact test and the nearest one wins:
+//   walls        2-D Amanatides & Woo (1987) walk over the wall grid, jumping through empty
+//                space with the Chebyshev clearance (a cell with clearance c has no wall within
+//                c-1 cells, so the ray may leave that whole square of cells in one step);
+//   ceiling      a plane;
+//   floor        a plane when flat, else a cell-by-cell walk over the part of the ray whose
+//                height lies in the floor band [floor_min, floor_max];
+//   voxel objects  ray/box slab test, then a 3-D Amanatides & Woo walk inside the box.
+// Every distance is computed from the ray origin ((boundary - o) * (1 / d)), never accumulated,
+// so a hit is exact to a few ulps. Walls are closed at corners: a ray through the exact corner
+// of a wall cell hits it.
+#include <Eigen/Core>
+#include <limits>
+
+#include "ceilsim/world/world.h"
+
+namespace ceilsim {
+
+constexpr double kNoHit = std::numeric_limits<double>::infinity();
+
+// The wall face a 2-D ray stops at: the line x = coord (axis 0) or y = coord (axis 1), reached
+// at parameter t; axis 2 = the origin is inside a wall (t = 0); t = kNoHit when none within
+// the limit. Any ray with the same horizontal direction stops at the same face, at
+// t = (coord - o[axis]) * (1 / d[axis]) (see ExactCaster::FaceDistance).
+struct WallHit {
+  double t = kNoHit;
+  int axis = 0;
+  double coord = 0.0;
+};
+
+class ExactCaster {
+ public:
+  explicit ExactCaster(const World& world);
+
+  // Distance along the unit ray (o, d) to the first filled point, kNoHit when beyond t_max.
+  double Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
+
+  // The parts, exposed for the camera's shared-column fast path.
+  // True when o itself is filled (wall, outside, on or under the floor, at or above the ceiling).
+  bool StartsFilled(const Eigen::Vector3d& o) const;
+  // Nearest of the ceiling plane and, for a flat floor, the floor plane; kNoHit if neither.
+  double Planes(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const;
+  // 2-D wall traversal of the ray x = o + t d (d need not be unit in 2-D).
+  WallHit TraceWalls(double ox, double oy, double dx, double dy, double t_max) const;
+  static double FaceDistance(const WallHit& h, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    if (h.axis == 2) return 0.0;
+    return (h.coord - o[h.axis]) * (1.0 / d[h.axis]);
+  }
+  // Height-map floor (only when !FlatFloor()): first floor surface hit in [0, t_max].
+  double WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
+  // Voxel objects: first filled voxel hit in [0, t_max].
+  double CastObjects(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
+  // Whether the horizontal ray (ox, oy) + t (dx, dy), t >= 0, crosses object i's footprint.
+  bool FootprintCrossed(size_t i, double ox, double oy, double dx, double dy) const;
+
+  bool FlatFloor() const { return flat_; }
+  const World& world() const { return w_; }
+
+ private:
+  const World& w_;
+  bool flat_;
+};
+
+}  // namespace ceilsim

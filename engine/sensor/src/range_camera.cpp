@@ -1,0 +1,154 @@
+#include "ceilsim/sensor/range_camera.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/sensor/exact_caster.h"
+#include "ceilsim/sensor/march_caster.h"
+
+namespace ceilsim {
+
+CastMethod ParseCastMethod(const std::string& text, const std::string& what) {
+  if (text == "exact") return CastMethod::kExact;
+  if (text == "march") return CastMethod::kMarch;
+  throw InputError(what + ": method '" + text + "' is not one of exact, march");
+}
+
+const char* ToString(CastMethod m) { return m == CastMethod::kExact ? "exact" : "march"; }
+
+void CameraOptions::Validate(const std::string& what) const {
+  intrinsics.Validate(what);
+  if (!(march_step > 0.0) || !std::isfinite(march_step) || march_step > 1.0)
+    throw InputError(what + ": march_step = " + std::to_string(march_step) + " is invalid (0 < step <= 1 m)");
+  if (threads < 0 || threads > 256)
+    throw InputError(what + ": threads = " + std::to_string(threads) + " is invalid (0..256, 0 = all)");
+  noise.Validate(what);
+}
+
+PixelRays::PixelRays(const Pose& pose, const CameraIntrinsics& K)
+    : R_(pose.Rotation()), f_(K.Focal()), half_w_(K.width / 2.0), half_h_(K.height / 2.0) {}
+
+void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
+  int t = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  t = std::min(t, std::max(1, n));
+  if (t == 1) {
+    for (int i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  // Items are independent, so the result does not depend on which thread takes which.
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i; (i = next.fetch_add(1)) < n;) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < t; ++k) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+}
+
+double CastRay(const World& world, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+               double max_range, CastMethod method, double march_step) {
+  if (method == CastMethod::kMarch) return MarchRay(world, origin, dir, max_range, march_step);
+  const double t = ExactCaster(world).Cast(origin, dir, max_range);
+  return t == kNoHit ? 0.0 : t;
+}
+
+namespace {
+
+float Clip(double t, const CameraIntrinsics& K) {
+  return (t <= K.max_range && t >= K.min_range && t > 0.0) ? float(t) : 0.0f;
+}
+
+// Level camera: every pixel of column u shares the column's horizontal direction, so the wall
+// grid is traversed once per column and each pixel only takes the distance to the column's
+// wall face, its planes, the floor band and the objects the column's footprint crosses.
+void RenderLevelExact(const World& world, const Pose& pose, const CameraIntrinsics& K, int threads,
+                      ImageF* out) {
+  const ExactCaster caster(world);
+  const PixelRays rays(pose, K);
+  const Eigen::Vector3d o = pose.position;
+  if (caster.StartsFilled(o)) return;
+  const int W = K.width, H = K.height;
+  ParallelFor(W, threads, [&](int u) {
+    const Eigen::Vector3d dc = rays.R() * Eigen::Vector3d(rays.focal(), W / 2.0 - (u + 0.5), 0.0);
+    const double horizontal = std::hypot(dc.x(), dc.y());
+    // A unit pixel ray covers at most max_range horizontally: t_column <= max_range / |dc_xy|.
+    const WallHit wall = caster.TraceWalls(o.x(), o.y(), dc.x(), dc.y(), K.max_range / horizontal * (1.0 + 1e-9));
+    bool objects = false;
+    for (size_t i = 0; i < world.objects.size(); ++i)
+      objects = objects || caster.FootprintCrossed(i, o.x(), o.y(), dc.x(), dc.y());
+    for (int row = 0; row < H; ++row) {
+      const Eigen::Vector3d d = rays.Dir(u, row);
+      double best = caster.Planes(o, d);
+      if (objects) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
+      if (wall.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(wall, o, d));
+      if (!caster.FlatFloor()) best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
+      out->data[size_t(row) * W + u] = Clip(best, K);
+    }
+  });
+}
+
+}  // namespace
+
+ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOptions& options) {
+  const CameraIntrinsics& K = options.intrinsics;
+  ImageF out(K.width, K.height, 0.0f);
+  const PixelRays rays(pose, K);
+  const ExactCaster caster(world);
+  ParallelFor(K.height, options.threads, [&](int row) {
+    for (int u = 0; u < K.width; ++u) {
+      const Eigen::Vector3d d = rays.Dir(u, row);
+      const double t = options.method == CastMethod::kMarch
+                           ? MarchRay(world, pose.position, d, K.max_range, options.march_step)
+                           : caster.Cast(pose.position, d, K.max_range);
+      out.data[size_t(row) * K.width + u] = Clip(t, K);
+    }
+  });
+  return out;
+}
+
+ImageF RenderRangeExact(const World& world, const Pose& pose, const CameraOptions& options) {
+  const CameraIntrinsics& K = options.intrinsics;
+  if (options.method == CastMethod::kExact && PixelRays(pose, K).Level()) {
+    ImageF out(K.width, K.height, 0.0f);
+    RenderLevelExact(world, pose, K, options.threads, &out);
+    return out;
+  }
+  return RenderRangePerPixel(world, pose, options);
+}
+
+ImageF RenderRange(const World& world, const Pose& pose, const CameraOptions& options, uint64_t frame) {
+  const SensorNoise& noise = options.noise;
+  if (!noise.AnyOn()) return RenderRangeExact(world, pose, options);
+  const CameraIntrinsics& K = options.intrinsics;
+  ImageF range;
+  if (noise.lateral) {
+    // Lateral noise moves the point where the ray leaves the pixel, so each pixel is re-cast
+    // through its jittered position (needs the world: done here, not in ApplyImageNoise).
+    range = ImageF(K.width, K.height, 0.0f);
+    const PixelRays rays(pose, K);
+    const ExactCaster caster(world);
+    ParallelFor(K.height, options.threads, [&](int row) {
+      for (int u = 0; u < K.width; ++u) {
+        const uint64_t index = uint64_t(row) * uint64_t(K.width) + uint64_t(u);
+        const double du = noise.lateral_sigma_px * NoiseGaussian(noise, frame, NoiseStage::kLateralU, index);
+        const double dv = noise.lateral_sigma_px * NoiseGaussian(noise, frame, NoiseStage::kLateralV, index);
+        const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
+        const double t = options.method == CastMethod::kMarch
+                             ? MarchRay(world, pose.position, d, K.max_range, options.march_step)
+                             : caster.Cast(pose.position, d, K.max_range);
+        range.data[index] = Clip(t, K);
+      }
+    });
+  } else {
+    range = RenderRangeExact(world, pose, options);
+  }
+  ApplyImageNoise(K, noise, frame, &range);
+  return range;
+}
+
+}  // namespace ceilsim

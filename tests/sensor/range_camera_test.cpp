@@ -1,0 +1,159 @@
+// The camera: image orientation and pose signs (CONVENTIONS.md), DEPTH vs RANGE, the shared
+// column fast path against the per-pixel path, thread-count independence.
+#include "ceilsim/sensor/range_camera.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "ceilsim/core/error.h"
+#include "test_worlds.h"
+
+namespace ceilsim {
+namespace {
+
+using Eigen::Vector3d;
+
+CameraOptions Options(int w = 321, int h = 241) {
+  CameraOptions o;
+  o.intrinsics.width = w;
+  o.intrinsics.height = h;
+  o.intrinsics.hfov = Deg2Rad(60.0);
+  o.intrinsics.min_range = 0.0;
+  o.intrinsics.max_range = 20.0;
+  o.threads = 2;
+  return o;
+}
+
+Pose At(double x, double y, double z, double yaw_deg, double pitch_deg = 0, double roll_deg = 0) {
+  Pose p;
+  p.position = {x, y, z};
+  p.yaw = Deg2Rad(yaw_deg), p.pitch = Deg2Rad(pitch_deg), p.roll = Deg2Rad(roll_deg);
+  return p;
+}
+
+// 321 x 241: the centre pixel (160, 120) looks exactly along the optical axis.
+float Centre(const ImageF& im) { return im.at(160, 120); }
+
+TEST(RangeCamera, YawPitchRollSigns) {
+  const World w = test::Box();
+  const CameraOptions o = Options();
+  EXPECT_NEAR(Centre(RenderRange(w, At(2.5, 1.0, 1.0, 0), o)), 2.475, 1e-6);    // east wall
+  EXPECT_NEAR(Centre(RenderRange(w, At(2.5, 1.0, 1.0, 90), o)), 3.975, 1e-6);   // north wall
+  EXPECT_NEAR(Centre(RenderRange(w, At(1.0, 2.5, 1.0, 180), o)), 0.975, 1e-6);  // west wall
+  EXPECT_NEAR(Centre(RenderRange(w, At(2.5, 2.5, 1.0, 0, 45), o)), 1.5 * std::sqrt(2.0), 1e-6);   // up
+  EXPECT_NEAR(Centre(RenderRange(w, At(2.5, 2.5, 1.0, 0, -45), o)), 1.0 * std::sqrt(2.0), 1e-6);  // down
+  // Roll +90 lifts the left side: R = Rx(90) maps body (f, a, b) to world (f, -b, a), so the
+  // left column (a > 0) looks up at the ceiling and the right column down at the floor.
+  const ImageF rolled = RenderRange(w, At(0.5, 2.5, 1.0, 0, 0, 90), o);
+  const CameraIntrinsics& K = o.intrinsics;
+  const double f = K.Focal(), a = 160.0;  // column 0: a = W/2 - 0.5 = 160, row 120: b = 0
+  const double n = std::hypot(f, a);
+  EXPECT_NEAR(rolled.at(0, 120), 1.5 / (a / n), 1e-5);    // ceiling
+  EXPECT_NEAR(rolled.at(320, 120), 1.0 / (a / n), 1e-5);  // floor
+}
+
+TEST(RangeCamera, ImageOrientation) {
+  // Near the north wall, looking east: the wall on the camera's left (+y) fills the left
+  // columns at short range; the bottom rows see the floor, the top rows the ceiling.
+  const World w = test::Box();
+  const CameraOptions o = Options();
+  const ImageF im = RenderRange(w, At(1.0, 4.5, 1.0, 0), o);
+  const CameraIntrinsics& K = o.intrinsics;
+  const double f = K.Focal();
+  // Column 0, row 120: body ray (f, 160, 0): reaches y = 4.975 at t = 0.475 * |ray| / 160.
+  EXPECT_NEAR(im.at(0, 120), 0.475 * std::hypot(f, 160.0) / 160.0, 1e-5);
+  EXPECT_GT(im.at(320, 120), 2.0f * im.at(0, 120));  // right side looks into the room
+  // Bottom row, centre column: body ray (f, 0, -120): the floor at t = 1.0 * |ray| / 120.
+  EXPECT_NEAR(im.at(160, 240), std::hypot(f, 120.0) / 120.0, 1e-5);
+  EXPECT_NEAR(im.at(160, 0), 1.5 * std::hypot(f, 120.0) / 120.0, 1e-5);  // top: ceiling
+}
+
+TEST(RangeCamera, DepthIsRangeTimesCosine) {
+  const World w = test::Box();
+  const CameraOptions o = Options(320, 240);
+  const ImageF range = RenderRange(w, At(2.5, 2.5, 1.0, 0), o);
+  const ImageF depth = RangeToDepth(o.intrinsics, range);
+  // Middle rows see the flat east wall: depth is its distance whatever the pixel.
+  for (int row = 100; row < 140; ++row)
+    for (int u = 0; u < 320; ++u) ASSERT_NEAR(depth.at(u, row), 2.475, 2e-6) << u << "," << row;
+  // The range itself grows away from the centre as 1/cos.
+  EXPECT_GT(range.at(0, 120), range.at(160, 120) + 0.2f);
+}
+
+TEST(RangeCamera, MinAndMaxRange) {
+  const World w = test::Box();
+  CameraOptions o = Options();
+  o.intrinsics.max_range = 2.0;
+  EXPECT_EQ(Centre(RenderRange(w, At(2.5, 2.5, 1.0, 0), o)), 0.0f);  // wall at 2.475 > 2.0
+  o.intrinsics.max_range = 20.0;
+  o.intrinsics.min_range = 3.0;
+  EXPECT_EQ(Centre(RenderRange(w, At(2.5, 2.5, 1.0, 0), o)), 0.0f);  // nearer than min_range
+}
+
+World Cluttered() {
+  World w = test::BoxWithPillar();
+  test::SetWall(w, 30, 150, 90, 153);
+  test::SetWall(w, 160, 40, 163, 43);
+  test::SetFloor(w, 20, 20, 60, 60, 0.15f);
+  test::SetFloor(w, 150, 20, 180, 180, -0.05f);
+  VoxelObject ob;
+  ob.nx = 8, ob.ny = 6, ob.nz = 12, ob.voxel = 0.05, ob.position = {1.5, 3.0, 0.0};
+  for (int i = 0; i < 8 * 6 * 12; ++i) ob.filled.push_back(uint8_t((i * 7919) % 10 < 3));
+  w.objects.push_back(ob);
+  w.Finalize();
+  return w;
+}
+
+TEST(RangeCamera, SharedColumnsEqualPerPixel) {
+  const World w = Cluttered();
+  const CameraOptions o = Options(160, 120);
+  int compared = 0;
+  for (const Pose& p : {At(2.5, 2.5, 1.0, 10), At(0.6, 0.7, 0.4, 37), At(4.2, 0.8, 0.1, 135),
+                        At(1.0, 4.0, 2.2, -80), At(2.0, 3.5, 0.3, 200), At(3.5, 2.5, 1.2, 180)}) {
+    ASSERT_TRUE(PixelRays(p, o.intrinsics).Level());
+    const ImageF fast = RenderRangeExact(w, p, o), slow = RenderRangePerPixel(w, p, o);
+    for (size_t i = 0; i < fast.data.size(); ++i) {
+      ASSERT_NEAR(fast.data[i], slow.data[i], 1e-9) << FormatPose(p) << " pixel " << i;
+      compared += fast.data[i] > 0;
+    }
+  }
+  EXPECT_GT(compared, 6 * 160 * 120 * 9 / 10);
+  EXPECT_FALSE(PixelRays(At(1, 1, 1, 0, 5), o.intrinsics).Level());
+}
+
+TEST(RangeCamera, SameBytesForAnyThreadCount) {
+  const World w = Cluttered();
+  for (CastMethod m : {CastMethod::kExact, CastMethod::kMarch}) {
+    CameraOptions o = Options(96, 72);
+    o.method = m;
+    o.noise = SensorNoise::Kinect(42);
+    o.threads = 1;
+    const ImageF a = RenderRange(w, At(1.0, 1.0, 1.0, 30, -10, 5), o, 3);
+    o.threads = 2;
+    const ImageF b = RenderRange(w, At(1.0, 1.0, 1.0, 30, -10, 5), o, 3);
+    o.threads = 3;
+    const ImageF c = RenderRange(w, At(1.0, 1.0, 1.0, 30, -10, 5), o, 3);
+    ASSERT_EQ(a.data.size(), b.data.size());
+    EXPECT_EQ(0, std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)));
+    EXPECT_EQ(0, std::memcmp(a.data.data(), c.data.data(), a.data.size() * sizeof(float)));
+    const ImageF other_frame = RenderRange(w, At(1.0, 1.0, 1.0, 30, -10, 5), o, 4);
+    EXPECT_NE(0, std::memcmp(a.data.data(), other_frame.data.data(), a.data.size() * sizeof(float)));
+  }
+}
+
+TEST(RangeCamera, OptionsValidate) {
+  CameraOptions o = Options();
+  EXPECT_NO_THROW(o.Validate("test"));
+  o.march_step = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = Options();
+  o.threads = -1;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  EXPECT_EQ(ParseCastMethod("march", "--method"), CastMethod::kMarch);
+  EXPECT_THROW(ParseCastMethod("fast", "--method"), InputError);
+}
+
+}  // namespace
+}  // namespace ceilsim
