@@ -34,10 +34,12 @@ double Median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-// Success criterion of the basin sweep: within 1 mm and 0.05 deg of the truth.
+// Success criterion of the basin sweep: within 1 cm and 0.5 deg of the truth (the right
+// minimum; point-to-point's accuracy floor here is a few mm, so a tighter bound would test
+// accuracy rather than convergence).
 bool Success(const Eigen::Isometry3d& est, const Eigen::Isometry3d& truth) {
   const PoseError e = ComparePoses(est, truth);
-  return e.translation < 1e-3 && e.rotation < Deg2Rad(0.05);
+  return e.translation < 1e-2 && e.rotation < Deg2Rad(0.5);
 }
 
 // T_true perturbed by a yaw about the camera centre (world z) and a translation along dir.
@@ -56,6 +58,8 @@ int main(int argc, char** argv) {
   int repeat = 21, threads = 2;
   bool basin = false;
   int leaf = 20, iterations = 30;
+  double yaw_deg = 0.0, shift = 0.0;
+  bool custom_init = false;
   double teps = 1e-5, reps = 1e-6, kernel = 0.0, max_distance = 0.5;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -72,6 +76,8 @@ int main(int argc, char** argv) {
     else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
     else if (a == "--threads") threads = std::max(1, std::atoi(next().c_str()));
     else if (a == "--basin") basin = true;
+    else if (a == "--yaw") yaw_deg = std::atof(next().c_str()), custom_init = true;
+    else if (a == "--shift") shift = std::atof(next().c_str()), custom_init = true;
     else if (a == "--leaf") leaf = std::atoi(next().c_str());
     else if (a == "--iterations") iterations = std::atoi(next().c_str());
     else if (a == "--teps") teps = std::atof(next().c_str());
@@ -87,7 +93,10 @@ int main(int argc, char** argv) {
     const PointCloud map = ReadPly(data + "/icp_map.ply");
     const PointCloud scan = ReadPly(data + "/" + scan_name);
     const Eigen::Isometry3d T_true = ReadTransformFile(data + "/icp_truth.txt", "T_true");
-    const Eigen::Isometry3d T_init = ReadTransformFile(data + "/icp_truth.txt", "T_init");
+    const Eigen::Isometry3d T_file = ReadTransformFile(data + "/icp_truth.txt", "T_init");
+    const Eigen::Vector3d dir = (T_file.translation() - T_true.translation()).normalized();
+    const Eigen::Isometry3d T_init =
+        custom_init ? Perturb(T_true, Deg2Rad(yaw_deg), shift * dir) : T_file;
 
     auto t0 = std::chrono::steady_clock::now();
     TargetIndexOptions index_options;
@@ -133,32 +142,32 @@ int main(int argc, char** argv) {
     }
 
     if (basin) {
-      // Yaw sweep (translation error 0) and translation sweep (along T_init's perturbation
-      // direction, yaw 0), both with the default options (max correspondence 0.5 m).
-      const Eigen::Vector3d dir = (T_init.translation() - T_true.translation()).normalized();
+      // Offsets applied to T_true: a yaw about the camera centre (world z), a translation along
+      // T_init's perturbation direction, and both. Each offset is tried with + and - sign;
+      // the basin is the largest offset up to which every tried offset converged (Success).
       for (IcpMethod method : {IcpMethod::kPointToPlane, IcpMethod::kPointToPoint}) {
-        RegistrationOptions opt;
-        opt.method = method;
-        opt.threads = threads;
-        opt.convergence.max_iterations = 100;
-        std::printf("basin %s, yaw (deg, + and -):", IcpMethodName(method));
-        for (double deg = 5; deg <= 90; deg += 5) {
-          const bool p = Success(Register(source, index, Perturb(T_true, Deg2Rad(deg), {}), opt).pose, T_true);
-          const bool m = Success(Register(source, index, Perturb(T_true, -Deg2Rad(deg), {}), opt).pose, T_true);
-          std::printf(" %g:%c%c", deg, p ? '+' : '.', m ? '+' : '.');
+        for (double tau : {0.5, 1.0, 2.0}) {
+          RegistrationOptions opt;
+          opt.method = method;
+          opt.threads = threads;
+          opt.convergence.max_iterations = 100;
+          opt.convergence.max_correspondence_distance = tau;
+          auto ok = [&](double yaw, double d) {
+            return Success(Register(source, index, Perturb(T_true, yaw, d * dir), opt).pose, T_true) &&
+                   Success(Register(source, index, Perturb(T_true, -yaw, -d * dir), opt).pose, T_true);
+          };
+          double yaw_ok = 0, yaw_fail = -1, d_ok = 0, d_fail = -1, combo_ok = 0, combo_fail = -1;
+          for (double deg = 5; deg <= 90 && yaw_fail < 0; deg += 5)
+            (ok(Deg2Rad(deg), 0) ? yaw_ok : yaw_fail) = deg;
+          for (double d = 0.1; d <= 2.0 + 1e-9 && d_fail < 0; d += 0.1)
+            (ok(0, d) ? d_ok : d_fail) = d;
+          for (double deg = 5; deg <= 90 && combo_fail < 0; deg += 5)
+            (ok(Deg2Rad(deg), 0.3) ? combo_ok : combo_fail) = deg;
+          std::printf("basin %-11s tau %.1f m: yaw ok to %g deg (fails %g), translation ok to "
+                      "%.1f m (fails %.1f), yaw with 0.3 m ok to %g deg (fails %g)\n",
+                      IcpMethodName(method), tau, yaw_ok, yaw_fail, d_ok, d_fail, combo_ok,
+                      combo_fail);
         }
-        std::printf("\nbasin %s, translation (m, +dir and -dir):", IcpMethodName(method));
-        for (double d = 0.1; d <= 1.5 + 1e-9; d += 0.1) {
-          const bool p = Success(Register(source, index, Perturb(T_true, 0, d * dir), opt).pose, T_true);
-          const bool m = Success(Register(source, index, Perturb(T_true, 0, -d * dir), opt).pose, T_true);
-          std::printf(" %.1f:%c%c", d, p ? '+' : '.', m ? '+' : '.');
-        }
-        std::printf("\nbasin %s, yaw + 0.3 m combined:", IcpMethodName(method));
-        for (double deg = 5; deg <= 60; deg += 5) {
-          const bool p = Success(Register(source, index, Perturb(T_true, Deg2Rad(deg), 0.3 * dir), opt).pose, T_true);
-          std::printf(" %g:%c", deg, p ? '+' : '.');
-        }
-        std::printf("\n");
       }
     }
   } catch (const InputError& e) {

@@ -1,0 +1,109 @@
+// `ceilsim register`: runs the built binary (CEILSIM_BINARY) on the shared problem.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "ceilsim/core/pose.h"
+#include "ceilsim/localization/se3.h"
+#include "ceilsim/localization/transform_file.h"
+
+namespace ceilsim::localization {
+namespace {
+
+const std::string kData = CEILSIM_SOURCE_DIR "/../shared/data/icp/";
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+CliRun Ceilsim(const std::string& args) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string out = (dir / "ceilsim_register_test.out").string(),
+                    err = (dir / "ceilsim_register_test.err").string();
+  const std::string cmd =
+      std::string("'") + CEILSIM_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+// The 4 lines after "pose (...):" as a matrix.
+Eigen::Matrix4d ParsePose(const std::string& out) {
+  const size_t at = out.find("row-major):\n");
+  EXPECT_NE(at, std::string::npos) << out;
+  std::istringstream in(out.substr(at + 12));
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) in >> m(r, c);
+  EXPECT_TRUE(bool(in)) << out;
+  return m;
+}
+
+TEST(RegisterCli, SharedProblemWithinTolerance) {
+  const CliRun r = Ceilsim("register --source " + kData + "icp_scan_320x240.ply --target " +
+                           kData + "icp_map.ply --init " + kData + "icp_truth.txt --repeat 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Eigen::Isometry3d T_true = ReadTransformFile(kData + "icp_truth.txt", "T_true");
+  Eigen::Isometry3d T;
+  T.matrix() = ParsePose(r.out);
+  const PoseError e = ComparePoses(T, T_true);
+  EXPECT_LE(e.translation, 0.5e-3) << r.out;
+  EXPECT_LE(e.rotation, Deg2Rad(0.02)) << r.out;
+  EXPECT_NE(r.out.find("fitness: 1.000000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("registration: median"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("guard: accepted"), std::string::npos) << r.out;
+}
+
+TEST(RegisterCli, PointToPointAndBareSixteenNumberInit) {
+  const std::string init = ::testing::TempDir() + "register_init16.txt";
+  {
+    const Eigen::Isometry3d T = ReadTransformFile(kData + "icp_truth.txt", "T_init");
+    std::ofstream(init) << FormatTransform(T);
+  }
+  const CliRun r = Ceilsim("register --method point2point --threads 1 --source " + kData +
+                           "icp_scan_320x240.ply --target " + kData + "icp_map.ply --init " + init);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Eigen::Isometry3d T;
+  T.matrix() = ParsePose(r.out);
+  const PoseError e = ComparePoses(T, ReadTransformFile(kData + "icp_truth.txt", "T_true"));
+  EXPECT_LE(e.translation, 1e-2) << r.out;  // point-to-point: ~6 mm measured (docs)
+  EXPECT_LE(e.rotation, Deg2Rad(0.3)) << r.out;
+}
+
+TEST(RegisterCli, BadInputExitsTwo) {
+  const std::string scan = kData + "icp_scan_320x240.ply", map = kData + "icp_map.ply";
+  const std::string ok = " --source " + scan + " --target " + map;
+  EXPECT_EQ(Ceilsim("register --target " + map).exit_code, 2);  // --source missing
+  CliRun r = Ceilsim("register --source /nonexistent/s.ply --target " + map);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/s.ply"), std::string::npos) << r.err;
+  r = Ceilsim("register" + ok + " --method gicp");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("gicp"), std::string::npos) << r.err;
+  EXPECT_EQ(Ceilsim("register" + ok + " --threads 0").exit_code, 2);
+  EXPECT_EQ(Ceilsim("register" + ok + " --repeat 0").exit_code, 2);
+  EXPECT_EQ(Ceilsim("register" + ok + " --max-distance -1").exit_code, 2);
+  EXPECT_EQ(Ceilsim("register" + ok + " --init " + kData + "README.md").exit_code, 2);
+  EXPECT_EQ(Ceilsim("register --source " + kData + "icp_truth.txt --target " + map).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace ceilsim::localization
