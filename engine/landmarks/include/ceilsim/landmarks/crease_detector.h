@@ -1,0 +1,55 @@
+#pragma once
+// ceilsim's own detector: vertical creases (wall corners, convex and concave, and the vertical
+// edges of objects) found by fitting a plane to a window on each side of every pixel, with
+// border rejection and non-maximum suppression (docs/landmarks.md "Crease detector").
+//
+// For pixel (u,row): PCA planes (Hoppe et al. 1992) of the windows columns [u-w, u-1] and
+// [u+1, u+w], rows [row-h, row+h]. A candidate when both windows are complete (no invalid
+// pixel), have no depth jump (Steder et al. 2011: shadow borders are not corners), are planar,
+// fold by at least min_angle, the pixel lies on both planes, and the crease line n_l x n_r is
+// within max_tilt of the gravity axis. Candidates are thinned to row maxima, chained into
+// clusters down the image, and each cluster gives one landmark per height band (points on the
+// cluster's fitted line at heights k * band_height along -gravity) or one per cluster.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "ceilsim/core/intrinsics.h"
+#include "ceilsim/landmarks/landmark.h"
+
+namespace ceilsim {
+
+struct CreaseOptions {
+  int window_cols = 6;        // w: columns in each side window, at least
+  // ... and at least this wide on the surface: w = max(window_cols, ceil(window_width f / r)),
+  // capped at 32, so that near walls the windows still span more than one 2.5 cm wall step.
+  double window_width = 0.06;  // m; 0 = off
+  int window_half_rows = 3;   // h: the windows span 2h+1 rows
+  double min_angle = 0.6;     // rad (~34 deg): smallest fold between the two face normals
+  // Largest RMS distance of a window's points from its plane: planar_rms + planar_rms_r2 * r^2
+  // (r = the pixel's range; the r^2 term follows depth noise, Nguyen et al. 2012).
+  double planar_rms = 0.004;      // m
+  double planar_rms_r2 = 0.0025;  // m per m^2
+  // The pixel must lie within edge_pixels pixel footprints (r / f) plus the planar tolerance of
+  // both planes; rejects occlusion borders, where the near pixel is far off the far plane.
+  double edge_pixels = 3.0;
+  // Depth jump between horizontally adjacent window pixels that rejects the pixel.
+  double max_jump = 0.05;           // m
+  double max_jump_relative = 0.04;  // times the range
+  // Gravity in the body frame (level camera: (0,0,-1)). The crease must be within max_tilt of
+  // this axis, which rejects wall/floor and wall/ceiling junctions. Zero vector = any direction.
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -1.0);
+  double max_tilt = 0.35;     // rad (~20 deg)
+  double max_range = 8.0;     // m: pixels further away are not considered (noise grows as r^2)
+  int nms_radius = 4;         // pixels: a candidate must be the best in [u - r, u + r] of its row
+  double cluster_distance = 0.05;  // m: largest sideways step between chained candidates
+  int min_cluster_rows = 5;   // clusters spanning fewer rows are dropped
+  double min_cluster_length = 0.1;  // m: clusters shorter along their line are dropped
+  double band_height = 0.25;  // m; 0 = one landmark per cluster (at its middle)
+  void Validate(const std::string& what) const;
+};
+
+// Runs on m.range as given (no smoothing).
+std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& options);
+
+}  // namespace ceilsim

@@ -1,0 +1,345 @@
+#include "ceilsim/landmarks/crease_detector.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <numeric>
+
+#include "ceilsim/core/error.h"
+
+namespace ceilsim {
+
+void CreaseOptions::Validate(const std::string& what) const {
+  auto fail = [&](const std::string& field, double value, const std::string& need) {
+    throw InputError(what + ": crease " + field + " = " + std::to_string(value) +
+                     " is invalid (" + need + ")");
+  };
+  auto finite_nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  if (window_cols < 2 || window_cols > 32) fail("window_cols", window_cols, "2..32 pixels");
+  if (!finite_nonneg(window_width)) fail("window_width", window_width, ">= 0 m");
+  if (window_half_rows < 1 || window_half_rows > 16)
+    fail("window_half_rows", window_half_rows, "1..16 pixels");
+  if (!(min_angle > 0.0 && min_angle < 3.1)) fail("min_angle", min_angle, "0..3.1 rad");
+  if (!finite_nonneg(planar_rms)) fail("planar_rms", planar_rms, ">= 0 m");
+  if (!finite_nonneg(planar_rms_r2)) fail("planar_rms_r2", planar_rms_r2, ">= 0 m/m^2");
+  if (!finite_nonneg(edge_pixels)) fail("edge_pixels", edge_pixels, ">= 0 pixels");
+  if (!finite_nonneg(max_jump)) fail("max_jump", max_jump, ">= 0 m");
+  if (!finite_nonneg(max_jump_relative)) fail("max_jump_relative", max_jump_relative, ">= 0");
+  if (!gravity.allFinite()) fail("gravity", gravity.norm(), "finite");
+  if (!(max_tilt >= 0.0 && max_tilt <= 1.5708)) fail("max_tilt", max_tilt, "0..pi/2 rad");
+  if (!(max_range > 0.0) || !std::isfinite(max_range)) fail("max_range", max_range, "> 0 m");
+  if (nms_radius < 0 || nms_radius > 64) fail("nms_radius", nms_radius, "0..64 pixels");
+  if (!(cluster_distance > 0.0) || !std::isfinite(cluster_distance))
+    fail("cluster_distance", cluster_distance, "> 0 m");
+  if (min_cluster_rows < 1) fail("min_cluster_rows", min_cluster_rows, ">= 1");
+  if (!finite_nonneg(min_cluster_length)) fail("min_cluster_length", min_cluster_length, ">= 0 m");
+  if (!finite_nonneg(band_height)) fail("band_height", band_height, ">= 0 m");
+}
+
+namespace {
+
+// Summed-area table (Crow 1984) of the point moments n, sum p, sum p p^T, so that every
+// window's plane fit costs O(1) whatever its size.
+struct MomentTable {
+  static constexpr int kChannels = 10;
+  int width = 0, height = 0;
+  std::vector<std::array<double, kChannels>> sums;  // (width+1) x (height+1)
+
+  MomentTable(const std::vector<Eigen::Vector3d>& points, const std::vector<uint8_t>& valid,
+              int w, int h)
+      : width(w), height(h), sums(size_t(w + 1) * size_t(h + 1)) {
+    for (auto& s : sums) s.fill(0.0);
+    for (int row = 0; row < h; ++row) {
+      std::array<double, kChannels> line{};
+      for (int u = 0; u < w; ++u) {
+        const size_t i = size_t(row) * size_t(w) + size_t(u);
+        if (valid[i]) {
+          const Eigen::Vector3d& p = points[i];
+          const std::array<double, kChannels> m{1.0,         p.x(),       p.y(),      p.z(),
+                                                p.x() * p.x(), p.x() * p.y(), p.x() * p.z(),
+                                                p.y() * p.y(), p.y() * p.z(), p.z() * p.z()};
+          for (int c = 0; c < kChannels; ++c) line[size_t(c)] += m[size_t(c)];
+        }
+        auto& out = sums[Index(u + 1, row + 1)];
+        const auto& up = sums[Index(u + 1, row)];
+        for (int c = 0; c < kChannels; ++c) out[size_t(c)] = up[size_t(c)] + line[size_t(c)];
+      }
+    }
+  }
+  size_t Index(int u, int row) const { return size_t(row) * size_t(width + 1) + size_t(u); }
+  // Moments over columns [u0, u1], rows [r0, r1] (inclusive).
+  std::array<double, kChannels> Box(int u0, int u1, int r0, int r1) const {
+    std::array<double, kChannels> s{};
+    const auto& a = sums[Index(u1 + 1, r1 + 1)];
+    const auto& b = sums[Index(u0, r1 + 1)];
+    const auto& c = sums[Index(u1 + 1, r0)];
+    const auto& d = sums[Index(u0, r0)];
+    for (int k = 0; k < kChannels; ++k)
+      s[size_t(k)] = a[size_t(k)] - b[size_t(k)] - c[size_t(k)] + d[size_t(k)];
+    return s;
+  }
+};
+
+// Integer summed-area table for counting flagged pixels in a box.
+struct CountTable {
+  int width = 0;
+  std::vector<int> sums;
+  CountTable(const std::vector<uint8_t>& flag, int w, int h)
+      : width(w), sums(size_t(w + 1) * size_t(h + 1), 0) {
+    for (int row = 0; row < h; ++row) {
+      int line = 0;
+      for (int u = 0; u < w; ++u) {
+        line += flag[size_t(row) * size_t(w) + size_t(u)];
+        sums[Index(u + 1, row + 1)] = sums[Index(u + 1, row)] + line;
+      }
+    }
+  }
+  size_t Index(int u, int row) const { return size_t(row) * size_t(width + 1) + size_t(u); }
+  int Box(int u0, int u1, int r0, int r1) const {
+    return sums[Index(u1 + 1, r1 + 1)] - sums[Index(u0, r1 + 1)] - sums[Index(u1 + 1, r0)] +
+           sums[Index(u0, r0)];
+  }
+};
+
+struct Plane {
+  Eigen::Vector3d centroid, normal;  // normal faces the camera (origin)
+  double rms = 0.0;
+};
+
+// Total least-squares plane of a window from its moments: the normal is the eigenvector of the
+// smallest eigenvalue of the covariance (Hoppe et al. 1992); sqrt of that eigenvalue is the RMS
+// distance of the points from the plane.
+Plane FitPlane(const std::array<double, MomentTable::kChannels>& s) {
+  const double n = s[0];
+  Plane p;
+  p.centroid = Eigen::Vector3d(s[1], s[2], s[3]) / n;
+  Eigen::Matrix3d C;
+  C << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
+  C = C / n - p.centroid * p.centroid.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  p.normal = es.eigenvectors().col(0);
+  if (p.normal.dot(p.centroid) > 0.0) p.normal = -p.normal;
+  p.rms = std::sqrt(std::max(es.eigenvalues()(0), 0.0));
+  return p;
+}
+
+struct Candidate {
+  int u = 0, row = 0;
+  Eigen::Vector3d point, direction;
+  Eigen::Vector3d left_normal, right_normal;
+  double angle = 0.0;
+  bool convex = false;
+};
+
+int FindRoot(std::vector<int>& parent, int i) {
+  while (parent[size_t(i)] != i) {
+    parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
+    i = parent[size_t(i)];
+  }
+  return i;
+}
+
+}  // namespace
+
+std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& o) {
+  const ImageF& range = m.range;
+  const int W = range.width, H = range.height;
+  assert(W == m.intrinsics.width && H == m.intrinsics.height);
+  const double f = m.intrinsics.Focal();
+  const size_t N = size_t(W) * size_t(H);
+
+  std::vector<Eigen::Vector3d> points(N, Eigen::Vector3d::Zero());
+  std::vector<uint8_t> valid(N, 0), invalid(N, 0), jump(N, 0);
+  for (int row = 0; row < H; ++row)
+    for (int u = 0; u < W; ++u) {
+      const size_t i = size_t(row) * size_t(W) + size_t(u);
+      const float r = range.data[i];
+      valid[i] = r > 0.0f && std::isfinite(r);
+      invalid[i] = !valid[i];
+      if (valid[i]) points[i] = double(r) * m.intrinsics.UnitRay(u, row);
+    }
+  // jump[i]: a depth jump between pixel i and its right neighbour.
+  for (int row = 0; row < H; ++row)
+    for (int u = 0; u + 1 < W; ++u) {
+      const size_t i = size_t(row) * size_t(W) + size_t(u);
+      if (!valid[i] || !valid[i + 1]) continue;
+      const double a = range.data[i], b = range.data[i + 1];
+      jump[i] = std::abs(a - b) > o.max_jump + o.max_jump_relative * std::max(a, b);
+    }
+  const MomentTable moments(points, valid, W, H);
+  const CountTable invalid_count(invalid, W, H), jump_count(jump, W, H);
+
+  const bool use_gravity = o.gravity.norm() > 0.0;
+  const Eigen::Vector3d down = use_gravity ? o.gravity.normalized() : Eigen::Vector3d(0, 0, -1);
+  const double min_cos_tilt = std::cos(o.max_tilt);
+  const int h = o.window_half_rows;
+  constexpr int kMaxWindow = 32;
+
+  // 1. Candidates: every pixel that passes the per-pixel tests.
+  std::vector<Candidate> candidates;
+  std::vector<int> at(N, -1);  // candidate index per pixel
+  for (int row = h; row + h < H; ++row) {
+    for (int u = 1; u + 1 < W; ++u) {
+      const size_t i = size_t(row) * size_t(W) + size_t(u);
+      const double r = range.data[i];
+      if (!valid[i] || r > o.max_range) continue;
+      const int w = std::min(kMaxWindow, std::max(o.window_cols, int(std::ceil(o.window_width * f / r))));
+      if (u - w < 0 || u + w >= W) continue;
+      if (invalid_count.Box(u - w, u + w, row - h, row + h) != 0) continue;
+      if (jump_count.Box(u - w, u + w - 1, row - h, row + h) != 0) continue;
+      const Plane left = FitPlane(moments.Box(u - w, u - 1, row - h, row + h));
+      const Plane right = FitPlane(moments.Box(u + 1, u + w, row - h, row + h));
+      const double planar_tol = o.planar_rms + o.planar_rms_r2 * r * r;
+      if (left.rms > planar_tol || right.rms > planar_tol) continue;
+      const double angle = std::acos(std::clamp(left.normal.dot(right.normal), -1.0, 1.0));
+      if (angle < o.min_angle) continue;
+      Eigen::Vector3d dir = left.normal.cross(right.normal).normalized();
+      if (use_gravity && std::abs(dir.dot(down)) < min_cos_tilt) continue;
+      if (dir.dot(down) > 0.0) dir = -dir;
+      const Eigen::Vector3d& p = points[i];
+      const double edge_tol = o.edge_pixels * r / f + planar_tol;
+      if (std::abs(left.normal.dot(p - left.centroid)) > edge_tol ||
+          std::abs(right.normal.dot(p - right.centroid)) > edge_tol)
+        continue;
+      // The point of the crease line (intersection of the two planes) nearest to p.
+      Eigen::Matrix3d A;
+      A.row(0) = left.normal.transpose();
+      A.row(1) = right.normal.transpose();
+      A.row(2) = dir.transpose();
+      const Eigen::Vector3d b(left.normal.dot(left.centroid), right.normal.dot(right.centroid),
+                              dir.dot(p));
+      const Eigen::Vector3d x = A.partialPivLu().solve(b);
+      if ((x - p).norm() > 2.0 * edge_tol) continue;
+      Candidate c;
+      c.u = u;
+      c.row = row;
+      c.point = x;
+      c.direction = dir;
+      c.left_normal = left.normal;
+      c.right_normal = right.normal;
+      c.angle = angle;
+      // Concave when each face lies on the camera's side of the other's plane.
+      c.convex = right.normal.dot(left.centroid - x) < 0.0;
+      at[i] = int(candidates.size());
+      candidates.push_back(c);
+    }
+  }
+
+  // 2. Non-maximum suppression along the row (ties go to the leftmost).
+  std::vector<int> kept_at(N, -1);
+  std::vector<int> kept;
+  for (int ci = 0; ci < int(candidates.size()); ++ci) {
+    const Candidate& c = candidates[size_t(ci)];
+    bool best = true;
+    for (int du = -o.nms_radius; du <= o.nms_radius && best; ++du) {
+      const int v = c.u + du;
+      if (du == 0 || v < 0 || v >= W) continue;
+      const int other = at[size_t(c.row) * size_t(W) + size_t(v)];
+      if (other < 0) continue;
+      const double s = candidates[size_t(other)].angle;
+      if (s > c.angle || (s == c.angle && du < 0)) best = false;
+    }
+    if (!best) continue;
+    kept_at[size_t(c.row) * size_t(W) + size_t(c.u)] = int(kept.size());
+    kept.push_back(ci);
+  }
+
+  // 3. Chain the row maxima down the image into clusters (union-find).
+  std::vector<int> parent(kept.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int k = 0; k < int(kept.size()); ++k) {
+    const Candidate& a = candidates[size_t(kept[size_t(k)])];
+    for (int dr = 1; dr <= 2; ++dr) {
+      const int row = a.row + dr;
+      if (row >= H) break;
+      for (int du = -2; du <= 2; ++du) {
+        const int v = a.u + du;
+        if (v < 0 || v >= W) continue;
+        const int other = kept_at[size_t(row) * size_t(W) + size_t(v)];
+        if (other < 0) continue;
+        const Candidate& b = candidates[size_t(kept[size_t(other)])];
+        const Eigen::Vector3d d = b.point - a.point;
+        const Eigen::Vector3d side = d - d.dot(a.direction) * a.direction;
+        if (b.convex != a.convex || side.norm() > o.cluster_distance) continue;
+        parent[size_t(FindRoot(parent, other))] = FindRoot(parent, k);
+      }
+    }
+  }
+  std::vector<std::vector<int>> clusters;  // in order of their first member (row-major)
+  std::vector<int> cluster_of(kept.size(), -1);
+  for (int k = 0; k < int(kept.size()); ++k) {
+    const int root = FindRoot(parent, k);
+    if (cluster_of[size_t(root)] < 0) {
+      cluster_of[size_t(root)] = int(clusters.size());
+      clusters.emplace_back();
+    }
+    clusters[size_t(cluster_of[size_t(root)])].push_back(kept[size_t(k)]);
+  }
+
+  // 4. One landmark per height band (or per cluster) on each cluster's fitted line.
+  std::vector<Landmark> out;
+  const Eigen::Vector3d up = -down;
+  for (const auto& members : clusters) {
+    const int rows = candidates[size_t(members.back())].row -
+                     candidates[size_t(members.front())].row + 1;
+    if (rows < o.min_cluster_rows) continue;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), dir = Eigen::Vector3d::Zero();
+    for (int ci : members) {
+      centroid += candidates[size_t(ci)].point;
+      dir += candidates[size_t(ci)].direction;
+    }
+    centroid /= double(members.size());
+    dir.normalize();
+    std::vector<int> by_height = members;
+    auto height = [&](int ci) { return up.dot(candidates[size_t(ci)].point); };
+    std::stable_sort(by_height.begin(), by_height.end(),
+                     [&](int a, int b) { return height(a) < height(b); });
+    double lo_t = 0.0, hi_t = 0.0;
+    for (int ci : members) {
+      const double t = (candidates[size_t(ci)].point - centroid).dot(dir);
+      lo_t = std::min(lo_t, t);
+      hi_t = std::max(hi_t, t);
+    }
+    const double length = hi_t - lo_t;
+    if (length < o.min_cluster_length) continue;
+    auto emit = [&](int ci, const Eigen::Vector3d& point) {
+      const Candidate& c = candidates[size_t(ci)];
+      Landmark l;
+      l.u = c.u;
+      l.row = c.row;
+      l.point = point;
+      l.descriptor = {c.left_normal, c.right_normal};
+      l.score = c.angle;
+      l.direction = dir;
+      l.convex = c.convex;
+      out.push_back(l);
+    };
+    auto on_line = [&](const Eigen::Vector3d& p) {
+      return Eigen::Vector3d(centroid + (p - centroid).dot(dir) * dir);
+    };
+    const double climb = up.dot(dir);  // height gained per metre along the line
+    int emitted = 0;
+    if (o.band_height > 0.0 && climb > 0.1) {
+      const double lo = height(by_height.front()), hi = height(by_height.back());
+      for (double k = std::ceil(lo / o.band_height); k * o.band_height <= hi; k += 1.0) {
+        const double level = k * o.band_height;
+        const Eigen::Vector3d p = centroid + ((level - up.dot(centroid)) / climb) * dir;
+        int nearest = by_height.front();
+        for (int ci : by_height)
+          if (std::abs(height(ci) - level) < std::abs(height(nearest) - level)) nearest = ci;
+        emit(nearest, p);
+        ++emitted;
+      }
+    }
+    if (emitted == 0) {
+      const int middle = by_height[(by_height.size() - 1) / 2];
+      emit(middle, on_line(candidates[size_t(middle)].point));
+    }
+  }
+  return out;
+}
+
+}  // namespace ceilsim

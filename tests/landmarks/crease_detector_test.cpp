@@ -1,0 +1,153 @@
+#include "ceilsim/landmarks/crease_detector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/landmarks/landmark_detector.h"
+#include "synthetic_scene.h"
+
+namespace ceilsim {
+namespace {
+
+using test::Plane;
+const double kS = std::sqrt(0.5);
+// The vertical edge of every corner scene: x = 3, y = 0.2 (camera at the origin, looking +x).
+const Eigen::Vector2d kEdge(3.0, 0.2);
+
+// Two walls at +-45 degrees to the view meeting in a concave (room-inside) vertical edge.
+test::RayCast ConcaveCorner() {
+  return test::ConvexRoom({{{kS, kS, 0}, kS * (kEdge.x() + kEdge.y())},
+                           {{kS, -kS, 0}, kS * (kEdge.x() - kEdge.y())}});
+}
+// The same edge pointing towards the camera: a solid wedge.
+test::RayCast ConvexCorner() {
+  return test::WedgeInRoom({{kS, -kS, 0}, kS * (kEdge.x() - kEdge.y())},
+                           {{kS, kS, 0}, kS * (kEdge.x() + kEdge.y())}, {});
+}
+test::RayCast FlatWall() { return test::ConvexRoom({{{1, 0, 0}, 3.0}}); }
+
+Measurement Shoot(const test::RayCast& scene, Pose pose = {}) {
+  return test::Render(CameraIntrinsics{}, pose, scene);
+}
+
+TEST(CreaseDetector, ConcaveCornerGivesOneLandmarkPerHeightBandOnTheEdge) {
+  const std::vector<Landmark> found = DetectCreaseLandmarks(Shoot(ConcaveCorner()), {});
+  // The image sees the edge from z = -1.38 to 1.38 m (3.2 m away, vertical half-angle 23.4 deg);
+  // the 7-row windows lose ~3 rows at each end, so the bands -1.25 .. 1.25 m are the most.
+  ASSERT_GE(found.size(), 9u);
+  ASSERT_LE(found.size(), 11u);
+  std::set<long> levels;
+  for (const Landmark& l : found) {
+    EXPECT_LT(test::DistanceToVertical(l.point, kEdge), 0.02);
+    EXPECT_LT(test::DistanceToVertical(l.point, kEdge), 1e-3);  // exact data: sub-millimetre
+    const double k = l.point.z() / 0.25;
+    EXPECT_NEAR(k, std::round(k), 1e-9);
+    EXPECT_TRUE(levels.insert(std::lround(k)).second) << "two landmarks in band " << k;
+    EXPECT_FALSE(l.convex);
+    EXPECT_NEAR(l.score, kPi / 2, 1e-3);  // the walls meet at 90 degrees
+    EXPECT_NEAR(l.direction.z(), 1.0, 1e-6);
+    // Descriptor: the two wall normals, facing the camera.
+    EXPECT_NEAR(l.descriptor[0].dot(Eigen::Vector3d(-kS, -kS, 0)), 1.0, 1e-4);
+    EXPECT_NEAR(l.descriptor[1].dot(Eigen::Vector3d(-kS, kS, 0)), 1.0, 1e-4);
+    EXPECT_NEAR(l.u, 159.5 - 0.2 / 3.0 * CameraIntrinsics{}.Focal(), 1.0);
+  }
+}
+
+TEST(CreaseDetector, OneLandmarkPerClusterLiesWithinTwoCentimetresOfTheEdge) {
+  CreaseOptions o;
+  o.band_height = 0.0;
+  for (const auto& [name, scene, convex] :
+       {std::tuple{"concave", ConcaveCorner(), false}, std::tuple{"convex", ConvexCorner(), true}}) {
+    const std::vector<Landmark> found = DetectCreaseLandmarks(Shoot(scene), o);
+    ASSERT_EQ(found.size(), 1u) << name;
+    EXPECT_LT(test::DistanceToVertical(found[0].point, kEdge), 0.02) << name;
+    EXPECT_EQ(found[0].convex, convex) << name;
+    EXPECT_NEAR(std::abs(found[0].point.z()), 0.0, 0.1) << name;  // the middle of the edge
+  }
+}
+
+TEST(CreaseDetector, FlatWallGivesNothing) {
+  EXPECT_TRUE(DetectCreaseLandmarks(Shoot(FlatWall()), {}).empty());
+  // Nor with 5 mm of depth noise.
+  Measurement m = Shoot(FlatWall());
+  test::AddNoise(&m, 0.005, 7);
+  EXPECT_TRUE(DetectCreaseLandmarks(m, {}).empty());
+}
+
+TEST(CreaseDetector, RoomCornerIgnoresFloorAndCeilingJunctions) {
+  // Walls, floor at z = 0 and ceiling at z = 2.5, camera 1.2 m up: the wall/floor and
+  // wall/ceiling junctions are creases too, but horizontal ones.
+  const auto room = test::ConvexRoom({{{kS, kS, 0}, kS * (kEdge.x() + kEdge.y())},
+                                      {{kS, -kS, 0}, kS * (kEdge.x() - kEdge.y())},
+                                      {{0, 0, -1}, 0.0},
+                                      {{0, 0, 1}, 2.5}});
+  Pose pose;
+  pose.position = {0, 0, 1.2};
+  const Measurement m = Shoot(room, pose);
+  const std::vector<Landmark> found = DetectCreaseLandmarks(m, {});
+  ASSERT_GE(found.size(), 6u);
+  for (const Landmark& l : found) {
+    EXPECT_LT(test::DistanceToVertical(l.point, kEdge), 0.02);
+    EXPECT_GT(l.point.z(), -1.2 + 0.05);  // not on the floor junction
+  }
+}
+
+TEST(CreaseDetector, GravityTestRejectsASteepHorizontalJunction) {
+  // A corridor: wall y = 0.5 on the left, floor 1.5 m below. Their junction runs along the
+  // view, so in the image it is a steep line (slope 3) from the centre to the lower left,
+  // and the side windows fit the wall and the floor cleanly: a 90-degree crease, but level.
+  const Measurement m = Shoot(test::ConvexRoom({{{0, 1, 0}, 0.5}, {{0, 0, -1}, 1.5}}));
+  EXPECT_TRUE(DetectCreaseLandmarks(m, {}).empty());
+  CreaseOptions any;
+  any.gravity = Eigen::Vector3d::Zero();
+  const std::vector<Landmark> level = DetectCreaseLandmarks(m, any);
+  ASSERT_FALSE(level.empty());
+  for (const Landmark& l : level) {
+    EXPECT_NEAR(l.point.y(), 0.5, 0.02);
+    EXPECT_NEAR(l.point.z(), -1.5, 0.02);
+    EXPECT_NEAR(std::abs(l.direction.x()), 1.0, 1e-3);
+  }
+}
+
+TEST(CreaseDetector, OcclusionBorderIsNotACorner) {
+  // A panel x = 2 for y > 0.3 in front of a wall turned 30 degrees: the panel's edge is a
+  // depth discontinuity whose two sides have different normals.
+  const Eigen::Vector3d n(std::cos(0.5236), std::sin(0.5236), 0.0);
+  const test::RayCast scene = [n](const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    if (d.x() > 1e-12) {
+      const double t = (2.0 - o.x()) / d.x();
+      if (o.y() + t * d.y() > 0.3) return t;
+    }
+    return test::Leave(n, 4.0, o, d);
+  };
+  const Measurement m = Shoot(scene);
+  ASSERT_GT(m.range.at(0, 120), 0.0f);
+  EXPECT_TRUE(DetectCreaseLandmarks(m, {}).empty());
+}
+
+TEST(CreaseDetector, NoisyCornerStaysPrecise) {
+  Measurement m = Shoot(ConcaveCorner());
+  test::AddNoise(&m, 0.005, 3);
+  const std::vector<Landmark> found = DetectCreaseLandmarks(m, {});
+  ASSERT_GE(found.size(), 5u);
+  for (const Landmark& l : found) EXPECT_LT(test::DistanceToVertical(l.point, kEdge), 0.02);
+}
+
+TEST(CreaseDetector, DetectLandmarksDispatchesAndValidates) {
+  DetectorOptions o;
+  EXPECT_EQ(DetectLandmarks(Shoot(ConcaveCorner()), o).size(),
+            DetectCreaseLandmarks(Shoot(ConcaveCorner()), o.crease).size());
+  o.crease.window_cols = 1;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.crease.max_tilt = 2.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  EXPECT_EQ(ParseDetectorMethod("report", "x"), DetectorMethod::kReport);
+  EXPECT_THROW(ParseDetectorMethod("harris", "x"), InputError);
+}
+
+}  // namespace
+}  // namespace ceilsim
