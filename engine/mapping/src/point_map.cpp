@@ -23,15 +23,17 @@ constexpr size_t kHeapBlockOverhead = 16;  // glibc malloc: 8-byte header, 16-by
 
 }  // namespace
 
-PointMap::PointMap(PointMapOptions options) : options_(options) {
-  options_.Validate("mapping");
+PointMap::PointMap(PointMapOptions options)
+    : options_(options), near_((options.Validate("mapping"), options.threshold)) {
   n_ = options_.ResolvedSubdivision();
   voxel_ = options_.cell_size / double(n_);
   inv_voxel_ = 1.0 / voxel_;
   r2_ = options_.threshold * options_.threshold;
-  // The voxel range of a query covers [p - reach, p + reach]; the margin keeps a point at
-  // exactly r inside it despite the rounding of p - r (coordinates below ~1e5 m).
-  reach_ = options_.threshold + 1e-9;
+  // A query collects the points within 2r of the new point: with the merged point m within r
+  // of it, every point within r of m is among them. The margin keeps a point at exactly 2r
+  // inside the voxel range despite the rounding of p - 2r (coordinates below ~1e5 m).
+  reach_ = 2.0 * options_.threshold + 1e-9;
+  block_ = voxel_ >= reach_;
 }
 
 void PointMap::Clear() {
@@ -47,7 +49,7 @@ void PointMap::Clear() {
 
 bool PointMap::VoxelOf(const Eigen::Vector3d& p, Eigen::Vector3i* v) const {
   const Eigen::Vector3d q = p * inv_voxel_;
-  const double limit = double(kCellIndexLimit - 1);
+  const double limit = double(kCellIndexLimit - 3);
   if (!(std::abs(q.x()) < limit && std::abs(q.y()) < limit && std::abs(q.z()) < limit))
     return false;  // also rejects NaN
   *v = {FastFloor(q.x()), FastFloor(q.y()), FastFloor(q.z())};
@@ -64,18 +66,27 @@ uint32_t PointMap::VoxelIndex(const Eigen::Vector3i& v) {
   const uint32_t index = voxel_index_.FindOrInsert(key, uint32_t(voxels_.size()), &inserted);
   if (inserted) {
     voxels_.push_back(Voxel{key, CellKeyOfVoxel(v), {}});
-    nearby_lo_ = {1, 1, 1};  // the cached neighbourhood may now miss this voxel
-    nearby_hi_ = {0, 0, 0};
+    // Keep the cached neighbourhood complete.
+    if ((v.array() >= nearby_lo_.array()).all() && (v.array() <= nearby_hi_.array()).all())
+      nearby_.push_back(index);
   }
   return index;
 }
 
 void PointMap::Gather(const Eigen::Vector3d& p, const Eigen::Vector3i& v) {
-  matches_.clear();
+  cand_.clear();
+  // The block of voxels v-1 .. v+1 covers [p - 2r, p + 2r] whenever the voxel side is >= 2r;
+  // a narrower voxel (r > L/2, n = 1) needs the exact range. Consecutive pixels mostly share
+  // v, so the block's voxel list is cached.
   Eigen::Vector3i lo, hi;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = FastFloor((p[a] - reach_) * inv_voxel_);
-    hi[a] = FastFloor((p[a] + reach_) * inv_voxel_);
+    if (block_) {
+      lo[a] = v[a] - 1;
+      hi[a] = v[a] + 1;
+    } else {
+      lo[a] = FastFloor((p[a] - reach_) * inv_voxel_);
+      hi[a] = FastFloor((p[a] + reach_) * inv_voxel_);
+    }
     if (!options_.merge_across_borders) {  // only the voxels of v's own cell
       const int first = FloorDiv(v[a], n_) * n_;
       lo[a] = std::max(lo[a], first);
@@ -93,13 +104,14 @@ void PointMap::Gather(const Eigen::Vector3d& p, const Eigen::Vector3i& v) {
     nearby_lo_ = lo;
     nearby_hi_ = hi;
   }
-  const double px = p.x(), py = p.y(), pz = p.z();
+  const double px = p.x(), py = p.y(), pz = p.z(), four_r2 = 4.0 * r2_;
   for (const uint32_t vi : nearby_) {
     const std::vector<Record>& pts = voxels_[vi].points;
     const size_t count = pts.size();
     for (size_t s = 0; s < count; ++s) {
       const double dx = pts[s].x - px, dy = pts[s].y - py, dz = pts[s].z - pz;
-      if (dx * dx + dy * dy + dz * dz <= r2_) matches_.push_back({vi, uint32_t(s)});
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 <= four_r2) cand_.push_back({vi, uint32_t(s), d2, false});
     }
   }
 }
@@ -113,64 +125,116 @@ void PointMap::AddCellDelta(uint64_t cell_key, int delta) {
   deltas_.push_back({cell_key, delta});
 }
 
+// Merges every unused candidate within r of `center` into m: m_new = (w_m m + sum w_i q_i) /
+// (w_m + sum w_i), w = counts when weighted, else 1 (the report's plain average). Summed as
+// offsets from m for accuracy. Returns through m; leaves m untouched when nothing is in range.
+void PointMap::MergeRound(Eigen::Vector3d* m, uint64_t* total, uint32_t* seq,
+                          const Eigen::Vector3d& center) {
+  const bool weighted = options_.weighted;
+  double wsum = weighted ? double(*total) : 1.0;
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+  for (Candidate& c : cand_) {
+    if (c.used) continue;
+    const Record& q = voxels_[c.voxel].points[c.slot];
+    const Eigen::Vector3d d(q.x - center.x(), q.y - center.y(), q.z - center.z());
+    if (d.squaredNorm() > r2_) continue;
+    c.used = true;
+    const double w = weighted ? double(q.count) : 1.0;
+    acc += w * Eigen::Vector3d(q.x - m->x(), q.y - m->y(), q.z - m->z());
+    wsum += w;
+    *total += q.count;
+    *seq = std::min(*seq, q.seq);
+  }
+  *m += acc / wsum;
+}
+
+// Swap-removes the used candidates (in reverse order, so slots of one voxel fall from the back)
+// except cand_[keep], whose slot is updated if a removal moves it.
+void PointMap::RemoveUsed(int keep) {
+  for (int i = int(cand_.size()) - 1; i >= 0; --i) {
+    const Candidate& c = cand_[size_t(i)];
+    if (!c.used || i == keep) continue;
+    Voxel& vox = voxels_[c.voxel];
+    if (keep >= 0 && cand_[size_t(keep)].voxel == c.voxel &&
+        cand_[size_t(keep)].slot == vox.points.size() - 1)
+      cand_[size_t(keep)].slot = c.slot;
+    vox.points[c.slot] = vox.points.back();
+    vox.points.pop_back();
+    AddCellDelta(vox.cell_key, -1);
+    --num_points_;
+  }
+}
+
 InsertOutcome PointMap::Insert(const Eigen::Vector3d& world_point, uint32_t count) {
   assert(count >= 1);
   Eigen::Vector3i v;
   if (!VoxelOf(world_point, &v)) return InsertOutcome::kInvalid;
   Gather(world_point, v);
-  if (matches_.empty()) {
+  bool any = false;
+  for (const Candidate& c : cand_) any |= c.d2 <= r2_;
+  if (!any) {
     voxels_[VoxelIndex(v)].points.push_back(
         {world_point.x(), world_point.y(), world_point.z(), count, next_seq_++});
-    bool inserted = false;
-    ++cells_.FindOrInsert(voxels_[voxel_index_.Find(PackCellKey(v))].cell_key, 0, &inserted);
+    ++cells_.FindOrInsert(CellKeyOfVoxel(v), 0, nullptr);
     ++num_points_;
     return InsertOutcome::kNew;
   }
 
-  // Replace the point and all points within r by their average (report, section "map");
-  // with remerge, repeat around the average until no point is within r of it.
-  const bool weighted = options_.weighted;
+  // Replace the point and all points within r by their average (report, "the map"); with
+  // remerge, repeat around the average until no point is within r of it.
   const int home_first[3] = {FloorDiv(v.x(), n_) * n_, FloorDiv(v.y(), n_) * n_,
                              FloorDiv(v.z(), n_) * n_};
-  Eigen::Vector3d m = world_point;
-  uint64_t total = count;
-  uint32_t seq = 0xFFFFFFFFu;
-  deltas_.clear();
-  Eigen::Vector3i vm = v;
-  for (;;) {
-    // m_new = (w_m m + sum w_i q_i) / (w_m + sum w_i), summed as offsets from m for accuracy.
-    double wsum = weighted ? double(total) : 1.0;
-    Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-    for (const Match& mt : matches_) {
-      const Record& q = voxels_[mt.voxel].points[mt.slot];
-      const double w = weighted ? double(q.count) : 1.0;
-      acc += w * Eigen::Vector3d(q.x - m.x(), q.y - m.y(), q.z - m.z());
-      wsum += w;
-      total += q.count;
-      seq = std::min(seq, q.seq);
-    }
-    m += acc / wsum;
-    // Matches of one voxel come in ascending slot order: remove from the back.
-    for (auto it = matches_.rbegin(); it != matches_.rend(); ++it) {
-      Voxel& vox = voxels_[it->voxel];
-      AddCellDelta(vox.cell_key, -1);
-      vox.points[it->slot] = vox.points.back();
-      vox.points.pop_back();
-      --num_points_;
-    }
-    const bool ok = VoxelOf(m, &vm);  // m lies in the hull of points within r of valid ones
+  auto voxel_of_merged = [&](const Eigen::Vector3d& m) {
+    Eigen::Vector3i vm;
+    const bool ok = VoxelOf(m, &vm);  // m lies in the hull of valid points
     assert(ok);
     (void)ok;
     if (!options_.merge_across_borders)  // rounding must not carry m out of its cell
       for (int a = 0; a < 3; ++a) vm[a] = std::clamp(vm[a], home_first[a], home_first[a] + n_ - 1);
-    if (!options_.remerge) break;
-    Gather(m, vm);
-    if (matches_.empty()) break;
+    return vm;
+  };
+  Eigen::Vector3d m = world_point;
+  uint64_t total = count;
+  uint32_t seq = 0xFFFFFFFFu;
+  deltas_.clear();
+  MergeRound(&m, &total, &seq, world_point);
+  bool beyond = false;  // m moved more than r from the new point: candidates may not cover
+  while (options_.remerge) {
+    if ((m - world_point).squaredNorm() > r2_) {
+      beyond = true;
+      break;
+    }
+    const Eigen::Vector3d before = m;
+    const uint64_t total_before = total;
+    MergeRound(&m, &total, &seq, before);
+    if (total == total_before) break;
   }
-  Voxel& target = voxels_[VoxelIndex(vm)];
-  target.points.push_back({m.x(), m.y(), m.z(), uint32_t(std::min<uint64_t>(total, 0xFFFFFFFFu)), seq});
-  AddCellDelta(target.cell_key, +1);
-  ++num_points_;
+  Eigen::Vector3i vm = voxel_of_merged(m);
+  int keep = -1;  // overwrite a merged record in m's voxel instead of removing and re-adding
+  if (!beyond) {
+    const uint64_t key = PackCellKey(vm);
+    for (size_t i = 0; i < cand_.size() && keep < 0; ++i)
+      if (cand_[i].used && voxels_[cand_[i].voxel].key == key) keep = int(i);
+  }
+  RemoveUsed(keep);
+  while (beyond) {  // rare: continue with fresh queries around m
+    Gather(m, vm);
+    const uint64_t total_before = total;
+    const Eigen::Vector3d center = m;
+    MergeRound(&m, &total, &seq, center);
+    if (total == total_before) break;
+    RemoveUsed(-1);
+    vm = voxel_of_merged(m);
+  }
+  const Record rec{m.x(), m.y(), m.z(), uint32_t(std::min<uint64_t>(total, 0xFFFFFFFFu)), seq};
+  if (keep >= 0) {
+    voxels_[cand_[size_t(keep)].voxel].points[cand_[size_t(keep)].slot] = rec;
+  } else {
+    Voxel& target = voxels_[VoxelIndex(vm)];
+    target.points.push_back(rec);
+    AddCellDelta(target.cell_key, +1);
+    ++num_points_;
+  }
   for (const CellDelta& d : deltas_) {
     if (d.delta == 0) continue;
     uint32_t& n = cells_.FindOrInsert(d.cell_key, 0, nullptr);
@@ -197,7 +261,7 @@ InsertStats PointMap::InsertFrame(const std::vector<Eigen::Vector3d>& body_point
       case InsertOutcome::kInvalid: ++st.invalid; break;
     }
   };
-  near_points_.clear();
+  near_.Clear();
   for (const Eigen::Vector3d& p : body_points) {
     if (!p.allFinite()) {
       ++st.invalid;
@@ -210,14 +274,14 @@ InsertStats PointMap::InsertFrame(const std::vector<Eigen::Vector3d>& body_point
         continue;
       }
       if (options_.near_filter == NearFilter::kPreaverage) {
-        near_points_.push_back(p);
+        near_.Add(p);
         continue;
       }
     }
     insert(R * p + t, 1);
   }
-  if (!near_points_.empty()) {
-    const AveragedPoints avg = VoxelAverage(near_points_, options_.threshold);
+  if (options_.near_filter == NearFilter::kPreaverage && st.near > 0) {
+    const AveragedPoints avg = near_.Result();
     st.preaveraged = avg.points.size();
     for (size_t i = 0; i < avg.points.size(); ++i) insert(R * avg.points[i] + t, avg.counts[i]);
   }
@@ -230,8 +294,8 @@ size_t PointMap::Bytes() const {
   for (const Voxel& v : voxels_)
     if (v.points.capacity() > 0)
       bytes += v.points.capacity() * sizeof(Record) + kHeapBlockOverhead;
-  bytes += matches_.capacity() * sizeof(Match) + deltas_.capacity() * sizeof(CellDelta) +
-           nearby_.capacity() * sizeof(uint32_t) + near_points_.capacity() * sizeof(Eigen::Vector3d);
+  bytes += cand_.capacity() * sizeof(Candidate) + deltas_.capacity() * sizeof(CellDelta) +
+           nearby_.capacity() * sizeof(uint32_t) + near_.Bytes() + 4 * kHeapBlockOverhead;
   return bytes;
 }
 

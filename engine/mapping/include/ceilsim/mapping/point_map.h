@@ -14,6 +14,7 @@
 #include "ceilsim/core/io.h"
 #include "ceilsim/mapping/cell_hash_table.h"
 #include "ceilsim/mapping/point_map_options.h"
+#include "ceilsim/mapping/voxel_average.h"
 
 namespace ceilsim {
 
@@ -52,6 +53,8 @@ class PointMap {
  public:
   // Throws InputError when the options are invalid.
   explicit PointMap(PointMapOptions options = {});
+  PointMap(const PointMap&) = default;
+  PointMap& operator=(const PointMap&) = default;
 
   // Applies the near filter with the body-frame range and CriticalDistance(K, threshold),
   // transforms to the world and inserts each point in order. Throws InputError for invalid K.
@@ -87,9 +90,11 @@ class PointMap {
     uint64_t cell_key;
     std::vector<Record> points;
   };
-  struct Match {
+  struct Candidate {  // a point within 2r of the new point
     uint32_t voxel;
     uint32_t slot;
+    double d2;  // squared distance to the new point
+    bool used;  // merged already
   };
   struct CellDelta {
     uint64_t cell_key;
@@ -99,6 +104,8 @@ class PointMap {
   bool VoxelOf(const Eigen::Vector3d& p, Eigen::Vector3i* v) const;
   uint64_t CellKeyOfVoxel(const Eigen::Vector3i& v) const;
   void Gather(const Eigen::Vector3d& p, const Eigen::Vector3i& v);
+  void MergeRound(Eigen::Vector3d* m, uint64_t* total, uint32_t* seq, const Eigen::Vector3d& center);
+  void RemoveUsed(int keep);
   uint32_t VoxelIndex(const Eigen::Vector3i& v);
   void AddCellDelta(uint64_t cell_key, int delta);
 
@@ -107,7 +114,8 @@ class PointMap {
   double voxel_ = 0;   // L / n
   double inv_voxel_ = 0;
   double r2_ = 0;
-  double reach_ = 0;   // r plus a margin for the voxel range of a query
+  double reach_ = 0;   // 2r plus a margin: the voxel range of a query
+  bool block_ = false; // voxel side >= reach: a query visits the 3x3x3 block around its voxel
 
   CellHashTable voxel_index_;  // voxel key -> index into voxels_
   std::vector<Voxel> voxels_;
@@ -116,11 +124,11 @@ class PointMap {
   uint32_t next_seq_ = 0;
 
   // Scratch reused across insertions (no allocation per point).
-  std::vector<Match> matches_;
+  std::vector<Candidate> cand_;
   std::vector<CellDelta> deltas_;
   std::vector<uint32_t> nearby_;  // voxels of the last query range
   Eigen::Vector3i nearby_lo_{1, 1, 1}, nearby_hi_{0, 0, 0};
-  std::vector<Eigen::Vector3d> near_points_;
+  VoxelAverager near_;
 };
 
 }  // namespace ceilsim

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "ceilsim/mapping/cell_hash_table.h"
+
 namespace ceilsim {
 
 struct AveragedPoints {
@@ -12,8 +14,29 @@ struct AveragedPoints {
   std::vector<uint32_t> counts;         // points averaged into each
 };
 
-// Deterministic: the output order is the order in which the voxels are first met.
-// Non-finite points are skipped. voxel must be > 0.
+// Accumulates points one by one; reusable (Clear keeps the memory). Deterministic: the output
+// order is the order in which the voxels are first met. Non-finite and out-of-range points
+// (|p| / voxel >= 2^20) are skipped and counted.
+class VoxelAverager {
+ public:
+  explicit VoxelAverager(double voxel);
+  void Add(const Eigen::Vector3d& p);
+  AveragedPoints Result() const;
+  void Clear();
+  size_t skipped() const { return skipped_; }
+  size_t Bytes() const;
+
+ private:
+  double inv_;
+  CellHashTable index_;
+  std::vector<Eigen::Vector3d> sums_;
+  std::vector<uint32_t> counts_;
+  uint64_t last_key_ = CellHashTable::kEmpty;
+  uint32_t last_index_ = 0;
+  size_t skipped_ = 0;
+};
+
+// voxel must be > 0.
 AveragedPoints VoxelAverage(const std::vector<Eigen::Vector3d>& points, double voxel);
 
 }  // namespace ceilsim
