@@ -1,0 +1,17 @@
+# End-to-end tests of `ceilsim serve` in Debian's headless chromium through playwright-core
+# (npm; tools/test.sh runs `npm ci` here). One CTest test per file; each starts its own servers
+# on free ports (--port 0), so they run in parallel.
+find_program(NODE_EXECUTABLE node)
+if(NOT NODE_EXECUTABLE)
+  message(STATUS "e2e tests: node not found, skipped")
+  return()
+endif()
+file(GLOB CEILSIM_E2E_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.test.js)
+foreach(f ${CEILSIM_E2E_TESTS})
+  string(REPLACE ".test.js" "" name ${f})
+  add_test(NAME e2e.${name} COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run.js ${f}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(e2e.${name} PROPERTIES
+    ENVIRONMENT "CEILSIM_BINARY=$<TARGET_FILE:ceilsim>"
+    TIMEOUT 180 LABELS e2e)
+endforeach()
