@@ -80,7 +80,7 @@ struct ReferenceMap {
 };
 
 TEST(PointMap, MatchesBruteForceReference) {
-  for (int n : {0, 1, 5}) {
+  for (int n : {0, 2, 5}) {
     PointMapOptions o = NoFilter();
     o.search_subdivision = n;
     PointMap map(o);
@@ -420,12 +420,15 @@ TEST(PointMapOptions, InvalidOptionsThrowNamingTheField) {
   EXPECT_THROW(ParseNearFilter("median", "cli"), InputError);
   EXPECT_EQ(ParseNearFilter("preaverage", "cli"), NearFilter::kPreaverage);
   EXPECT_EQ(std::string(ToString(NearFilter::kDrop)), "drop");
-  // r = L is allowed; automatic subdivision: L / n >= 2 r.
+  // r = L is allowed; automatic subdivision: L / n >= 4 r.
   o = {};
   o.threshold = o.cell_size;
   EXPECT_NO_THROW(PointMap{o});
   EXPECT_EQ(o.ResolvedSubdivision(), 1);
-  EXPECT_EQ(PointMapOptions{}.ResolvedSubdivision(), 2);
+  EXPECT_EQ(PointMapOptions{}.ResolvedSubdivision(), 1);
+  o = {};
+  o.cell_size = 1.0;  // 1 / 0.08 = 12.5
+  EXPECT_EQ(o.ResolvedSubdivision(), 12);
 }
 
 }  // namespace

@@ -69,8 +69,8 @@ int main(int argc, char** argv) {
   };
   const std::vector<Config> configs = {
       {"default (weighted, borders, preaverage)", PointMapOptions{}},
-      {"weighted, borders, no filter, n=auto(2)", with({}, NearFilter::kNone, 0)},
-      {"weighted, borders, no filter, n=1 (cell scan)", with({}, NearFilter::kNone, 1)},
+      {"weighted, borders, no filter, n=auto(1)", with({}, NearFilter::kNone, 0)},
+      {"weighted, borders, no filter, n=2", with({}, NearFilter::kNone, 2)},
       {"weighted, borders, no filter, n=3", with({}, NearFilter::kNone, 3)},
       {"weighted, borders, no filter, n=5 (voxel = r)", with({}, NearFilter::kNone, 5)},
       {"plain (report: unweighted, cells apart)", PointMapOptions::Plain()},

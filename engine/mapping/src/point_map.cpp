@@ -33,7 +33,6 @@ PointMap::PointMap(PointMapOptions options)
   // of it, every point within r of m is among them. The margin keeps a point at exactly 2r
   // inside the voxel range despite the rounding of p - 2r (coordinates below ~1e5 m).
   reach_ = 2.0 * options_.threshold + 1e-9;
-  block_ = voxel_ >= reach_;
 }
 
 void PointMap::Clear() {
@@ -75,18 +74,12 @@ uint32_t PointMap::VoxelIndex(const Eigen::Vector3i& v) {
 
 void PointMap::Gather(const Eigen::Vector3d& p, const Eigen::Vector3i& v) {
   cand_.clear();
-  // The block of voxels v-1 .. v+1 covers [p - 2r, p + 2r] whenever the voxel side is >= 2r;
-  // a narrower voxel (r > L/2, n = 1) needs the exact range. Consecutive pixels mostly share
-  // v, so the block's voxel list is cached.
+  // The voxels meeting [p - 2r, p + 2r]: with the voxel side >= 4r at most 2 per axis.
+  // Consecutive pixels mostly share this range, so its voxel list is cached.
   Eigen::Vector3i lo, hi;
   for (int a = 0; a < 3; ++a) {
-    if (block_) {
-      lo[a] = v[a] - 1;
-      hi[a] = v[a] + 1;
-    } else {
-      lo[a] = FastFloor((p[a] - reach_) * inv_voxel_);
-      hi[a] = FastFloor((p[a] + reach_) * inv_voxel_);
-    }
+    lo[a] = FastFloor((p[a] - reach_) * inv_voxel_);
+    hi[a] = FastFloor((p[a] + reach_) * inv_voxel_);
     if (!options_.merge_across_borders) {  // only the voxels of v's own cell
       const int first = FloorDiv(v[a], n_) * n_;
       lo[a] = std::max(lo[a], first);

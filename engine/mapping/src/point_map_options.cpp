@@ -43,8 +43,9 @@ void PointMapOptions::Validate(const std::string& what) const {
 
 int PointMapOptions::ResolvedSubdivision() const {
   if (search_subdivision > 0) return search_subdivision;
-  // Largest n with L/n >= 2r, so a ball of radius r meets at most 2 voxels per axis.
-  const int n = int(std::floor(cell_size / (2.0 * threshold) * (1.0 + 1e-12)));
+  // Largest n with L/n >= 4r: a query reaches 2r around the new point (point_map.cpp), so it
+  // meets at most 2 voxels per axis. Measured against n = 2, 3, 5 in docs/mapping.md.
+  const int n = int(std::floor(cell_size / (4.0 * threshold) * (1.0 + 1e-12)));
   return n < 1 ? 1 : (n > 64 ? 64 : n);
 }
 

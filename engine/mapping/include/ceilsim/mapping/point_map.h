@@ -115,7 +115,6 @@ class PointMap {
   double inv_voxel_ = 0;
   double r2_ = 0;
   double reach_ = 0;   // 2r plus a margin: the voxel range of a query
-  bool block_ = false; // voxel side >= reach: a query visits the 3x3x3 block around its voxel
 
   CellHashTable voxel_index_;  // voxel key -> index into voxels_
   std::vector<Voxel> voxels_;

@@ -30,7 +30,8 @@ struct PointMapOptions {
 
   // Throws InputError naming `what`, the field and the value when an option is out of range.
   void Validate(const std::string& what = "mapping") const;
-  // The subdivision actually used: search_subdivision, or for 0 the largest n with L/n >= 2r.
+  // The subdivision actually used: search_subdivision, or for 0 the largest n >= 1 with
+  // L/n >= 4r (1 for the defaults).
   int ResolvedSubdivision() const;
 };
 
