@@ -119,7 +119,8 @@ Plane FitPlane(const std::array<double, MomentTable::kChannels>& s) {
   Eigen::Matrix3d C;
   C << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
   C = C / n - p.centroid * p.centroid.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C);  // closed form (Smith 1961): ~10x faster than the iterative solver
   p.normal = es.eigenvectors().col(0);
   if (p.normal.dot(p.centroid) > 0.0) p.normal = -p.normal;
   p.rms = std::sqrt(std::max(es.eigenvalues()(0), 0.0));
