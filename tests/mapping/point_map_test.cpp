@@ -177,7 +177,7 @@ TEST(PointMap, SameFrameTenTimesKeepsTheCount) {
       EXPECT_LE(n, 1.05 * double(once)) << "weighted " << o.weighted << " " << ToString(nf);
       // It shrinks a little: a pixel within r of two neighbouring points merges them, until
       // every pixel sees at most one (docs/mapping.md "Re-observation"). Measured: 5.7 %
-      // (weighted, no filter), 19.5 % (weighted, preaverage: its first pass is finer),
+      // (weighted, no filter), 19.6 % (weighted, preaverage: its first pass is finer),
       // 12 % and 10 % (plain, which also oscillates by about 4 % from pass to pass).
       const double shrink_bound = nf == NearFilter::kPreaverage ? 0.22 : (o.weighted ? 0.07 : 0.14);
       EXPECT_GE(n, (1.0 - shrink_bound) * double(once)) << "weighted " << o.weighted << " " << ToString(nf);
