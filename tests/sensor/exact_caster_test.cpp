@@ -200,7 +200,7 @@ TEST(ExactCaster, MatchesCellByCellReference) {
   for (int i = 0; i < 8 * 6 * 12; ++i) ob.filled.push_back(fill.Uniform() < 0.3);
   w.objects.push_back(ob);
   w.Finalize();
-  const ExactCaster caster(w);
+  const ExactCaster caster(w), accelerated(w, /*accelerate_floor=*/true);
   Rng rng(11);
   for (int i = 0; i < 20000; ++i) {
     const Vector3d o(0.1 + 4.8 * rng.Uniform(), 0.1 + 4.8 * rng.Uniform(), 0.05 + 2.4 * rng.Uniform());
@@ -211,6 +211,7 @@ TEST(ExactCaster, MatchesCellByCellReference) {
       continue;
     }
     ASSERT_NEAR(a, b, 1e-9) << i << " o " << o.transpose() << " d " << d.transpose();
+    ASSERT_NEAR(accelerated.Cast(o, d, 20.0), b, 1e-9) << i;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -62,10 +63,12 @@ std::vector<Pose> FixedPoses(const World& w, bool tilted) {
 
 struct Timing {
   double median_ms = 0, fps = 0, mrays = 0;
+  double cpu_ms = 0;  // process CPU time per frame, summed over threads (robust to a loaded host)
 };
 
 Timing Time(const World& w, const std::vector<Pose>& poses, CameraOptions o, int reps) {
   std::vector<double> ms;
+  const std::clock_t c0 = std::clock();
   for (int r = 0; r < reps; ++r)
     for (const Pose& p : poses) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -73,8 +76,9 @@ Timing Time(const World& w, const std::vector<Pose>& poses, CameraOptions o, int
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       if (im.data.empty()) std::abort();
     }
-  std::sort(ms.begin(), ms.end());
   Timing t;
+  t.cpu_ms = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC / double(ms.size());
+  std::sort(ms.begin(), ms.end());
   t.median_ms = ms[ms.size() / 2];
   t.fps = 1000.0 / t.median_ms;
   t.mrays = double(o.intrinsics.width) * o.intrinsics.height / (t.median_ms * 1000.0);
@@ -122,9 +126,9 @@ int main(int argc, char** argv) {
         o.method = CastMethod::kMarch;
         const std::vector<Pose> some(poses.begin(), poses.begin() + std::min<size_t>(poses.size(), march_poses));
         const Timing m = Time(w, some, o, 1);
-        std::printf("%-5s %-6s %dx%d  exact %8.3f ms %8.1f fps %7.1f Mrays/s | march %8.1f ms %6.2f fps %6.2f Mrays/s\n",
-                    scene, tilted ? "tilted" : "level", width, height, e.median_ms, e.fps, e.mrays, m.median_ms, m.fps,
-                    m.mrays);
+        std::printf("%-5s %-6s %dx%d  exact %8.3f ms (cpu %8.3f) %8.1f fps %7.1f Mrays/s | march %8.1f ms (cpu %8.1f) %6.2f fps %6.3f Mrays/s\n",
+                    scene, tilted ? "tilted" : "level", width, height, e.median_ms, e.cpu_ms, e.fps, e.mrays,
+                    m.median_ms, m.cpu_ms, m.fps, m.mrays);
       }
     }
   }

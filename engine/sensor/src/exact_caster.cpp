@@ -5,7 +5,30 @@
 
 namespace ceilsim {
 
-ExactCaster::ExactCaster(const World& world) : w_(world), flat_(world.floor_min == world.floor_max) {}
+ExactCaster::ExactCaster(const World& world, bool accelerate_floor)
+    : w_(world), flat_(world.floor_min == world.floor_max) {
+  if (!accelerate_floor || flat_) return;
+  // Two-pass Chebyshev distance transform (Rosenfeld & Pfaltz 1966) from the cells whose floor
+  // differs from World::floor; walls count as flat (their floor is never seen), and so does
+  // the outside (a walk that leaves the grid stops there).
+  const int cols = w_.cols, rows = w_.rows;
+  const int kFar = 65535;
+  flat_clearance_.assign(size_t(cols) * rows, 0);
+  auto at = [&](int ix, int iy) { return (ix < 0 || iy < 0 || ix >= cols || iy >= rows) ? kFar : int(flat_clearance_[size_t(iy) * cols + ix]); };
+  auto source = [&](int ix, int iy) { return !w_.wall[size_t(iy) * cols + ix] && w_.FloorAt(ix, iy) != w_.floor; };
+  for (int iy = 0; iy < rows; ++iy)
+    for (int ix = 0; ix < cols; ++ix) {
+      int d = source(ix, iy) ? 0 : kFar;
+      if (d) d = std::min({d, at(ix - 1, iy) + 1, at(ix - 1, iy - 1) + 1, at(ix, iy - 1) + 1, at(ix + 1, iy - 1) + 1});
+      flat_clearance_[size_t(iy) * cols + ix] = uint16_t(std::min(d, kFar));
+    }
+  for (int iy = rows - 1; iy >= 0; --iy)
+    for (int ix = cols - 1; ix >= 0; --ix) {
+      int d = flat_clearance_[size_t(iy) * cols + ix];
+      d = std::min({d, at(ix + 1, iy) + 1, at(ix + 1, iy + 1) + 1, at(ix, iy + 1) + 1, at(ix - 1, iy + 1) + 1});
+      flat_clearance_[size_t(iy) * cols + ix] = uint16_t(std::min(d, kFar));
+    }
+}
 
 bool ExactCaster::StartsFilled(const Eigen::Vector3d& o) const {
   const Eigen::Vector2i c = w_.CellOf(o.x(), o.y());
@@ -88,8 +111,10 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
   double t_in = t0;
   for (;;) {
     if (w_.IsWall(ix, iy)) return kNoHit;  // walls are TraceWalls' business
-    const double tx = sx != 0 ? (gx + double(ix + (sx > 0)) * s - o.x()) * inv_dx : kNoHit;
-    const double ty = sy != 0 ? (gy + double(iy + (sy > 0)) * s - o.y()) * inv_dy : kNoHit;
+    // Cells within Chebyshev distance r are all at World::floor: cross that square at once.
+    const int r = flat_clearance_.empty() ? 0 : std::max(0, int(flat_clearance_[size_t(iy) * w_.cols + ix]) - 1);
+    const double tx = sx != 0 ? (gx + double(sx > 0 ? ix + r + 1 : ix - r) * s - o.x()) * inv_dx : kNoHit;
+    const double ty = sy != 0 ? (gy + double(sy > 0 ? iy + r + 1 : iy - r) * s - o.y()) * inv_dy : kNoHit;
     const double t_out = std::min(tx, ty);
     const double f = w_.FloorAt(ix, iy);
     if (oz + t_in * dz <= f) return t_in;  // the step's vertical face, at cell entry
@@ -99,10 +124,77 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
     }
     if (t_out > t1) return kNoHit;
     t_in = std::max(t_in, t_out);
-    if (tx < ty) ix += sx;
-    else if (ty < tx) iy += sy;
-    else { ix += sx; iy += sy; }
+    if (tx < ty) {
+      ix += sx * (r + 1);
+      if (r > 0) iy = std::clamp(int(std::floor((o.y() + tx * d.y() - gy) / s)), iy - r, iy + r);
+    } else if (ty < tx) {
+      iy += sy * (r + 1);
+      if (r > 0) ix = std::clamp(int(std::floor((o.x() + ty * d.x() - gx) / s)), ix - r, ix + r);
+    } else {
+      ix += sx * (r + 1), iy += sy * (r + 1);
+    }
   }
+}
+
+std::vector<ExactCaster::FloorRun> ExactCaster::FloorRuns(double ox, double oy, double dx, double dy,
+                                                           double t_max) const {
+  std::vector<FloorRun> runs;
+  const double s = w_.scale, gx = w_.origin.x(), gy = w_.origin.y();
+  int ix = int(std::floor((ox - gx) / s)), iy = int(std::floor((oy - gy) / s));
+  if (w_.IsWall(ix, iy)) return runs;
+  const int sx = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
+  const int sy = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
+  const double inv_dx = 1.0 / dx, inv_dy = 1.0 / dy;
+  runs.push_back({WallHit{0.0, 2, 0.0}, w_.FloorAt(ix, iy)});
+  for (;;) {
+    const double bx = sx != 0 ? gx + double(ix + (sx > 0)) * s : 0.0;
+    const double by = sy != 0 ? gy + double(iy + (sy > 0)) * s : 0.0;
+    const double tx = sx != 0 ? (bx - ox) * inv_dx : kNoHit;
+    const double ty = sy != 0 ? (by - oy) * inv_dy : kNoHit;
+    WallHit face;
+    if (tx < ty) face = {tx, 0, bx}, ix += sx;
+    else if (ty < tx) face = {ty, 1, by}, iy += sy;
+    else face = {tx, 0, bx}, ix += sx, iy += sy;
+    if (face.t > t_max || w_.IsWall(ix, iy)) {
+      runs.push_back({face, kNoHit});  // the end of the last run
+      return runs;
+    }
+    const double f = w_.FloorAt(ix, iy);
+    if (f != runs.back().floor) runs.push_back({face, f});
+  }
+}
+
+double ExactCaster::FloorFromRuns(const std::vector<FloorRun>& runs, double column_scale, const Eigen::Vector3d& o,
+                                  const Eigen::Vector3d& d, double t_max) const {
+  // As WalkFloor: only the part of the ray inside the floor band can meet a floor.
+  const double oz = o.z(), dz = d.z();
+  double t0 = 0.0, t1 = t_max;
+  if (oz > w_.floor_max) {
+    if (dz >= 0.0) return kNoHit;
+    t0 = (w_.floor_max - oz) / dz;
+  }
+  if (dz < 0.0) t1 = std::min(t1, (w_.floor_min - oz) / dz);
+  if (dz > 0.0) t1 = std::min(t1, (w_.floor_max - oz) / dz);
+  if (t0 > t1 || runs.size() < 2) return kNoHit;
+  // First run that may hold t0 (searched in the column's parameter, one run of slack).
+  const double tc = t0 * column_scale;
+  size_t k = size_t(std::upper_bound(runs.begin() + 1, runs.end() - 1, tc,
+                                     [](double t, const FloorRun& r) { return t < r.entry.t; }) -
+                    runs.begin()) - 1;
+  if (k > 0) --k;
+  for (; k + 1 < runs.size(); ++k) {
+    const double t_out = FaceDistance(runs[k + 1].entry, o, d);
+    if (t_out < t0) continue;
+    const double t_in = std::max(k == 0 ? 0.0 : FaceDistance(runs[k].entry, o, d), t0);
+    const double f = runs[k].floor;
+    if (oz + t_in * dz <= f) return t_in;
+    if (dz < 0.0) {
+      const double tf = (f - oz) / dz;
+      if (tf <= t_out) return tf <= t1 ? tf : kNoHit;
+    }
+    if (t_out > t1) return kNoHit;
+  }
+  return kNoHit;
 }
 
 namespace {

@@ -78,6 +78,8 @@ void RenderLevelExact(const World& world, const Pose& pose, const CameraIntrinsi
     const double horizontal = std::hypot(dc.x(), dc.y());
     // A unit pixel ray covers at most max_range horizontally: t_column <= max_range / |dc_xy|.
     const WallHit wall = caster.TraceWalls(o.x(), o.y(), dc.x(), dc.y(), K.max_range / horizontal * (1.0 + 1e-9));
+    std::vector<ExactCaster::FloorRun> runs;
+    if (!caster.FlatFloor()) runs = caster.FloorRuns(o.x(), o.y(), dc.x(), dc.y(), K.max_range / horizontal * (1.0 + 1e-9));
     bool objects = false;
     for (size_t i = 0; i < world.objects.size(); ++i)
       objects = objects || caster.FootprintCrossed(i, o.x(), o.y(), dc.x(), dc.y());
@@ -86,7 +88,11 @@ void RenderLevelExact(const World& world, const Pose& pose, const CameraIntrinsi
       double best = caster.Planes(o, d);
       if (objects) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
       if (wall.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(wall, o, d));
-      if (!caster.FlatFloor()) best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
+      if (!caster.FlatFloor()) {
+        // t along the column's direction dc per t along the unit pixel ray d.
+        const double column_scale = std::hypot(d.x(), d.y()) / horizontal;
+        best = std::min(best, caster.FloorFromRuns(runs, column_scale, o, d, std::min(best, K.max_range)));
+      }
       out->data[size_t(row) * W + u] = Clip(best, K);
     }
   });
@@ -98,7 +104,7 @@ ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOpt
   const CameraIntrinsics& K = options.intrinsics;
   ImageF out(K.width, K.height, 0.0f);
   const PixelRays rays(pose, K);
-  const ExactCaster caster(world);
+  const ExactCaster caster(world, /*accelerate_floor=*/true);
   ParallelFor(K.height, options.threads, [&](int row) {
     for (int u = 0; u < K.width; ++u) {
       const Eigen::Vector3d d = rays.Dir(u, row);
@@ -131,7 +137,7 @@ ImageF RenderRange(const World& world, const Pose& pose, const CameraOptions& op
     // through its jittered position (needs the world: done here, not in ApplyImageNoise).
     range = ImageF(K.width, K.height, 0.0f);
     const PixelRays rays(pose, K);
-    const ExactCaster caster(world);
+    const ExactCaster caster(world, /*accelerate_floor=*/true);
     ParallelFor(K.height, options.threads, [&](int row) {
       for (int u = 0; u < K.width; ++u) {
         const uint64_t index = uint64_t(row) * uint64_t(K.width) + uint64_t(u);

@@ -13,6 +13,7 @@
 // of a wall cell hits it.
 #include <Eigen/Core>
 #include <limits>
+#include <vector>
 
 #include "ceilsim/world/world.h"
 
@@ -32,7 +33,11 @@ struct WallHit {
 
 class ExactCaster {
  public:
-  explicit ExactCaster(const World& world);
+  // With `accelerate_floor`, a height-map floor also gets a "flat clearance" (Chebyshev
+  // distance, in cells, to the nearest cell whose floor is not at World::floor), computed
+  // once here (~1 ms for 400 x 320 cells), so WalkFloor can jump through flat floor the way
+  // TraceWalls jumps through empty space. Worth it for a whole image, not for one ray.
+  explicit ExactCaster(const World& world, bool accelerate_floor = false);
 
   // Distance along the unit ray (o, d) to the first filled point, kNoHit when beyond t_max.
   double Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
@@ -50,6 +55,16 @@ class ExactCaster {
   }
   // Height-map floor (only when !FlatFloor()): first floor surface hit in [0, t_max].
   double WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
+  // The floor along one 2-D ray, cut into runs of cells of equal floor height, so that every
+  // ray in the same vertical plane can take its floor hit from the runs (same result as
+  // WalkFloor: run entries are the same faces, t = (coord - o) * (1 / d)).
+  struct FloorRun {
+    WallHit entry;   // the face the run starts at (entry.t in the 2-D ray's own parameter)
+    double floor;    // floor height of every cell in the run
+  };
+  std::vector<FloorRun> FloorRuns(double ox, double oy, double dx, double dy, double t_max) const;
+  double FloorFromRuns(const std::vector<FloorRun>& runs, double column_scale, const Eigen::Vector3d& o,
+                       const Eigen::Vector3d& d, double t_max) const;
   // Voxel objects: first filled voxel hit in [0, t_max].
   double CastObjects(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
   // Whether the horizontal ray (ox, oy) + t (dx, dy), t >= 0, crosses object i's footprint.
@@ -61,6 +76,7 @@ class ExactCaster {
  private:
   const World& w_;
   bool flat_;
+  std::vector<uint16_t> flat_clearance_;  // empty unless accelerate_floor and a height map
 };
 
 }  // namespace ceilsim
