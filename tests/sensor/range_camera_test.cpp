@@ -123,6 +123,20 @@ TEST(RangeCamera, SharedColumnsEqualPerPixel) {
   EXPECT_FALSE(PixelRays(At(1, 1, 1, 0, 5), o.intrinsics).Level());
 }
 
+TEST(RangeCamera, BisectedColumnsEqualPerPixel) {
+  // Tilted poses take the bisection path (shared faces between traced rows), including
+  // looking straight down (the nadir inside the image) and a 90 degree roll.
+  const World w = Cluttered();
+  const CameraOptions o = Options(160, 120);
+  for (const Pose& p : {At(2.5, 2.5, 1.0, 10, 20, 0), At(0.6, 0.7, 0.4, 37, -30, 8), At(4.2, 0.8, 0.3, 135, 5, -20),
+                        At(1.0, 4.0, 2.2, -80, -90, 0), At(2.0, 3.5, 0.3, 200, 60, 90), At(1.7, 2.9, 1.0, 0, -50, 3)}) {
+    ASSERT_FALSE(PixelRays(p, o.intrinsics).Level());
+    const ImageF fast = RenderRangeExact(w, p, o), slow = RenderRangePerPixel(w, p, o);
+    for (size_t i = 0; i < fast.data.size(); ++i)
+      ASSERT_NEAR(fast.data[i], slow.data[i], 1e-9) << FormatPose(p) << " pixel " << i;
+  }
+}
+
 TEST(RangeCamera, SameBytesForAnyThreadCount) {
   const World w = Cluttered();
   for (CastMethod m : {CastMethod::kExact, CastMethod::kMarch}) {

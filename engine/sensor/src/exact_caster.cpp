@@ -46,7 +46,7 @@ double ExactCaster::Planes(const Eigen::Vector3d& o, const Eigen::Vector3d& d) c
 WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, double t_max) const {
   const double s = w_.scale, gx = w_.origin.x(), gy = w_.origin.y();
   int ix = int(std::floor((ox - gx) / s)), iy = int(std::floor((oy - gy) / s));
-  if (w_.IsWall(ix, iy)) return {0.0, 2, 0.0};
+  if (w_.IsWall(ix, iy)) return {0.0, 2, 0.0, ix, iy, false};
   const int sx = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
   const int sy = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
   if (sx == 0 && sy == 0) return {};
@@ -68,17 +68,17 @@ WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, doub
     }
     WallHit h;
     if (tx < ty) {
-      h = {tx, 0, bx};
+      h = {tx, 0, bx, 0, 0, false};
       ix += sx * (r + 1);
       if (r > 0) iy = std::clamp(int(std::floor((oy + tx * dy - gy) / s)), iy - r, iy + r);
     } else if (ty < tx) {
-      h = {ty, 1, by};
+      h = {ty, 1, by, 0, 0, false};
       iy += sy * (r + 1);
       if (r > 0) ix = std::clamp(int(std::floor((ox + ty * dx - gx) / s)), ix - r, ix + r);
     } else {
       // Through the square's corner exactly: the corner belongs to all four cells around it,
       // so either side cell being wall stops the ray there (closed walls).
-      h = {tx, 0, bx};
+      h = {tx, 0, bx, 0, 0, true};
       const int nx = ix + sx * (r + 1), ny = iy + sy * (r + 1);
       const bool side = w_.IsWall(nx, iy + sy * r) || w_.IsWall(ix + sx * r, ny);
       ix = nx;
@@ -86,7 +86,10 @@ WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, doub
       if (side) return h.t > t_max ? WallHit{} : h;
     }
     if (h.t > t_max) return {};
-    if (w_.IsWall(ix, iy)) return h;
+    if (w_.IsWall(ix, iy)) {
+      h.ix = ix, h.iy = iy;
+      return h;
+    }
   }
 }
 
@@ -145,16 +148,16 @@ std::vector<ExactCaster::FloorRun> ExactCaster::FloorRuns(double ox, double oy, 
   const int sx = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
   const int sy = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
   const double inv_dx = 1.0 / dx, inv_dy = 1.0 / dy;
-  runs.push_back({WallHit{0.0, 2, 0.0}, w_.FloorAt(ix, iy)});
+  runs.push_back({WallHit{0.0, 2, 0.0, ix, iy, false}, w_.FloorAt(ix, iy)});
   for (;;) {
     const double bx = sx != 0 ? gx + double(ix + (sx > 0)) * s : 0.0;
     const double by = sy != 0 ? gy + double(iy + (sy > 0)) * s : 0.0;
     const double tx = sx != 0 ? (bx - ox) * inv_dx : kNoHit;
     const double ty = sy != 0 ? (by - oy) * inv_dy : kNoHit;
     WallHit face;
-    if (tx < ty) face = {tx, 0, bx}, ix += sx;
-    else if (ty < tx) face = {ty, 1, by}, iy += sy;
-    else face = {tx, 0, bx}, ix += sx, iy += sy;
+    if (tx < ty) face = {tx, 0, bx, 0, 0, false}, ix += sx;
+    else if (ty < tx) face = {ty, 1, by, 0, 0, false}, iy += sy;
+    else face = {tx, 0, bx, 0, 0, true}, ix += sx, iy += sy;
     if (face.t > t_max || w_.IsWall(ix, iy)) {
       runs.push_back({face, kNoHit});  // the end of the last run
       return runs;

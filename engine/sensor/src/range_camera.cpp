@@ -98,6 +98,53 @@ void RenderLevelExact(const World& world, const Pose& pose, const CameraIntrinsi
   });
 }
 
+// Any pose: the pixels of one image column have horizontal directions on one 2-D line, so
+// their azimuths are monotone down the column. Trace the end rows; where two traced rows
+// stop at the same face of the same cell, every row between them does too (WallHit::SameFace)
+// and only takes its distance to that face; elsewhere trace the middle row and recurse.
+void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntrinsics& K, int threads,
+                         ImageF* out) {
+  const ExactCaster caster(world, /*accelerate_floor=*/true);
+  const PixelRays rays(pose, K);
+  const Eigen::Vector3d o = pose.position;
+  if (caster.StartsFilled(o)) return;
+  const int W = K.width, H = K.height;
+  ParallelFor(W, threads, [&](int u) {
+    std::vector<WallHit> hit(static_cast<size_t>(H));
+    std::vector<Eigen::Vector3d> dir(static_cast<size_t>(H));
+    for (int row = 0; row < H; ++row) dir[size_t(row)] = rays.Dir(u, row);
+    auto trace = [&](int row) {
+      const Eigen::Vector3d& d = dir[size_t(row)];
+      hit[size_t(row)] = caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
+    };
+    trace(0);
+    if (H > 1) trace(H - 1);
+    std::vector<std::pair<int, int>> spans{{0, H - 1}};
+    while (!spans.empty()) {
+      const auto [r0, r1] = spans.back();
+      spans.pop_back();
+      if (r1 - r0 <= 1) continue;
+      if (hit[size_t(r0)].SameFace(hit[size_t(r1)])) {
+        for (int r = r0 + 1; r < r1; ++r) hit[size_t(r)] = hit[size_t(r0)];
+        continue;
+      }
+      const int m = (r0 + r1) / 2;
+      trace(m);
+      spans.push_back({r0, m});
+      spans.push_back({m, r1});
+    }
+    for (int row = 0; row < H; ++row) {
+      const Eigen::Vector3d& d = dir[size_t(row)];
+      double best = caster.Planes(o, d);
+      if (!world.objects.empty()) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
+      const WallHit& h = hit[size_t(row)];
+      if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
+      if (!caster.FlatFloor()) best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
+      out->data[size_t(row) * W + u] = Clip(best, K);
+    }
+  });
+}
+
 }  // namespace
 
 ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOptions& options) {
@@ -119,9 +166,10 @@ ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOpt
 
 ImageF RenderRangeExact(const World& world, const Pose& pose, const CameraOptions& options) {
   const CameraIntrinsics& K = options.intrinsics;
-  if (options.method == CastMethod::kExact && PixelRays(pose, K).Level()) {
+  if (options.method == CastMethod::kExact) {
     ImageF out(K.width, K.height, 0.0f);
-    RenderLevelExact(world, pose, K, options.threads, &out);
+    if (PixelRays(pose, K).Level()) RenderLevelExact(world, pose, K, options.threads, &out);
+    else RenderColumnsBisect(world, pose, K, options.threads, &out);
     return out;
   }
   return RenderRangePerPixel(world, pose, options);

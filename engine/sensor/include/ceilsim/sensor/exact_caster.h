@@ -29,6 +29,15 @@ struct WallHit {
   double t = kNoHit;
   int axis = 0;
   double coord = 0.0;
+  int ix = 0, iy = 0;     // the wall cell whose face it is
+  bool corner = false;    // stopped exactly at a cell corner (either axis' face)
+  // Two 2-D rays from one point that stop at the same face of the same cell: every ray
+  // between them stops there too (no wall cell fits inside the triangle they span with the
+  // face, which is at most one cell wide). docs/sensor.md "Shared faces".
+  bool SameFace(const WallHit& o) const {
+    return t != kNoHit && o.t != kNoHit && axis != 2 && !corner && !o.corner && axis == o.axis && coord == o.coord &&
+           ix == o.ix && iy == o.iy;
+  }
 };
 
 class ExactCaster {
