@@ -23,12 +23,12 @@ struct MapPoint {
   uint32_t count = 0;                                  // observations merged into it
 };
 
-// What InsertFrame did with a frame's points. received = invalid + near-filtered + far;
-// inserted_new + merged = the points handed to Insert (far points, plus the near points
-// themselves for kNone, or the pre-averaged points for kPreaverage).
+// What InsertFrame did with a frame's points. received = non-finite + near + far. The points
+// handed to Insert are the far points plus, for kNone, the near points themselves or, for
+// kPreaverage, the pre-averaged points; each ends as inserted_new, merged or invalid.
 struct InsertStats {
   size_t received = 0;
-  size_t invalid = 0;       // non-finite, or outside the map's index range
+  size_t invalid = 0;       // non-finite, or beyond 2^20 voxels (105 km at L = 0.1 m)
   size_t near = 0;          // nearer than the critical distance (body-frame range)
   size_t dropped = 0;       // near points dropped (kDrop)
   size_t preaveraged = 0;   // points the near points became (kPreaverage)
