@@ -24,6 +24,17 @@ void PrintStatsJson(const char* name, const eval::ErrorStats& s, bool comma) {
               name, s.rmse, s.mean, s.median, s.max, s.min, s.std, s.count, comma ? "," : "");
 }
 
+// A trajectory shorter than delta still has an ATE: RPE failing is reported, not fatal.
+eval::RpeResult TryRpe(const std::vector<StampedPose>& truth, const std::vector<StampedPose>& est,
+                       const eval::RpeOptions& o, std::string* note) {
+  try {
+    return eval::ComputeRpe(truth, est, o);
+  } catch (const InputError& e) {
+    *note = e.what();
+    return {};
+  }
+}
+
 int Run(const EvalArgs& a) {
   const eval::Alignment align = eval::ParseAlignment(a.align, "--align");
   if (!(a.delta > 0.0)) throw InputError("--delta: " + std::to_string(a.delta) + " is not > 0 m");
@@ -39,15 +50,9 @@ int Run(const EvalArgs& a) {
   ro.all_pairs = a.all_pairs;
   ro.align = align;
   ro.association = assoc;
-  bool have_rpe = true;
-  eval::RpeResult rpe;
   std::string rpe_note;
-  try {
-    rpe = eval::ComputeRpe(truth, est, ro);
-  } catch (const InputError& e) {
-    have_rpe = false;  // a trajectory shorter than delta still has an ATE
-    rpe_note = e.what();
-  }
+  const eval::RpeResult rpe = TryRpe(truth, est, ro, &rpe_note);
+  const bool have_rpe = rpe_note.empty();
   if (a.json) {
     std::printf("{\n  \"truth\": \"%s\", \"estimate\": \"%s\", \"align\": \"%s\", \"associated\": %zu, "
                 "\"truth_poses\": %zu, \"estimate_poses\": %zu, \"scale\": %.9g,\n",

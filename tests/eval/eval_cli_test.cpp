@@ -12,13 +12,13 @@
 namespace ceilsim {
 namespace {
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out;
 };
 
-Run Ceilsim(const std::string& args) {
-  Run r;
+CliRun Ceilsim(const std::string& args) {
+  CliRun r;
   const std::string cmd = std::string(CEILSIM_BINARY) + " " + args + " 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -69,19 +69,19 @@ class EvalCli : public ::testing::Test {
 };
 
 TEST_F(EvalCli, JsonNumbers) {
-  const Run none = Ceilsim("eval --truth " + truth_ + " --est " + est_ + " --align none --json");
+  const CliRun none = Ceilsim("eval --truth " + truth_ + " --est " + est_ + " --align none --json");
   ASSERT_EQ(none.code, 0) << none.out;
   EXPECT_NEAR(After(none.out, "\"associated\"", ": "), 31.0, 0.0);
   EXPECT_NEAR(After(none.out, "\"ate\"", "\"rmse\": "), 0.3, 1e-8);
   EXPECT_NEAR(After(none.out, "\"ate\"", "\"max\": "), 0.3, 1e-8);
   EXPECT_NEAR(After(none.out, "\"rpe\"", "\"translation_per_metre\": "), 0.0, 1e-8);
-  const Run se3 = Ceilsim("eval --truth " + truth_ + " --est " + est_ + " --align se3 --json");
+  const CliRun se3 = Ceilsim("eval --truth " + truth_ + " --est " + est_ + " --align se3 --json");
   ASSERT_EQ(se3.code, 0) << se3.out;
   EXPECT_NEAR(After(se3.out, "\"ate\"", "\"rmse\": "), 0.0, 1e-8);
 }
 
 TEST_F(EvalCli, TextOutput) {
-  const Run r = Ceilsim("eval --truth " + truth_ + " --est " + est_ + " --align none --delta 1");
+  const CliRun r = Ceilsim("eval --truth " + truth_ + " --est " + est_ + " --align none --delta 1");
   ASSERT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("associated poses: 31"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ATE [m]: rmse 0.300000"), std::string::npos) << r.out;

@@ -180,7 +180,7 @@ TEST(Rpe, ConstantScaleDriftPerMetre) {
   EXPECT_GE(r.pairs, 8u);
   EXPECT_NEAR(r.translation_per_metre, 0.02, 1e-9);
   EXPECT_NEAR(r.rotation_per_metre, 0.0, 1e-9);
-  EXPECT_NEAR(r.rotation.max, 0.0, 1e-6);
+  EXPECT_NEAR(r.rotation.max, 0.0, 1e-9);
   o.all_pairs = true;
   o.rel_tol = 0.05;  // (i = 91 would pair with 100 over 0.9 m at rel_tol 0.1, as in evo)
   const RpeResult all = ComputeRpe(truth, est, o);
@@ -203,7 +203,7 @@ TEST(Rpe, ConstantHeadingDriftPerMetre) {
   o.rel_tol = 0.05;
   const RpeResult r = ComputeRpe(truth, est, o);
   EXPECT_NEAR(r.rotation_per_metre, 0.5, 1e-9);
-  EXPECT_NEAR(r.rotation.mean, 0.5, 1e-6);
+  EXPECT_NEAR(r.rotation.mean, 0.5, 1e-9);
   EXPECT_NEAR(r.translation_per_metre, 0.0, 1e-9);
 }
 

@@ -55,8 +55,11 @@ Eigen::Isometry3d Apply(const Eigen::Matrix4d& T, const Eigen::Isometry3d& p, do
 
 double ScaleOf(const Eigen::Matrix4d& T) { return std::cbrt(T.topLeftCorner<3, 3>().determinant()); }
 
+// angle = acos((tr R - 1) / 2), computed as 2 atan2(|q.vec|, |q.w|) from the quaternion:
+// acos loses half the digits near 0 (1e-8 rad of noise on an identity).
 double RotationAngle(const Eigen::Matrix3d& R) {
-  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
+  const Eigen::Quaterniond q(R);
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
 }
 
 }  // namespace
