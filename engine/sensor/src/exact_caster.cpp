@@ -37,10 +37,10 @@ bool ExactCaster::StartsFilled(const Eigen::Vector3d& o) const {
 }
 
 double ExactCaster::Planes(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
-  double t = kNoHit;
-  if (d.z() > 0.0) t = (w_.ceiling - o.z()) / d.z();
-  if (flat_ && d.z() < 0.0) t = std::min(t, (w_.floor_min - o.z()) / d.z());
-  return t;
+  const double inv_dz = 1.0 / d.z();
+  if (d.z() > 0.0) return (w_.ceiling - o.z()) * inv_dz;
+  if (flat_ && d.z() < 0.0) return (w_.floor_min - o.z()) * inv_dz;
+  return kNoHit;
 }
 
 WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, double t_max) const {

@@ -73,28 +73,38 @@ void RenderLevelExact(const World& world, const Pose& pose, const CameraIntrinsi
   const Eigen::Vector3d o = pose.position;
   if (caster.StartsFilled(o)) return;
   const int W = K.width, H = K.height;
-  ParallelFor(W, threads, [&](int u) {
-    const Eigen::Vector3d dc = rays.R() * Eigen::Vector3d(rays.focal(), W / 2.0 - (u + 0.5), 0.0);
-    const double horizontal = std::hypot(dc.x(), dc.y());
-    // A unit pixel ray covers at most max_range horizontally: t_column <= max_range / |dc_xy|.
-    const WallHit wall = caster.TraceWalls(o.x(), o.y(), dc.x(), dc.y(), K.max_range / horizontal * (1.0 + 1e-9));
-    std::vector<ExactCaster::FloorRun> runs;
-    if (!caster.FlatFloor()) runs = caster.FloorRuns(o.x(), o.y(), dc.x(), dc.y(), K.max_range / horizontal * (1.0 + 1e-9));
-    bool objects = false;
-    for (size_t i = 0; i < world.objects.size(); ++i)
-      objects = objects || caster.FootprintCrossed(i, o.x(), o.y(), dc.x(), dc.y());
-    for (int row = 0; row < H; ++row) {
-      const Eigen::Vector3d d = rays.Dir(u, row);
-      double best = caster.Planes(o, d);
-      if (objects) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
-      if (wall.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(wall, o, d));
-      if (!caster.FlatFloor()) {
-        // t along the column's direction dc per t along the unit pixel ray d.
-        const double column_scale = std::hypot(d.x(), d.y()) / horizontal;
-        best = std::min(best, caster.FloorFromRuns(runs, column_scale, o, d, std::min(best, K.max_range)));
+  // Work items are blocks of kBlock columns, written back row by row (contiguous stores).
+  constexpr int kBlock = 8;
+  ParallelFor((W + kBlock - 1) / kBlock, threads, [&](int block) {
+    std::vector<float> column(static_cast<size_t>(H) * kBlock);
+    const int u0 = block * kBlock, u1 = std::min(W, u0 + kBlock);
+    for (int u = u0; u < u1; ++u) {
+      float* value = column.data() + size_t(u - u0) * H;
+      const Eigen::Vector3d dc = rays.R() * Eigen::Vector3d(rays.focal(), W / 2.0 - (u + 0.5), 0.0);
+      const double horizontal = std::sqrt(dc.x() * dc.x() + dc.y() * dc.y());
+      // A unit pixel ray covers at most max_range horizontally: t_column <= max_range / |dc_xy|.
+      const double column_max = K.max_range / horizontal * (1.0 + 1e-9);
+      const WallHit wall = caster.TraceWalls(o.x(), o.y(), dc.x(), dc.y(), column_max);
+      std::vector<ExactCaster::FloorRun> runs;
+      if (!caster.FlatFloor()) runs = caster.FloorRuns(o.x(), o.y(), dc.x(), dc.y(), column_max);
+      bool objects = false;
+      for (size_t i = 0; i < world.objects.size(); ++i)
+        objects = objects || caster.FootprintCrossed(i, o.x(), o.y(), dc.x(), dc.y());
+      for (int row = 0; row < H; ++row) {
+        const Eigen::Vector3d d = rays.Dir(u, row);
+        double best = caster.Planes(o, d);
+        if (objects) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
+        if (wall.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(wall, o, d));
+        if (!caster.FlatFloor()) {
+          // t along the column's direction dc per t along the unit pixel ray d.
+          const double column_scale = std::sqrt(d.x() * d.x() + d.y() * d.y()) / horizontal;
+          best = std::min(best, caster.FloorFromRuns(runs, column_scale, o, d, std::min(best, K.max_range)));
+        }
+        value[row] = Clip(best, K);
       }
-      out->data[size_t(row) * W + u] = Clip(best, K);
     }
+    for (int row = 0; row < H; ++row)
+      for (int u = u0; u < u1; ++u) out->data[size_t(row) * W + u] = column[size_t(u - u0) * H + row];
   });
 }
 

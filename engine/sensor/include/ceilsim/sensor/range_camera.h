@@ -1,6 +1,7 @@
 #pragma once
 // The range camera: takes a const World& and a pose, returns a RANGE image (CONVENTIONS.md
 // "Measurements"). Nothing else: no simulation, no robot.
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -43,12 +44,14 @@ ImageF RenderRangeExact(const World& world, const Pose& pose, const CameraOption
 ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOptions& options);
 
 // World-frame unit ray through pixel (u, row) (fractional for lateral noise), exactly as the
-// renderers compute it: R * normalize(f, W/2 - (u + 0.5), H/2 - (row + 0.5)).
+// renderers compute it: R * normalize(f, W/2 - (u + 0.5), H/2 - (row + 0.5)) (within an ulp
+// of CameraIntrinsics::UnitRay).
 class PixelRays {
  public:
   PixelRays(const Pose& pose, const CameraIntrinsics& intrinsics);
   Eigen::Vector3d Dir(double u, double row) const {
-    return R_ * Eigen::Vector3d(f_, half_w_ - (u + 0.5), half_h_ - (row + 0.5)).normalized();
+    const Eigen::Vector3d v(f_, half_w_ - (u + 0.5), half_h_ - (row + 0.5));
+    return R_ * (v * (1.0 / std::sqrt(v.squaredNorm())));  // one division, not three
   }
   const Eigen::Matrix3d& R() const { return R_; }
   double focal() const { return f_; }
