@@ -305,7 +305,12 @@ void WebServer::Routes() {
   s.Post("/bye", [this](const httplib::Request& req, httplib::Response& res) {
     std::lock_guard<std::mutex> lock(viewers_mutex_);
     auto it = viewers_.find(req.get_param_value("viewer"));
-    if (it != viewers_.end()) it->second->closed = true;
+    if (it != viewers_.end()) {
+      // Free the slot now (a reload must not find the session full); the stream ends when its
+      // wait returns.
+      it->second->closed = true;
+      viewers_.erase(it);
+    }
     res.status = 204;
   });
 
@@ -345,7 +350,7 @@ void WebServer::Routes() {
     }
     // A drive runs one step a frame, as in the UI; answer once it has finished.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-    for (bool pending = true; pending && std::chrono::steady_clock::now() < deadline;) {
+    for (bool pending = true; pending && !hub_.closed() && std::chrono::steady_clock::now() < deadline;) {
       loop_.Run([&](WebSession& session) { pending = session.CommandPending(); });
       if (pending) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

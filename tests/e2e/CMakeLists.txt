@@ -15,3 +15,8 @@ foreach(f ${CEILSIM_E2E_TESTS})
     ENVIRONMENT "CEILSIM_BINARY=$<TARGET_FILE:ceilsim>"
     TIMEOUT 180 LABELS e2e)
 endforeach()
+
+# The web pieces that need no browser (JSON reader, input batches, token, frame hub).
+if(TARGET ceilsim_web)
+  ceilsim_test(NAME test_web SOURCES test_web_units.cpp DEPS ceilsim_web)
+endif()
