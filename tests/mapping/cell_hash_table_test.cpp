@@ -15,7 +15,8 @@ TEST(CellKey, PackRoundTripsAndKeepsLexicographicOrder) {
   EXPECT_EQ(UnpackCellKey(PackCellKey(c)), c);
   EXPECT_LT(PackCellKey(a), PackCellKey(b));
   EXPECT_LT(PackCellKey(b), PackCellKey(c));
-  EXPECT_NE(PackCellKey({kCellIndexLimit, kCellIndexLimit, kCellIndexLimit}), CellHashTable::kEmpty);
+  EXPECT_NE(PackCellKey({kCellIndexLimit, kCellIndexLimit, kCellIndexLimit}),
+            CellHashTable::kEmpty);
 }
 
 // Random inserts and erases (many colliding in a small key space) agree with std::map.
@@ -24,7 +25,8 @@ TEST(CellHashTable, AgreesWithStdMapUnderInsertAndErase) {
   std::map<uint64_t, uint32_t> ref;
   Rng rng(7);
   for (int step = 0; step < 200000; ++step) {
-    const Eigen::Vector3i c(int(rng.Bits() % 40) - 20, int(rng.Bits() % 40) - 20, int(rng.Bits() % 8));
+    const Eigen::Vector3i c(int(rng.Bits() % 40) - 20, int(rng.Bits() % 40) - 20,
+                            int(rng.Bits() % 8));
     const uint64_t key = PackCellKey(c);
     if (rng.Uniform() < 0.6) {
       bool inserted = false;

@@ -1,11 +1,11 @@
 #include "ceilsim/mapping/point_map.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <iterator>
-#include <unistd.h>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
@@ -27,7 +27,8 @@ PointMapOptions NoFilter(PointMapOptions o = {}) {
 std::vector<Vector3d> RandomCloud(uint64_t seed, int n, double side) {
   Rng rng(seed);
   std::vector<Vector3d> pts;
-  for (int i = 0; i < n; ++i) pts.push_back({side * rng.Uniform(), side * rng.Uniform(), side * rng.Uniform()});
+  for (int i = 0; i < n; ++i)
+    pts.push_back({side * rng.Uniform(), side * rng.Uniform(), side * rng.Uniform()});
   return pts;
 }
 
@@ -97,7 +98,8 @@ TEST(PointMap, MatchesBruteForceReference) {
       double best = 1e9;
       uint32_t count = 0;
       for (const MapPoint& q : pts)
-        if ((q.position - ref.pos[i]).norm() < best) best = (q.position - ref.pos[i]).norm(), count = q.count;
+        if ((q.position - ref.pos[i]).norm() < best)
+          best = (q.position - ref.pos[i]).norm(), count = q.count;
       EXPECT_LT(best, 1e-9);
       EXPECT_EQ(count, ref.cnt[i]);
       total += ref.cnt[i];
@@ -180,7 +182,8 @@ TEST(PointMap, SameFrameTenTimesKeepsTheCount) {
       // (weighted, no filter), 19.6 % (weighted, preaverage: its first pass is finer),
       // 12 % and 10 % (plain, which also oscillates by about 4 % from pass to pass).
       const double shrink_bound = nf == NearFilter::kPreaverage ? 0.22 : (o.weighted ? 0.07 : 0.14);
-      EXPECT_GE(n, (1.0 - shrink_bound) * double(once)) << "weighted " << o.weighted << " " << ToString(nf);
+      EXPECT_GE(n, (1.0 - shrink_bound) * double(once))
+          << "weighted " << o.weighted << " " << ToString(nf);
       // Weighted maps settle: the 10th pass changes the count by under 0.5 %.
       if (o.weighted) {
         EXPECT_NEAR(n, double(ninth), 0.005 * n);
@@ -198,7 +201,8 @@ TEST(PointMap, WeightedMeanIsTheTrueMean) {
   const int n = 200;
   for (int i = 0; i < n; ++i) {
     // Within 0.009 of c per axis: any two are within 0.0156 < r, so all merge into one.
-    const Vector3d p = c + 0.009 * Vector3d(2 * rng.Uniform() - 1, 2 * rng.Uniform() - 1, 2 * rng.Uniform() - 1);
+    const Vector3d p =
+        c + 0.009 * Vector3d(2 * rng.Uniform() - 1, 2 * rng.Uniform() - 1, 2 * rng.Uniform() - 1);
     sum += p;
     map.Insert(p);
   }
@@ -259,9 +263,9 @@ TEST(PointMap, NearFilterDropVersusPreaverage) {
   K.width = 4;
   K.height = 1;
   K.min_range = 0.0;
-  const std::vector<Vector3d> body = {
-      {0.050, 0.001, 0.001}, {1.0, 0.0, 0.0},   {0.051, 0.002, 0.001},
-      {0.052, 0.003, 0.004}, {0.04, -0.03, 0.0}, {2.0, 0.5, 0.0}};
+  const std::vector<Vector3d> body = {{0.050, 0.001, 0.001}, {1.0, 0.0, 0.0},
+                                      {0.051, 0.002, 0.001}, {0.052, 0.003, 0.004},
+                                      {0.04, -0.03, 0.0},    {2.0, 0.5, 0.0}};
   Pose pose;
   pose.position = {10.0, -3.0, 1.0};
   pose.yaw = Deg2Rad(90.0);
@@ -308,9 +312,13 @@ TEST(PointMap, NearFilterDropVersusPreaverage) {
 // cell (-1,0,0) two: histogram [0, 2, 1, 1].
 TEST(PointMap, StatisticsHistogram) {
   PointMap map(NoFilter());
-  for (const Vector3d& p : std::vector<Vector3d>{{0.01, 0.05, 0.05}, {0.05, 0.05, 0.05}, {0.09, 0.05, 0.05},
-                                                 {0.15, 0.05, 0.05}, {0.05, 0.25, 0.05},
-                                                 {-0.05, 0.02, 0.05}, {-0.05, 0.08, 0.05}})
+  for (const Vector3d& p : std::vector<Vector3d>{{0.01, 0.05, 0.05},
+                                                 {0.05, 0.05, 0.05},
+                                                 {0.09, 0.05, 0.05},
+                                                 {0.15, 0.05, 0.05},
+                                                 {0.05, 0.25, 0.05},
+                                                 {-0.05, 0.02, 0.05},
+                                                 {-0.05, 0.08, 0.05}})
     map.Insert(p);
   const MapStatistics s = map.Statistics();
   EXPECT_EQ(s.points, 7u);
@@ -378,7 +386,8 @@ TEST(PointMap, InvalidPointsAreCountedNotInserted) {
   PointMap map;
   CameraIntrinsics K;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const InsertStats s = map.InsertFrame({{nan, 0, 0}, {1.0, 0, 0}, {1e12, 0, 0}}, Eigen::Isometry3d::Identity(), K);
+  const InsertStats s =
+      map.InsertFrame({{nan, 0, 0}, {1.0, 0, 0}, {1e12, 0, 0}}, Eigen::Isometry3d::Identity(), K);
   EXPECT_EQ(s.invalid, 2u);
   EXPECT_EQ(s.inserted_new, 1u);
   EXPECT_EQ(map.NumPoints(), 1u);

@@ -20,10 +20,10 @@ struct Box {
 struct SyntheticRoom {
   Box room{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.5}};  // the camera sees its inside
   std::vector<Box> furniture{
-      {{1.0, 2.8, 0.0}, {2.6, 3.6, 0.75}},   // table
-      {{4.8, 0.2, 0.0}, {5.8, 0.8, 2.0}},    // cupboard
-      {{0.3, 0.3, 0.0}, {2.3, 1.2, 0.45}},   // sofa seat
-      {{3.2, 1.9, 0.0}, {3.6, 2.3, 1.1}},    // pedestal
+      {{1.0, 2.8, 0.0}, {2.6, 3.6, 0.75}},  // table
+      {{4.8, 0.2, 0.0}, {5.8, 0.8, 2.0}},   // cupboard
+      {{0.3, 0.3, 0.0}, {2.3, 1.2, 0.45}},  // sofa seat
+      {{3.2, 1.9, 0.0}, {3.6, 2.3, 1.1}},   // pedestal
   };
 
   // Range along the unit ray from o (inside the room), or 0 when beyond max_range.

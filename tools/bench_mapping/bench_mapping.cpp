@@ -131,7 +131,8 @@ int main(int argc, char** argv) {
       return PackCellKey({int(std::floor(q.x())), int(std::floor(q.y())), int(std::floor(q.z()))});
     };
     for (int f = 0; f < 11; ++f)
-      for (const Eigen::Vector3d& p : frames[f].points) (f < 10 ? build : probe).push_back(key(frames[f].pose * p));
+      for (const Eigen::Vector3d& p : frames[f].points)
+        (f < 10 ? build : probe).push_back(key(frames[f].pose * p));
     std::vector<double> flat_ms, std_ms;
     uint64_t sink = 0;
     for (int rep = 0; rep < reps; ++rep) {
@@ -150,10 +151,11 @@ int main(int argc, char** argv) {
       flat_ms.push_back(Ms(t0, t1));
       std_ms.push_back(Ms(t1, t2));
     }
-    std::printf("cell table, %zu inserts + %zu lookups: CellHashTable %.2f ms, "
-                "std::unordered_map %.2f ms (sink %llu)\n",
-                build.size(), probe.size(), Median(flat_ms), Median(std_ms),
-                (unsigned long long)(sink % 10));
+    std::printf(
+        "cell table, %zu inserts + %zu lookups: CellHashTable %.2f ms, "
+        "std::unordered_map %.2f ms (sink %llu)\n",
+        build.size(), probe.size(), Median(flat_ms), Median(std_ms),
+        (unsigned long long)(sink % 10));
   }
   return 0;
 }

@@ -249,9 +249,15 @@ InsertStats PointMap::InsertFrame(const std::vector<Eigen::Vector3d>& body_point
   const Eigen::Vector3d t = world_from_body.translation();
   auto insert = [&](const Eigen::Vector3d& world, uint32_t count) {
     switch (Insert(world, count)) {
-      case InsertOutcome::kNew: ++st.inserted_new; break;
-      case InsertOutcome::kMerged: ++st.merged; break;
-      case InsertOutcome::kInvalid: ++st.invalid; break;
+      case InsertOutcome::kNew:
+        ++st.inserted_new;
+        break;
+      case InsertOutcome::kMerged:
+        ++st.merged;
+        break;
+      case InsertOutcome::kInvalid:
+        ++st.invalid;
+        break;
     }
   };
   near_.Clear();
@@ -285,8 +291,7 @@ size_t PointMap::Bytes() const {
   size_t bytes = sizeof(*this) + voxel_index_.Bytes() + cells_.Bytes() + 2 * kHeapBlockOverhead;
   bytes += voxels_.capacity() * sizeof(Voxel) + kHeapBlockOverhead;
   for (const Voxel& v : voxels_)
-    if (v.points.capacity() > 0)
-      bytes += v.points.capacity() * sizeof(Record) + kHeapBlockOverhead;
+    if (v.points.capacity() > 0) bytes += v.points.capacity() * sizeof(Record) + kHeapBlockOverhead;
   bytes += cand_.capacity() * sizeof(Candidate) + deltas_.capacity() * sizeof(CellDelta) +
            nearby_.capacity() * sizeof(uint32_t) + near_.Bytes() + 4 * kHeapBlockOverhead;
   return bytes;

@@ -51,9 +51,12 @@ int PointMapOptions::ResolvedSubdivision() const {
 
 const char* ToString(NearFilter f) {
   switch (f) {
-    case NearFilter::kNone: return "none";
-    case NearFilter::kDrop: return "drop";
-    case NearFilter::kPreaverage: return "preaverage";
+    case NearFilter::kNone:
+      return "none";
+    case NearFilter::kDrop:
+      return "drop";
+    case NearFilter::kPreaverage:
+      return "preaverage";
   }
   return "?";
 }

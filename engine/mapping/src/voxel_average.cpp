@@ -52,7 +52,8 @@ void VoxelAverager::Clear() {
 }
 
 size_t VoxelAverager::Bytes() const {
-  return index_.Bytes() + sums_.capacity() * sizeof(Eigen::Vector3d) + counts_.capacity() * sizeof(uint32_t);
+  return index_.Bytes() + sums_.capacity() * sizeof(Eigen::Vector3d) +
+         counts_.capacity() * sizeof(uint32_t);
 }
 
 AveragedPoints VoxelAverage(const std::vector<Eigen::Vector3d>& points, double voxel) {

@@ -16,7 +16,8 @@ constexpr int32_t kCellIndexLimit = (1 << 20) - 2;
 // lexicographic order of (i, j, k).
 inline uint64_t PackCellKey(const Eigen::Vector3i& c) {
   constexpr int64_t kBias = int64_t(1) << 20;
-  return (uint64_t(c.x() + kBias) << 42) | (uint64_t(c.y() + kBias) << 21) | uint64_t(c.z() + kBias);
+  return (uint64_t(c.x() + kBias) << 42) | (uint64_t(c.y() + kBias) << 21) |
+         uint64_t(c.z() + kBias);
 }
 inline Eigen::Vector3i UnpackCellKey(uint64_t key) {
   constexpr int64_t kBias = int64_t(1) << 20;

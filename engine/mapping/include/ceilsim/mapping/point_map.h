@@ -104,21 +104,22 @@ class PointMap {
   bool VoxelOf(const Eigen::Vector3d& p, Eigen::Vector3i* v) const;
   uint64_t CellKeyOfVoxel(const Eigen::Vector3i& v) const;
   void Gather(const Eigen::Vector3d& p, const Eigen::Vector3i& v);
-  void MergeRound(Eigen::Vector3d* m, uint64_t* total, uint32_t* seq, const Eigen::Vector3d& center);
+  void MergeRound(Eigen::Vector3d* m, uint64_t* total, uint32_t* seq,
+                  const Eigen::Vector3d& center);
   void RemoveUsed(int keep);
   uint32_t VoxelIndex(const Eigen::Vector3i& v);
   void AddCellDelta(uint64_t cell_key, int delta);
 
   PointMapOptions options_;
-  int n_ = 1;          // voxels per cell edge
-  double voxel_ = 0;   // L / n
+  int n_ = 1;         // voxels per cell edge
+  double voxel_ = 0;  // L / n
   double inv_voxel_ = 0;
   double r2_ = 0;
-  double reach_ = 0;   // 2r plus a margin: the voxel range of a query
+  double reach_ = 0;  // 2r plus a margin: the voxel range of a query
 
   CellHashTable voxel_index_;  // voxel key -> index into voxels_
   std::vector<Voxel> voxels_;
-  CellHashTable cells_;        // cell key -> points in the cell
+  CellHashTable cells_;  // cell key -> points in the cell
   size_t num_points_ = 0;
   uint32_t next_seq_ = 0;
 

@@ -14,11 +14,11 @@ enum class NearFilter {
 };
 
 struct PointMapOptions {
-  double cell_size = 0.10;            // L, metres: side of the map's cubic cells
-  double threshold = 0.02;            // r, metres: points within r merge; 0 < r <= L
-  bool weighted = true;               // average weighted by observation counts
-  bool merge_across_borders = true;   // a point also meets points of neighbouring cells
-  bool remerge = true;                // merge the averaged point again until none is within r
+  double cell_size = 0.10;           // L, metres: side of the map's cubic cells
+  double threshold = 0.02;           // r, metres: points within r merge; 0 < r <= L
+  bool weighted = true;              // average weighted by observation counts
+  bool merge_across_borders = true;  // a point also meets points of neighbouring cells
+  bool remerge = true;               // merge the averaged point again until none is within r
   NearFilter near_filter = NearFilter::kPreaverage;
   // Search voxels per cell edge: each cell is split into n^3 voxels of side L/n for the
   // neighbour search (1 = scan whole cells, as the report does; 0 = automatic).
