@@ -69,7 +69,7 @@ void WallCorners(const World& w, const TrueCornerOptions& o, std::vector<TrueCor
 
 // Object corners: vertex (i, j, k) at the minimum corner of voxel (i, j, k).
 void ObjectCorners(const VoxelObject& obj, int index, const TrueCornerOptions& o, std::vector<TrueCorner>* out) {
-  const int need = NeedCells(o.min_edge, obj.voxel);
+  const int need = NeedCells(o.object_min_edge, obj.voxel);
   const std::array<int, 3> size{obj.nx, obj.ny, obj.nz};
   auto filled = [&](const std::array<int, 3>& v) { return obj.Filled(v[0], v[1], v[2]); };
   auto run = [&](const std::array<int, 3>& v, int axis, int s) {

@@ -12,8 +12,8 @@
 // (bottom == top). Edge and saddle vertices (2..6 filled) are not corners.
 //
 // Staircases: a digitised curve or slanted wall is a staircase of 1-cell steps. A corner is
-// marked `staircase` when one of its edges runs straight for fewer than min_edge (and at
-// least 2) cells; such corners are dropped unless keep_staircase.
+// marked `staircase` when one of its edges runs straight for fewer than min_edge (objects:
+// object_min_edge) and at least 2 cells; such corners are dropped unless keep_staircase.
 #include <Eigen/Core>
 #include <vector>
 
@@ -38,7 +38,8 @@ struct TrueCorner {
 };
 
 struct TrueCornerOptions {
-  double min_edge = 0.1;        // metres; a corner needs both (all three) edges this long
+  double min_edge = 0.1;          // metres; a wall corner needs both edges this long
+  double object_min_edge = 0.02;  // metres; an object corner needs all three edges this long
   bool keep_staircase = false;  // return staircase corners too (marked)
   bool objects = true;          // include voxel-object corners
 };
