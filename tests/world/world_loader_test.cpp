@@ -232,6 +232,8 @@ TEST(WorldLoader, BadInputsNameFileFieldAndValue) {
               {"floor_heightmap.image", "'nothere.png'"});
   ExpectError(f, "walls: walls.png\nfloor_heightmap: {image: a.png, max: 0.1}\n", {"floor_heightmap.min", "missing"});
   ExpectError(f, "walls: walls.png\nfloor_heightmap: 5\n", {"floor_heightmap", "'5'"});
+  ExpectError(f, "walls: walls.png\nceiling: 0.5\nfloor_heightmap: {image: a.png, min: 0, max: 0.6}\n",
+              {"floor_heightmap", "0.6", "0.5"});
   ExpectError(f, "walls: full.png\n", {"walls", "'full.png'", "no free"});
   ExpectError(f, "walls: walls.png\nobjects: 3\n", {"objects", "'3'"});
   ExpectError(f, "walls: walls.png\nobjects:\n  - slices: [a.png, b.png]\n    voxel: 0.01\n    position: [0, 0, 0]\n",

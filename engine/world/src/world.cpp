@@ -49,7 +49,8 @@ void World::Finalize() {
   }
   if (FreeArea() <= 0.0) throw InputError(source + ": the world has no free space (every cell is wall)");
   if (floor_max >= ceiling)
-    throw InputError(source + ": the floor height map reaches the ceiling");
+    throw InputError(source + ": floor_heightmap: the floor surface reaches " + std::to_string(floor_max) +
+                     " m, not below the ceiling at " + std::to_string(ceiling) + " m");
 }
 
 Eigen::Vector2i World::CellOf(double x, double y) const {
