@@ -14,6 +14,7 @@ function(ceilsim_embed target)
     COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DNS=${E_NAMESPACE} -DHEADER=${E_HEADER}
             -DBASE=${E_BASE} "-DFILES=${E_FILES}" -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
     DEPENDS ${abs_files} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
-    COMMENT "Embedding ${E_NAMESPACE} files")
+    COMMENT "Embedding ${E_NAMESPACE} files"
+    VERBATIM)
   target_sources(${target} PRIVATE ${out})
 endfunction()
