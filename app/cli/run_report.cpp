@@ -1,0 +1,85 @@
+#include "cli/run_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/eval/trajectory_error.h"
+
+namespace ceilsim::cli {
+namespace {
+
+struct Scores {
+  eval::AteResult ate_odom, ate_est, ate_est_unaligned;
+  eval::RpeResult rpe_odom, rpe_est;
+  int attempted = 0, accepted = 0;
+  double fitness_mean = 0, rmse_mean = 0, iterations_mean = 0;
+};
+
+Scores Compute(const Simulation& sim) {
+  Scores s;
+  const auto truth = sim.TrueTrajectory();
+  s.ate_odom = eval::ComputeAte(truth, sim.OdometryTrajectory(), eval::Alignment::kSe3);
+  s.ate_est = eval::ComputeAte(truth, sim.EstimatedTrajectory(), eval::Alignment::kSe3);
+  s.ate_est_unaligned = eval::ComputeAte(truth, sim.EstimatedTrajectory(), eval::Alignment::kNone);
+  // RPE needs a path of at least delta (1 m); shorter runs report it as null.
+  s.rpe_odom.translation_per_metre = s.rpe_est.translation_per_metre = NAN;
+  s.rpe_est.rotation_per_metre = NAN;
+  if (sim.distance_travelled() >= 1.0) {
+    try {
+      s.rpe_odom = eval::ComputeRpe(truth, sim.OdometryTrajectory());
+      s.rpe_est = eval::ComputeRpe(truth, sim.EstimatedTrajectory());
+    } catch (const InputError&) {
+    }
+  }
+  for (const FrameRecord& f : sim.frames()) {
+    if (!f.localization.attempted) continue;
+    ++s.attempted;
+    if (!f.localization.accepted) continue;
+    ++s.accepted;
+    s.fitness_mean += f.localization.fitness;
+    s.rmse_mean += f.localization.rmse;
+    s.iterations_mean += f.localization.iterations;
+  }
+  if (s.accepted) {
+    s.fitness_mean /= s.accepted;
+    s.rmse_mean /= s.accepted;
+    s.iterations_mean /= s.accepted;
+  }
+  return s;
+}
+
+}  // namespace
+
+void AddRunReport(const Simulation& sim, JsonObject* m) {
+  if (sim.frames().size() < 2) return;
+  const Scores s = Compute(sim);
+  m->Add("ate.odometry_m", s.ate_odom.translation.rmse)
+      .Add("ate.estimate_m", s.ate_est.translation.rmse)
+      .Add("ate.estimate_unaligned_m", s.ate_est_unaligned.translation.rmse)
+      .Add("ate.estimate_max_m", s.ate_est.translation.max)
+      .Add("rpe.translation_per_m", s.rpe_est.translation_per_metre)
+      .Add("rpe.rotation_deg_per_m", s.rpe_est.rotation_per_metre)
+      .Add("rpe.odometry_translation_per_m", s.rpe_odom.translation_per_metre)
+      .Add("registration.attempted", s.attempted)
+      .Add("registration.accepted", s.accepted)
+      .Add("registration.fitness_mean", s.fitness_mean)
+      .Add("registration.rmse_mean_m", s.rmse_mean)
+      .Add("registration.iterations_mean", s.iterations_mean);
+}
+
+void PrintRunReport(const Simulation& sim) {
+  if (sim.frames().size() < 2) return;
+  const Scores s = Compute(sim);
+  std::printf("  ATE (SE3)       odometry %.4f m, estimate %.4f m (unaligned %.4f m, max %.4f m)\n",
+              s.ate_odom.translation.rmse, s.ate_est.translation.rmse,
+              s.ate_est_unaligned.translation.rmse, s.ate_est.translation.max);
+  std::printf("  RPE             odometry %.4f m/m, estimate %.4f m/m, %.4f deg/m\n",
+              s.rpe_odom.translation_per_metre, s.rpe_est.translation_per_metre,
+              s.rpe_est.rotation_per_metre);
+  std::printf("  registration    %d of %d accepted (fitness %.3f, rmse %.4f m, %.1f iterations)\n",
+              s.accepted, s.attempted, s.fitness_mean, s.rmse_mean, s.iterations_mean);
+}
+
+}  // namespace ceilsim::cli

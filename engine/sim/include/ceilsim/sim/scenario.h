@@ -1,0 +1,79 @@
+#pragma once
+// A scenario: the world, the camera and its noise, odometry noise, map and localization
+// settings, the robot's start and the motions to run. Loaded from and saved to YAML
+// (docs/scenario.md). Every field has a default; the default scenario is the built-in world and
+// tour with the settings docs/localization.md names (Kinect noise, 5 % odometry noise).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ceilsim/mapping/point_map_options.h"
+#include "ceilsim/robot/odometry.h"
+#include "ceilsim/robot/robot.h"
+#include "ceilsim/sensor/range_camera.h"
+
+namespace ceilsim {
+
+struct Motion {
+  enum class Kind { kDrive, kTurn, kHeight, kPitch, kMeasure, kKidnap, kLost };
+  Kind kind = Kind::kMeasure;
+  double value = 0.0;   // metres (drive, height) or radians (turn, pitch)
+  PlanarPose target;    // kKidnap: the new true pose
+};
+
+enum class LocalizationMode { kOdometry, kIcp, kLandmarks, kBoth };
+LocalizationMode ParseLocalizationMode(const std::string& text, const std::string& what);
+const char* ToString(LocalizationMode m);
+
+// The map's settings are the mapping module's own options struct.
+using MapSettings = PointMapOptions;
+using NearFilterMode = NearFilter;
+
+struct LocalizationSettings {
+  LocalizationMode mode = LocalizationMode::kIcp;
+  bool point_to_plane = true;
+  bool frame_to_frame = false;
+  double downsample = 0.05;       // m, voxel size of the scan (source)
+  double map_voxel = 0.05;        // m, voxel size of the map points used as the ICP target
+  double max_correspondence = 0.5;  // m
+  double min_fitness = 0.3;       // below it a registration is refused
+  double max_rmse = 0.05;         // m, above it a registration is refused
+};
+
+struct Scenario {
+  std::string world = "default";  // "default" or a world YAML path
+  std::string source = "<default>";
+  uint64_t seed = 1;
+  CameraOptions camera;
+  OdometryNoise odometry;
+  MapSettings map;
+  LocalizationSettings localization;
+  double robot_radius = 0.2;        // m
+  PlanarPose start;                 // true start = the robot's initial belief
+  double sensor_height = 0.6;       // m above z = 0
+  double sensor_pitch = 0.0;        // rad
+  double max_step_distance = 0.1;   // m: longer drives are split, one measurement per part
+  double max_step_turn = 0.1745329251994330;  // rad (10 deg)
+  double steps_per_second = 10.0;   // for the UI's play mode and TUM timestamps
+  bool tour = true;                 // run the built-in tour of the default world
+  std::vector<Motion> motions;      // used when tour is false
+
+  void Validate() const;
+};
+
+// The built-in default scenario: default world, tour, 320x240 at 60 deg, Kinect noise,
+// odometry noise OdometryNoise::Default, ICP localization.
+Scenario DefaultScenario();
+// The default world's tour (>= 30 m, every room), as motions of at most the given sizes.
+std::vector<Motion> DefaultTour(const Scenario& s);
+// Start pose of the default tour.
+PlanarPose DefaultTourStart();
+
+Scenario LoadScenario(const std::string& path);
+void SaveScenario(const Scenario& s, const std::string& path);
+std::string ScenarioToYaml(const Scenario& s);
+
+// Splits a motion list so that no drive exceeds max_step_distance and no turn max_step_turn.
+std::vector<Motion> SplitMotions(const std::vector<Motion>& motions, double max_distance, double max_turn);
+
+}  // namespace ceilsim

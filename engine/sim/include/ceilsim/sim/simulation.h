@@ -1,0 +1,141 @@
+#pragma once
+// The simulation: world + camera + robot + map. It alone holds the true pose. A step applies
+// one motion (the true pose moves, stopped by walls; the robot gets noisy odometry), then
+// measures, localizes with the robot's own data, back-projects with the ESTIMATED pose and
+// inserts into the map.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ceilsim/core/intrinsics.h"
+#include "ceilsim/core/io.h"
+#include "ceilsim/robot/robot.h"
+#include "ceilsim/sim/scenario.h"
+#include "ceilsim/world/world.h"
+
+namespace ceilsim {
+
+class PointMap;
+class Localizer;
+
+struct StepTimings {  // milliseconds
+  double render = 0, backproject = 0, localize = 0, insert = 0, total = 0;
+};
+
+struct LocalizationReport {
+  bool attempted = false;
+  bool accepted = false;     // false: the robot kept the odometry pose (and says why)
+  double fitness = 0.0, rmse = 0.0;
+  int iterations = 0;
+  std::string message;
+};
+
+struct FrameRecord {
+  int index = 0;
+  double timestamp = 0.0;
+  Pose truth, odometry, estimate;   // camera poses
+  StepTimings timings;
+  LocalizationReport localization;
+  size_t map_points = 0;
+};
+
+class Simulation {
+ public:
+  // Loads the scenario's world (throws InputError on bad input).
+  explicit Simulation(const Scenario& scenario);
+  Simulation(const Scenario& scenario, World world);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  // --- Motions (true pose; the robot gets odometry). Return false when stopped by a bump. ---
+  bool Drive(double metres);
+  bool Turn(double radians);
+  void SetSensorHeight(double z);
+  void SetSensorPitch(double pitch);
+  // Moves the true pose without telling the robot. Throws InputError if the pose is not free.
+  void Kidnap(const PlanarPose& true_pose);
+  // Adds an error to the robot's estimate now (as a sudden odometry slip).
+  void InjectOdometryError(double dx, double dy, double dyaw);
+
+  // Renders, localizes and inserts. Returns the frame's record.
+  const FrameRecord& Measure();
+  // Applies a motion and measures (kMeasure only measures).
+  const FrameRecord& Step(const Motion& m);
+  // The scripted motions (tour or scenario list, split); StepScript runs the next one.
+  bool ScriptDone() const { return script_pos_ >= script_.size(); }
+  size_t ScriptPosition() const { return script_pos_; }
+  size_t ScriptLength() const { return script_.size(); }
+  bool StepScript();
+
+  void ResetMap();
+  void ResetRobot();  // true pose and estimate back to the start, trails cleared
+  // Replaces the world (keeps the old one when loading fails: throws before changing anything).
+  void LoadWorld(const std::string& path_or_default);
+  // Changes settings; takes effect at the next Measure().
+  void SetCamera(const CameraOptions& c);
+  void SetMapSettings(const MapSettings& m);  // resets the map
+  void SetOdometryNoise(const OdometryNoise& n);
+  void SetLocalization(const LocalizationSettings& l);
+
+  // --- Read access. ---
+  const Scenario& scenario() const { return scenario_; }
+  const World& world() const { return *world_; }
+  const PlanarPose& true_pose() const { return truth_; }
+  Pose TrueCameraPose() const;
+  const Robot& robot() const { return robot_; }
+  const PointMap& map() const { return *map_; }
+  const Measurement& last_measurement() const { return last_; }
+  const std::vector<Eigen::Vector3d>& last_points_world() const { return last_points_world_; }
+  const std::vector<FrameRecord>& frames() const { return frames_; }
+  const std::vector<PlanarPose>& true_trail() const { return true_trail_; }
+  const std::vector<PlanarPose>& estimate_trail() const { return estimate_trail_; }
+  int bumps() const { return bumps_; }
+  // Tells the robot it is lost (it must relocalize before trusting its estimate).
+  void TellLost() { lost_ = true; }
+  bool lost() const { return lost_; }
+  double distance_travelled() const { return distance_; }
+
+  // Ground-truth scoring of the current map (simulator only).
+  struct MapScore {
+    double accuracy_mean = 0, accuracy_max = 0, completeness = 0;
+  };
+  MapScore ScoreMap() const;
+  // Trajectories in TUM form (camera optical frame).
+  std::vector<StampedPose> TrueTrajectory() const;
+  std::vector<StampedPose> OdometryTrajectory() const;
+  std::vector<StampedPose> EstimatedTrajectory() const;
+
+ private:
+  struct Impl;
+  void Init();
+  LocalizationReport Localize(const std::vector<Eigen::Vector3d>& body_points);
+  void ResetLocalizer();
+  void RecordSeenSurface(const Pose& true_pose);
+  double FreeDistance(const PlanarPose& from, double distance) const;
+  bool DiscFree(double x, double y) const;
+
+  Scenario scenario_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<PointMap> map_;
+  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Localizer> localizer_;
+  bool lost_ = false;
+  PlanarPose truth_;
+  PlanarPose odometry_only_;  // pure dead reckoning, for comparison
+  Robot robot_;
+  Rng odometry_rng_{0};
+  Measurement last_;
+  std::vector<Eigen::Vector3d> last_points_world_;
+  std::vector<FrameRecord> frames_;
+  std::vector<PlanarPose> true_trail_, estimate_trail_;
+  std::vector<Motion> script_;
+  size_t script_pos_ = 0;
+  int bumps_ = 0;
+  double distance_ = 0.0;
+  uint64_t frame_counter_ = 0;
+};
+
+}  // namespace ceilsim

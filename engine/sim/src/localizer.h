@@ -1,0 +1,37 @@
+#pragma once
+// The robot's localization in the loop: scan-to-map ICP (or frame-to-frame) from the
+// odometry-predicted pose, with a guard that refuses collapsed registrations. Uses only the
+// robot's own data: body-frame points, its predicted pose and the points it has mapped.
+#include <Eigen/Geometry>
+#include <memory>
+#include <unordered_set>
+#include <vector>
+
+#include "ceilsim/localization/frame_to_frame.h"
+#include "ceilsim/localization/registration.h"
+#include "ceilsim/localization/target_index.h"
+#include "ceilsim/sim/scenario.h"
+#include "ceilsim/sim/simulation.h"
+
+namespace ceilsim {
+
+class Localizer {
+ public:
+  explicit Localizer(const LocalizationSettings& settings);
+
+  // Returns the corrected T(world <- body) in *pose (unchanged when refused or not attempted).
+  LocalizationReport Correct(const std::vector<Eigen::Vector3d>& body_points, Eigen::Isometry3d* pose);
+  // Adds a frame inserted into the map with pose T to the registration target.
+  void AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T);
+  size_t target_size() const { return target_.size(); }
+
+ private:
+  LocalizationSettings settings_;
+  localization::TargetIndex target_;
+  std::unordered_set<uint64_t> target_voxels_;
+  std::unique_ptr<localization::FrameToFrame> f2f_;
+  Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
+  bool has_previous_ = false;
+};
+
+}  // namespace ceilsim

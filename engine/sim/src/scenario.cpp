@@ -1,0 +1,399 @@
+#include "ceilsim/sim/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/core/pose.h"
+
+namespace ceilsim {
+namespace {
+
+// Reads typed fields from one YAML map, naming file and key in every error; unknown keys are
+// errors (a misspelt key would otherwise silently leave a default in place).
+class Fields {
+ public:
+  Fields(const YAML::Node& node, std::string where) : node_(node), where_(std::move(where)) {
+    if (!node.IsMap()) throw InputError(where_ + ": expected a mapping");
+  }
+  ~Fields() noexcept(false) {
+    if (std::uncaught_exceptions()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!used_.count(key)) throw InputError(where_ + ": unknown key '" + key + "'");
+    }
+  }
+  bool Has(const std::string& key) {
+    used_.insert(key);
+    return bool(node_[key]);
+  }
+  template <typename T>
+  void Get(const std::string& key, T* out) {
+    if (!Has(key)) return;
+    try {
+      *out = node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      throw InputError(where_ + "." + key + ": '" + Dump(node_[key]) + "' has the wrong type");
+    }
+  }
+  void Number(const std::string& key, double* out, double lo, double hi, double scale = 1.0) {
+    if (!Has(key)) return;
+    double v = 0;
+    Get(key, &v);
+    if (!std::isfinite(v) || v < lo || v > hi)
+      throw InputError(where_ + "." + key + " = " + Dump(node_[key]) + " is outside [" + Str(lo) +
+                       ", " + Str(hi) + "]");
+    *out = v * scale;
+  }
+  YAML::Node Node(const std::string& key) {
+    used_.insert(key);
+    return node_[key];
+  }
+  std::string Sub(const std::string& key) const { return where_ + "." + key; }
+  static std::string Dump(const YAML::Node& n) {
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.c_str();
+  }
+  static std::string Str(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+ private:
+  YAML::Node node_;
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+void ReadNoise(const YAML::Node& n, const std::string& where, uint64_t seed, SensorNoise* noise) {
+  if (n.IsScalar()) {
+    const std::string v = n.as<std::string>();
+    if (v == "none") *noise = SensorNoise{};
+    else if (v == "kinect") *noise = SensorNoise::Kinect(seed);
+    else throw InputError(where + " = '" + v + "' is not none, kinect or a mapping");
+    noise->seed = seed;
+    return;
+  }
+  Fields f(n, where);
+  if (f.Has("preset")) ReadNoise(f.Node("preset"), f.Sub("preset"), seed, noise);
+  noise->seed = seed;
+  f.Get("axial", &noise->axial);
+  f.Number("axial_a", &noise->axial_a, 0, 1);
+  f.Number("axial_b", &noise->axial_b, 0, 1);
+  f.Number("axial_c", &noise->axial_c, 0, 10);
+  f.Get("lateral", &noise->lateral);
+  f.Number("lateral_sigma_px", &noise->lateral_sigma_px, 0, 10);
+  f.Get("quantize", &noise->quantize);
+  f.Number("quant_coefficient", &noise->quant_coefficient, 0, 1);
+  f.Number("quant_step", &noise->quant_step, 0, 1);
+  f.Get("dropout", &noise->dropout);
+  f.Number("dropout_probability", &noise->dropout_probability, 0, 1);
+  f.Get("edges", &noise->edges);
+  f.Number("edge_threshold", &noise->edge_threshold, 0, 100);
+  f.Number("edge_missing_probability", &noise->edge_missing_probability, 0, 1);
+}
+
+Motion ReadMotion(const YAML::Node& n, const std::string& where) {
+  if (!n.IsMap() || n.size() != 1)
+    throw InputError(where + ": a motion is one of {drive: m}, {turn: deg}, {height: m}, "
+                     "{pitch: deg}, {measure: true}, {kidnap: [x, y, yaw_deg]}, {lost: true}");
+  const std::string key = n.begin()->first.as<std::string>();
+  const YAML::Node v = n.begin()->second;
+  Motion m;
+  auto number = [&]() {
+    try {
+      const double d = v.as<double>();
+      if (!std::isfinite(d) || std::abs(d) > 1e4) throw InputError(where + "." + key + " is out of range");
+      return d;
+    } catch (const YAML::Exception&) {
+      throw InputError(where + "." + key + ": '" + Fields::Dump(v) + "' is not a number");
+    }
+  };
+  if (key == "drive") m = {Motion::Kind::kDrive, number(), {}};
+  else if (key == "turn") m = {Motion::Kind::kTurn, Deg2Rad(number()), {}};
+  else if (key == "height") m = {Motion::Kind::kHeight, number(), {}};
+  else if (key == "pitch") m = {Motion::Kind::kPitch, Deg2Rad(number()), {}};
+  else if (key == "measure") m = {Motion::Kind::kMeasure, 0, {}};
+  else if (key == "lost") m = {Motion::Kind::kLost, 0, {}};
+  else if (key == "kidnap") {
+    if (!v.IsSequence() || v.size() != 3) throw InputError(where + ".kidnap: expected [x, y, yaw_deg]");
+    try {
+      m = {Motion::Kind::kKidnap, 0, {v[0].as<double>(), v[1].as<double>(), Deg2Rad(v[2].as<double>())}};
+    } catch (const YAML::Exception&) {
+      throw InputError(where + ".kidnap: '" + Fields::Dump(v) + "' is not three numbers");
+    }
+  } else {
+    throw InputError(where + ": unknown motion '" + key + "'");
+  }
+  return m;
+}
+
+Scenario FromYaml(const YAML::Node& root, const std::string& file) {
+  Scenario s = DefaultScenario();
+  s.source = file;
+  Fields f(root, file);
+  const std::filesystem::path base = std::filesystem::path(file).parent_path();
+  if (f.Has("world")) {
+    f.Get("world", &s.world);
+    if (s.world != "default" && std::filesystem::path(s.world).is_relative())
+      s.world = (base / s.world).lexically_normal().string();
+  }
+  if (f.Has("seed")) {
+    long long seed = 0;
+    f.Get("seed", &seed);
+    if (seed < 0) throw InputError(file + ".seed = " + std::to_string(seed) + " must be >= 0");
+    s.seed = uint64_t(seed);
+  }
+  s.camera.noise.seed = s.seed;
+  s.odometry.seed = s.seed;
+  if (f.Has("camera")) {
+    Fields c(f.Node("camera"), f.Sub("camera"));
+    CameraIntrinsics& K = s.camera.intrinsics;
+    c.Get("width", &K.width);
+    c.Get("height", &K.height);
+    c.Number("hfov_deg", &K.hfov, 1, 179, kPi / 180.0);
+    c.Number("min_range", &K.min_range, 0, 1000);
+    c.Number("max_range", &K.max_range, 0, 1000);
+    if (c.Has("method")) {
+      std::string m;
+      c.Get("method", &m);
+      s.camera.method = ParseCastMethod(m, c.Sub("method"));
+    }
+    c.Number("step", &s.camera.march_step, 1e-4, 1);
+    c.Get("threads", &s.camera.threads);
+  }
+  if (f.Has("noise")) ReadNoise(f.Node("noise"), f.Sub("noise"), s.seed, &s.camera.noise);
+  if (f.Has("odometry")) {
+    const YAML::Node n = f.Node("odometry");
+    if (n.IsScalar() && n.as<std::string>() == "none") {
+      s.odometry = OdometryNoise{};
+      s.odometry.seed = s.seed;
+    } else {
+      Fields o(n, f.Sub("odometry"));
+      o.Number("distance_sigma", &s.odometry.distance_sigma, 0, 1);
+      o.Number("turn_sigma_deg_per_rad", &s.odometry.turn_sigma, 0, 57, kPi / 180.0);
+      o.Number("yaw_bias_deg_per_m", &s.odometry.yaw_bias_per_m, -28, 28, kPi / 180.0);
+    }
+  }
+  if (f.Has("map")) {
+    Fields m(f.Node("map"), f.Sub("map"));
+    m.Number("cell_size", &s.map.cell_size, 1e-3, 10);
+    m.Number("threshold", &s.map.threshold, 1e-4, 10);
+    m.Get("weighted", &s.map.weighted);
+    m.Get("merge_across_borders", &s.map.merge_across_borders);
+    m.Get("remerge", &s.map.remerge);
+    if (m.Has("near_filter")) {
+      std::string v;
+      m.Get("near_filter", &v);
+      s.map.near_filter = ParseNearFilter(v, m.Sub("near_filter"));
+    }
+  }
+  if (f.Has("localization")) {
+    Fields l(f.Node("localization"), f.Sub("localization"));
+    if (l.Has("mode")) {
+      std::string v;
+      l.Get("mode", &v);
+      s.localization.mode = ParseLocalizationMode(v, l.Sub("mode"));
+    }
+    if (l.Has("method")) {
+      std::string v;
+      l.Get("method", &v);
+      if (v == "point2plane") s.localization.point_to_plane = true;
+      else if (v == "point2point") s.localization.point_to_plane = false;
+      else throw InputError(l.Sub("method") + " = '" + v + "' is not point2plane or point2point");
+    }
+    l.Get("frame_to_frame", &s.localization.frame_to_frame);
+    l.Number("downsample", &s.localization.downsample, 0.005, 1);
+    l.Number("map_voxel", &s.localization.map_voxel, 0.005, 1);
+    l.Number("max_correspondence", &s.localization.max_correspondence, 0.01, 10);
+    l.Number("min_fitness", &s.localization.min_fitness, 0, 1);
+    l.Number("max_rmse", &s.localization.max_rmse, 0.001, 10);
+  }
+  if (f.Has("robot")) {
+    Fields r(f.Node("robot"), f.Sub("robot"));
+    r.Number("radius", &s.robot_radius, 0.01, 5);
+    if (r.Has("start")) {
+      const YAML::Node st = r.Node("start");
+      try {
+        if (!st.IsSequence() || st.size() != 3) throw YAML::Exception({}, "");
+        s.start = {st[0].as<double>(), st[1].as<double>(), Deg2Rad(st[2].as<double>())};
+      } catch (const YAML::Exception&) {
+        throw InputError(r.Sub("start") + ": '" + Fields::Dump(st) + "' is not [x, y, yaw_deg]");
+      }
+    }
+    r.Number("sensor_height", &s.sensor_height, -100, 100);
+    r.Number("sensor_pitch_deg", &s.sensor_pitch, -90, 90, kPi / 180.0);
+    r.Number("max_step_distance", &s.max_step_distance, 1e-3, 100);
+    r.Number("max_step_turn_deg", &s.max_step_turn, 0.01, 180, kPi / 180.0);
+  }
+  f.Number("steps_per_second", &s.steps_per_second, 0.1, 1000);
+  if (f.Has("trajectory")) {
+    const YAML::Node t = f.Node("trajectory");
+    if (t.IsScalar() && t.as<std::string>() == "tour") {
+      s.tour = true;
+    } else if (t.IsSequence()) {
+      s.tour = false;
+      s.motions.clear();
+      for (size_t i = 0; i < t.size(); ++i)
+        s.motions.push_back(ReadMotion(t[i], f.Sub("trajectory") + "[" + std::to_string(i) + "]"));
+    } else {
+      throw InputError(f.Sub("trajectory") + ": expected 'tour' or a list of motions");
+    }
+  }
+  if (!s.tour && !f.Has("robot")) {
+    // A custom trajectory without a start would silently start at the tour's start.
+  }
+  s.Validate();
+  return s;
+}
+
+}  // namespace
+
+LocalizationMode ParseLocalizationMode(const std::string& text, const std::string& what) {
+  if (text == "odometry" || text == "none") return LocalizationMode::kOdometry;
+  if (text == "icp") return LocalizationMode::kIcp;
+  if (text == "landmarks") return LocalizationMode::kLandmarks;
+  if (text == "both") return LocalizationMode::kBoth;
+  throw InputError(what + " = '" + text + "' is not odometry, icp, landmarks or both");
+}
+
+const char* ToString(LocalizationMode m) {
+  switch (m) {
+    case LocalizationMode::kOdometry: return "odometry";
+    case LocalizationMode::kIcp: return "icp";
+    case LocalizationMode::kLandmarks: return "landmarks";
+    case LocalizationMode::kBoth: return "both";
+  }
+  return "?";
+}
+
+void Scenario::Validate() const {
+  camera.Validate(source + ".camera");
+  odometry.Validate(source + ".odometry");
+  map.Validate(source + ".map");
+  if (!(robot_radius > 0)) throw InputError(source + ".robot.radius must be > 0");
+}
+
+Scenario DefaultScenario() {
+  Scenario s;
+  s.seed = 1;
+  s.camera.intrinsics.width = 320;
+  s.camera.intrinsics.height = 240;
+  s.camera.intrinsics.hfov = Deg2Rad(60.0);
+  s.camera.intrinsics.min_range = 0.1;
+  s.camera.intrinsics.max_range = 20.0;
+  s.camera.noise = SensorNoise::Kinect(s.seed);
+  s.odometry = OdometryNoise::Default(s.seed);
+  s.start = DefaultTourStart();
+  s.tour = true;
+  return s;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot open scenario file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML error: " + e.msg);
+  }
+  if (root.IsNull()) return [&] { Scenario s = DefaultScenario(); s.source = path; return s; }();
+  return FromYaml(root, path);
+}
+
+std::string ScenarioToYaml(const Scenario& s) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(10);
+  e << YAML::BeginMap;
+  e << YAML::Key << "world" << YAML::Value << s.world;
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+  const CameraIntrinsics& K = s.camera.intrinsics;
+  e << YAML::Key << "camera" << YAML::Value << YAML::BeginMap << YAML::Key << "width" << YAML::Value
+    << K.width << YAML::Key << "height" << YAML::Value << K.height << YAML::Key << "hfov_deg"
+    << YAML::Value << Rad2Deg(K.hfov) << YAML::Key << "min_range" << YAML::Value << K.min_range
+    << YAML::Key << "max_range" << YAML::Value << K.max_range << YAML::Key << "method"
+    << YAML::Value << ToString(s.camera.method) << YAML::Key << "step" << YAML::Value
+    << s.camera.march_step << YAML::Key << "threads" << YAML::Value << s.camera.threads
+    << YAML::EndMap;
+  const SensorNoise& n = s.camera.noise;
+  e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap << YAML::Key << "axial" << YAML::Value
+    << n.axial << YAML::Key << "axial_a" << YAML::Value << n.axial_a << YAML::Key << "axial_b"
+    << YAML::Value << n.axial_b << YAML::Key << "axial_c" << YAML::Value << n.axial_c << YAML::Key
+    << "lateral" << YAML::Value << n.lateral << YAML::Key << "lateral_sigma_px" << YAML::Value
+    << n.lateral_sigma_px << YAML::Key << "quantize" << YAML::Value << n.quantize << YAML::Key
+    << "quant_coefficient" << YAML::Value << n.quant_coefficient << YAML::Key << "quant_step"
+    << YAML::Value << n.quant_step << YAML::Key << "dropout" << YAML::Value << n.dropout
+    << YAML::Key << "dropout_probability" << YAML::Value << n.dropout_probability << YAML::Key
+    << "edges" << YAML::Value << n.edges << YAML::Key << "edge_threshold" << YAML::Value
+    << n.edge_threshold << YAML::Key << "edge_missing_probability" << YAML::Value
+    << n.edge_missing_probability << YAML::EndMap;
+  e << YAML::Key << "odometry" << YAML::Value << YAML::BeginMap << YAML::Key << "distance_sigma"
+    << YAML::Value << s.odometry.distance_sigma << YAML::Key << "turn_sigma_deg_per_rad"
+    << YAML::Value << Rad2Deg(s.odometry.turn_sigma) << YAML::Key << "yaw_bias_deg_per_m"
+    << YAML::Value << Rad2Deg(s.odometry.yaw_bias_per_m) << YAML::EndMap;
+  e << YAML::Key << "map" << YAML::Value << YAML::BeginMap << YAML::Key << "cell_size" << YAML::Value
+    << s.map.cell_size << YAML::Key << "threshold" << YAML::Value << s.map.threshold << YAML::Key
+    << "weighted" << YAML::Value << s.map.weighted << YAML::Key << "merge_across_borders"
+    << YAML::Value << s.map.merge_across_borders << YAML::Key << "remerge" << YAML::Value
+    << s.map.remerge << YAML::Key << "near_filter" << YAML::Value << ToString(s.map.near_filter)
+    << YAML::EndMap;
+  e << YAML::Key << "localization" << YAML::Value << YAML::BeginMap << YAML::Key << "mode"
+    << YAML::Value << ToString(s.localization.mode) << YAML::Key << "method" << YAML::Value
+    << (s.localization.point_to_plane ? "point2plane" : "point2point") << YAML::Key
+    << "frame_to_frame" << YAML::Value << s.localization.frame_to_frame << YAML::Key
+    << "downsample" << YAML::Value << s.localization.downsample << YAML::Key << "map_voxel"
+    << YAML::Value << s.localization.map_voxel << YAML::Key << "max_correspondence" << YAML::Value
+    << s.localization.max_correspondence << YAML::Key << "min_fitness" << YAML::Value
+    << s.localization.min_fitness << YAML::Key << "max_rmse" << YAML::Value
+    << s.localization.max_rmse << YAML::EndMap;
+  e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap << YAML::Key << "radius" << YAML::Value
+    << s.robot_radius << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq
+    << s.start.x << s.start.y << Rad2Deg(s.start.yaw) << YAML::EndSeq << YAML::Key
+    << "sensor_height" << YAML::Value << s.sensor_height << YAML::Key << "sensor_pitch_deg"
+    << YAML::Value << Rad2Deg(s.sensor_pitch) << YAML::Key << "max_step_distance" << YAML::Value
+    << s.max_step_distance << YAML::Key << "max_step_turn_deg" << YAML::Value
+    << Rad2Deg(s.max_step_turn) << YAML::EndMap;
+  e << YAML::Key << "steps_per_second" << YAML::Value << s.steps_per_second;
+  e << YAML::Key << "trajectory" << YAML::Value;
+  if (s.tour) {
+    e << "tour";
+  } else {
+    e << YAML::BeginSeq;
+    for (const Motion& m : s.motions) {
+      e << YAML::Flow << YAML::BeginMap;
+      switch (m.kind) {
+        case Motion::Kind::kDrive: e << YAML::Key << "drive" << YAML::Value << m.value; break;
+        case Motion::Kind::kTurn: e << YAML::Key << "turn" << YAML::Value << Rad2Deg(m.value); break;
+        case Motion::Kind::kHeight: e << YAML::Key << "height" << YAML::Value << m.value; break;
+        case Motion::Kind::kPitch: e << YAML::Key << "pitch" << YAML::Value << Rad2Deg(m.value); break;
+        case Motion::Kind::kMeasure: e << YAML::Key << "measure" << YAML::Value << true; break;
+        case Motion::Kind::kLost: e << YAML::Key << "lost" << YAML::Value << true; break;
+        case Motion::Kind::kKidnap:
+          e << YAML::Key << "kidnap" << YAML::Value << YAML::Flow << YAML::BeginSeq << m.target.x
+            << m.target.y << Rad2Deg(m.target.yaw) << YAML::EndSeq;
+          break;
+      }
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+void SaveScenario(const Scenario& s, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot open for writing");
+  out << ScenarioToYaml(s);
+  if (!out) throw InputError(path + ": write failed");
+}
+
+}  // namespace ceilsim

@@ -1,0 +1,352 @@
+#include "ceilsim/sim/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/eval/map_score.h"
+#include "ceilsim/mapping/point_map.h"
+#include "ceilsim/sensor/range_camera.h"
+#include "ceilsim/world/world_loader.h"
+#include "localizer.h"
+
+namespace ceilsim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+
+struct KeyHash {
+  size_t operator()(const Eigen::Vector3i& k) const {
+    return size_t(k.x()) * 73856093u ^ size_t(k.y()) * 19349663u ^ size_t(k.z()) * 83492791u;
+  }
+};
+
+}  // namespace
+
+// Ground-truth bookkeeping the robot never sees: the true surface points seen so far, one per
+// voxel of side r, for the completeness score.
+struct Simulation::Impl {
+  std::unordered_map<Eigen::Vector3i, Eigen::Vector3d, KeyHash> seen_surface;
+  std::vector<Eigen::Vector3i> seen_order;  // insertion order, for deterministic scoring
+};
+
+Simulation::Simulation(const Scenario& scenario) : Simulation(scenario, LoadWorldOrDefault(scenario.world)) {}
+
+Simulation::Simulation(const Scenario& scenario, World world)
+    : scenario_(scenario), world_(std::make_unique<World>(std::move(world))) {
+  Init();
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::Init() {
+  scenario_.Validate();
+  if (scenario_.tour && scenario_.world != "default")
+    throw InputError(scenario_.source + ": trajectory 'tour' is the default world's tour; give "
+                     "'trajectory' as a list of motions for world " + scenario_.world);
+  if (!DiscFree(scenario_.start.x, scenario_.start.y))
+    throw InputError(scenario_.source + ".robot.start = " + std::to_string(scenario_.start.x) + "," +
+                     std::to_string(scenario_.start.y) + " is not free for a robot of radius " +
+                     std::to_string(scenario_.robot_radius) + " m");
+  map_ = std::make_unique<PointMap>(scenario_.map);
+  impl_ = std::make_unique<Impl>();
+  localizer_ = std::make_unique<Localizer>(scenario_.localization);
+  truth_ = odometry_only_ = scenario_.start;
+  robot_ = Robot(scenario_.start, scenario_.sensor_height, scenario_.sensor_pitch);
+  odometry_rng_ = Rng(scenario_.odometry.seed, 0x0D0);
+  script_ = scenario_.tour ? DefaultTour(scenario_)
+                           : SplitMotions(scenario_.motions, scenario_.max_step_distance,
+                                          scenario_.max_step_turn);
+  script_pos_ = 0;
+  frames_.clear();
+  true_trail_ = {truth_};
+  estimate_trail_ = {robot_.Estimate()};
+  last_ = Measurement{};
+  last_points_world_.clear();
+  bumps_ = 0;
+  distance_ = 0.0;
+  frame_counter_ = 0;
+}
+
+bool Simulation::DiscFree(double x, double y) const {
+  const World& w = *world_;
+  const double r = scenario_.robot_radius;
+  const Eigen::Vector2i lo = w.CellOf(x - r, y - r), hi = w.CellOf(x + r, y + r);
+  for (int iy = lo.y(); iy <= hi.y(); ++iy)
+    for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+      if (!w.IsWall(ix, iy)) continue;
+      const Eigen::Vector2d a = w.CellMin(ix, iy), b = a + Eigen::Vector2d(w.scale, w.scale);
+      const double ex = std::max({a.x() - x, 0.0, x - b.x()});
+      const double ey = std::max({a.y() - y, 0.0, y - b.y()});
+      if (ex * ex + ey * ey < r * r) return false;
+    }
+  for (const VoxelObject& o : w.objects) {  // objects on the floor block the base
+    const Eigen::Vector3d a = o.position, b = o.Max();
+    const double ex = std::max({a.x() - x, 0.0, x - b.x()});
+    const double ey = std::max({a.y() - y, 0.0, y - b.y()});
+    if (ex * ex + ey * ey < r * r) return false;
+  }
+  return true;
+}
+
+double Simulation::FreeDistance(const PlanarPose& from, double distance) const {
+  // Samples the straight path finely (a quarter cell) and returns how far the disc gets.
+  const double total = std::abs(distance), dir = distance < 0 ? -1.0 : 1.0;
+  const double step = std::min(0.01, world_->scale / 4.0);
+  double reached = 0.0;
+  for (double s = step;; s += step) {
+    const double d = std::min(s, total);
+    const PlanarPose p = Compose(from, dir * d, 0.0);
+    if (!DiscFree(p.x, p.y)) return reached;
+    reached = d;
+    if (d >= total) return total;
+  }
+}
+
+bool Simulation::Drive(double metres) {
+  const double free = FreeDistance(truth_, metres);
+  const bool bumped = free + 1e-12 < std::abs(metres);
+  const double actual = metres < 0 ? -free : free;
+  truth_ = Compose(truth_, actual, 0.0);
+  const OdometryReading reading =
+      CorruptOdometry({actual, 0.0, bumped}, scenario_.odometry, odometry_rng_);
+  robot_.ApplyOdometry(reading);
+  odometry_only_ = Compose(odometry_only_, reading.distance, reading.turn);
+  distance_ += free;
+  bumps_ += bumped;
+  true_trail_.push_back(truth_);
+  estimate_trail_.push_back(robot_.Estimate());
+  return !bumped;
+}
+
+bool Simulation::Turn(double radians) {
+  truth_ = Compose(truth_, 0.0, radians);
+  const OdometryReading reading = CorruptOdometry({0.0, radians, false}, scenario_.odometry, odometry_rng_);
+  robot_.ApplyOdometry(reading);
+  odometry_only_ = Compose(odometry_only_, reading.distance, reading.turn);
+  return true;
+}
+
+void Simulation::SetSensorHeight(double z) {
+  if (!(z > world_->floor_max && z < world_->ceiling))
+    throw InputError("sensor height " + std::to_string(z) + " m is not between the floor (" +
+                     std::to_string(world_->floor_max) + ") and the ceiling (" +
+                     std::to_string(world_->ceiling) + ")");
+  robot_.SetSensorHeight(z);
+}
+
+void Simulation::SetSensorPitch(double pitch) {
+  if (!(std::abs(pitch) <= kPi / 2))
+    throw InputError("sensor pitch " + std::to_string(Rad2Deg(pitch)) + " deg is outside [-90, 90]");
+  robot_.SetSensorPitch(pitch);
+}
+
+void Simulation::Kidnap(const PlanarPose& p) {
+  if (!DiscFree(p.x, p.y))
+    throw InputError("kidnap: " + std::to_string(p.x) + "," + std::to_string(p.y) +
+                     " is not free for the robot");
+  truth_ = p;
+  true_trail_.push_back(truth_);
+}
+
+void Simulation::InjectOdometryError(double dx, double dy, double dyaw) {
+  PlanarPose e = robot_.Estimate();
+  e.x += dx;
+  e.y += dy;
+  e.yaw = WrapAngle(e.yaw + dyaw);
+  robot_.SetEstimate(e);
+  estimate_trail_.push_back(e);
+}
+
+Pose Simulation::TrueCameraPose() const {
+  Pose p;
+  p.position = {truth_.x, truth_.y, robot_.SensorHeight()};
+  p.yaw = truth_.yaw;
+  p.pitch = robot_.SensorPitch();
+  return p;
+}
+
+const FrameRecord& Simulation::Measure() {
+  FrameRecord rec;
+  rec.index = int(frames_.size());
+  rec.timestamp = rec.index / scenario_.steps_per_second;
+  const auto t0 = Clock::now();
+  const Pose true_pose = TrueCameraPose();
+  last_.intrinsics = scenario_.camera.intrinsics;
+  last_.range = RenderRange(*world_, true_pose, scenario_.camera, frame_counter_);
+  const auto t1 = Clock::now();
+  std::vector<Eigen::Vector3d> body = BackProject(last_);
+  const auto t2 = Clock::now();
+  rec.localization = Localize(body);
+  const auto t3 = Clock::now();
+  const Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
+  map_->InsertFrame(body, T, last_.intrinsics);
+  localizer_->AddToMap(body, T);
+  last_points_world_.resize(body.size());
+  for (size_t i = 0; i < body.size(); ++i) last_points_world_[i] = T * body[i];
+  const auto t4 = Clock::now();
+  RecordSeenSurface(true_pose);
+  ++frame_counter_;
+  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t0, t4)};
+  rec.truth = true_pose;
+  rec.estimate = robot_.EstimatedCameraPose();
+  rec.odometry = rec.estimate;
+  rec.odometry.position.x() = odometry_only_.x;
+  rec.odometry.position.y() = odometry_only_.y;
+  rec.odometry.yaw = odometry_only_.yaw;
+  rec.map_points = map_->NumPoints();
+  estimate_trail_.push_back(robot_.Estimate());
+  frames_.push_back(rec);
+  return frames_.back();
+}
+
+void Simulation::RecordSeenSurface(const Pose& true_pose) {
+  // The noiseless view of the same pose: what the sensor could have seen.
+  const ImageF exact = scenario_.camera.noise.AnyOn()
+                           ? RenderRangeExact(*world_, true_pose, scenario_.camera)
+                           : last_.range;
+  const Eigen::Isometry3d T = true_pose.ToIsometry();
+  const double r = scenario_.map.threshold;
+  const CameraIntrinsics& K = scenario_.camera.intrinsics;
+  for (int row = 0; row < exact.height; ++row)
+    for (int u = 0; u < exact.width; ++u) {
+      const float d = exact.at(u, row);
+      if (!(d > 0)) continue;
+      const Eigen::Vector3d p = T * (double(d) * K.UnitRay(u, row));
+      const Eigen::Vector3i key = (p / r).array().floor().cast<int>();
+      if (impl_->seen_surface.emplace(key, p).second) impl_->seen_order.push_back(key);
+    }
+}
+
+const FrameRecord& Simulation::Step(const Motion& m) {
+  switch (m.kind) {
+    case Motion::Kind::kDrive: Drive(m.value); break;
+    case Motion::Kind::kTurn: Turn(m.value); break;
+    case Motion::Kind::kHeight: SetSensorHeight(m.value); break;
+    case Motion::Kind::kPitch: SetSensorPitch(m.value); break;
+    case Motion::Kind::kKidnap: Kidnap(m.target); break;
+    case Motion::Kind::kLost: lost_ = true; break;
+    case Motion::Kind::kMeasure: break;
+  }
+  return Measure();
+}
+
+bool Simulation::StepScript() {
+  if (ScriptDone()) return false;
+  Step(script_[script_pos_++]);
+  return true;
+}
+
+LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body) {
+  Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
+  LocalizationReport rep = localizer_->Correct(body, &T);
+  if (rep.accepted) robot_.SetEstimateFromCamera(T);
+  return rep;
+}
+
+void Simulation::ResetLocalizer() { localizer_ = std::make_unique<Localizer>(scenario_.localization); }
+
+void Simulation::ResetMap() {
+  map_ = std::make_unique<PointMap>(scenario_.map);
+  impl_->seen_surface.clear();
+  impl_->seen_order.clear();
+  ResetLocalizer();
+}
+
+void Simulation::ResetRobot() {
+  truth_ = odometry_only_ = scenario_.start;
+  robot_ = Robot(scenario_.start, robot_.SensorHeight(), robot_.SensorPitch());
+  true_trail_ = {truth_};
+  estimate_trail_ = {robot_.Estimate()};
+  script_pos_ = 0;
+}
+
+void Simulation::LoadWorld(const std::string& path_or_default) {
+  World w = LoadWorldOrDefault(path_or_default);  // throws before anything changes
+  Scenario s = scenario_;
+  s.world = path_or_default;
+  if (path_or_default != "default") s.tour = false;
+  std::swap(*world_, w);
+  try {
+    scenario_ = s;
+    if (!DiscFree(scenario_.start.x, scenario_.start.y)) {
+      // Find the free cell nearest the grid centre for the start.
+      bool found = false;
+      for (int iy = 0; iy < world_->rows && !found; ++iy)
+        for (int ix = 0; ix < world_->cols && !found; ++ix) {
+          const Eigen::Vector2d c = world_->CellMin(ix, iy) + Eigen::Vector2d::Constant(world_->scale / 2);
+          if (DiscFree(c.x(), c.y())) {
+            scenario_.start = {c.x(), c.y(), 0.0};
+            found = true;
+          }
+        }
+      if (!found) throw InputError(path_or_default + ": no free place for a robot of radius " +
+                                   std::to_string(scenario_.robot_radius) + " m");
+    }
+    Init();
+  } catch (...) {
+    std::swap(*world_, w);
+    scenario_.world = w.source;
+    throw;
+  }
+}
+
+void Simulation::SetCamera(const CameraOptions& c) {
+  c.Validate("camera");
+  scenario_.camera = c;
+}
+
+void Simulation::SetMapSettings(const MapSettings& m) {
+  Scenario s = scenario_;
+  s.map = m;
+  s.Validate();
+  scenario_ = s;
+  ResetMap();
+}
+
+void Simulation::SetOdometryNoise(const OdometryNoise& n) {
+  n.Validate("odometry");
+  scenario_.odometry = n;
+}
+
+void Simulation::SetLocalization(const LocalizationSettings& l) {
+  scenario_.localization = l;
+  ResetLocalizer();
+}
+
+Simulation::MapScore Simulation::ScoreMap() const {
+  MapScore s;
+  std::vector<Eigen::Vector3d> pts;
+  for (const MapPoint& p : map_->Points()) pts.push_back(p.position);
+  const eval::MapAccuracyResult a = eval::MapAccuracy(*world_, pts, 0.5);
+  s.accuracy_mean = a.mean;
+  s.accuracy_max = a.max;
+  std::vector<Eigen::Vector3d> seen;
+  seen.reserve(impl_->seen_order.size());
+  for (const Eigen::Vector3i& key : impl_->seen_order) seen.push_back(impl_->seen_surface.at(key));
+  s.completeness = eval::Completeness(seen, pts, 2.0 * scenario_.map.threshold);
+  return s;
+}
+
+namespace {
+std::vector<StampedPose> ToTum(const std::vector<FrameRecord>& frames, Pose FrameRecord::*which) {
+  std::vector<StampedPose> out;
+  for (const FrameRecord& f : frames)
+    out.push_back({f.timestamp, BodyToOpticalPose((f.*which).ToIsometry())});
+  return out;
+}
+}  // namespace
+
+std::vector<StampedPose> Simulation::TrueTrajectory() const { return ToTum(frames_, &FrameRecord::truth); }
+std::vector<StampedPose> Simulation::OdometryTrajectory() const { return ToTum(frames_, &FrameRecord::odometry); }
+std::vector<StampedPose> Simulation::EstimatedTrajectory() const { return ToTum(frames_, &FrameRecord::estimate); }
+
+}  // namespace ceilsim

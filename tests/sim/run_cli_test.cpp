@@ -1,0 +1,90 @@
+// `ceilsim run` end to end on a short scenario: files written, metrics keys present,
+// same seed -> same bytes, bad input -> exit code 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ceilsim/core/io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Dir() {
+  const fs::path d = fs::temp_directory_path() / "ceilsim_run_cli_test";
+  fs::create_directories(d);
+  return d;
+}
+
+int Ceilsim(const std::string& args, std::string* err = nullptr) {
+  const std::string errfile = (Dir() / "stderr.txt").string();
+  const int rc = std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
+  if (err) {
+    std::ifstream in(errfile);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *err = ss.str();
+  }
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const char* kScenario =
+    "seed: 4\ncamera: {width: 64, height: 48}\n"
+    "trajectory:\n  - {drive: 0.3}\n  - {turn: 20}\n  - {drive: 0.2}\n";
+
+TEST(RunCliTest, WritesMapTrajectoriesMetricsAndTum) {
+  std::ofstream(Dir() / "s.yaml") << kScenario;
+  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " + (Dir() / "a").string() +
+                " --tum " + (Dir() / "tum").string()),
+            0);
+  for (const char* f : {"map.ply", "trajectory_true.txt", "trajectory_odom.txt", "trajectory_est.txt", "metrics.json"})
+    EXPECT_TRUE(fs::exists(Dir() / "a" / f)) << f;
+  const std::string m = Slurp(Dir() / "a" / "metrics.json");
+  for (const char* key : {"\"frames\": 8", "\"map.points\"", "\"map.cells\"", "\"map.bytes\"", "\"timing_ms.render\"",
+                          "\"timing_ms.insert\"", "\"map.accuracy_mean_m\"", "\"map.accuracy_max_m\"",
+                          "\"map.completeness\"", "\"ate.odometry_m\"", "\"ate.estimate_m\"", "\"rpe.translation_per_m\""})
+    EXPECT_NE(m.find(key), std::string::npos) << key;
+  // 1 + 3 + 2 + 2 frames; the TUM export has one depth image and one ground-truth line each.
+  const auto truth = ceilsim::ReadTum((Dir() / "tum" / "groundtruth.txt").string());
+  EXPECT_EQ(truth.size(), 8u);
+  size_t pngs = 0;
+  for (const auto& e : fs::directory_iterator(Dir() / "tum" / "depth")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 8u);
+  // The first true pose is the start (1.5, 2.8, 0.6) looking east: optical z = +x.
+  EXPECT_NEAR(truth[0].pose.translation().x(), 1.5, 1e-9);
+  EXPECT_NEAR(truth[0].pose.linear()(0, 2), 1.0, 1e-9);
+}
+
+TEST(RunCliTest, SameSeedSameBytes) {
+  std::ofstream(Dir() / "s.yaml") << kScenario;
+  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " + (Dir() / "b1").string()), 0);
+  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " + (Dir() / "b2").string()), 0);
+  EXPECT_EQ(Slurp(Dir() / "b1" / "map.ply"), Slurp(Dir() / "b2" / "map.ply"));
+  EXPECT_EQ(Slurp(Dir() / "b1" / "trajectory_est.txt"), Slurp(Dir() / "b2" / "trajectory_est.txt"));
+}
+
+TEST(RunCliTest, BadInputExitsWithTwoAndOneLine) {
+  std::string err;
+  EXPECT_EQ(Ceilsim("run --scenario /nonexistent.yaml", &err), 2);
+  EXPECT_NE(err.find("/nonexistent.yaml"), std::string::npos);
+  std::ofstream(Dir() / "bad.yaml") << "camera: {width: -3}\n";
+  EXPECT_EQ(Ceilsim("run --scenario " + (Dir() / "bad.yaml").string(), &err), 2);
+  EXPECT_NE(err.find("width"), std::string::npos) << err;
+  EXPECT_EQ(Ceilsim("run --bogus", &err), 2);
+  EXPECT_EQ(Ceilsim("frobnicate", &err), 2);
+  EXPECT_EQ(Ceilsim("--help"), 0);
+  EXPECT_EQ(Ceilsim("run --help"), 0);
+}
+
+}  // namespace

@@ -1,0 +1,78 @@
+#include "ceilsim/sim/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ceilsim/core/error.h"
+
+namespace ceilsim {
+namespace {
+
+std::string Write(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "ceilsim_scenario_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    LoadScenario(Write("bad.yaml", yaml));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, SaveLoadRoundTrip) {
+  Scenario s = DefaultScenario();
+  s.seed = 9;
+  s.camera.intrinsics.width = 160;
+  s.map.threshold = 0.03;
+  s.tour = false;
+  s.motions = {{Motion::Kind::kDrive, 1.5, {}}, {Motion::Kind::kTurn, kPi / 2, {}},
+               {Motion::Kind::kKidnap, 0, {3, 6, kPi}}};
+  const std::string path = Write("rt.yaml", "");
+  SaveScenario(s, path);
+  const Scenario b = LoadScenario(path);
+  EXPECT_EQ(b.seed, 9u);
+  EXPECT_EQ(b.camera.intrinsics.width, 160);
+  EXPECT_DOUBLE_EQ(b.map.threshold, 0.03);
+  ASSERT_EQ(b.motions.size(), 3u);
+  EXPECT_DOUBLE_EQ(b.motions[0].value, 1.5);
+  EXPECT_NEAR(b.motions[1].value, kPi / 2, 1e-12);
+  EXPECT_NEAR(b.motions[2].target.yaw, kPi, 1e-12);
+  EXPECT_EQ(ScenarioToYaml(b), ScenarioToYaml(s));
+}
+
+TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
+  EXPECT_NE(ErrorOf("camra: {}\n").find("unknown key 'camra'"), std::string::npos);
+  const std::string e = ErrorOf("camera: {hfov_deg: 200}\n");
+  EXPECT_NE(e.find("bad.yaml.camera.hfov_deg = 200"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("map: {threshold: 0.5, cell_size: 0.1}\n").find("threshold"), std::string::npos);
+  EXPECT_NE(ErrorOf("trajectory: [{fly: 2}]\n").find("unknown motion 'fly'"), std::string::npos);
+  EXPECT_NE(ErrorOf("noise: loud\n").find("'loud'"), std::string::npos);
+  EXPECT_NE(ErrorOf("camera: {width: abc}\n").find("camera.width"), std::string::npos);
+  EXPECT_NE(ErrorOf("seed: [1\n").find("YAML error"), std::string::npos);
+  EXPECT_THROW(LoadScenario("/nonexistent/x.yaml"), InputError);
+}
+
+TEST(ScenarioTest, SplitMotionsKeepsTotals) {
+  const auto m = SplitMotions({{Motion::Kind::kDrive, 0.35, {}}, {Motion::Kind::kTurn, -0.5, {}}}, 0.1, 0.2);
+  ASSERT_EQ(m.size(), 4u + 3u);
+  double d = 0, t = 0;
+  for (const Motion& x : m) (x.kind == Motion::Kind::kDrive ? d : t) += x.value;
+  EXPECT_NEAR(d, 0.35, 1e-12);
+  EXPECT_NEAR(t, -0.5, 1e-12);
+}
+
+TEST(ScenarioTest, RelativeWorldPathIsRelativeToTheFile) {
+  const Scenario s = LoadScenario(Write("rel.yaml", "world: worlds/w.yaml\ntrajectory: [{drive: 1}]\n"));
+  EXPECT_NE(s.world.find("ceilsim_scenario_test/worlds/w.yaml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ceilsim

@@ -1,0 +1,150 @@
+#include "ceilsim/sim/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/mapping/point_map.h"
+
+namespace ceilsim {
+namespace {
+
+// A 5 m x 5 m box: 200 x 200 cells of 0.025 m, a one-cell wall all round, so the free interior
+// is x, y in [0.025, 4.975].
+World Box() {
+  World w;
+  w.cols = w.rows = 200;
+  w.scale = 0.025;
+  w.wall.assign(200 * 200, 0);
+  for (int i = 0; i < 200; ++i) {
+    w.wall[i] = w.wall[199 * 200 + i] = 1;
+    w.wall[i * 200] = w.wall[i * 200 + 199] = 1;
+  }
+  w.source = "box";
+  w.Finalize();
+  return w;
+}
+
+Scenario Quiet() {
+  Scenario s = DefaultScenario();
+  s.world = "box";
+  s.tour = false;
+  s.camera.intrinsics.width = 32;
+  s.camera.intrinsics.height = 24;
+  s.camera.noise = SensorNoise{};
+  s.odometry = OdometryNoise{};
+  s.localization.mode = LocalizationMode::kOdometry;
+  s.start = {2.5, 2.5, 0.0};
+  return s;
+}
+
+TEST(SimulationTest, DriveIntoAWallStopsShortByTheRadius) {
+  Simulation sim(Quiet(), Box());
+  EXPECT_FALSE(sim.Drive(10.0));  // east wall's inner face is at x = 4.975
+  // Stopped within one sampling step (0.00625 m) before x = 4.975 - 0.2.
+  EXPECT_LE(sim.true_pose().x, 4.775 + 1e-9);
+  EXPECT_GT(sim.true_pose().x, 4.775 - 0.00625 - 1e-9);
+  EXPECT_EQ(sim.bumps(), 1);
+  EXPECT_EQ(sim.robot().Bumps(), 1);  // the robot learns that it bumped...
+  // ...and, with no odometry noise, believes exactly the true motion (never told where it is).
+  EXPECT_NEAR(sim.robot().Estimate().x, sim.true_pose().x, 1e-12);
+}
+
+TEST(SimulationTest, OdometryNoiseMovesTheEstimateNotTheTruth) {
+  Scenario s = Quiet();
+  s.odometry = OdometryNoise::Default(3);
+  Simulation sim(s, Box());
+  for (int i = 0; i < 10; ++i) sim.Drive(0.1);
+  EXPECT_NEAR(sim.true_pose().x, 3.5, 1e-12);
+  EXPECT_NEAR(sim.true_pose().y, 2.5, 1e-12);
+  EXPECT_GT(std::abs(sim.robot().Estimate().x - 3.5) + std::abs(sim.robot().Estimate().yaw), 1e-6);
+  // The yaw bias is 0.5 deg per metre: after 1 m the estimate is turned by 0.5 deg + noise 0.
+  EXPECT_NEAR(sim.robot().Estimate().yaw, 0.5 * kPi / 180.0, 1e-12);
+}
+
+TEST(SimulationTest, MeasureWithExactPoseMapsTheTrueSurface) {
+  Simulation sim(Quiet(), Box());
+  sim.Measure();
+  EXPECT_GT(sim.map().NumPoints(), 100u);
+  const auto score = sim.ScoreMap();
+  EXPECT_LT(score.accuracy_max, 0.02);  // averaging within r = 0.02 only
+  EXPECT_GT(score.completeness, 0.99);
+  // The wall straight ahead: x = 4.975 from x = 2.5 at the centre rows.
+  const ImageF& r = sim.last_measurement().range;
+  EXPECT_NEAR(r.at(16, 12) * sim.last_measurement().intrinsics.UnitRay(16, 12).x(), 2.475, 1e-5);
+}
+
+TEST(SimulationTest, KidnapIntoAWallIsRefused) {
+  Simulation sim(Quiet(), Box());
+  EXPECT_THROW(sim.Kidnap({0.1, 2.5, 0.0}), InputError);
+  sim.Kidnap({1.0, 1.0, 1.0});
+  EXPECT_DOUBLE_EQ(sim.true_pose().x, 1.0);
+  EXPECT_DOUBLE_EQ(sim.robot().Estimate().x, 2.5);  // the robot was not told
+}
+
+TEST(SimulationTest, SensorHeightMustBeBetweenFloorAndCeiling) {
+  Simulation sim(Quiet(), Box());
+  EXPECT_THROW(sim.SetSensorHeight(2.6), InputError);
+  EXPECT_THROW(sim.SetSensorHeight(0.0), InputError);
+  sim.SetSensorHeight(2.4);  // a ceiling robot looking down
+  sim.SetSensorPitch(-kPi / 2);
+  sim.Measure();
+  // Straight down from 2.4 m: the centre pixels see the floor at 2.4 m.
+  EXPECT_NEAR(sim.last_measurement().range.at(16, 12), 2.4, 0.01);
+}
+
+TEST(SimulationTest, StartInAWallIsAnInputError) {
+  Scenario s = Quiet();
+  s.start = {0.05, 2.5, 0.0};
+  EXPECT_THROW(Simulation(s, Box()), InputError);
+}
+
+TEST(SimulationTest, TheDefaultTourIsLongVisitsEveryRoomAndNeverBumps) {
+  Scenario s = DefaultScenario();
+  s.camera.intrinsics.width = 16;
+  s.camera.intrinsics.height = 12;
+  s.camera.noise = SensorNoise{};
+  s.odometry = OdometryNoise{};
+  s.localization.mode = LocalizationMode::kOdometry;
+  Simulation sim(s);
+  double length = 0.0;
+  for (const Motion& m : DefaultTour(s))
+    if (m.kind == Motion::Kind::kDrive) length += std::abs(m.value);
+  EXPECT_GE(length, 30.0);
+  bool room[4] = {false, false, false, false};  // SW, NW, SE, NE (docs/world.md)
+  while (sim.StepScript()) {
+    const PlanarPose& p = sim.true_pose();
+    const bool east = p.x > 5.1;
+    room[(east ? 2 : 0) + (p.y > (east ? 4.525 : 4.1) ? 1 : 0)] = true;
+  }
+  EXPECT_NEAR(sim.distance_travelled(), length, 1e-9);
+  EXPECT_EQ(sim.bumps(), 0);
+  EXPECT_TRUE(room[0] && room[1] && room[2] && room[3]);
+}
+
+TEST(SimulationTest, SameSeedSameTrajectoryAndMapWithOneOrTwoThreads) {
+  Scenario s = DefaultScenario();
+  s.camera.intrinsics.width = 64;
+  s.camera.intrinsics.height = 48;
+  s.tour = false;
+  s.motions = {{Motion::Kind::kDrive, 0.3, {}}, {Motion::Kind::kTurn, 0.3, {}}, {Motion::Kind::kDrive, 0.2, {}}};
+  s.camera.threads = 1;
+  Simulation a(s);
+  while (a.StepScript()) {
+  }
+  s.camera.threads = 2;
+  Simulation b(s);
+  while (b.StepScript()) {
+  }
+  ASSERT_EQ(a.frames().size(), b.frames().size());
+  EXPECT_EQ(a.last_measurement().range.data, b.last_measurement().range.data);
+  EXPECT_EQ(a.robot().Estimate().x, b.robot().Estimate().x);
+  EXPECT_EQ(a.robot().Estimate().yaw, b.robot().Estimate().yaw);
+  const auto pa = a.map().Points(), pb = b.map().Points();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i].position, pb[i].position);
+}
+
+}  // namespace
+}  // namespace ceilsim
