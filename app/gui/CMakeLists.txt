@@ -37,10 +37,23 @@ if(TARGET ceilsim_sim AND TARGET ceilsim_mapping)
     ceilsim_world ceilsim_sensor)
   target_include_directories(ceilsim_gui PUBLIC ${CEILSIM_ROOT}/app)
   ceilsim_warnings(ceilsim_gui)
+  # shaders/*.vert|frag embedded so the binary runs from any folder. Same as
+  # ceilsim_embed(ceilsim_gui NAMESPACE ceilsim::gui::shaders BASE shaders HEADER gui/shaders.h ...)
+  # but VERBATIM (as engine/world does): without it the ';' of a multi-file list reaches the shell.
   file(GLOB CEILSIM_SHADERS RELATIVE ${CEILSIM_ROOT}/shaders CONFIGURE_DEPENDS
     ${CEILSIM_ROOT}/shaders/*.vert ${CEILSIM_ROOT}/shaders/*.frag)
-  ceilsim_embed(ceilsim_gui NAMESPACE ceilsim::gui::shaders BASE ${CEILSIM_ROOT}/shaders
-    HEADER gui/shaders.h FILES ${CEILSIM_SHADERS})
+  list(SORT CEILSIM_SHADERS)
+  list(TRANSFORM CEILSIM_SHADERS PREPEND ${CEILSIM_ROOT}/shaders/ OUTPUT_VARIABLE CEILSIM_SHADERS_ABS)
+  set(CEILSIM_SHADERS_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/ceilsim_gui_shaders.cpp)
+  add_custom_command(
+    OUTPUT ${CEILSIM_SHADERS_EMBEDDED}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CEILSIM_SHADERS_EMBEDDED} -DNS=ceilsim::gui::shaders
+            -DHEADER=${CMAKE_CURRENT_SOURCE_DIR}/shaders.h -DBASE=${CEILSIM_ROOT}/shaders
+            "-DFILES=${CEILSIM_SHADERS}" -P ${CEILSIM_ROOT}/cmake/EmbedFiles.cmake
+    DEPENDS ${CEILSIM_SHADERS_ABS} ${CEILSIM_ROOT}/cmake/EmbedFiles.cmake
+    COMMENT "Embedding shaders/"
+    VERBATIM)
+  target_sources(ceilsim_gui PRIVATE ${CEILSIM_SHADERS_EMBEDDED})
   target_sources(ceilsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/verb_gui.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/verb_snapshot.cpp)
   target_link_libraries(ceilsim PRIVATE ceilsim_gui)
