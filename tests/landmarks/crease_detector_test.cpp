@@ -112,9 +112,11 @@ TEST(CreaseDetector, GravityTestRejectsASteepHorizontalJunction) {
   }
 }
 
-TEST(CreaseDetector, OcclusionBorderIsNotACorner) {
+TEST(CreaseDetector, ShadowBorderIsNotACornerButTheNearEdgeIs) {
   // A panel x = 2 for y > 0.3 in front of a wall turned 30 degrees: the panel's edge is a
-  // depth discontinuity whose two sides have different normals.
+  // depth discontinuity whose two sides have different normals. The far side (the shadow
+  // border on the wall) is no corner; the near side is the panel's own edge, a convex corner
+  // whose second face is hidden (a silhouette).
   const Eigen::Vector3d n(std::cos(0.5236), std::sin(0.5236), 0.0);
   const test::RayCast scene = [n](const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
     if (d.x() > 1e-12) {
@@ -125,7 +127,17 @@ TEST(CreaseDetector, OcclusionBorderIsNotACorner) {
   };
   const Measurement m = Shoot(scene);
   ASSERT_GT(m.range.at(0, 120), 0.0f);
-  EXPECT_TRUE(DetectCreaseLandmarks(m, {}).empty());
+  const std::vector<Landmark> found = DetectCreaseLandmarks(m, {});
+  ASSERT_GE(found.size(), 5u);
+  for (const Landmark& l : found) {
+    EXPECT_LT(test::DistanceToVertical(l.point, {2.0, 0.3}), 0.01);  // half a pixel at 2 m
+    EXPECT_TRUE(l.convex);
+    EXPECT_NEAR(l.descriptor[0].x(), -1.0, 1e-6);  // the panel faces the camera, on the left
+    EXPECT_EQ(l.descriptor[1].norm(), 0.0);        // the hidden face
+  }
+  CreaseOptions no_silhouettes;
+  no_silhouettes.silhouettes = false;
+  EXPECT_TRUE(DetectCreaseLandmarks(m, no_silhouettes).empty());
 }
 
 TEST(CreaseDetector, NoisyCornerStaysPrecise) {
@@ -138,8 +150,13 @@ TEST(CreaseDetector, NoisyCornerStaysPrecise) {
 
 TEST(CreaseDetector, DetectLandmarksDispatchesAndValidates) {
   DetectorOptions o;
+  EXPECT_EQ(o.method, DetectorMethod::kCrease);
+  EXPECT_EQ(o.smoothing.method, Smoothing::kMedian);
+  o.smoothing.method = Smoothing::kNone;
   EXPECT_EQ(DetectLandmarks(Shoot(ConcaveCorner()), o).size(),
             DetectCreaseLandmarks(Shoot(ConcaveCorner()), o.crease).size());
+  EXPECT_EQ(DetectorOptions::FaithfulReport().method, DetectorMethod::kReport);
+  EXPECT_EQ(DetectorOptions::FaithfulReport().smoothing.method, Smoothing::kNone);
   o.crease.window_cols = 1;
   EXPECT_THROW(o.Validate("test"), InputError);
   o = {};

@@ -69,8 +69,7 @@ TEST(ReportDetector, KeepScaleMultipliesByTheNeighbourDistances) {
 TEST(ReportDetector, StepAndSmoothingSuppressNoise) {
   Measurement m = Flat();
   test::AddNoise(&m, 0.003, 11);
-  DetectorOptions o;
-  o.method = DetectorMethod::kReport;
+  DetectorOptions o = DetectorOptions::FaithfulReport();
   const size_t raw = DetectLandmarks(m, o).size();
   o.report.step = 4;
   const size_t stepped = DetectLandmarks(m, o).size();
@@ -89,8 +88,7 @@ TEST(ReportDetector, MedianRemovesIsolatedSpikes) {
   Measurement m = Flat();
   // 1 cm spikes against 1.1 cm pixel spacing bend both neighbour pairs by ~84 degrees.
   for (int k = 0; k < 40; ++k) m.range.at(20 + 7 * k, 30 + 4 * k) += (k % 2 ? 0.01f : -0.01f);
-  DetectorOptions o;
-  o.method = DetectorMethod::kReport;
+  DetectorOptions o = DetectorOptions::FaithfulReport();
   EXPECT_GE(DetectLandmarks(m, o).size(), 40u);  // each spike and its neighbours fire
   o.smoothing.method = Smoothing::kMedian;
   EXPECT_TRUE(DetectLandmarks(m, o).empty());

@@ -23,8 +23,7 @@ TEST(StabilityFilter, KeepsTheCornerDropsTheNoise) {
   Measurement ma = test::Render(K, a, room), mb = test::Render(K, b, room);
   const Eigen::Isometry3d b_from_a = b.ToIsometry().inverse() * a.ToIsometry();
 
-  DetectorOptions o;
-  o.method = DetectorMethod::kReport;
+  DetectorOptions o = DetectorOptions::FaithfulReport();
   const std::vector<Landmark> clean = DetectStableLandmarks(ma, mb, b_from_a, o);
   size_t at_vertex = 0;
   for (const Landmark& l : clean) at_vertex += (l.point - vertex).norm() < 0.05;

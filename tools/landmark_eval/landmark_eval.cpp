@@ -2,6 +2,8 @@
 // landmark detector configuration on every k-th frame, and scores the detections against the
 // visible true corners (engine/eval). Prints one line per configuration.
 // Usage: landmark_eval [--noise none|kinect] [--every k] [--tolerance m] [--seed n]
+//        [--verbose 1] [--width m] [--half-rows n] [--min-angle deg] [--min-length m]
+//        [--max-range m]   (crease detector settings; defaults are CreaseOptions')
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -29,22 +31,20 @@ struct Config {
 
 std::vector<Config> Configs() {
   std::vector<Config> c;
-  DetectorOptions report;
-  report.method = DetectorMethod::kReport;
+  const DetectorOptions report = DetectorOptions::FaithfulReport();
   c.push_back({"report (faithful: step 1, thr 0.5)", report});
   DetectorOptions improved = report;
   improved.smoothing.method = Smoothing::kMedian;
   improved.smoothing.size = 5;
   improved.report.step = 3;
   c.push_back({"report + median 5x5 + step 3", improved});
-  DetectorOptions crease;
-  c.push_back({"crease (bands 0.25 m)", crease});
+  DetectorOptions crease;  // the defaults: median 3x3 (max_jump 0.1 m), then kCrease
+  c.push_back({"crease (default: median 3x3, bands)", crease});
   crease.crease.band_height = 0.0;
-  c.push_back({"crease (one per cluster)", crease});
-  DetectorOptions smooth_crease;
-  smooth_crease.smoothing.method = Smoothing::kMedian;
-  smooth_crease.smoothing.max_jump = 0.1;
-  c.push_back({"crease + median 3x3", smooth_crease});
+  c.push_back({"crease, one per cluster", crease});
+  DetectorOptions raw_crease;
+  raw_crease.smoothing = SmoothingOptions{};
+  c.push_back({"crease without smoothing", raw_crease});
   return c;
 }
 
@@ -61,12 +61,18 @@ int main(int argc, char** argv) {
   double tolerance = 0.1;
   uint64_t seed = 1;
   bool verbose = false;
+  CreaseOptions crease;  // the crease detector's settings, from the command line
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--noise")) noise = argv[i + 1];
     else if (!std::strcmp(argv[i], "--every")) every = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--tolerance")) tolerance = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
     else if (!std::strcmp(argv[i], "--verbose")) verbose = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--width")) crease.window_width = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--half-rows")) crease.window_half_rows = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--min-angle")) crease.min_angle = Deg2Rad(std::atof(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--min-length")) crease.min_cluster_length = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--max-range")) crease.max_range = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "landmark_eval: unknown option %s\n", argv[i]);
       return 2;
@@ -78,7 +84,12 @@ int main(int argc, char** argv) {
     CameraOptions camera = scenario.camera;
     camera.noise = noise == "kinect" ? SensorNoise::Kinect(seed) : SensorNoise{};
     const std::vector<eval::TrueCorner> corners = eval::ExtractTrueCorners(world);
-    const std::vector<Config> configs = Configs();
+    std::vector<Config> configs = Configs();
+    for (Config& c : configs) {
+      const double band = c.options.crease.band_height;
+      c.options.crease = crease;
+      c.options.crease.band_height = band;
+    }
     std::vector<Totals> totals(configs.size());
 
     PlanarPose planar = DefaultTourStart();

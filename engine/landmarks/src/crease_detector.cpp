@@ -20,6 +20,12 @@ void CreaseOptions::Validate(const std::string& what) const {
   auto finite_nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
   if (window_cols < 2 || window_cols > 32) fail("window_cols", window_cols, "2..32 pixels");
   if (!finite_nonneg(window_width)) fail("window_width", window_width, ">= 0 m");
+  if (min_window_cols < 2 || min_window_cols > window_cols)
+    fail("min_window_cols", min_window_cols, "2..window_cols pixels");
+  if (!(max_invalid_fraction >= 0.0 && max_invalid_fraction < 1.0))
+    fail("max_invalid_fraction", max_invalid_fraction, "0..1");
+  if (!(max_incidence > 0.0 && max_incidence < 1.5708))
+    fail("max_incidence", max_incidence, "0..pi/2 rad");
   if (window_half_rows < 1 || window_half_rows > 16)
     fail("window_half_rows", window_half_rows, "1..16 pixels");
   if (!(min_angle > 0.0 && min_angle < 3.1)) fail("min_angle", min_angle, "0..3.1 rad");
@@ -127,6 +133,9 @@ Plane FitPlane(const std::array<double, MomentTable::kChannels>& s) {
   return p;
 }
 
+// Score of a silhouette candidate: the hidden face's fold is unknown; a right angle is typical.
+constexpr double kSilhouetteScore = 1.5707963267948966;
+
 struct Candidate {
   int u = 0, row = 0;
   Eigen::Vector3d point, direction;
@@ -162,13 +171,19 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
       invalid[i] = !valid[i];
       if (valid[i]) points[i] = double(r) * m.intrinsics.UnitRay(u, row);
     }
-  // jump[i]: a depth jump between pixel i and its right neighbour.
+  // jump[i]: a depth jump between valid pixel i and the next valid pixel to its right, looking
+  // past up to kBridge dropped-out pixels (isolated dropouts must not hide a jump).
+  constexpr int kBridge = 2;
   for (int row = 0; row < H; ++row)
     for (int u = 0; u + 1 < W; ++u) {
       const size_t i = size_t(row) * size_t(W) + size_t(u);
-      if (!valid[i] || !valid[i + 1]) continue;
-      const double a = range.data[i], b = range.data[i + 1];
-      jump[i] = std::abs(a - b) > o.max_jump + o.max_jump_relative * std::max(a, b);
+      if (!valid[i]) continue;
+      for (int k = 1; k <= kBridge + 1 && u + k < W; ++k) {
+        if (!valid[i + size_t(k)]) continue;
+        const double a = range.data[i], b = range.data[i + size_t(k)];
+        jump[i] = std::abs(a - b) > o.max_jump + o.max_jump_relative * std::max(a, b);
+        break;
+      }
     }
   const MomentTable moments(points, valid, W, H);
   const CountTable invalid_count(invalid, W, H), jump_count(jump, W, H);
@@ -182,48 +197,129 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
   // 1. Candidates: every pixel that passes the per-pixel tests.
   std::vector<Candidate> candidates;
   std::vector<int> at(N, -1);  // candidate index per pixel
+  const Eigen::Vector3d up = -down;
+  const double min_cos_incidence = std::cos(o.max_incidence);
+  const double max_sin_tilt = std::sin(o.max_tilt);
   for (int row = h; row + h < H; ++row) {
+    const int r0 = row - h, r1 = row + h;
+    // A side window of `width` columns starting next to the centre is usable when its pixels
+    // and the pairs linking them to the centre hold no invalid pixel and no depth jump.
+    // Up to max_invalid_fraction of a window may be dropped-out pixels.
+    auto few_invalid = [&](int u0, int u1) {
+      return invalid_count.Box(u0, u1, r0, r1) <=
+             int(o.max_invalid_fraction * double((u1 - u0 + 1) * (r1 - r0 + 1)));
+    };
+    auto clear_left = [&](int u, int width) {
+      return u - width >= 0 && few_invalid(u - width, u - 1) &&
+             jump_count.Box(u - width, u - 1, r0, r1) == 0;
+    };
+    auto clear_right = [&](int u, int width) {
+      return u + width < W && few_invalid(u + 1, u + width) &&
+             jump_count.Box(u, u + width - 1, r0, r1) == 0;
+    };
+    // Widest usable window up to w, or 0 when even min_window_cols is not usable.
+    auto widest = [&](auto clear, int u, int w) {
+      for (int k = w; k >= o.min_window_cols; --k)
+        if (clear(u, k)) return k;
+      return 0;
+    };
     for (int u = 1; u + 1 < W; ++u) {
       const size_t i = size_t(row) * size_t(W) + size_t(u);
       const double r = range.data[i];
       if (!valid[i] || r > o.max_range) continue;
-      const int w = std::min(kMaxWindow, std::max(o.window_cols, int(std::ceil(o.window_width * f / r))));
-      if (u - w < 0 || u + w >= W) continue;
-      if (invalid_count.Box(u - w, u + w, row - h, row + h) != 0) continue;
-      if (jump_count.Box(u - w, u + w - 1, row - h, row + h) != 0) continue;
-      const Plane left = FitPlane(moments.Box(u - w, u - 1, row - h, row + h));
-      const Plane right = FitPlane(moments.Box(u + 1, u + w, row - h, row + h));
+      if (!valid[i - 1] && !valid[i + 1]) continue;
+      const int w =
+          std::min(kMaxWindow, std::max(o.window_cols, int(std::ceil(o.window_width * f / r))));
       const double planar_tol = o.planar_rms + o.planar_rms_r2 * r * r;
-      if (left.rms > planar_tol || right.rms > planar_tol) continue;
-      const double angle = std::acos(std::clamp(left.normal.dot(right.normal), -1.0, 1.0));
-      if (angle < o.min_angle) continue;
-      Eigen::Vector3d dir = left.normal.cross(right.normal).normalized();
-      if (use_gravity && std::abs(dir.dot(down)) < min_cos_tilt) continue;
-      if (dir.dot(down) > 0.0) dir = -dir;
-      const Eigen::Vector3d& p = points[i];
       const double edge_tol = o.edge_pixels * r / f + planar_tol;
-      if (std::abs(left.normal.dot(p - left.centroid)) > edge_tol ||
-          std::abs(right.normal.dot(p - right.centroid)) > edge_tol)
-        continue;
-      // The point of the crease line (intersection of the two planes) nearest to p.
-      Eigen::Matrix3d A;
-      A.row(0) = left.normal.transpose();
-      A.row(1) = right.normal.transpose();
-      A.row(2) = dir.transpose();
-      const Eigen::Vector3d b(left.normal.dot(left.centroid), right.normal.dot(right.centroid),
-                              dir.dot(p));
-      const Eigen::Vector3d x = A.partialPivLu().solve(b);
-      if ((x - p).norm() > 2.0 * edge_tol) continue;
+      const double jump_tol = o.max_jump + o.max_jump_relative * r;
+      const Eigen::Vector3d& p = points[i];
+      const int wl = widest(clear_left, u, w), wr = widest(clear_right, u, w);
+
       Candidate c;
+      bool found = false;
+      if (wl > 0 && wr > 0) {
+        // A crease: both sides continuous with the centre.
+        const Plane left = FitPlane(moments.Box(u - wl, u - 1, r0, r1));
+        const Plane right = FitPlane(moments.Box(u + 1, u + wr, r0, r1));
+        const double angle = std::acos(std::clamp(left.normal.dot(right.normal), -1.0, 1.0));
+        Eigen::Vector3d dir = left.normal.cross(right.normal);
+        if (left.rms <= planar_tol && right.rms <= planar_tol && angle >= o.min_angle) {
+          dir.normalize();
+          if (dir.dot(down) > 0.0) dir = -dir;
+          const bool upright = !use_gravity || std::abs(dir.dot(down)) >= min_cos_tilt;
+          const bool on_both = std::abs(left.normal.dot(p - left.centroid)) <= edge_tol &&
+                               std::abs(right.normal.dot(p - right.centroid)) <= edge_tol;
+          if (upright && on_both) {
+            // The point of the crease line (intersection of the two planes) nearest to p.
+            Eigen::Matrix3d A;
+            A.row(0) = left.normal.transpose();
+            A.row(1) = right.normal.transpose();
+            A.row(2) = dir.transpose();
+            const Eigen::Vector3d b(left.normal.dot(left.centroid),
+                                    right.normal.dot(right.centroid), dir.dot(p));
+            const Eigen::Vector3d x = A.partialPivLu().solve(b);
+            if ((x - p).norm() <= 2.0 * edge_tol) {
+              c.point = x;
+              c.direction = dir;
+              c.left_normal = left.normal;
+              c.right_normal = right.normal;
+              c.angle = angle;
+              // Concave when each face lies on the camera's side of the other's plane.
+              c.convex = right.normal.dot(left.centroid - x) < 0.0;
+              found = true;
+            }
+          }
+        }
+      }
+      if (!found && o.silhouettes && (wl > 0) != (wr > 0)) {
+        // A silhouette: the surface on one side ends at a jump to something farther (or to no
+        // data) on the other. The near side of a jump is the object's edge; the far side is a
+        // shadow border and never a corner (Steder et al. 2011).
+        const bool face_left = wl > 0;
+        const int step = face_left ? 1 : -1;
+        // The first valid pixel beyond, skipping up to kBridge dropouts; none = no data beyond.
+        int other = u + step;
+        while (other >= 0 && other < W && std::abs(other - u) <= kBridge + 1 &&
+               !valid[size_t(row) * size_t(W) + size_t(other)])
+          other += step;
+        if (other < 0 || other >= W) continue;
+        if (std::abs(other - u) > kBridge + 1) other = u + step;  // a hole: treat as far
+        const Plane face = face_left ? FitPlane(moments.Box(u - wl, u, r0, r1))
+                                     : FitPlane(moments.Box(u, u + wr, r0, r1));
+        if (face.rms > planar_tol) continue;
+        const Eigen::Vector3d ray = m.intrinsics.UnitRay(u, row);
+        if (std::abs(face.normal.dot(ray)) < min_cos_incidence) continue;  // grazing
+        if (use_gravity && std::abs(face.normal.dot(up)) > max_sin_tilt) continue;  // not a wall
+        const size_t j = size_t(row) * size_t(W) + size_t(other);
+        const Eigen::Vector3d other_ray = m.intrinsics.UnitRay(other, row);
+        const double nd = face.normal.dot(other_ray);
+        if (valid[j]) {
+          if (!(std::abs(range.data[j] - r) > jump_tol)) continue;
+          // Farther than the face's plane along the neighbour's ray: the face really ends.
+          if (nd < 0.0 && range.data[j] - face.normal.dot(face.centroid) / nd < 0.5 * jump_tol)
+            continue;
+        }
+        // The edge lies on the face where the rays of the two pixels part: the ray through
+        // their common boundary, to within half a pixel.
+        const Eigen::Vector3d boundary = m.intrinsics.Ray(face_left ? u + 0.5 : u - 0.5, row);
+        const double bd = face.normal.dot(boundary);
+        if (!(bd < 0.0)) continue;
+        const Eigen::Vector3d x = (face.normal.dot(face.centroid) / bd) * boundary;
+        if ((x - p).norm() > 2.0 * edge_tol) continue;
+        Eigen::Vector3d dir = up - up.dot(face.normal) * face.normal;
+        if (dir.norm() < 1e-6) continue;
+        c.point = x;
+        c.direction = dir.normalized();
+        c.left_normal = face_left ? face.normal : Eigen::Vector3d::Zero();
+        c.right_normal = face_left ? Eigen::Vector3d::Zero() : face.normal;
+        c.angle = kSilhouetteScore;
+        c.convex = true;
+        found = true;
+      }
+      if (!found) continue;
       c.u = u;
       c.row = row;
-      c.point = x;
-      c.direction = dir;
-      c.left_normal = left.normal;
-      c.right_normal = right.normal;
-      c.angle = angle;
-      // Concave when each face lies on the camera's side of the other's plane.
-      c.convex = right.normal.dot(left.centroid - x) < 0.0;
       at[i] = int(candidates.size());
       candidates.push_back(c);
     }
@@ -253,10 +349,13 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
   std::iota(parent.begin(), parent.end(), 0);
   for (int k = 0; k < int(kept.size()); ++k) {
     const Candidate& a = candidates[size_t(kept[size_t(k)])];
-    for (int dr = 1; dr <= 2; ++dr) {
+    // Noise makes the crease's refined point wander sideways with the depth noise.
+    const double ra = a.point.norm();
+    const double side_tol = o.cluster_distance + o.planar_rms + o.planar_rms_r2 * ra * ra;
+    for (int dr = 1; dr <= 3; ++dr) {
       const int row = a.row + dr;
       if (row >= H) break;
-      for (int du = -2; du <= 2; ++du) {
+      for (int du = -3; du <= 3; ++du) {
         const int v = a.u + du;
         if (v < 0 || v >= W) continue;
         const int other = kept_at[size_t(row) * size_t(W) + size_t(v)];
@@ -264,7 +363,7 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
         const Candidate& b = candidates[size_t(kept[size_t(other)])];
         const Eigen::Vector3d d = b.point - a.point;
         const Eigen::Vector3d side = d - d.dot(a.direction) * a.direction;
-        if (b.convex != a.convex || side.norm() > o.cluster_distance) continue;
+        if (b.convex != a.convex || side.norm() > side_tol) continue;
         parent[size_t(FindRoot(parent, other))] = FindRoot(parent, k);
       }
     }
@@ -282,7 +381,6 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
 
   // 4. One landmark per height band (or per cluster) on each cluster's fitted line.
   std::vector<Landmark> out;
-  const Eigen::Vector3d up = -down;
   for (const auto& members : clusters) {
     const int rows = candidates[size_t(members.back())].row -
                      candidates[size_t(members.front())].row + 1;

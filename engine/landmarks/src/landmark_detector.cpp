@@ -24,6 +24,14 @@ void DetectorOptions::Validate(const std::string& what) const {
   crease.Validate(what);
 }
 
+DetectorOptions DetectorOptions::FaithfulReport() {
+  DetectorOptions o;
+  o.method = DetectorMethod::kReport;
+  o.smoothing = SmoothingOptions{};
+  o.report = ReportOptions{};
+  return o;
+}
+
 std::vector<Landmark> DetectLandmarks(const Measurement& m, const DetectorOptions& options) {
   Measurement smoothed{m.intrinsics, SmoothRange(m.range, options.smoothing)};
   switch (options.method) {

@@ -4,10 +4,12 @@
 // border rejection and non-maximum suppression (docs/landmarks.md "Crease detector").
 //
 // For pixel (u,row): PCA planes (Hoppe et al. 1992) of the windows columns [u-w, u-1] and
-// [u+1, u+w], rows [row-h, row+h]. A candidate when both windows are complete (no invalid
-// pixel), have no depth jump (Steder et al. 2011: shadow borders are not corners), are planar,
-// fold by at least min_angle, the pixel lies on both planes, and the crease line n_l x n_r is
-// within max_tilt of the gravity axis. Candidates are thinned to row maxima, chained into
+// [u+1, u+w], rows [row-h, row+h]. A crease candidate when both windows are complete (no
+// invalid pixel) and have no depth jump (Steder et al. 2011: shadow borders are not corners),
+// are planar, fold by at least min_angle, the pixel lies on both planes, and the crease line
+// n_l x n_r is within max_tilt of the gravity axis. A silhouette candidate when only one side is
+// continuous, that side is a planar, upright face seen not too obliquely, and the other side
+// lies beyond the face's plane (or has no data). Candidates are thinned to row maxima, chained into
 // clusters down the image, and each cluster gives one landmark per height band (points on the
 // cluster's fitted line at heights k * band_height along -gravity) or one per cluster.
 #include <Eigen/Core>
@@ -23,9 +25,15 @@ struct CreaseOptions {
   int window_cols = 6;        // w: columns in each side window, at least
   // ... and at least this wide on the surface: w = max(window_cols, ceil(window_width f / r)),
   // capped at 32, so that near walls the windows still span more than one 2.5 cm wall step.
-  double window_width = 0.06;  // m; 0 = off
-  int window_half_rows = 3;   // h: the windows span 2h+1 rows
-  double min_angle = 0.6;     // rad (~34 deg): smallest fold between the two face normals
+  double window_width = 0.1;   // m; 0 = off
+  // A side window shrinks (down to min_window_cols) to stop short of a depth jump or a hole,
+  // so that a corner next to an occlusion (a door jamb's narrow end face) is still seen.
+  int min_window_cols = 3;
+  // Largest share of a window that may be dropped-out pixels (sensor dropout is sparse; a
+  // window of mostly holes is a border and rejected).
+  double max_invalid_fraction = 0.1;
+  int window_half_rows = 4;   // h: the windows span 2h+1 rows
+  double min_angle = 0.785;   // rad (45 deg): smallest fold between the two face normals
   // Largest RMS distance of a window's points from its plane: planar_rms + planar_rms_r2 * r^2
   // (r = the pixel's range; the r^2 term follows depth noise, Nguyen et al. 2012).
   double planar_rms = 0.004;      // m
@@ -40,11 +48,20 @@ struct CreaseOptions {
   // this axis, which rejects wall/floor and wall/ceiling junctions. Zero vector = any direction.
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -1.0);
   double max_tilt = 0.35;     // rad (~20 deg)
+  // Silhouettes: a vertical wall face that ends at a jump to something farther (the near side
+  // of an occlusion border) is a convex corner whose second face is hidden. The face must be
+  // seen at no more than max_incidence from its normal (a curved object's silhouette is grazing).
+  bool silhouettes = true;
+  double max_incidence = 1.22;  // rad (~70 deg)
   double max_range = 8.0;     // m: pixels further away are not considered (noise grows as r^2)
   int nms_radius = 4;         // pixels: a candidate must be the best in [u - r, u + r] of its row
-  double cluster_distance = 0.05;  // m: largest sideways step between chained candidates
+  // m: largest sideways step between candidates chained within 3 rows and 3 columns, plus the
+  // planar tolerance at the candidate's range
+  double cluster_distance = 0.05;
   int min_cluster_rows = 5;   // clusters spanning fewer rows are dropped
-  double min_cluster_length = 0.1;  // m: clusters shorter along their line are dropped
+  // m: clusters shorter along their line are dropped. Wall corners run floor to ceiling; lower
+  // it (e.g. 0.1) to keep the vertical edges of small objects.
+  double min_cluster_length = 0.25;
   double band_height = 0.25;  // m; 0 = one landmark per cluster (at its middle)
   void Validate(const std::string& what) const;
 };

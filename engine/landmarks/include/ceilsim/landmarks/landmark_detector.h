@@ -18,13 +18,18 @@ enum class DetectorMethod {
 DetectorMethod ParseDetectorMethod(const std::string& text, const std::string& what);
 const char* ToString(DetectorMethod m);
 
+// The defaults are the recommended detector: kCrease after a 3x3 median that keeps depth jumps
+// (docs/landmarks.md has the measured precision and recall). FaithfulReport() is the report's
+// detector exactly as the report ran it.
 struct DetectorOptions {
   DetectorMethod method = DetectorMethod::kCrease;
-  SmoothingOptions smoothing;  // applied first, for either method
+  SmoothingOptions smoothing{Smoothing::kMedian, 3, 1.0, 0.1};  // applied first, either method
   ReportOptions report;        // kReport only
   CreaseOptions crease;        // kCrease only
   // Throws InputError naming `what` and the field.
   void Validate(const std::string& what) const;
+  // kReport, no smoothing, step 1, unit vectors, threshold 0.5.
+  static DetectorOptions FaithfulReport();
 };
 
 // Landmarks of one measurement, body frame. Pure function of (m, options).
