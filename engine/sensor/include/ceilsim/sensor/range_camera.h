@@ -37,10 +37,13 @@ double CastRay(const World& world, const Eigen::Vector3d& origin, const Eigen::V
                double max_range, CastMethod method, double march_step);
 
 // Renders the noiseless RANGE image: 0 where nothing is hit within [min_range, max_range].
+// kExact shares work exactly (docs/sensor.md "Sharing work"): a level camera traces each image
+// column once; any other pose shares wall faces between traced rows of a column. kMarch casts
+// every pixel.
 ImageF RenderRangeExact(const World& world, const Pose& pose, const CameraOptions& options);
 
-// The same image, every pixel cast on its own with CastRay (no shared columns): the
-// reference the fast path is tested against, and the path non-level poses take.
+// The same image, every pixel cast on its own (ExactCaster::Cast or MarchRay, no sharing):
+// the reference the shared paths are tested against.
 ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOptions& options);
 
 // World-frame unit ray through pixel (u, row) (fractional for lateral noise), exactly as the
