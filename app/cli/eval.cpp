@@ -18,6 +18,21 @@ struct EvalArgs {
   bool all_pairs = false, json = false;
 };
 
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
 void PrintStatsJson(const char* name, const eval::ErrorStats& s, bool comma) {
   std::printf("    \"%s\": {\"rmse\": %.9g, \"mean\": %.9g, \"median\": %.9g, \"max\": %.9g, \"min\": %.9g, "
               "\"std\": %.9g, \"count\": %zu}%s\n",
@@ -54,9 +69,9 @@ int Run(const EvalArgs& a) {
   const eval::RpeResult rpe = TryRpe(truth, est, ro, &rpe_note);
   const bool have_rpe = rpe_note.empty();
   if (a.json) {
-    std::printf("{\n  \"truth\": \"%s\", \"estimate\": \"%s\", \"align\": \"%s\", \"associated\": %zu, "
+    std::printf("{\n  \"truth\": %s, \"estimate\": %s, \"align\": \"%s\", \"associated\": %zu, "
                 "\"truth_poses\": %zu, \"estimate_poses\": %zu, \"scale\": %.9g,\n",
-                a.truth.c_str(), a.est.c_str(), eval::AlignmentName(align), ate.associated, truth.size(),
+                JsonString(a.truth).c_str(), JsonString(a.est).c_str(), eval::AlignmentName(align), ate.associated, truth.size(),
                 est.size(), ate.scale);
     std::printf("  \"ate\": {\n");
     PrintStatsJson("translation_m", ate.translation, false);
