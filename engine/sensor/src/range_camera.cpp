@@ -91,13 +91,15 @@ void RenderLevelExact(const World& world, const Pose& pose, const CameraIntrinsi
       for (size_t i = 0; i < world.objects.size(); ++i)
         objects = objects || caster.FootprintCrossed(i, o.x(), o.y(), dc.x(), dc.y());
       for (int row = 0; row < H; ++row) {
-        const Eigen::Vector3d d = rays.Dir(u, row);
+        double inv_norm;
+        const Eigen::Vector3d d = rays.Dir(u, row, &inv_norm);
         double best = caster.Planes(o, d);
         if (objects) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
         if (wall.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(wall, o, d));
         if (!caster.FlatFloor()) {
-          // t along the column's direction dc per t along the unit pixel ray d.
-          const double column_scale = std::sqrt(d.x() * d.x() + d.y() * d.y()) / horizontal;
+          // t along the column's direction dc per t along the unit pixel ray d: |d_xy| / |dc_xy|
+          // = (|(f, a)| / |(f, a, b)|) / |(f, a)| (only used to start the run search).
+          const double column_scale = inv_norm;
           best = std::min(best, caster.FloorFromRuns(runs, column_scale, o, d, std::min(best, K.max_range)));
         }
         value[row] = Clip(best, K);

@@ -53,8 +53,14 @@ class PixelRays {
  public:
   PixelRays(const Pose& pose, const CameraIntrinsics& intrinsics);
   Eigen::Vector3d Dir(double u, double row) const {
+    double inv_norm;
+    return Dir(u, row, &inv_norm);
+  }
+  // Also returns 1 / |(f, W/2 - (u + 0.5), H/2 - (row + 0.5))|.
+  Eigen::Vector3d Dir(double u, double row, double* inv_norm) const {
     const Eigen::Vector3d v(f_, half_w_ - (u + 0.5), half_h_ - (row + 0.5));
-    return R_ * (v * (1.0 / std::sqrt(v.squaredNorm())));  // one division, not three
+    *inv_norm = 1.0 / std::sqrt(v.squaredNorm());
+    return R_ * (v * *inv_norm);  // one division, not three
   }
   const Eigen::Matrix3d& R() const { return R_; }
   double focal() const { return f_; }
