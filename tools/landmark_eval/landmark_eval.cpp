@@ -50,6 +50,7 @@ std::vector<Config> Configs() {
 
 struct Totals {
   size_t tp = 0, fp = 0, matched = 0, visible = 0, detections = 0;
+  size_t fp_at_staircase = 0;  // false positives within tolerance of a "staircase" corner
   double seconds = 0.0;
 };
 
@@ -84,6 +85,14 @@ int main(int argc, char** argv) {
     CameraOptions camera = scenario.camera;
     camera.noise = noise == "kinect" ? SensorNoise::Kinect(seed) : SensorNoise{};
     const std::vector<eval::TrueCorner> corners = eval::ExtractTrueCorners(world);
+    // Corners the ground truth drops as parts of digitised curves (and 1-cell wall ends).
+    std::vector<eval::TrueCorner> staircase;
+    {
+      eval::TrueCornerOptions keep;
+      keep.keep_staircase = true;
+      for (const eval::TrueCorner& c : eval::ExtractTrueCorners(world, keep))
+        if (c.staircase) staircase.push_back(c);
+    }
     std::vector<Config> configs = Configs();
     for (Config& c : configs) {
       const double band = c.options.crease.band_height;
@@ -126,6 +135,15 @@ int main(int argc, char** argv) {
         totals[c].matched += s.matched_corners;
         totals[c].visible += s.visible;
         totals[c].detections += found.size();
+        for (const Eigen::Vector3d& p : world_points) {
+          bool true_positive = false, near_staircase = false;
+          for (const eval::VisibleCorner& v : visible)
+            true_positive = true_positive || eval::DistanceToCorner(v.corner, p) <= tolerance;
+          if (true_positive) continue;
+          for (const eval::TrueCorner& sc : staircase)
+            near_staircase = near_staircase || eval::DistanceToCorner(sc, p) <= tolerance;
+          totals[c].fp_at_staircase += near_staircase;
+        }
         if (verbose && c == 2) {
           // The visible corners this detector missed, and its false positives.
           for (const eval::VisibleCorner& v : visible) {
@@ -155,14 +173,18 @@ int main(int argc, char** argv) {
     }
     std::printf("default tour, %d frames scored (every %d), noise %s, tolerance %.3f m\n", scored,
                 every, noise.c_str(), tolerance);
-    std::printf("%-36s %9s %9s %9s %9s %8s\n", "detector", "detected", "precision", "recall",
-                "per frame", "ms/frame");
+    std::printf("%-36s %9s %9s %9s %9s %9s %8s\n", "detector", "detected", "precision", "recall",
+                "prec.-st", "per frame", "ms/frame");
     for (size_t c = 0; c < configs.size(); ++c) {
       const Totals& t = totals[c];
       const double precision = t.tp + t.fp ? double(t.tp) / double(t.tp + t.fp) : 0.0;
       const double recall = t.visible ? double(t.matched) / double(t.visible) : 0.0;
-      std::printf("%-36s %9zu %9.3f %9.3f %9.1f %8.1f\n", configs[c].name.c_str(), t.detections,
-                  precision, recall, double(t.detections) / scored, 1000.0 * t.seconds / scored);
+      // Precision when detections at staircase-marked corners count as neither TP nor FP.
+      const size_t fp_other = t.fp - t.fp_at_staircase;
+      const double precision_st = t.tp + fp_other ? double(t.tp) / double(t.tp + fp_other) : 0.0;
+      std::printf("%-36s %9zu %9.3f %9.3f %9.3f %9.1f %8.1f\n", configs[c].name.c_str(),
+                  t.detections, precision, recall, precision_st, double(t.detections) / scored,
+                  1000.0 * t.seconds / scored);
     }
     return 0;
   } catch (const InputError& e) {

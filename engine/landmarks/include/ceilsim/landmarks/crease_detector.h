@@ -60,8 +60,9 @@ struct CreaseOptions {
   double cluster_distance = 0.05;
   int min_cluster_rows = 5;   // clusters spanning fewer rows are dropped
   // m: clusters shorter along their line are dropped. Wall corners run floor to ceiling; lower
-  // it (e.g. 0.1) to keep the vertical edges of small objects.
-  double min_cluster_length = 0.25;
+  // it (e.g. 0.1) to keep the vertical edges of small objects (at some cost in precision
+  // under Kinect noise: 0.25 m gave precision 0.79 instead of 0.89 on the tour).
+  double min_cluster_length = 0.5;
   double band_height = 0.25;  // m; 0 = one landmark per cluster (at its middle)
   void Validate(const std::string& what) const;
 };
