@@ -53,7 +53,9 @@ struct CreaseOptions {
   // seen at no more than max_incidence from its normal (a curved object's silhouette is grazing).
   bool silhouettes = true;
   double max_incidence = 1.22;  // rad (~70 deg)
-  double max_range = 8.0;     // m: pixels further away are not considered (noise grows as r^2)
+  // m: pixels further away are not considered: depth noise grows as r^2 and with Kinect noise
+  // detections beyond ~6 m were mostly wrong (precision 0.76 -> 0.81 on the tour at 6 m).
+  double max_range = 6.0;
   int nms_radius = 4;         // pixels: a candidate must be the best in [u - r, u + r] of its row
   // m: largest sideways step between candidates chained within 3 rows and 3 columns, plus the
   // planar tolerance at the candidate's range
