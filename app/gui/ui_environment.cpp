@@ -62,10 +62,11 @@ std::vector<uint8_t> WorldImage(const World& w) {
 void DrawRobot(ImDrawList* dl, const PlanView& v, const PlanarPose& p, double radius, ImU32 color, bool filled) {
   const ImVec2 c = v.ToScreen(p.x, p.y);
   const float r = std::max(4.0f, float(radius * v.pixels_per_metre));
-  const ImVec2 tip = v.ToScreen(p.x + std::cos(p.yaw) * radius * 1.6, p.y + std::sin(p.yaw) * radius * 1.6);
+  // Heading: a tick from the rim outwards (the disc's centre stays the pose's colour).
+  const float dx = std::cos(float(p.yaw)), dy = -std::sin(float(p.yaw));
   if (filled) dl->AddCircleFilled(c, r, color, 24);
   else dl->AddCircle(c, r, color, 24, 2.0f);
-  dl->AddLine(c, tip, color, 2.0f);
+  dl->AddLine(ImVec2(c.x + dx * r, c.y + dy * r), ImVec2(c.x + dx * r * 1.7f, c.y + dy * r * 1.7f), color, 2.0f);
 }
 
 void DrawTrail(ImDrawList* dl, const PlanView& v, const std::vector<PlanarPose>& trail, ImU32 color) {

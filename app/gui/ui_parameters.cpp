@@ -237,7 +237,10 @@ void DrawParametersPanel(UiApp& app) {
       }
     }
     released = ImGui::IsItemDeactivatedAfterEdit();
-    app.Track(p.name);
+    // The widget's frame only (without its label), so that a script's "click NAME 0.8" lands
+    // at 80 % of the slider's travel.
+    app.widgets_next[p.name] = WidgetRect{ImGui::GetItemRectMin(),
+                                          ImVec2(ImGui::GetItemRectMin().x + ImGui::CalcItemWidth(), ImGui::GetItemRectMax().y)};
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %g .. %g %s", p.name, p.min, p.max, p.unit);
     if (changed) p.set(app.edit, next);
     // Map settings clear the map: apply them when the edit is finished, everything else now.

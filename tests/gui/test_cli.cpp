@@ -21,7 +21,7 @@ struct Result {
   std::string out;
 };
 
-Result Run(const std::string& args) {
+Result Shell(const std::string& args) {
   Result r;
   const std::string cmd = args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
@@ -53,7 +53,7 @@ std::vector<double> Triple(const std::string& json, const std::string& key) {
 TEST(SnapshotCli, WritesADeterministicPngOfTheRequestedSize) {
   const std::string a = Temp("snap_a.png"), b = Temp("snap_b.png");
   for (const std::string& out : {a, b}) {
-    const Result r = Run(kBin + " snapshot --size 640x400 --steps 1 --out " + out);
+    const Result r = Shell(kBin + " snapshot --size 640x400 --steps 1 --out " + out);
     ASSERT_EQ(r.code, 0) << r.out;
   }
   int w = 0, h = 0, n = 0;
@@ -68,8 +68,8 @@ TEST(SnapshotCli, WritesADeterministicPngOfTheRequestedSize) {
 TEST(SnapshotCli, ScriptDrivesTheRobot) {
   const std::string script = Temp("drive.txt");
   std::ofstream(script) << "# drive forward then turn left\ndrive 0.3\nturn 45\nkey W\n";
-  const Result start = Run(kBin + " snapshot --size 320x200 --print-state --panel range --out " + Temp("s0.png"));
-  const Result r = Run(kBin + " snapshot --size 320x200 --print-state --panel range --script " + script +
+  const Result start = Shell(kBin + " snapshot --size 320x200 --print-state --panel range --out " + Temp("s0.png"));
+  const Result r = Shell(kBin + " snapshot --size 320x200 --print-state --panel range --script " + script +
                        " --out " + Temp("s1.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   const auto p0 = Triple(start.out, "true"), p1 = Triple(r.out, "true");
@@ -81,23 +81,23 @@ TEST(SnapshotCli, ScriptDrivesTheRobot) {
 }
 
 TEST(SnapshotCli, BadInputExitsWithCode2) {
-  EXPECT_EQ(Run(kBin + " snapshot --size 12 --out " + Temp("x.png")).code, 2);
-  EXPECT_EQ(Run(kBin + " snapshot --panel sideways --out " + Temp("x.png")).code, 2);
-  EXPECT_EQ(Run(kBin + " snapshot --scenario /nonexistent.yaml --out " + Temp("x.png")).code, 2);
+  EXPECT_EQ(Shell(kBin + " snapshot --size 12 --out " + Temp("x.png")).code, 2);
+  EXPECT_EQ(Shell(kBin + " snapshot --panel sideways --out " + Temp("x.png")).code, 2);
+  EXPECT_EQ(Shell(kBin + " snapshot --scenario /nonexistent.yaml --out " + Temp("x.png")).code, 2);
   const std::string bad = Temp("bad_script.txt");
   std::ofstream(bad) << "wait 1\nfly 2\n";
-  const Result r = Run(kBin + " snapshot --script " + bad + " --out " + Temp("x.png"));
+  const Result r = Shell(kBin + " snapshot --script " + bad + " --out " + Temp("x.png"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("bad_script.txt:2"), std::string::npos) << r.out;
-  EXPECT_EQ(Run(kBin + " snapshot").code, 2);  // --out is required
+  EXPECT_EQ(Shell(kBin + " snapshot").code, 2);  // --out is required
 }
 
 TEST(DesktopCli, WindowOpensRendersTakesKeysAndClosesUnderXvfb) {
-  if (Run("command -v xvfb-run").code != 0) GTEST_SKIP() << "xvfb-run not installed";
+  if (Shell("command -v xvfb-run").code != 0) GTEST_SKIP() << "xvfb-run not installed";
   const std::string script = Temp("desktop.txt");
   std::ofstream(script) << "wait 3\nkey W\nkey W\nkey D\nwait 3\nquit\n";
-  const Result start = Run(kBin + " snapshot --size 64x64 --print-state --out " + Temp("d0.png"));
-  const Result r = Run("xvfb-run -a -s '-screen 0 1280x800x24' " + kBin +
+  const Result start = Shell(kBin + " snapshot --size 64x64 --print-state --out " + Temp("d0.png"));
+  const Result r = Shell("xvfb-run -a -s '-screen 0 1280x800x24' " + kBin +
                        " gui --size 900x600 --script " + script + " --frames 2000 --print-state");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto p0 = Triple(start.out, "true"), p1 = Triple(r.out, "true");
@@ -107,7 +107,7 @@ TEST(DesktopCli, WindowOpensRendersTakesKeysAndClosesUnderXvfb) {
   ASSERT_NE(at, std::string::npos);
   EXPECT_GT(std::atoi(r.out.c_str() + at + 13), 8);
   // Closing after a frame budget also exits cleanly.
-  EXPECT_EQ(Run("xvfb-run -a " + kBin + " gui --frames 5").code, 0);
+  EXPECT_EQ(Shell("xvfb-run -a " + kBin + " gui --frames 5").code, 0);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "ceilsim/core/error.h"
 #include "ceilsim/core/pose.h"
 #include "ceilsim/mapping/point_map.h"
 #include "gui/gui_context.h"
