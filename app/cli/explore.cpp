@@ -1,0 +1,131 @@
+// ceilsim explore: autonomous frontier exploration of a world; writes metrics, the coverage
+// curve as CSV and as a PNG plot.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/explore/coverage_plot.h"
+#include "ceilsim/explore/exploration_run.h"
+#include "ceilsim/explore/grid_image.h"
+#include "ceilsim/sim/simulation.h"
+#include "ceilsim/world/world_loader.h"
+#include "cli/json.h"
+#include "cli/verb.h"
+
+namespace ceilsim::cli {
+namespace {
+
+struct ExploreArgs {
+  std::string world;  // empty: the scenario's
+  std::string scenario;
+  std::string out = "explore_out";
+  long long seed = -1;
+  int max_steps = 6000;
+  std::string camera = "160x120";
+  double radius = -1;  // < 0 with no option given: the scenario's
+  bool radius_given = false;
+};
+
+int Explore(const ExploreArgs& a) {
+  Scenario s = a.scenario.empty() ? DefaultScenario() : LoadScenario(a.scenario);
+  if (a.seed >= 0) {
+    s.seed = uint64_t(a.seed);
+    s.camera.noise.seed = s.seed;
+    s.odometry.seed = s.seed;
+  }
+  if (!a.camera.empty())
+    ParseSize(a.camera, "--camera", &s.camera.intrinsics.width, &s.camera.intrinsics.height);
+  if (a.radius_given) {
+    if (!(a.radius > 0)) throw InputError("--radius " + std::to_string(a.radius) + ": the robot radius must be > 0 m");
+    s.robot_radius = a.radius;
+  }
+  if (a.max_steps < 0) throw InputError("--max-steps " + std::to_string(a.max_steps) + " must be >= 0");
+  const std::string world_name = a.world.empty() ? s.world : a.world;
+  World world = LoadWorldOrDefault(world_name);  // throws InputError naming the file
+  s.world = world_name;
+  s.tour = false;
+  s.motions.clear();
+  if (world_name == "default") s.start = DefaultTourStart();
+  else if (a.scenario.empty()) s.start = ChooseExploreStart(world, s.robot_radius);
+  Simulation sim(s, std::move(world));
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec || !std::filesystem::is_directory(a.out))
+    throw InputError("--out: cannot create directory '" + a.out + "'");
+
+  ExploreOptions o;
+  o.max_steps = a.max_steps;
+  const bool tty = isatty(STDERR_FILENO);
+  const ExploreResult r = RunExploration(
+      sim, o, 10,
+      [&](const CoverageSample& c) {
+        if (tty && c.step % 50 == 0)
+          std::fprintf(stderr, "\rstep %5d  path %6.1f m  coverage %5.1f %%  %6.1f s", c.step, c.path_length_m,
+                       100 * c.coverage, c.time_s);
+      },
+      [&](const Explorer& ex) { WriteExplorerGrid(a.out + "/grid.png", ex); });
+  if (tty) std::fprintf(stderr, "\n");
+
+  std::ofstream csv(a.out + "/coverage.csv");
+  if (!csv) throw InputError(a.out + "/coverage.csv: cannot open for writing");
+  csv << "step,path_length_m,coverage,time_s\n";
+  for (const CoverageSample& c : r.samples) {
+    char line[128];
+    std::snprintf(line, sizeof line, "%d,%.4f,%.6f,%.3f\n", c.step, c.path_length_m, c.coverage, c.time_s);
+    csv << line;
+  }
+  WriteCoveragePlot(a.out + "/coverage.png", r.samples, "coverage of the reachable free floor: " + world_name);
+  JsonObject m;
+  m.Add("world", world_name)
+      .Add("seed", (long long)s.seed)
+      .Add("camera", std::to_string(s.camera.intrinsics.width) + "x" + std::to_string(s.camera.intrinsics.height))
+      .Add("localization.mode", ToString(s.localization.mode))
+      .Add("robot_radius_m", s.robot_radius)
+      .Add("coverage", r.coverage)
+      .Add("reachable_area_m2", r.reachable_area_m2)
+      .Add("bumps", r.bumps)
+      .Add("path_length_m", r.path_length_m)
+      .Add("steps", r.steps)
+      .Add("replans", r.replans)
+      .Add("time", r.time_s)
+      .Add("time_s", r.time_s)
+      .Add("stop_reason", r.stop_reason)
+      .Add("final_position_error_m", r.final_position_error_m);
+  std::ofstream mf(a.out + "/metrics.json");
+  if (!mf) throw InputError(a.out + "/metrics.json: cannot open for writing");
+  mf << m.Dump() << "\n";
+  std::printf("ceilsim explore: %s (seed %llu, camera %dx%d, %s localization)\n", world_name.c_str(),
+              (unsigned long long)s.seed, s.camera.intrinsics.width, s.camera.intrinsics.height,
+              ToString(s.localization.mode));
+  std::printf("  coverage        %.1f %% of %.2f m^2 reachable free floor\n", 100 * r.coverage, r.reachable_area_m2);
+  std::printf("  path            %.1f m in %d steps (%d re-plans), %d bumps\n", r.path_length_m, r.steps, r.replans,
+              r.bumps);
+  std::printf("  stopped         %s after %.1f s; final position error %.3f m\n", r.stop_reason.c_str(), r.time_s,
+              r.final_position_error_m);
+  std::printf("  wrote           %s/{metrics.json, coverage.csv, coverage.png, grid.png}\n", a.out.c_str());
+  return 0;
+}
+
+const VerbRegistration kExplore{
+    {"explore",
+     [](CLI::App& sub) {
+       auto a = std::make_shared<ExploreArgs>();
+       sub.add_option("--world", a->world, "World YAML or 'default' (default: the scenario's world)");
+       sub.add_option("--scenario", a->scenario, "Scenario YAML (camera, noise, odometry, localization, radius)");
+       sub.add_option("--seed", a->seed, "Seed for sensor and odometry noise (default: the scenario's)");
+       sub.add_option("--out", a->out, "Output directory")->capture_default_str();
+       sub.add_option("--max-steps", a->max_steps, "Stop after this many motions")->capture_default_str();
+       sub.add_option("--camera", a->camera, "Camera size WxH used for exploration")->capture_default_str();
+       sub.add_option_function<double>(
+           "--radius", [a](double r) { a->radius = r, a->radius_given = true; }, "Robot radius in metres");
+       return [a] { return Explore(*a); };
+     },
+     "Explore a world autonomously (frontiers, A*): coverage, bumps, path length"}};
+
+}  // namespace
+}  // namespace ceilsim::cli

@@ -1,0 +1,46 @@
+#pragma once
+// Runs an Explorer on a Simulation to the end, scoring coverage against the ground truth
+// every few steps (CoverageScorer), and a start pose for worlds without one.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ceilsim/explore/coverage.h"
+#include "ceilsim/explore/explorer.h"
+
+namespace ceilsim {
+
+class Simulation;
+
+struct CoverageSample {
+  int step = 0;
+  double path_length_m = 0.0;  // true distance driven
+  double coverage = 0.0;       // 0 .. 1
+  double time_s = 0.0;         // wall time since the start
+};
+
+struct ExploreResult {
+  double coverage = 0.0;
+  int bumps = 0;
+  double path_length_m = 0.0;
+  int steps = 0;
+  int replans = 0;
+  double time_s = 0.0;
+  std::string stop_reason;
+  double reachable_area_m2 = 0.0;
+  double final_position_error_m = 0.0;  // |estimate - truth| at the end (scoring only)
+  std::vector<CoverageSample> samples;  // every sample_every steps and at the end
+};
+
+// Explores until the explorer stops; at_end sees the explorer last. Throws InputError on bad
+// options.
+ExploreResult RunExploration(Simulation& sim, const ExploreOptions& options, int sample_every = 10,
+                             const std::function<void(const CoverageSample&)>& progress = {},
+                             const std::function<void(const Explorer&)>& at_end = {});
+
+// A start for a world without one (setup, not a decision of the robot): the free cell with the
+// largest clearance, nearest the world's centre among equals. Throws InputError when no cell
+// fits a disc of the radius.
+PlanarPose ChooseExploreStart(const World& world, double robot_radius);
+
+}  // namespace ceilsim

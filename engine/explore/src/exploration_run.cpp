@@ -1,0 +1,69 @@
+#include "ceilsim/explore/exploration_run.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/sim/simulation.h"
+
+namespace ceilsim {
+
+ExploreResult RunExploration(Simulation& sim, const ExploreOptions& options, int sample_every,
+                             const std::function<void(const CoverageSample&)>& progress,
+                             const std::function<void(const Explorer&)>& at_end) {
+  if (sample_every < 1) throw InputError("explore: sample_every = " + std::to_string(sample_every) + " must be >= 1");
+  const auto t0 = std::chrono::steady_clock::now();
+  const CoverageScorer scorer(sim.world(), sim.true_pose(), sim.scenario().robot_radius);
+  Explorer ex(sim, options);
+  ExploreResult r;
+  r.reachable_area_m2 = scorer.reachable_area();
+  auto sample = [&] {
+    CoverageSample s;
+    s.step = ex.steps();
+    s.path_length_m = sim.distance_travelled();
+    s.coverage = scorer.Score(ex.grid());
+    s.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.samples.push_back(s);
+    if (progress) progress(s);
+  };
+  sample();
+  while (ex.Step())
+    if (ex.steps() % sample_every == 0) sample();
+  if (r.samples.back().step != ex.steps()) sample();
+  r.coverage = r.samples.back().coverage;
+  r.bumps = sim.bumps();
+  r.path_length_m = sim.distance_travelled();
+  r.steps = ex.steps();
+  r.replans = ex.replans();
+  r.stop_reason = ex.stop_reason();
+  r.time_s = r.samples.back().time_s;
+  const PlanarPose e = sim.robot().Estimate(), t = sim.true_pose();
+  r.final_position_error_m = std::hypot(e.x - t.x, e.y - t.y);
+  if (at_end) at_end(ex);
+  return r;
+}
+
+PlanarPose ChooseExploreStart(const World& w, double radius) {
+  if (!(radius > 0)) throw InputError("explore: robot radius " + std::to_string(radius) + " m must be > 0");
+  int best = -1;
+  double best_d = 0;
+  PlanarPose p;
+  const Eigen::Vector2d mid = w.origin + w.Extent() / 2;
+  for (int iy = 0; iy < w.rows; ++iy)
+    for (int ix = 0; ix < w.cols; ++ix) {
+      const int c = w.clearance[size_t(iy) * w.cols + ix];
+      const Eigen::Vector2d x = w.CellMin(ix, iy) + Eigen::Vector2d::Constant(w.scale / 2);
+      const double d = (x - mid).norm();
+      if (c > best || (c == best && d < best_d)) {
+        best = c;
+        best_d = d;
+        p = {x.x(), x.y(), 0.0};
+      }
+    }
+  // Chebyshev clearance c cells: the nearest wall square is at least (c - 1/2) cells away.
+  if (best < 0 || (best - 0.5) * w.scale < radius)
+    throw InputError(w.source + ": no free place for a robot of radius " + std::to_string(radius) + " m");
+  return p;
+}
+
+}  // namespace ceilsim

@@ -1,0 +1,195 @@
+#include "ceilsim/navigation/occupancy_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ceilsim/core/error.h"
+
+namespace ceilsim {
+
+void OccupancyGridOptions::Validate(const std::string& what) const {
+  auto need = [&](bool ok, const char* field, double v, const char* range) {
+    if (!ok || !std::isfinite(v))
+      throw InputError(what + "." + field + " = " + std::to_string(v) + " is invalid (" + range + ")");
+  };
+  need(resolution >= 0.005 && resolution <= 1.0, "resolution", resolution, "0.005 .. 1 m");
+  need(half_extent > 0 && half_extent / resolution <= 4000, "half_extent", half_extent,
+       "> 0 m and at most 4000 cells");
+  need(std::isfinite(floor_z), "floor_z", floor_z, "finite");
+  need(obstacle_min_height >= 0, "obstacle_min_height", obstacle_min_height, ">= 0 m");
+  need(obstacle_max_height > obstacle_min_height, "obstacle_max_height", obstacle_max_height,
+       "> obstacle_min_height");
+  need(min_hits >= 1, "min_hits", min_hits, ">= 1");
+}
+
+OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& centre)
+    : options_(options) {
+  options_.Validate();
+  const int half = int(std::ceil(options_.half_extent / options_.resolution));
+  cols_ = rows_ = 2 * half;
+  origin_ = centre - Eigen::Vector2d::Constant(half * options_.resolution);
+  seen_free_.assign(size_t(cols_) * rows_, 0);
+  map_hits_.assign(seen_free_.size(), 0);
+  frame_hits_.assign(seen_free_.size(), 0);
+}
+
+OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& origin, int cols,
+                             int rows)
+    : options_(options), origin_(origin), cols_(cols), rows_(rows) {
+  options_.Validate();
+  if (cols <= 0 || rows <= 0)
+    throw InputError("grid: size " + std::to_string(cols) + " x " + std::to_string(rows) + " is not positive");
+  seen_free_.assign(size_t(cols_) * rows_, 0);
+  map_hits_.assign(seen_free_.size(), 0);
+  frame_hits_.assign(seen_free_.size(), 0);
+}
+
+OccupancyGrid OccupancyGrid::FromText(const std::vector<std::string>& text, double resolution) {
+  const int rows = int(text.size());
+  const int cols = rows ? int(text[0].size()) : 0;
+  OccupancyGridOptions o;
+  o.resolution = resolution;
+  OccupancyGrid g(o, Eigen::Vector2d::Zero(), cols, rows);
+  for (int r = 0; r < rows; ++r) {
+    if (int(text[size_t(r)].size()) != cols)
+      throw InputError("grid text: row " + std::to_string(r) + " has " + std::to_string(text[size_t(r)].size()) +
+                       " cells, expected " + std::to_string(cols));
+    for (int x = 0; x < cols; ++x) {
+      const char ch = text[size_t(r)][size_t(x)];
+      const GridCell c{x, rows - 1 - r};
+      if (ch == '.') g.Set(c, CellState::kFree);
+      else if (ch == '#') g.Set(c, CellState::kOccupied);
+      else if (ch != '?')
+        throw InputError(std::string("grid text: cell '") + ch + "' is not '.', '#' or '?'");
+    }
+  }
+  return g;
+}
+
+GridCell OccupancyGrid::CellOf(double x, double y) const {
+  return {int(std::floor((x - origin_.x()) / options_.resolution)),
+          int(std::floor((y - origin_.y()) / options_.resolution))};
+}
+
+Eigen::Vector2d OccupancyGrid::Centre(GridCell c) const {
+  return origin_ + options_.resolution * Eigen::Vector2d(c.x + 0.5, c.y + 0.5);
+}
+
+CellState OccupancyGrid::State(GridCell c) const {
+  if (!InGrid(c)) return CellState::kUnknown;
+  const size_t i = Index(c);
+  if (map_hits_[i] + frame_hits_[i] >= uint32_t(options_.min_hits)) return CellState::kOccupied;
+  return seen_free_[i] ? CellState::kFree : CellState::kUnknown;
+}
+
+void OccupancyGrid::Touch(GridCell c) {
+  lo_.x = std::min(lo_.x, c.x);
+  lo_.y = std::min(lo_.y, c.y);
+  hi_.x = std::max(hi_.x, c.x);
+  hi_.y = std::max(hi_.y, c.y);
+}
+
+void OccupancyGrid::MarkFree(GridCell c) {
+  if (!InGrid(c)) return;
+  uint8_t& f = seen_free_[Index(c)];
+  if (!f) {
+    f = 1;
+    Touch(c);
+  }
+}
+
+void OccupancyGrid::Set(GridCell c, CellState s) {
+  if (!InGrid(c)) return;
+  const size_t i = Index(c);
+  seen_free_[i] = s != CellState::kUnknown;
+  map_hits_[i] = s == CellState::kOccupied ? uint32_t(options_.min_hits) : 0;
+  frame_hits_[i] = 0;
+  Touch(c);
+}
+
+void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor, const std::vector<Eigen::Vector3d>& points) {
+  const double z_lo = options_.floor_z + options_.obstacle_min_height;
+  const double z_top = options_.floor_z + options_.obstacle_max_height;
+  const GridCell s = CellOf(sensor.x(), sensor.y());
+  for (const Eigen::Vector3d& p : points) {
+    if (!p.allFinite()) continue;
+    const bool in_band = p.z() >= z_lo && p.z() <= z_top;
+    // Clip the segment sensor -> p to z <= z_top (the part of the ray the robot's body would
+    // sweep); below the band's bottom everything down to the floor counts as free.
+    double t0 = 0.0, t1 = 1.0;
+    const double dz = p.z() - sensor.z();
+    if (sensor.z() > z_top) {
+      if (dz >= 0) continue;
+      t0 = (z_top - sensor.z()) / dz;
+    }
+    if (p.z() > z_top) {
+      if (dz <= 0) continue;
+      t1 = (z_top - sensor.z()) / dz;
+    }
+    if (t1 <= t0) continue;
+    const Eigen::Vector3d a = sensor + t0 * (p - sensor), b = sensor + t1 * (p - sensor);
+    GridCell c = t0 == 0.0 ? s : CellOf(a.x(), a.y());
+    const GridCell e = CellOf(b.x(), b.y());
+    const bool keep_end = !(in_band && t1 == 1.0);
+    if (in_band) {
+      const GridCell h = CellOf(p.x(), p.y());
+      if (InGrid(h)) {
+        ++frame_hits_[Index(h)];
+        Touch(h);
+      }
+    }
+    // Bresenham's line (integer error form), Bresenham 1965.
+    const int dx = std::abs(e.x - c.x), sx = c.x < e.x ? 1 : -1;
+    const int dy = -std::abs(e.y - c.y), sy = c.y < e.y ? 1 : -1;
+    int err = dx + dy;
+    for (;;) {
+      const bool at_end = c.x == e.x && c.y == e.y;
+      if (at_end) {
+        if (keep_end) MarkFree(c);
+        break;
+      }
+      MarkFree(c);
+      const int e2 = 2 * err;
+      if (e2 >= dy) {
+        err += dy;
+        c.x += sx;
+      }
+      if (e2 <= dx) {
+        err += dx;
+        c.y += sy;
+      }
+    }
+  }
+}
+
+void OccupancyGrid::SetObstaclesFromMap(const std::vector<Eigen::Vector3d>& positions,
+                                        const std::vector<uint32_t>& counts) {
+  std::fill(map_hits_.begin(), map_hits_.end(), 0u);
+  std::fill(frame_hits_.begin(), frame_hits_.end(), 0u);
+  const double z_lo = options_.floor_z + options_.obstacle_min_height;
+  const double z_top = options_.floor_z + options_.obstacle_max_height;
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const Eigen::Vector3d& p = positions[i];
+    if (!(p.z() >= z_lo && p.z() <= z_top)) continue;
+    const GridCell c = CellOf(p.x(), p.y());
+    if (!InGrid(c)) continue;
+    map_hits_[Index(c)] += i < counts.size() ? counts[i] : 1u;
+    Touch(c);
+  }
+}
+
+void OccupancyGrid::MarkDiscFree(double x, double y, double radius) {
+  const GridCell lo = CellOf(x - radius, y - radius), hi = CellOf(x + radius, y + radius);
+  for (int cy = lo.y; cy <= hi.y; ++cy)
+    for (int cx = lo.x; cx <= hi.x; ++cx)
+      if ((Centre({cx, cy}) - Eigen::Vector2d(x, y)).norm() <= radius) MarkFree({cx, cy});
+}
+
+size_t OccupancyGrid::CountState(CellState s) const {
+  size_t n = 0;
+  for (int y = 0; y < rows_; ++y)
+    for (int x = 0; x < cols_; ++x) n += State({x, y}) == s;
+  return n;
+}
+
+}  // namespace ceilsim

@@ -1,0 +1,113 @@
+#include "ceilsim/explore/explorer.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/explore/exploration_run.h"
+#include "ceilsim/explore/grid_image.h"
+#include "ceilsim/sim/simulation.h"
+
+namespace ceilsim {
+namespace {
+
+// Two rooms, 4 m x 3 m inside: 0.025 m cells, outer walls 0.05 m, a 0.05 m wall at x = 2 m
+// with a 0.8 m door (y in [1.1, 1.9)).
+World TwoRooms() {
+  World w;
+  w.cols = 164;
+  w.rows = 124;
+  w.scale = 0.025;
+  w.wall.assign(size_t(w.cols) * w.rows, 0);
+  for (int iy = 0; iy < w.rows; ++iy)
+    for (int ix = 0; ix < w.cols; ++ix) {
+      const bool outer = ix < 2 || iy < 2 || ix >= w.cols - 2 || iy >= w.rows - 2;
+      const double y = (iy + 0.5) * w.scale;
+      const bool middle = (ix == 81 || ix == 82) && !(y >= 1.1 + 0.05 && y < 1.9 + 0.05);
+      w.wall[size_t(iy) * w.cols + ix] = outer || middle;
+    }
+  w.source = "two rooms";
+  w.Finalize();
+  return w;
+}
+
+// CEILSIM_NAV_DEBUG=DIR writes the final grid of each run there.
+std::function<void(const Explorer&)> Debug(const std::string& name) {
+  const char* dir = std::getenv("CEILSIM_NAV_DEBUG");
+  if (!dir) return {};
+  return [=](const Explorer& ex) { WriteExplorerGrid(std::string(dir) + "/" + name + ".png", ex); };
+}
+
+Scenario Small(bool noise) {
+  Scenario s = DefaultScenario();
+  s.world = "two rooms";
+  s.tour = false;
+  s.camera.intrinsics.width = 64;
+  s.camera.intrinsics.height = 48;
+  if (!noise) {
+    s.camera.noise = SensorNoise{};
+    s.odometry = OdometryNoise{};
+    s.localization.mode = LocalizationMode::kOdometry;
+  }
+  s.start = {1.0, 1.0, 0.0};
+  return s;
+}
+
+TEST(ExploreTest, TwoRoomsFullyCoveredWithoutBumps) {
+  Simulation sim(Small(false), TwoRooms());
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExploreResult r = RunExploration(sim, ExploreOptions{}, 10, {}, Debug("quiet"));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.stop_reason, "no reachable frontier");
+  EXPECT_GE(r.coverage, 0.95);
+  EXPECT_EQ(r.bumps, 0);
+  EXPECT_GT(r.path_length_m, 2.0);  // it went through the door into the east room
+  EXPECT_LT(s, 30.0);
+  // The coverage curve starts at what the first view and the spin show and never decreases
+  // by more than the odd cell re-labelled occupied.
+  ASSERT_GE(r.samples.size(), 2u);
+  EXPECT_EQ(r.samples.front().step, 0);
+  EXPECT_EQ(r.samples.back().step, r.steps);
+  for (size_t i = 1; i < r.samples.size(); ++i) EXPECT_GE(r.samples[i].coverage, r.samples[i - 1].coverage - 0.01);
+}
+
+TEST(ExploreTest, WithKinectNoiseOdometryNoiseAndIcp) {
+  Simulation sim(Small(true), TwoRooms());
+  const ExploreResult r = RunExploration(sim, ExploreOptions{}, 10, {}, Debug("noisy"));
+  EXPECT_GE(r.coverage, 0.95);
+  EXPECT_EQ(r.bumps, 0);
+  EXPECT_LT(r.final_position_error_m, 0.1);
+}
+
+TEST(ExploreTest, MaxStepsStopsAndBadOptionsAreClearErrors) {
+  Simulation sim(Small(false), TwoRooms());
+  ExploreOptions o;
+  o.max_steps = 5;
+  Explorer ex(sim, o);
+  while (ex.Step()) {}
+  EXPECT_EQ(ex.steps(), 5);
+  EXPECT_EQ(ex.stop_reason(), "max_steps");
+  ExploreOptions bad;
+  bad.step_distance = 0.5;
+  try {
+    Explorer e2(sim, bad);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("explore.step_distance = 0.5"), std::string::npos) << e.what();
+  }
+  bad = {};
+  bad.step_turn = Deg2Rad(45);
+  EXPECT_THROW(Explorer(sim, bad), InputError);
+  bad = {};
+  bad.grid.resolution = 0;
+  EXPECT_THROW(Explorer(sim, bad), InputError);
+  Scenario s = Small(false);
+  s.robot_radius = -0.2;
+  EXPECT_THROW(Simulation(s, TwoRooms()), InputError);
+  EXPECT_THROW(CoverageScorer(TwoRooms(), {1.0, 1.0, 0.0}, -0.2), InputError);
+}
+
+}  // namespace
+}  // namespace ceilsim
