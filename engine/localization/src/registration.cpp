@@ -108,6 +108,8 @@ void RegistrationOptions::Validate() const {
                      std::to_string(c.max_correspondence_distance) + " is not a length > 0");
   if (!(kernel_scale >= 0.0) || !std::isfinite(kernel_scale))
     throw InputError("kernel_scale: " + std::to_string(kernel_scale) + " is not a length >= 0");
+  if (!prior_weight.allFinite() || (prior_weight.array() < 0.0).any())
+    throw InputError("prior_weight: every weight must be finite and >= 0");
   if (threads < 1 || threads > 256)
     throw InputError("threads: " + std::to_string(threads) + " not in 1..256");
 }
@@ -128,9 +130,21 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const Ta
                                  options.threads, &hint);
     if (s.inliers < 6) break;  // too few pairs to fix 6 degrees of freedom
     // Gauss-Newton step (docs Eq. 7): (J^T W J) xi = -J^T W r, then T <- Exp(xi) T.
-    const Eigen::LDLT<Matrix6d> ldlt(s.JTJ);
+    Matrix6d H = s.JTJ;
+    Vector6d g = s.JTr;
+    if (!options.prior_weight.isZero()) {
+      // Prior residual e(xi) ~= e0 + xi for the left perturbation Exp(xi) T.
+      const Eigen::Matrix3d dR = out.pose.linear() * T_init.linear().transpose();
+      Vector6d e0;
+      e0.head<3>() = out.pose.translation() - dR * T_init.translation();
+      const Eigen::AngleAxisd aa(dR);
+      e0.tail<3>() = aa.angle() * aa.axis();
+      H.diagonal() += options.prior_weight;
+      g += options.prior_weight.cwiseProduct(e0);
+    }
+    const Eigen::LDLT<Matrix6d> ldlt(H);
     if (ldlt.info() != Eigen::Success) break;
-    const Vector6d xi = ldlt.solve(-s.JTr);
+    const Vector6d xi = ldlt.solve(-g);
     if (!xi.allFinite()) break;
     out.pose = ExpSE3(xi) * out.pose;
     out.iterations = it + 1;

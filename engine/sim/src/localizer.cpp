@@ -56,11 +56,23 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   }
   if (target_.size() < 50) return rep;  // nothing to register against yet
   rep.attempted = true;
-  const std::vector<Eigen::Vector3d> source = localization::VoxelDownsample(body_points, settings_.downsample);
+  std::vector<Eigen::Vector3d> near;
+  near.reserve(body_points.size());
+  for (const Eigen::Vector3d& b : body_points)
+    if (b.norm() <= settings_.max_range) near.push_back(b);
+  const std::vector<Eigen::Vector3d> source = localization::VoxelDownsample(near, settings_.downsample);
+  if (source.size() < 10) {
+    rep.message = "too few points within " + std::to_string(settings_.max_range) + " m to register";
+    return rep;
+  }
   localization::RegistrationOptions o;
   o.method = settings_.point_to_plane ? localization::IcpMethod::kPointToPlane
                                       : localization::IcpMethod::kPointToPoint;
   o.convergence.max_correspondence_distance = settings_.max_correspondence;
+  const double wt = std::pow(settings_.residual_sigma / settings_.prior_sigma_translation, 2);
+  const double wr = std::pow(settings_.residual_sigma / settings_.prior_sigma_rotation, 2);
+  const double fixed = settings_.planar ? 1e8 : 0.0;  // z, roll, pitch held at the mount's values
+  o.prior_weight << wt, wt, std::max(wt, fixed), std::max(wr, fixed), std::max(wr, fixed), wr;
   const localization::RegistrationResult r = localization::Register(source, target_, *pose, o);
   localization::RegistrationGuardOptions g;
   g.min_fitness = settings_.min_fitness;
@@ -78,14 +90,30 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
 void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T) {
   if (f2f_) return;
   if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth) return;
-  std::vector<Eigen::Vector3d> fresh;
   for (const Eigen::Vector3d& b : body_points) {
+    if (b.norm() > settings_.max_range) continue;
     const Eigen::Vector3d p = T * b;
-    if (target_voxels_.insert(VoxelKey(p, settings_.map_voxel)).second) fresh.push_back(p);
+    const auto [it, fresh] = voxel_slot_.emplace(VoxelKey(p, settings_.map_voxel), voxels_.size());
+    if (fresh) voxels_.emplace_back();
+    VoxelSum& v = voxels_[it->second];
+    v.sum += p;
+    ++v.count;
   }
-  if (fresh.empty()) return;
-  if (target_.empty()) target_.Build(std::move(fresh));
-  else target_.Add(fresh);
+  auto centroid = [](const VoxelSum& v) { return Eigen::Vector3d(v.sum / double(v.count)); };
+  // Rebuild from the refined centroids every few frames; in between append new voxels only.
+  if (++frames_since_rebuild_ >= settings_.rebuild_every || target_.empty()) {
+    std::vector<Eigen::Vector3d> all;
+    all.reserve(voxels_.size());
+    for (const VoxelSum& v : voxels_) all.push_back(centroid(v));
+    if (!all.empty()) target_.Build(std::move(all));
+    indexed_ = voxels_.size();
+    frames_since_rebuild_ = 0;
+  } else if (indexed_ < voxels_.size()) {
+    std::vector<Eigen::Vector3d> fresh;
+    for (size_t i = indexed_; i < voxels_.size(); ++i) fresh.push_back(centroid(voxels_[i]));
+    target_.Add(fresh);
+    indexed_ = voxels_.size();
+  }
 }
 
 }  // namespace ceilsim

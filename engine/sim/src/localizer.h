@@ -4,7 +4,7 @@
 // robot's own data: body-frame points, its predicted pose and the points it has mapped.
 #include <Eigen/Geometry>
 #include <memory>
-#include <unordered_set>
+#include <unordered_map>
 #include <vector>
 
 #include "ceilsim/localization/frame_to_frame.h"
@@ -28,7 +28,16 @@ class Localizer {
  private:
   LocalizationSettings settings_;
   localization::TargetIndex target_;
-  std::unordered_set<uint64_t> target_voxels_;
+  // The target: the centroid of every map voxel (side map_voxel) of the frames inserted so
+  // far. Averaging many observations puts the centroid on the surface despite sensor noise.
+  struct VoxelSum {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+  };
+  std::unordered_map<uint64_t, size_t> voxel_slot_;
+  std::vector<VoxelSum> voxels_;   // in creation order (deterministic)
+  size_t indexed_ = 0;             // voxels_[0, indexed_) are in target_
+  int frames_since_rebuild_ = 0;
   std::unique_ptr<localization::FrameToFrame> f2f_;
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
   bool has_previous_ = false;

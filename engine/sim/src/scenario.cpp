@@ -213,8 +213,18 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("downsample", &s.localization.downsample, 0.005, 1);
     l.Number("map_voxel", &s.localization.map_voxel, 0.005, 1);
     l.Number("max_correspondence", &s.localization.max_correspondence, 0.01, 10);
+    l.Number("max_range", &s.localization.max_range, 0.1, 1000);
+    if (l.Has("rebuild_every")) {
+      l.Get("rebuild_every", &s.localization.rebuild_every);
+      if (s.localization.rebuild_every < 1 || s.localization.rebuild_every > 100000)
+        throw InputError(l.Sub("rebuild_every") + " = " + std::to_string(s.localization.rebuild_every) + " must be >= 1");
+    }
     l.Number("min_fitness", &s.localization.min_fitness, 0, 1);
     l.Number("max_rmse", &s.localization.max_rmse, 0.001, 10);
+    l.Number("prior_sigma_translation", &s.localization.prior_sigma_translation, 1e-5, 100);
+    l.Number("prior_sigma_rotation", &s.localization.prior_sigma_rotation, 1e-6, 10);
+    l.Number("residual_sigma", &s.localization.residual_sigma, 1e-5, 1);
+    l.Get("planar", &s.localization.planar);
   }
   if (f.Has("robot")) {
     Fields r(f.Node("robot"), f.Sub("robot"));
@@ -287,8 +297,9 @@ Scenario DefaultScenario() {
   s.camera.intrinsics.width = 320;
   s.camera.intrinsics.height = 240;
   s.camera.intrinsics.hfov = Deg2Rad(60.0);
-  s.camera.intrinsics.min_range = 0.1;
-  s.camera.intrinsics.max_range = 20.0;
+  // A Kinect-class sensor's working range (the noise model is fitted from 0.4 m on).
+  s.camera.intrinsics.min_range = 0.4;
+  s.camera.intrinsics.max_range = 8.0;
   s.camera.noise = SensorNoise::Kinect(s.seed);
   s.odometry = OdometryNoise::Default(s.seed);
   s.start = DefaultTourStart();
@@ -351,9 +362,15 @@ std::string ScenarioToYaml(const Scenario& s) {
     << "frame_to_frame" << YAML::Value << s.localization.frame_to_frame << YAML::Key
     << "downsample" << YAML::Value << s.localization.downsample << YAML::Key << "map_voxel"
     << YAML::Value << s.localization.map_voxel << YAML::Key << "max_correspondence" << YAML::Value
-    << s.localization.max_correspondence << YAML::Key << "min_fitness" << YAML::Value
+    << s.localization.max_correspondence << YAML::Key << "max_range" << YAML::Value
+    << s.localization.max_range << YAML::Key << "rebuild_every" << YAML::Value
+    << s.localization.rebuild_every << YAML::Key << "min_fitness" << YAML::Value
     << s.localization.min_fitness << YAML::Key << "max_rmse" << YAML::Value
-    << s.localization.max_rmse << YAML::EndMap;
+    << s.localization.max_rmse << YAML::Key << "prior_sigma_translation" << YAML::Value
+    << s.localization.prior_sigma_translation << YAML::Key << "prior_sigma_rotation"
+    << YAML::Value << s.localization.prior_sigma_rotation << YAML::Key << "residual_sigma"
+    << YAML::Value << s.localization.residual_sigma << YAML::Key << "planar" << YAML::Value
+    << s.localization.planar << YAML::EndMap;
   e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap << YAML::Key << "radius" << YAML::Value
     << s.robot_radius << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq
     << s.start.x << s.start.y << Rad2Deg(s.start.yaw) << YAML::EndSeq << YAML::Key

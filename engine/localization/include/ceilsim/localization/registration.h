@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ceilsim/localization/se3.h"
 #include "ceilsim/localization/target_index.h"
 
 namespace ceilsim::localization {
@@ -32,6 +33,14 @@ struct RegistrationOptions {
   // tau = max_correspondence_distance (measured: converges in fewer steps from a fixed tau
   // than KISS-ICP's k = sigma / 3 = tau / 9, which AdaptiveThreshold::KernelScale() gives).
   double kernel_scale = 0.0;
+  // Motion prior: adds sum_k prior_weight[k] * e_k^2 to the objective, e = Log(T T_init^-1)
+  // approximated as (t - R R0^T t0, rotation vector of R R0^T) in the world frame, order
+  // (x, y, z, rx, ry, rz) like the Gauss-Newton step. Weights are in units of one point's
+  // squared residual (m^-2 per m^2 / rad^2). Zero (default) = no prior. It bounds the step
+  // along directions the scan does not constrain (a corridor's axis), and with large
+  // weights on z, rx, ry it turns ICP into planar (x, y, yaw) registration for a ground robot
+  // whose sensor height and tilt are known (Zhang, Kaess & Singh 2016 discuss degeneracy).
+  Vector6d prior_weight = Vector6d::Zero();
   // Threads for correspondence search and normal equations; the result is bit-identical
   // for every value (fixed chunks summed in chunk order).
   int threads = 2;

@@ -34,10 +34,20 @@ struct LocalizationSettings {
   bool point_to_plane = true;
   bool frame_to_frame = false;
   double downsample = 0.05;       // m, voxel size of the scan (source)
-  double map_voxel = 0.05;        // m, voxel size of the map points used as the ICP target
-  double max_correspondence = 0.5;  // m
+  double map_voxel = 0.03;        // m, voxel size of the map points used as the ICP target
+  double max_correspondence = 0.3;  // m
+  double max_range = 4.0;         // m: only points this near register and build the target
+                                  // (the Kinect model's axial sigma is < 2.5 cm there)
+  int rebuild_every = 10;         // frames between rebuilds of the target from its centroids
   double min_fitness = 0.3;       // below it a registration is refused
   double max_rmse = 0.05;         // m, above it a registration is refused
+  // Odometry prior in the ICP objective (docs/localization.md): how far one step's prediction
+  // may be off, against the point residuals' sigma. It keeps ICP from sliding along directions
+  // a scan does not constrain (a flat wall seen alone).
+  double prior_sigma_translation = 0.01;  // m
+  double prior_sigma_rotation = 0.005;    // rad
+  double residual_sigma = 0.01;           // m
+  bool planar = true;  // sensor height and tilt are known: register x, y, yaw only
 };
 
 struct Scenario {
