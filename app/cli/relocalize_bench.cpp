@@ -1,0 +1,190 @@
+// ceilsim relocalize-bench: maps a world fully, then kidnaps the robot N times to random free
+// poses and lets it relocalize against its own map (engine/relocalization), turning in place
+// 36 deg between frames, at most 10 frames. Prints the share relocalized, compute times and
+// wrong "found" rate (docs/relocalization.md).
+#ifdef CEILSIM_HAS_RELOCALIZATION
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/mapping/point_map.h"
+#include "ceilsim/relocalization/relocalizer.h"
+#include "ceilsim/sim/simulation.h"
+#include "cli/verb.h"
+
+namespace ceilsim::cli {
+namespace {
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t i = size_t(pos);
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+// Puts the robot's belief on the true pose (noise-free mapping of a world without a tour).
+void AlignEstimate(Simulation& sim) {
+  const PlanarPose t = sim.true_pose(), e = sim.robot().Estimate();
+  sim.InjectOdometryError(t.x - e.x, t.y - e.y, WrapAngle(t.yaw - e.yaw));
+}
+
+// Free cells reachable from the start over the world grid (4-neighbour flood fill).
+std::vector<Eigen::Vector2d> ReachableCells(const World& w, const PlanarPose& start) {
+  std::vector<uint8_t> seen(size_t(w.cols) * size_t(w.rows), 0);
+  std::deque<Eigen::Vector2i> q;
+  const Eigen::Vector2i s = w.CellOf(start.x, start.y);
+  q.push_back(s);
+  seen[size_t(s.y()) * w.cols + s.x()] = 1;
+  std::vector<Eigen::Vector2d> out;
+  while (!q.empty()) {
+    const Eigen::Vector2i c = q.front();
+    q.pop_front();
+    out.push_back(w.CellMin(c.x(), c.y()));
+    const int d[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (const auto& k : d) {
+      const int x = c.x() + k[0], y = c.y() + k[1];
+      if (w.IsWall(x, y) || seen[size_t(y) * w.cols + x]) continue;
+      seen[size_t(y) * w.cols + x] = 1;
+      q.push_back({x, y});
+    }
+  }
+  return out;
+}
+
+int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, double turn_deg) {
+  if (trials < 1) throw InputError("--trials = " + std::to_string(trials) + ": must be >= 1");
+  if (frames_max < 1) throw InputError("--frames = " + std::to_string(frames_max) + ": must be >= 1");
+  Scenario s = DefaultScenario();
+  s.seed = seed;
+  s.odometry = OdometryNoise{};  // the map is built with noise-free odometry (see the docs)
+  s.localization.mode = LocalizationMode::kOdometry;
+  if (world != "default") {
+    s.world = world;
+    s.tour = false;
+  }
+  Simulation sim(s);
+  const auto t_map = std::chrono::steady_clock::now();
+  sim.Measure();
+  if (s.tour) {
+    while (sim.StepScript()) {
+    }
+  } else {  // a sweep: every free cell of a 1 m lattice, eight views each
+    const World& w = sim.world();
+    for (double y = w.origin.y() + 0.5; y < w.origin.y() + w.Extent().y(); y += 1.0)
+      for (double x = w.origin.x() + 0.5; x < w.origin.x() + w.Extent().x(); x += 1.0) {
+        try {
+          sim.Kidnap({x, y, 0.0});
+        } catch (const InputError&) {
+          continue;
+        }
+        AlignEstimate(sim);
+        for (int k = 0; k < 8; ++k) {
+          sim.Measure();
+          sim.Turn(kPi / 4);
+        }
+      }
+  }
+  const double map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_map).count();
+  std::vector<Eigen::Vector3d> map_points;
+  for (const MapPoint& p : sim.map().Points()) map_points.push_back(p.position);
+
+  relocalization::RelocalizerOptions ro;
+  ro.robot_radius = s.robot_radius;
+  ro.seed = seed;
+  relocalization::Relocalizer reloc(map_points, sim.robot().SensorHeight(), sim.robot().SensorPitch(), ro);
+
+  // Trials: the robot moves with the default odometry noise from here on.
+  sim.SetOdometryNoise(OdometryNoise::Default(seed + 17));
+  const std::vector<Eigen::Vector2d> cells = ReachableCells(sim.world(), s.start);
+  Rng rng(seed, 0xB3C4);
+  int ok = 0, wrong = 0, found_any = 0;
+  std::vector<double> compute_ms, frames_used, errors;
+  std::printf("ceilsim relocalize-bench: %s, %d trials, seed %llu\n", sim.world().source.c_str(), trials,
+              (unsigned long long)seed);
+  std::printf("  map: %zu points (%.1f s to build), free area %.1f m^2 from the map, relocalizer built in %.0f ms\n",
+              map_points.size(), map_s, reloc.free_area(), reloc.build_ms());
+  for (int t = 0; t < trials; ++t) {
+    PlanarPose target;
+    for (;;) {
+      const Eigen::Vector2d c = cells[std::min(cells.size() - 1, size_t(rng.Uniform() * double(cells.size())))];
+      target = {c.x() + rng.Uniform() * sim.world().scale, c.y() + rng.Uniform() * sim.world().scale,
+                (2 * rng.Uniform() - 1) * kPi};
+      try {
+        sim.Kidnap(target);
+        break;
+      } catch (const InputError&) {
+      }
+    }
+    sim.ResetMap();  // the sim keeps inserting frames; the relocalizer holds its own copy
+    reloc.Reset(seed * 1000003u + uint64_t(t));
+    double ms = 0.0;
+    int used = 0;
+    relocalization::RelocalizationStep step;
+    PlanarPose before = sim.robot().Estimate();
+    for (int f = 0; f < frames_max; ++f) {
+      OdometryReading odo;
+      if (f > 0) {
+        sim.Turn(Deg2Rad(turn_deg));
+        const PlanarPose after = sim.robot().Estimate();
+        odo.turn = WrapAngle(after.yaw - before.yaw);
+        odo.distance = std::cos(before.yaw) * (after.x - before.x) + std::sin(before.yaw) * (after.y - before.y);
+        before = after;
+      }
+      sim.Measure();
+      step = reloc.Update(sim.last_measurement(), odo);
+      ms += step.compute_ms;
+      used = f + 1;
+      if (reloc.found()) break;
+    }
+    const PlanarPose truth = sim.true_pose(), est = reloc.best();
+    const double e = std::hypot(est.x - truth.x, est.y - truth.y);
+    const double ey = Rad2Deg(std::abs(WrapAngle(est.yaw - truth.yaw)));
+    const bool found = reloc.found();
+    found_any += found;
+    ok += found && e < 0.1 && ey < 3.0;
+    wrong += found && e > 0.5;
+    compute_ms.push_back(ms);
+    frames_used.push_back(used);
+    errors.push_back(e);
+    std::printf("  trial %3d  true %6.2f %6.2f %7.1f  est %6.2f %6.2f %7.1f  err %.3f m %5.2f deg  %-9s %2d frames %7.0f ms  %s\n",
+                t, truth.x, truth.y, Rad2Deg(truth.yaw), est.x, est.y, Rad2Deg(est.yaw), e, ey,
+                found ? "found" : "not found", used, ms, step.message.c_str());
+  }
+  std::printf("\n  | metric                                   | value   | target  |\n");
+  std::printf("  |------------------------------------------|---------|---------|\n");
+  std::printf("  | relocalized within %2d frames (<0.1 m, <3 deg) | %5.1f %% | >= 95 %% |\n", frames_max,
+              100.0 * ok / trials);
+  std::printf("  | found at all                             | %5.1f %% |         |\n", 100.0 * found_any / trials);
+  std::printf("  | wrong found (error > 0.5 m)              | %5.1f %% | <= 1 %%  |\n", 100.0 * wrong / trials);
+  std::printf("  | compute per trial, median                | %5.0f ms | <= 1000 |\n", Percentile(compute_ms, 0.5));
+  std::printf("  | compute per trial, p90                   | %5.0f ms |         |\n", Percentile(compute_ms, 0.9));
+  std::printf("  | frames used, median / p90                | %.0f / %.0f   |         |\n", Percentile(frames_used, 0.5),
+              Percentile(frames_used, 0.9));
+  return 0;
+}
+
+const VerbRegistration kRelocalizeBench{
+    {"relocalize-bench",
+     [](CLI::App& sub) {
+       auto world = std::make_shared<std::string>("default");
+       auto trials = std::make_shared<int>(100);
+       auto seed = std::make_shared<uint64_t>(1);
+       auto frames = std::make_shared<int>(10);
+       auto turn = std::make_shared<double>(36.0);
+       sub.add_option("--world", *world, "World YAML, or 'default' (mapped by its tour)")->capture_default_str();
+       sub.add_option("--trials", *trials, "Number of seeded random kidnaps")->capture_default_str();
+       sub.add_option("--seed", *seed, "Seed of the kidnaps and of the particle filter")->capture_default_str();
+       sub.add_option("--frames", *frames, "Frames allowed per trial")->capture_default_str();
+       sub.add_option("--turn", *turn, "Degrees turned in place between frames")->capture_default_str();
+       return [=] { return Bench(*world, *trials, *seed, *frames, *turn); };
+     },
+     "Kidnap the robot on a fully mapped world and measure global relocalization"}};
+
+}  // namespace
+}  // namespace ceilsim::cli
+#endif  // CEILSIM_HAS_RELOCALIZATION

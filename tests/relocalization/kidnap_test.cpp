@@ -1,0 +1,166 @@
+// Relocalization from a known kidnap on a small world: an L-shaped 6 m x 4 m room with a pillar
+// (not symmetric), mapped by a few noise-free measurements at known poses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ceilsim/mapping/point_map.h"
+#include "ceilsim/relocalization/relocalizer.h"
+#include "ceilsim/sim/simulation.h"
+
+namespace ceilsim::relocalization {
+namespace {
+
+// 0.05 m cells; free interior x in [0.1, 6.1], y in [0.1, 4.1] minus the north-east block
+// x >= 4.1, y >= 2.6 (the L) and a 0.4 m pillar at x in [2.0, 2.4], y in [1.0, 1.4].
+World LRoom() {
+  World w;
+  w.cols = 124;
+  w.rows = 84;
+  w.scale = 0.05;
+  w.wall.assign(size_t(w.cols) * w.rows, 0);
+  for (int iy = 0; iy < w.rows; ++iy)
+    for (int ix = 0; ix < w.cols; ++ix) {
+      const double x = (ix + 0.5) * w.scale, y = (iy + 0.5) * w.scale;
+      const bool border = x < 0.1 || y < 0.1 || x > 6.1 || y > 4.1;
+      const bool notch = x > 4.1 && y > 2.6;
+      const bool pillar = x > 2.0 && x < 2.4 && y > 1.0 && y < 1.4;
+      w.wall[size_t(iy) * w.cols + ix] = border || notch || pillar;
+    }
+  w.source = "L-room";
+  w.Finalize();
+  return w;
+}
+
+Scenario Quiet() {
+  Scenario s = DefaultScenario();
+  s.world = "L-room";
+  s.tour = false;
+  s.camera.intrinsics.width = 160;
+  s.camera.intrinsics.height = 120;
+  s.camera.noise = SensorNoise{};
+  s.odometry = OdometryNoise{};
+  s.localization.mode = LocalizationMode::kOdometry;
+  s.start = {1.0, 1.0, 0.0};
+  return s;
+}
+
+void GoTo(Simulation& sim, const PlanarPose& p) {
+  sim.Kidnap(p);
+  const PlanarPose e = sim.robot().Estimate();
+  sim.InjectOdometryError(p.x - e.x, p.y - e.y, WrapAngle(p.yaw - e.yaw));
+}
+
+std::vector<Eigen::Vector3d> MapTheRoom(Simulation& sim) {
+  for (const PlanarPose& p : {PlanarPose{1.0, 1.0, 0}, PlanarPose{1.0, 3.2, 0}, PlanarPose{3.0, 2.5, 0},
+                              PlanarPose{3.2, 0.6, 0}, PlanarPose{5.2, 1.4, 0}, PlanarPose{3.6, 3.5, 0}}) {
+    GoTo(sim, p);
+    for (int k = 0; k < 8; ++k) {
+      sim.Measure();
+      sim.Turn(kPi / 4);
+    }
+  }
+  std::vector<Eigen::Vector3d> pts;
+  for (const MapPoint& p : sim.map().Points()) pts.push_back(p.position);
+  return pts;
+}
+
+RelocalizerOptions Small(uint64_t seed) {
+  RelocalizerOptions o;
+  o.initial_particles = 40000;
+  o.particles = 5000;
+  o.seed = seed;
+  return o;
+}
+
+struct Outcome {
+  bool found = false;
+  int frames = 0;
+  PlanarPose best;
+  std::vector<Particle> hypotheses;
+};
+
+// Kidnaps to `where` and relocalizes, turning 36 deg between frames, at most 10 frames.
+Outcome Relocalize(Simulation& sim, Relocalizer& reloc, const PlanarPose& where) {
+  sim.Kidnap(where);
+  Outcome out;
+  for (int f = 0; f < 10 && !reloc.found(); ++f) {
+    OdometryReading odo;
+    if (f > 0) {
+      sim.Turn(Deg2Rad(36.0));
+      odo.turn = Deg2Rad(36.0);
+    }
+    sim.Measure();
+    reloc.Update(sim.last_measurement(), odo);
+    out.frames = f + 1;
+  }
+  out.found = reloc.found();
+  out.best = reloc.best();
+  out.hypotheses = reloc.hypotheses();
+  return out;
+}
+
+class KidnapTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sim_ = new Simulation(Quiet(), LRoom());
+    map_ = new std::vector<Eigen::Vector3d>(MapTheRoom(*sim_));
+  }
+  static void TearDownTestSuite() {
+    delete sim_;
+    delete map_;
+  }
+  static Simulation* sim_;
+  static std::vector<Eigen::Vector3d>* map_;
+};
+Simulation* KidnapTest::sim_ = nullptr;
+std::vector<Eigen::Vector3d>* KidnapTest::map_ = nullptr;
+
+TEST_F(KidnapTest, FreeSpaceComesFromTheMap) {
+  Relocalizer reloc(*map_, 0.6, 0.0, Small(1));
+  // True free area with 0.2 m clearance: (6 - 0.4)(4 - 0.4) - notch - pillar, roughly
+  // 20.2 - 2 x 1.3... about 16-17 m^2; the map's floor evidence and 0.1 m cells give less.
+  EXPECT_GT(reloc.free_area(), 10.0);
+  EXPECT_LT(reloc.free_area(), 18.0);
+  for (const Particle& p : reloc.hypotheses()) {  // no particle inside the pillar or the notch
+    EXPECT_FALSE(p.x > 2.05 && p.x < 2.35 && p.y > 1.05 && p.y < 1.35);
+    ASSERT_FALSE(p.x > 4.2 && p.y > 2.7) << p.x << " " << p.y;
+  }
+}
+
+TEST_F(KidnapTest, RelocalizesAfterAKnownKidnap) {
+  for (const PlanarPose& where : {PlanarPose{4.7, 1.0, Deg2Rad(100.0)}, PlanarPose{0.8, 3.5, Deg2Rad(-30.0)},
+                                  PlanarPose{3.4, 3.6, Deg2Rad(170.0)}}) {
+    Relocalizer reloc(*map_, 0.6, 0.0, Small(7));
+    const Outcome o = Relocalize(*sim_, reloc, where);
+    ASSERT_TRUE(o.found) << where.x << "," << where.y;
+    const PlanarPose truth = sim_->true_pose();
+    EXPECT_LT(std::hypot(o.best.x - truth.x, o.best.y - truth.y), 0.1) << where.x << "," << where.y;
+    EXPECT_LT(std::abs(WrapAngle(o.best.yaw - truth.yaw)), Deg2Rad(3.0)) << where.x << "," << where.y;
+  }
+}
+
+TEST_F(KidnapTest, SameSeedSameResultWhateverTheThreads) {
+  RelocalizerOptions a = Small(3), b = Small(3);
+  b.threads = 1;
+  Relocalizer ra(*map_, 0.6, 0.0, a), rb(*map_, 0.6, 0.0, b);
+  const PlanarPose where{1.4, 2.2, Deg2Rad(45.0)};
+  const Outcome oa = Relocalize(*sim_, ra, where);
+  const Outcome ob = Relocalize(*sim_, rb, where);
+  EXPECT_EQ(oa.found, ob.found);
+  EXPECT_EQ(oa.frames, ob.frames);
+  EXPECT_EQ(oa.best.x, ob.best.x);
+  EXPECT_EQ(oa.best.y, ob.best.y);
+  EXPECT_EQ(oa.best.yaw, ob.best.yaw);
+  ASSERT_EQ(oa.hypotheses.size(), ob.hypotheses.size());
+  for (size_t i = 0; i < oa.hypotheses.size(); ++i) {
+    ASSERT_EQ(oa.hypotheses[i].x, ob.hypotheses[i].x) << i;
+    ASSERT_EQ(oa.hypotheses[i].yaw, ob.hypotheses[i].yaw) << i;
+  }
+  // A different seed spreads other particles.
+  Relocalizer rc(*map_, 0.6, 0.0, Small(4));
+  EXPECT_NE(rc.hypotheses()[0].x, Relocalizer(*map_, 0.6, 0.0, Small(3)).hypotheses()[0].x);
+}
+
+}  // namespace
+}  // namespace ceilsim::relocalization
