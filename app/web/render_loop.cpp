@@ -129,8 +129,71 @@ bool InputHeld() {
 }
 }  // namespace
 
+// Encodes on its own thread so that the next frame renders while this one is compressed (two
+// cores: llvmpipe on one, TurboJPEG on the other). Holds at most one frame: a newer one
+// replaces a frame not yet started (latest frame wins).
+class RenderLoop::Encoder {
+ public:
+  Encoder(int quality, FrameHub& hub, RenderStats& stats, std::mutex& stats_mutex)
+      : jpeg_(quality), hub_(hub), stats_(stats), stats_mutex_(stats_mutex), thread_([this] { Main(); }) {}
+  ~Encoder() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  // Takes the frame's pixels (swaps them out of `frame`).
+  void Submit(gui::RgbaImage* frame) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::swap(pending_, *frame);
+      has_pending_ = true;
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  void Main() {
+    gui::RgbaImage work;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [&] { return stop_ || has_pending_; });
+        if (stop_) return;
+        std::swap(work, pending_);
+        has_pending_ = false;
+      }
+      const auto t0 = Clock::now();
+      std::string jpeg;
+      try {
+        jpeg = jpeg_.Encode(work);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "ceilsim serve: %s\n", e.what());
+        continue;
+      }
+      const double ms = MsSince(t0);
+      hub_.Publish(work.width, work.height, std::move(jpeg));
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++stats_.frames_published;
+      stats_.last_encode_ms = ms;
+    }
+  }
+
+  JpegEncoder jpeg_;
+  FrameHub& hub_;
+  RenderStats& stats_;
+  std::mutex& stats_mutex_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  gui::RgbaImage pending_;
+  bool has_pending_ = false, stop_ = false;
+  std::thread thread_;
+};
+
 void RenderLoop::Loop(WebPlatform& platform, gui::GuiContext& gui, WebSession& session) {
-  JpegEncoder encoder(options_.jpeg_quality);
+  Encoder encoder(options_.jpeg_quality, hub_, stats_, mutex_);
   gui::RgbaImage frame, published;
   int settle = options_.settle_frames;  // the first frames: render the initial picture
   const auto min_interval = std::chrono::duration<double>(1.0 / options_.max_fps);
@@ -143,7 +206,7 @@ void RenderLoop::Loop(WebPlatform& platform, gui::GuiContext& gui, WebSession& s
       const bool want_frame = settle > 0 || !gui.feeder().Idle() || session.Busy() || InputHeld();
       auto wake = [&] { return stop_ || !input_.empty() || !tasks_.empty(); };
       if (want_frame) {
-        // Pace to max_fps, but wake early for input so the next frame sees it.
+        // Pace to max_fps; input that arrives meanwhile goes into the next frame.
         cv_.wait_until(lock, last_frame + std::chrono::duration_cast<Clock::duration>(min_interval),
                        [&] { return stop_; });
       } else {
@@ -178,19 +241,13 @@ void RenderLoop::Loop(WebPlatform& platform, gui::GuiContext& gui, WebSession& s
 
     const bool changed = frame.width != published.width || frame.height != published.height ||
                          std::memcmp(frame.pixels.data(), published.pixels.data(), frame.pixels.size()) != 0;
-    double encode_ms = 0.0;
     if (changed) {
-      const auto t1 = Clock::now();
-      std::string jpeg = encoder.Encode(frame);
-      encode_ms = MsSince(t1);
-      hub_.Publish(frame.width, frame.height, std::move(jpeg));
-      std::swap(published, frame);
+      published = frame;  // kept for the next comparison; `frame` goes to the encoder
+      encoder.Submit(&frame);
     }
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.frames_rendered;
-    if (changed) ++stats_.frames_published;
     stats_.last_render_ms = render_ms;
-    if (changed) stats_.last_encode_ms = encode_ms;
     stats_.width = published.width;
     stats_.height = published.height;
   }

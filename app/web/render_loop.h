@@ -61,6 +61,7 @@ class RenderLoop {
 
  private:
   void Main(SessionFactory factory, std::promise<void>* started);
+  class Encoder;
   void Loop(WebPlatform& platform, gui::GuiContext& gui, WebSession& session);
 
   RenderLoopOptions options_;
@@ -68,7 +69,7 @@ class RenderLoop {
   std::thread thread_;
   std::atomic<bool> running_{false};
 
-  mutable std::mutex mutex_;
+  mutable std::mutex mutex_;  // guards the members below and stats_
   std::condition_variable cv_;
   bool stop_ = false;
   std::vector<gui::InputEvent> input_;

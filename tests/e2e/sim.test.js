@@ -28,16 +28,20 @@ test("simulator UI in the browser", { skip: noSim && "ceilsim built without the 
   });
 
   await t.test("clicking Measure changes the range panel", async () => {
-    const before = await state();
     const r = (await h.widgetCentre(server.url, "Range image")).rect.map(Math.round);
     const rect = [r[0], r[1], r[2] - r[0], r[3] - r[1]];
-    await h.postJson(`${server.url}/api/command`, { turn: 90 });  // a new view, then measure it
+    // The panel shows the view after a 90 deg turn (each step measures); resetting the robot
+    // moves it back without measuring, so Measure must show a different view.
+    await h.postJson(`${server.url}/api/command`, { turn: 90 });
+    const reset = await h.postJson(`${server.url}/api/command`, { reset: "robot" });
+    assert.equal(reset.body.counts.measurements, (await state()).counts.measurements);
     await new Promise(res => setTimeout(res, 400));
     const old = await h.canvasPixels(page, rect);
     const m = await h.widgetCentre(server.url, "Measure");
     await page.mouse.click(m.x, m.y);
-    await h.until(async () => (await state()).counts.measurements > before.counts.measurements + 0,
-                  { what: "a measurement" });
+    const after = await h.until(async () => { const s = await state(); return s.counts.measurements > reset.body.counts.measurements && s; },
+                                { what: "a measurement" });
+    assert.equal(after.counts.measurements, reset.body.counts.measurements + 1, "one click, one measurement");
     await h.until(async () => {
       const now = await h.canvasPixels(page, rect);
       let changed = 0;
