@@ -17,7 +17,8 @@ const Eigen::Vector3d kSensor(0.05, 0.55, 0.5);
 
 TEST(OccupancyGridTest, WallPointsInTheBandAreObstaclesAndTheRayBeforeThemIsFree) {
   OccupancyGrid g = Grid();
-  g.InsertRays(kSensor, {{1.05, 0.55, 0.3}, {1.06, 0.56, 0.4}});  // two hits in cell (10, 5)
+  // Two hits in cell (10, 5), moved 0.05 m on along their rays: still in cell 10.
+  g.InsertRays(kSensor, {{1.02, 0.55, 0.3}, {1.03, 0.56, 0.4}});
   EXPECT_EQ(g.State({10, 5}), CellState::kOccupied);
   for (int x = 0; x < 10; ++x) EXPECT_EQ(g.State({x, 5}), CellState::kFree) << x;
   EXPECT_EQ(g.State({11, 5}), CellState::kUnknown);
@@ -25,8 +26,14 @@ TEST(OccupancyGridTest, WallPointsInTheBandAreObstaclesAndTheRayBeforeThemIsFree
   EXPECT_EQ(g.CountState(CellState::kFree), 10u);
   // One hit alone is not enough (min_hits = 2): the cell stays what the ray made it.
   OccupancyGrid h = Grid();
-  h.InsertRays(kSensor, {{1.05, 0.55, 0.3}});
+  h.InsertRays(kSensor, {{1.02, 0.55, 0.3}});
   EXPECT_EQ(h.State({10, 5}), CellState::kUnknown);
+  // A wall face just before a cell border (x = 0.999): the hits go to the wall's cell 10 and
+  // the cell in front of the face (9) stays free.
+  OccupancyGrid f = Grid();
+  f.InsertRays(kSensor, {{0.999, 0.55, 0.3}, {0.999, 0.56, 0.4}});
+  EXPECT_EQ(f.State({10, 5}), CellState::kOccupied);
+  EXPECT_EQ(f.State({9, 5}), CellState::kFree);
 }
 
 TEST(OccupancyGridTest, FloorPointsFreeTheirOwnCellAndCeilingRaysAreClippedAtTheBandTop) {
@@ -49,11 +56,10 @@ TEST(OccupancyGridTest, FloorPointsFreeTheirOwnCellAndCeilingRaysAreClippedAtThe
 
 TEST(OccupancyGridTest, MapObstaclesNeedTheirCountAndTheBand) {
   OccupancyGrid g = Grid();
-  g.InsertRays(kSensor, {{1.05, 0.55, 0.3}, {1.06, 0.56, 0.4}});
-  // The map replaces the frame evidence: cell (10,5) now has one observation only.
+  g.InsertRays(kSensor, {{1.02, 0.55, 0.3}});  // one ray hit in cell (10, 5)
   g.SetObstaclesFromMap({{1.05, 0.55, 0.3}, {0.55, 0.55, 0.2}, {0.35, 0.55, 1.5}, {0.25, 0.55, 0.01}},
                         {1, 2, 50, 50});
-  EXPECT_EQ(g.State({10, 5}), CellState::kUnknown);
+  EXPECT_EQ(g.State({10, 5}), CellState::kUnknown);  // 1 ray hit, 1 map count: neither reaches 2
   EXPECT_EQ(g.State({5, 5}), CellState::kOccupied);  // count 2 in the band beats the free ray
   EXPECT_EQ(g.State({3, 5}), CellState::kFree);      // 1.5 m: above the robot
   EXPECT_EQ(g.State({2, 5}), CellState::kFree);      // 1 cm: floor

@@ -32,6 +32,7 @@ void ExploreOptions::Validate(const std::string& what) const {
   need(lookahead > 0, "lookahead", lookahead, "> 0 m");
   need(goal_tolerance > 0, "goal_tolerance", goal_tolerance, "> 0 m");
   need(view_distance >= grid.resolution, "view_distance", view_distance, ">= grid.resolution");
+  need(visited_radius >= 0, "visited_radius", visited_radius, ">= 0 m");
   need(min_frontier_cells >= 1, "min_frontier_cells", min_frontier_cells, ">= 1");
   need(gain_weight >= 0, "gain_weight", gain_weight, ">= 0");
   need(gain_cap >= 0, "gain_cap", gain_cap, ">= 0 m");
@@ -45,7 +46,6 @@ Explorer::Explorer(Simulation& sim, const ExploreOptions& options)
       grid_((options_.Validate(), options_.grid), Eigen::Vector2d(sim.robot().Estimate().x, sim.robot().Estimate().y)) {
   options_.planner.robot_radius = sim.scenario().robot_radius;
   options_.Validate();
-  blacklisted_.assign(size_t(grid_.cols()) * grid_.rows(), 0);
   sim_.Measure();
   Observe();
   spin_left_ = options_.initial_spin ? int(std::ceil(2 * kPi / options_.step_turn - 1e-9)) : 0;
@@ -80,12 +80,10 @@ void Explorer::Move(bool drive, double amount) {
   ++since_plan_;
 }
 
-void Explorer::Blacklist(GridCell around, double radius) {
-  const Eigen::Vector2d c = grid_.Centre(around);
-  const GridCell lo = grid_.CellOf(c.x() - radius, c.y() - radius), hi = grid_.CellOf(c.x() + radius, c.y() + radius);
-  for (int y = lo.y; y <= hi.y; ++y)
-    for (int x = lo.x; x <= hi.x; ++x)
-      if (grid_.InGrid({x, y}) && Dist(grid_.Centre({x, y}), c) <= radius) blacklisted_[grid_.Index({x, y})] = 1;
+bool Explorer::NearVisited(const Eigen::Vector2d& p) const {
+  for (const Eigen::Vector2d& v : visited_)
+    if (Dist(v, p) < options_.visited_radius) return true;
+  return false;
 }
 
 bool Explorer::SafeDrive(const PlanarPose& from, double distance) const {
@@ -131,6 +129,7 @@ bool Explorer::ChooseGoal(GridCell start) {
           if (!grid_.InGrid(c)) continue;
           const double g = cost[grid_.Index(c)];
           if (!(g < f_best)) continue;
+          if (NearVisited(grid_.Centre(c))) continue;
           // Line of sight over non-occupied cells.
           bool clear = true;
           const int steps = std::max(std::abs(dx), std::abs(dy));
@@ -164,18 +163,9 @@ bool Explorer::Replan(bool keep_goal) {
   ++replans_;
   since_plan_ = 0;
   facing_ = false;
-  RebuildObstacles();
+  if (options_.obstacles_from_map) RebuildObstacles();
   clearance_ = Clearance::Compute(grid_, options_.planner.ClearanceCap());
-  frontiers_.clear();
-  for (Frontier& f : FindFrontiers(grid_, 1)) {
-    Frontier kept;
-    for (const GridCell& c : f.cells)
-      if (!blacklisted_[grid_.Index(c)]) kept.cells.push_back(c);
-    if (int(kept.cells.size()) < options_.min_frontier_cells) continue;
-    for (const GridCell& c : kept.cells) kept.centroid += grid_.Centre(c);
-    kept.centroid /= double(kept.cells.size());
-    frontiers_.push_back(std::move(kept));
-  }
+  frontiers_ = FindFrontiers(grid_, options_.min_frontier_cells);
   // Plan from the robot's cell or, when it stands inside the inflation, from the nearest
   // traversable cell it can reach in a straight safe line.
   const PlanarPose e = sim_.robot().Estimate();
@@ -197,7 +187,8 @@ bool Explorer::Replan(bool keep_goal) {
       }
   }
   bool ok = false;
-  if (keep_goal && has_goal_ && Traversable(grid_, clearance_, options_.planner, goal_)) {
+  if (keep_goal && has_goal_ && Traversable(grid_, clearance_, options_.planner, goal_) &&
+      !NearVisited(grid_.Centre(goal_))) {
     // Keep the goal while its frontier is still there (hysteresis against dithering).
     bool useful = false;
     const double lim = options_.view_distance + 2 * grid_.resolution();
@@ -257,7 +248,7 @@ bool Explorer::Step() {
       facing_ = true;
       const Eigen::Vector2d d = goal_look_ - here;
       if (d.norm() > 1e-6 && TurnToward(std::atan2(d.y(), d.x()))) return true;
-      Blacklist(goal_, options_.view_distance + 0.2);
+      visited_.push_back(goal);
       has_goal_ = false;
       facing_ = false;
       continue;
@@ -281,7 +272,7 @@ bool Explorer::Step() {
     const double step = std::min(options_.step_distance, d.norm());
     if (!SafeDrive(e, step)) {
       if (++blocked_ >= 3) {
-        Blacklist(goal_, options_.view_distance);
+        visited_.push_back(grid_.Centre(goal_));
         has_goal_ = false;
         blocked_ = 0;
       }

@@ -30,7 +30,7 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::V
   origin_ = centre - Eigen::Vector2d::Constant(half * options_.resolution);
   seen_free_.assign(size_t(cols_) * rows_, 0);
   map_hits_.assign(seen_free_.size(), 0);
-  frame_hits_.assign(seen_free_.size(), 0);
+  ray_hits_.assign(seen_free_.size(), 0);
 }
 
 OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& origin, int cols,
@@ -41,7 +41,7 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::V
     throw InputError("grid: size " + std::to_string(cols) + " x " + std::to_string(rows) + " is not positive");
   seen_free_.assign(size_t(cols_) * rows_, 0);
   map_hits_.assign(seen_free_.size(), 0);
-  frame_hits_.assign(seen_free_.size(), 0);
+  ray_hits_.assign(seen_free_.size(), 0);
 }
 
 OccupancyGrid OccupancyGrid::FromText(const std::vector<std::string>& text, double resolution) {
@@ -78,7 +78,8 @@ Eigen::Vector2d OccupancyGrid::Centre(GridCell c) const {
 CellState OccupancyGrid::State(GridCell c) const {
   if (!InGrid(c)) return CellState::kUnknown;
   const size_t i = Index(c);
-  if (map_hits_[i] + frame_hits_[i] >= uint32_t(options_.min_hits)) return CellState::kOccupied;
+  if (map_hits_[i] >= uint32_t(options_.min_hits) || ray_hits_[i] >= uint32_t(options_.min_hits))
+    return CellState::kOccupied;
   return seen_free_[i] ? CellState::kFree : CellState::kUnknown;
 }
 
@@ -103,7 +104,7 @@ void OccupancyGrid::Set(GridCell c, CellState s) {
   const size_t i = Index(c);
   seen_free_[i] = s != CellState::kUnknown;
   map_hits_[i] = s == CellState::kOccupied ? uint32_t(options_.min_hits) : 0;
-  frame_hits_[i] = 0;
+  ray_hits_[i] = 0;
   Touch(c);
 }
 
@@ -127,17 +128,24 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor, const std::vector<
       t1 = (z_top - sensor.z()) / dz;
     }
     if (t1 <= t0) continue;
-    const Eigen::Vector3d a = sensor + t0 * (p - sensor), b = sensor + t1 * (p - sensor);
+    const Eigen::Vector3d a = sensor + t0 * (p - sensor);
+    Eigen::Vector3d b = sensor + t1 * (p - sensor);
     GridCell c = t0 == 0.0 ? s : CellOf(a.x(), a.y());
-    const GridCell e = CellOf(b.x(), b.y());
     const bool keep_end = !(in_band && t1 == 1.0);
     if (in_band) {
-      const GridCell h = CellOf(p.x(), p.y());
+      // The surface is at p; what blocks is behind it. The hit goes to the cell half a cell
+      // further along the ray, so a wall face on a cell border occupies the wall's cell and
+      // not the free cell in front of it.
+      const Eigen::Vector2d d = (p - sensor).head<2>();
+      const double n = d.norm();
+      if (n > 1e-9) b.head<2>() += (0.5 * options_.resolution / n) * d;
+      const GridCell h = CellOf(b.x(), b.y());
       if (InGrid(h)) {
-        ++frame_hits_[Index(h)];
+        ++ray_hits_[Index(h)];
         Touch(h);
       }
     }
+    const GridCell e = CellOf(b.x(), b.y());
     // Bresenham's line (integer error form), Bresenham 1965.
     const int dx = std::abs(e.x - c.x), sx = c.x < e.x ? 1 : -1;
     const int dy = -std::abs(e.y - c.y), sy = c.y < e.y ? 1 : -1;
@@ -165,7 +173,6 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor, const std::vector<
 void OccupancyGrid::SetObstaclesFromMap(const std::vector<Eigen::Vector3d>& positions,
                                         const std::vector<uint32_t>& counts) {
   std::fill(map_hits_.begin(), map_hits_.end(), 0u);
-  std::fill(frame_hits_.begin(), frame_hits_.end(), 0u);
   const double z_lo = options_.floor_z + options_.obstacle_min_height;
   const double z_top = options_.floor_z + options_.obstacle_max_height;
   for (size_t i = 0; i < positions.size(); ++i) {

@@ -30,12 +30,18 @@ struct ExploreOptions {
   double lookahead = 0.25;                  // m along the path
   double goal_tolerance = 0.12;             // m
   double view_distance = 0.8;               // m: goal cells are within this of the frontier
+  double visited_radius = 0.3;              // m: no new goal this near a goal already reached
   int min_frontier_cells = 4;
   double gain_weight = 1.0;                 // m of path traded for 1 m of frontier
   double gain_cap = 3.0;                    // m of frontier counted at most
   int replan_every = 10;                    // steps
   int max_steps = 6000;
   bool initial_spin = true;                 // one full turn in place before the first plan
+  // Also mark the map's points in the band as obstacles at each re-plan. Off by default: map
+  // points carry no ray, so each wall face on a cell border would also block the free cell in
+  // front of it (about 2.5 % of the default world's floor); the measured points are the same
+  // surfaces, with their rays.
+  bool obstacles_from_map = false;
   // Throws InputError naming `what`, the field and the value.
   void Validate(const std::string& what = "explore") const;
 };
@@ -68,7 +74,7 @@ class Explorer {
   bool ChooseGoal(GridCell start);
   bool SafeDrive(const PlanarPose& from, double distance) const;
   bool TurnToward(double heading);
-  void Blacklist(GridCell around, double radius);
+  bool NearVisited(const Eigen::Vector2d& p) const;
   void Move(bool drive, double amount);
 
   Simulation& sim_;
@@ -76,7 +82,9 @@ class Explorer {
   OccupancyGrid grid_;
   Clearance clearance_;
   std::vector<Frontier> frontiers_;
-  std::vector<uint8_t> blacklisted_;
+  // Goals reached (or given up): no goal is chosen within visited_radius of one again, so a
+  // frontier that cannot be seen from there is tried from elsewhere or dropped.
+  std::vector<Eigen::Vector2d> visited_;
   Path path_;
   size_t path_pos_ = 0;
   bool has_goal_ = false, facing_ = false;

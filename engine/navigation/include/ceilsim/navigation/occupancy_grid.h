@@ -1,7 +1,9 @@
 #pragma once
 // A 2-D occupancy grid built from the robot's own data (docs/navigation.md "Grid"):
-// - obstacles: map points whose height above the floor lies in [obstacle_min_height,
-//   obstacle_max_height] (the robot's height band), min_hits observations per cell;
+// - obstacles: measured points whose height above the floor lies in [obstacle_min_height,
+//   obstacle_max_height] (the robot's height band), min_hits observations per cell, each hit
+//   moved half a cell further along its ray (the surface's far side is what blocks); and,
+//   optionally, the robot's map points in the band (SetObstaclesFromMap);
 // - free: cells crossed by a measured ray while the ray is inside the band (2-D Bresenham from
 //   the estimated sensor position to each point's footprint), and the robot's own footprint.
 // A cell is kOccupied when it holds enough obstacle evidence (obstacles win over free),
@@ -44,11 +46,12 @@ class OccupancyGrid {
   static OccupancyGrid FromText(const std::vector<std::string>& rows, double resolution = 0.05);
 
   // Marks the cells along each ray free (from `sensor` to each world point, clipped to the
-  // band heights [floor_z, floor_z + obstacle_max_height]); points in the band add obstacle
-  // evidence to their cell for this frame (see SetObstaclesFromMap).
+  // band heights [floor_z, floor_z + obstacle_max_height]); points in the band add one hit to
+  // the cell half a cell beyond them along the ray (kept for good).
   void InsertRays(const Eigen::Vector3d& sensor, const std::vector<Eigen::Vector3d>& points);
-  // Replaces the obstacle evidence by the map's points in the band (each weighted by its count)
-  // and forgets the per-frame evidence gathered since the last call.
+  // Replaces the map layer of obstacle evidence by the map's points in the band (each weighted
+  // by its count). A cell is occupied when either layer reaches min_hits. Map points carry no
+  // ray, so a wall face on a cell border also occupies the free cell in front (docs).
   void SetObstaclesFromMap(const std::vector<Eigen::Vector3d>& positions, const std::vector<uint32_t>& counts);
   // Marks every cell whose centre is within `radius` of (x, y) free (the robot stands there).
   void MarkDiscFree(double x, double y, double radius);
@@ -79,7 +82,7 @@ class OccupancyGrid {
   Eigen::Vector2d origin_;
   int cols_ = 0, rows_ = 0;
   std::vector<uint8_t> seen_free_;
-  std::vector<uint32_t> map_hits_, frame_hits_;
+  std::vector<uint32_t> map_hits_, ray_hits_;
   GridCell lo_{1 << 30, 1 << 30}, hi_{-1, -1};
 };
 
