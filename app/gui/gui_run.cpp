@@ -32,6 +32,7 @@ int RunSnapshot(const RunOptions& o) {
   GuiContext context(platform, 1.0 / 30.0);
   UiApp app(o.scenario);
   app.panel_mode = o.panel;
+  app.deterministic = true;
   for (int i = 0; i < o.steps && !app.sim->ScriptDone(); ++i) app.StepTour();
   const auto frame = [&](RgbaImage* capture = nullptr) { context.Frame([&] { app.Draw(); }, capture); };
   frame();  // lays out the widgets so that the script can find them

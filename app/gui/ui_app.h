@@ -72,6 +72,9 @@ class UiApp {
   // motion, play mode, then the panels of the current panel mode.
   void Draw();
   PanelMode panel_mode = PanelMode::kAll;
+  // Snapshots: wall-clock figures (timings, memory) are shown as "-" so the PNG depends only on
+  // the inputs.
+  bool deterministic = false;
 
   // --- Actions (buttons, keys and scripts). Errors become `status` messages, never throws. ---
   void QueueMotion(Motion::Kind kind, double value);  // split into steps, run one a frame

@@ -128,8 +128,11 @@ void DrawMap3dPanel(UiApp& app) {
   if (ImGui::SmallButton("Reset view")) app.orbit_fitted = false;
   app.Track("Reset view");
   char info[128];
-  std::snprintf(info, sizeof(info), "%zu of %zu points, redraw %.1f ms", app.map_view->drawn_points(),
-                app.sim->map().NumPoints(), app.last_redraw_ms);
+  if (app.deterministic)
+    std::snprintf(info, sizeof(info), "%zu of %zu points", app.map_view->drawn_points(), app.sim->map().NumPoints());
+  else
+    std::snprintf(info, sizeof(info), "%zu of %zu points, redraw %.1f ms", app.map_view->drawn_points(),
+                  app.sim->map().NumPoints(), app.last_redraw_ms);
   ImGui::GetWindowDrawList()->AddText(ImVec2(p0.x + 8, p0.y + h - ImGui::GetTextLineHeight() - 4),
                                       IM_COL32(200, 200, 200, 255), info);
 }

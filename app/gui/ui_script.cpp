@@ -189,8 +189,8 @@ void ScriptRunner::Start(const ScriptAction& a, UiApp& app, InputFeeder& feeder)
     const auto [k, mods] = KeyCombo(a.args[0]);
     const int hold = a.args.size() > 1 ? std::max(1, int(num(1))) : 1;
     feeder.Push(InputEvent::Key(k, true, mods));
-    delayed_.push_back(InputEvent::Key(k, false));
-    delayed_frames_.push_back(hold);
+    delayed_.push_back(InputEvent::Key(k, false));  // the key is down for `hold` frames
+    delayed_frames_.push_back(hold - 1);
   } else if (v == "click") {
     const WidgetRect r = widget(a.args[0]);
     const float fx = a.args.size() > 1 ? float(num(1)) : 0.5f, fy = a.args.size() > 2 ? float(num(2)) : 0.5f;

@@ -25,26 +25,28 @@ void DrawStatisticsPanel(UiApp& app) {
   const Simulation& sim = *app.sim;
   const ImGuiIO& io = ImGui::GetIO();
   if (ImGui::BeginTable("timings", 2, ImGuiTableFlags_SizingStretchProp)) {
-    const auto row = [](const char* name, const char* fmt, double v) {
+    const auto row = [](const char* name, const char* fmt, double v, bool hide = false) {
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
       ImGui::TextUnformatted(name);
       ImGui::TableSetColumnIndex(1);
-      ImGui::Text(fmt, v);
+      if (hide) ImGui::TextDisabled("- (snapshot)");
+      else ImGui::Text(fmt, v);
     };
+    const bool hide = app.deterministic;
     const StepTimings t = sim.frames().empty() ? StepTimings{} : sim.frames().back().timings;
-    row("render", "%.1f ms", t.render);
-    row("back-projection", "%.1f ms", t.backproject);
-    row("localization", "%.1f ms", t.localize);
-    row("insertion", "%.1f ms", t.insert);
-    row("step total", "%.1f ms", t.total);
+    row("render", "%.1f ms", t.render, hide);
+    row("back-projection", "%.1f ms", t.backproject, hide);
+    row("localization", "%.1f ms", t.localize, hide);
+    row("insertion", "%.1f ms", t.insert, hide);
+    row("step total", "%.1f ms", t.total, hide);
     row("UI frames/s", "%.1f", io.Framerate);
-    row("3D redraw", "%.1f ms", app.last_redraw_ms);
+    row("3D redraw", "%.1f ms", app.last_redraw_ms, hide);
     row("frames", "%.0f", double(sim.frames().size()));
     row("map points", "%.0f", double(sim.map().NumPoints()));
     row("map cells", "%.0f", double(sim.map().NumCells()));
     row("map memory", "%.1f MiB", double(sim.map().Bytes()) / (1024.0 * 1024.0));
-    row("process memory", "%.1f MiB", ResidentMiB());
+    row("process memory", "%.1f MiB", ResidentMiB(), hide);
     const PlanarPose& tp = sim.true_pose();
     const PlanarPose& ep = sim.robot().Estimate();
     row("drift (position)", "%.3f m", std::hypot(tp.x - ep.x, tp.y - ep.y));
@@ -74,7 +76,7 @@ void DrawStatisticsPanel(UiApp& app) {
   if (!app.drift_history.empty())
     ImGui::PlotLines("##drift", app.drift_history.data(), int(app.drift_history.size()), 0,
                      "drift [m]", 0.0f, FLT_MAX, ImVec2(w, 60));
-  if (!app.total_ms_history.empty())
+  if (!app.total_ms_history.empty() && !app.deterministic)
     ImGui::PlotLines("##steptime", app.total_ms_history.data(), int(app.total_ms_history.size()), 0,
                      "step time [ms]", 0.0f, FLT_MAX, ImVec2(w, 60));
 }
