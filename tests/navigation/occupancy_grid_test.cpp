@@ -54,6 +54,22 @@ TEST(OccupancyGridTest, FloorPointsFreeTheirOwnCellAndCeilingRaysAreClippedAtThe
   EXPECT_EQ(d.CountState(CellState::kFree), 5u);
 }
 
+TEST(OccupancyGridTest, RaysThroughACellBelowItsHitsOutvoteThem) {
+  OccupancyGrid g = Grid();
+  g.InsertRays(kSensor, {{0.52, 0.55, 0.4}, {0.53, 0.56, 0.4}});  // two stray hits in (5, 5)
+  EXPECT_EQ(g.State({5, 5}), CellState::kOccupied);
+  // Rays to a floor point at x = 1.55 cross cell 5 at z = 0.5 - 0.5 * 0.5 / 1.5 = 0.33 <= 0.4.
+  g.InsertRays(kSensor, {{1.55, 0.55, 0.0}, {1.55, 0.55, 0.0}});
+  EXPECT_EQ(g.State({5, 5}), CellState::kOccupied);  // 2 passes <= 1.0 * 2 hits
+  g.InsertRays(kSensor, {{1.55, 0.55, 0.0}});
+  EXPECT_EQ(g.State({5, 5}), CellState::kFree);  // 3 passes > 2 hits
+  // A low obstacle (hits up to 0.07 m): rays crossing above it do not count.
+  OccupancyGrid low = Grid();
+  low.InsertRays(kSensor, {{0.52, 0.55, 0.07}, {0.53, 0.56, 0.065}});
+  for (int k = 0; k < 10; ++k) low.InsertRays(kSensor, {{1.55, 0.55, 0.0}});
+  EXPECT_EQ(low.State({5, 5}), CellState::kOccupied);
+}
+
 TEST(OccupancyGridTest, MapObstaclesNeedTheirCountAndTheBand) {
   OccupancyGrid g = Grid();
   g.InsertRays(kSensor, {{1.02, 0.55, 0.3}});  // one ray hit in cell (10, 5)

@@ -20,6 +20,7 @@ void OccupancyGridOptions::Validate(const std::string& what) const {
   need(obstacle_max_height > obstacle_min_height, "obstacle_max_height", obstacle_max_height,
        "> obstacle_min_height");
   need(min_hits >= 1, "min_hits", min_hits, ">= 1");
+  need(pass_ratio >= 0, "pass_ratio", pass_ratio, ">= 0");
 }
 
 OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& centre)
@@ -31,6 +32,8 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::V
   seen_free_.assign(size_t(cols_) * rows_, 0);
   map_hits_.assign(seen_free_.size(), 0);
   ray_hits_.assign(seen_free_.size(), 0);
+  passes_.assign(seen_free_.size(), 0);
+  max_hit_z_.assign(seen_free_.size(), -1e30f);
 }
 
 OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& origin, int cols,
@@ -42,6 +45,8 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::V
   seen_free_.assign(size_t(cols_) * rows_, 0);
   map_hits_.assign(seen_free_.size(), 0);
   ray_hits_.assign(seen_free_.size(), 0);
+  passes_.assign(seen_free_.size(), 0);
+  max_hit_z_.assign(seen_free_.size(), -1e30f);
 }
 
 OccupancyGrid OccupancyGrid::FromText(const std::vector<std::string>& text, double resolution) {
@@ -78,7 +83,8 @@ Eigen::Vector2d OccupancyGrid::Centre(GridCell c) const {
 CellState OccupancyGrid::State(GridCell c) const {
   if (!InGrid(c)) return CellState::kUnknown;
   const size_t i = Index(c);
-  if (map_hits_[i] >= uint32_t(options_.min_hits) || ray_hits_[i] >= uint32_t(options_.min_hits))
+  if (map_hits_[i] >= uint32_t(options_.min_hits) ||
+      (ray_hits_[i] >= uint32_t(options_.min_hits) && double(passes_[i]) <= options_.pass_ratio * ray_hits_[i]))
     return CellState::kOccupied;
   return seen_free_[i] ? CellState::kFree : CellState::kUnknown;
 }
@@ -105,6 +111,7 @@ void OccupancyGrid::Set(GridCell c, CellState s) {
   seen_free_[i] = s != CellState::kUnknown;
   map_hits_[i] = s == CellState::kOccupied ? uint32_t(options_.min_hits) : 0;
   ray_hits_[i] = 0;
+  passes_[i] = 0;
   Touch(c);
 }
 
@@ -142,11 +149,15 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor, const std::vector<
       const GridCell h = CellOf(b.x(), b.y());
       if (InGrid(h)) {
         ++ray_hits_[Index(h)];
+        max_hit_z_[Index(h)] = std::max(max_hit_z_[Index(h)], float(p.z()));
         Touch(h);
       }
     }
     const GridCell e = CellOf(b.x(), b.y());
     // Bresenham's line (integer error form), Bresenham 1965.
+    const Eigen::Vector2d s2 = sensor.head<2>();
+    const double inv_len2 = 1.0 / std::max(1e-12, (p - sensor).head<2>().squaredNorm());
+    const Eigen::Vector2d dir2 = (p - sensor).head<2>();
     const int dx = std::abs(e.x - c.x), sx = c.x < e.x ? 1 : -1;
     const int dy = -std::abs(e.y - c.y), sy = c.y < e.y ? 1 : -1;
     int err = dx + dy;
@@ -157,6 +168,14 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor, const std::vector<
         break;
       }
       MarkFree(c);
+      if (InGrid(c)) {
+        // A ray through a cell holding hits, below the highest of them: evidence against them.
+        const size_t i = Index(c);
+        if (ray_hits_[i] > 0) {
+          const double t = (Centre(c) - s2).dot(dir2) * inv_len2;
+          if (sensor.z() + t * (p.z() - sensor.z()) <= max_hit_z_[i]) ++passes_[i];
+        }
+      }
       const int e2 = 2 * err;
       if (e2 >= dy) {
         err += dy;

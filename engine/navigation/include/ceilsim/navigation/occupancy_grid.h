@@ -25,6 +25,10 @@ struct OccupancyGridOptions {
   double obstacle_min_height = 0.06;  // m above floor_z
   double obstacle_max_height = 0.75;  // m above floor_z
   int min_hits = 2;                   // observations (map point counts) making a cell occupied
+  // Ray hits are outvoted when more than pass_ratio times as many rays crossed the cell below
+  // its highest hit (flying pixels and noise in a doorway; a real obstacle stops such rays,
+  // and rays passing above a low obstacle do not count against it).
+  double pass_ratio = 1.0;
   // Throws InputError naming `what` and the field.
   void Validate(const std::string& what = "grid") const;
 };
@@ -82,7 +86,8 @@ class OccupancyGrid {
   Eigen::Vector2d origin_;
   int cols_ = 0, rows_ = 0;
   std::vector<uint8_t> seen_free_;
-  std::vector<uint32_t> map_hits_, ray_hits_;
+  std::vector<uint32_t> map_hits_, ray_hits_, passes_;
+  std::vector<float> max_hit_z_;
   GridCell lo_{1 << 30, 1 << 30}, hi_{-1, -1};
 };
 
