@@ -136,7 +136,7 @@ class UiApp {
   int map_version = 0, map_uploaded_version = -1, view_version = 0, view_drawn_version = -1;
   int drawn_width = 0, drawn_height = 0;
   double last_redraw_ms = 0.0;
-  size_t max_display_points = 180000;
+  size_t max_display_points = 150000;
   std::vector<std::pair<int, int>> map_cells;  // (ix, iy) of map cells seen from above
   int cells_version = -1;
 

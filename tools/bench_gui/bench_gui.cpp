@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,13 @@ namespace {
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
+}
+// Process CPU time (all threads, llvmpipe's included) in milliseconds: on a shared, loaded
+// machine wall time overstates what the UI costs; CPU time / cores bounds it from below.
+double CpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 double Ms(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
@@ -64,24 +72,28 @@ int main(int argc, char** argv) {
     frame();  // uploads
     const double upload_frame = Ms(t0);
     for (int i = 0; i < 3; ++i) frame();
-    std::vector<double> idle, moved, redraw;
+    std::vector<double> idle, moved, redraw, idle_cpu, moved_cpu;
     for (int i = 0; i < frames; ++i) {
       t0 = std::chrono::steady_clock::now();
+      const double c0 = CpuMs();
       frame();
       idle.push_back(Ms(t0));
+      idle_cpu.push_back(CpuMs() - c0);
     }
     for (int i = 0; i < frames; ++i) {
       app.orbit.yaw += 0.05f;
       ++app.view_version;
       t0 = std::chrono::steady_clock::now();
+      const double c0 = CpuMs();
       frame();
       moved.push_back(Ms(t0));
+      moved_cpu.push_back(CpuMs() - c0);
       redraw.push_back(app.last_redraw_ms);
     }
-    std::printf("%zu map points (%zu drawn): idle frame %.1f ms, frame with 3D redraw %.1f ms, "
-                "3D redraw %.1f ms, frame after a map change %.1f ms\n",
-                map.NumPoints(), app.map_view->drawn_points(), Median(idle), Median(moved), Median(redraw),
-                upload_frame);
+    std::printf("%zu map points (%zu drawn): idle frame %.1f ms (CPU %.1f ms), frame with 3D redraw %.1f ms "
+                "(CPU %.1f ms), 3D redraw %.1f ms, frame after a map change %.1f ms\n",
+                map.NumPoints(), app.map_view->drawn_points(), Median(idle), Median(idle_cpu), Median(moved),
+                Median(moved_cpu), Median(redraw), upload_frame);
   }
   return 0;
 }
