@@ -45,12 +45,18 @@ std::vector<Key> Keys(const std::vector<TrueCorner>& cs) {
 }
 
 // iy = 4 .....      The grid's outside counts as wall. Hand count (vertex (vx, vy) at
-// iy = 3 .#...      x = vx, y = vy metres):
+// iy = 3 .#...      x = vx, y = vy metres; 1 m cells, so min_edge 0.1 m asks for 2 cells):
 // iy = 2 ..#..      concave: (0,0) (0,5) (5,5) room corners, (3,0) (5,2) where the block
 // iy = 1 ...##      meets the outer wall; convex: the block's (3,2); the single cells (1,3)
 // iy = 0 ...##      and (2,2) give 4 each, but (2,3) and (3,2) are diagonal vertices (two
-//                   corners each). 9 convex + 5 concave = 14; the single cells' 8 corners
-//                   have 1-cell edges, so they are staircase corners.
+//                   corners each). 9 convex + 5 concave = 14.
+// Staircase: cells (1,3), (2,2) and the block touch corner to corner, a 1-cell-thick 45 deg
+// slant. Its 1-cell edges that end at a diagonal vertex ((2,3) or (3,2)) are steps: the wall
+// goes on into the touching cell there. That marks 7 corners: (1,3) and (2,4) of cell (1,3),
+// (2,2) and (3,3) of cell (2,2), and the three single-cell corners at the diagonal vertices
+// ((2,3) twice, (3,2) once). Corner (1,4), the slant's free tip, is kept: both its 1-cell edges
+// end at single-wall-cell convex corners ((2,4) and (1,3)), where the wall turns back on
+// itself (end caps). 7 kept, 7 staircase.
 World Bitmap5() { return FromText({".....", ".#...", "..#..", "...##", "...##"}, 1.0); }
 
 TEST(TrueCorners, HandDrawnBitmap) {
@@ -63,7 +69,7 @@ TEST(TrueCorners, HandDrawnBitmap) {
       {3, 2, X, false},  // the block (3..5, 0..2)
       {3, 2, X, true},   // ... and cell (2,2) at the same, diagonal vertex
       {2, 2, X, true},  {3, 3, X, true},  {2, 3, X, true},  // cell (2,2)
-      {2, 3, X, true},  {1, 3, X, true},  {1, 4, X, true},  {2, 4, X, true},  // cell (1,3)
+      {2, 3, X, true},  {1, 3, X, true},  {1, 4, X, false}, {2, 4, X, true},  // cell (1,3)
   };
   std::sort(expect.begin(), expect.end());
   EXPECT_EQ(Keys(all), expect);
@@ -84,10 +90,83 @@ TEST(TrueCorners, HandDrawnBitmap) {
       EXPECT_NEAR((c.free_direction - Eigen::Vector2d(-1, 1).normalized()).norm(), 0.0, 1e-12);
     }
   }
-  // Default options drop the 8 staircase corners.
+  // Default options drop the 7 staircase corners.
   const auto kept = ExtractTrueCorners(Bitmap5());
-  EXPECT_EQ(kept.size(), 6u);
+  EXPECT_EQ(kept.size(), 7u);
   for (const auto& c : kept) EXPECT_FALSE(c.staircase);
+}
+
+// 2.5 cm cells (the default world's), min_edge 0.05 m = 2 cells. A one-cell-thick wall stub
+// sticks out of the west wall; a one-cell bump sits on the east wall:
+// iy = 6 .......   Hand count (vertex (vx, vy) at 0.025 (vx, vy)):
+// iy = 5 .......   room corners (0,0) (7,0) (0,7) (7,7): concave, edges 3 and 7 cells;
+// iy = 4 .......   stub roots (0,3) (0,4): concave, edges 3 cells along both walls;
+// iy = 3 ###...#   stub ends (3,3) (3,4): convex, 3 cells along the stub and a 1-cell end
+// iy = 2 .......     face joining two convex corners: an end cap, so KEPT (as the ends of
+// iy = 1 .......     the default world's thin wall at its door);
+// iy = 0 .......   bump (6,3) (6,4): convex, end face 1 cell (a cap) but the other edge is a
+//                    1-cell step to the concave (7,3) / (7,4): STAIRCASE; (7,3) (7,4): concave,
+//                    1-cell edge to a convex corner: STAIRCASE.
+// 8 kept + 4 staircase.
+TEST(TrueCorners, ThinWallStubEndsAreKept) {
+  const World w = FromText({".......", ".......", ".......", "###...#", ".......", ".......", "......."}, 0.025);
+  TrueCornerOptions o;
+  o.min_edge = 0.05;
+  o.keep_staircase = true;
+  const auto X = CornerKind::kConvex, V = CornerKind::kConcave;
+  std::vector<Key> expect = {
+      {0, 0, V, false}, {7, 0, V, false}, {0, 7, V, false}, {7, 7, V, false},  // room
+      {0, 3, V, false}, {0, 4, V, false}, {3, 3, X, false}, {3, 4, X, false},  // stub
+      {6, 3, X, true},  {6, 4, X, true},  {7, 3, V, true},  {7, 4, V, true},   // bump
+  };
+  std::sort(expect.begin(), expect.end());
+  EXPECT_EQ(Keys(ExtractTrueCorners(w, o)), expect);
+  o.keep_staircase = false;
+  const auto kept = ExtractTrueCorners(w, o);
+  EXPECT_EQ(kept.size(), 8u);
+  // The stub's end corners sit at x = 0.075 m, y = 0.075 and 0.1 m, and face east-ish.
+  int ends = 0;
+  for (const auto& c : kept) {
+    if (c.kind != X) continue;
+    ++ends;
+    EXPECT_NEAR(c.bottom.x(), 0.075, 1e-12);
+    EXPECT_TRUE(std::abs(c.bottom.y() - 0.075) < 1e-12 || std::abs(c.bottom.y() - 0.1) < 1e-12);
+    EXPECT_GT(c.free_direction.x(), 0.7);
+  }
+  EXPECT_EQ(ends, 2);
+}
+
+// A one-cell-wide SLOT is the same rule seen from the free side: its 1-cell back face joins
+// two concave corners (the free space turns back on itself), so they are kept. A slot only one
+// cell deep (a notch) is a step: its corners each have a 1-cell edge to a corner of the other
+// kind. 2.5 cm cells, min_edge 0.05 m = 2 cells; the wall fills rows 2..4, the room rows 0..1.
+// iy = 4 #####   Slot: cells (2,2) (2,3). Room corners (0,0) (5,0) and, where the wall meets
+// iy = 3 ##.##   the grid's edge (outside = wall), (0,2) (5,2): concave, 2-cell edges. Mouth
+// iy = 2 ##.##   (2,2) (3,2): convex, 2 cells along the slot and along the wall face. Back
+// iy = 1 .....   (2,4) (3,4): concave, 2 cells down the slot and the 1-cell back face, a cap.
+// iy = 0 .....   8 kept, 0 staircase.
+// Notch ("#####", "#####", "##.##", ...): mouth (2,2) (3,2) convex and back (2,3) (3,3)
+// concave are joined by 1-cell edges: 4 staircase; the 4 room corners are kept.
+TEST(TrueCorners, OneCellSlotBackIsACapButANotchIsAStep) {
+  TrueCornerOptions o;
+  o.min_edge = 0.05;
+  o.keep_staircase = true;
+  const auto X = CornerKind::kConvex, V = CornerKind::kConcave;
+  const std::vector<Key> room = {{0, 0, V, false}, {5, 0, V, false}, {0, 2, V, false}, {5, 2, V, false}};
+  {
+    const World w = FromText({"#####", "##.##", "##.##", ".....", "....."}, 0.025);
+    std::vector<Key> expect = room;
+    expect.insert(expect.end(), {{2, 2, X, false}, {3, 2, X, false}, {2, 4, V, false}, {3, 4, V, false}});
+    std::sort(expect.begin(), expect.end());
+    EXPECT_EQ(Keys(ExtractTrueCorners(w, o)), expect);
+  }
+  {
+    const World w = FromText({"#####", "#####", "##.##", ".....", "....."}, 0.025);
+    std::vector<Key> expect = room;
+    expect.insert(expect.end(), {{2, 2, X, true}, {3, 2, X, true}, {2, 3, V, true}, {3, 3, V, true}});
+    std::sort(expect.begin(), expect.end());
+    EXPECT_EQ(Keys(ExtractTrueCorners(w, o)), expect);
+  }
 }
 
 TEST(TrueCorners, RoundPillarDoesNotFlood) {
@@ -109,6 +188,25 @@ TEST(TrueCorners, RoundPillarDoesNotFlood) {
   for (const auto& c : kept) {
     EXPECT_EQ(c.kind, CornerKind::kConcave);
     EXPECT_TRUE(c.vertex.x() % 200 == 0 && c.vertex.y() % 200 == 0);
+  }
+  // Smaller and off-centre discs (radius 2.6 .. 12.7 cells): their flat tops and sides join
+  // two convex corners, but the other edge of each is a 1-cell step to a concave corner.
+  for (const auto& [r, cx, cy] : std::vector<std::tuple<double, double, double>>{
+           {2.6, 30.0, 30.0}, {3.5, 30.3, 29.8}, {5.3, 30.5, 30.5}, {8.0, 29.7, 30.2}, {12.7, 30.0, 30.4}}) {
+    World d;
+    d.cols = d.rows = 60;
+    d.scale = 0.025;
+    d.wall.assign(60 * 60, 0);
+    int cells = 0;
+    for (int iy = 0; iy < 60; ++iy)
+      for (int ix = 0; ix < 60; ++ix) {
+        const bool in = std::hypot(ix + 0.5 - cx, iy + 0.5 - cy) <= r;
+        d.wall[size_t(iy) * 60 + ix] = in;
+        cells += in;
+      }
+    d.Finalize();
+    EXPECT_GT(cells, 20) << r;
+    EXPECT_EQ(ExtractTrueCorners(d).size(), 4u) << "disc radius " << r << " cells";
   }
 }
 

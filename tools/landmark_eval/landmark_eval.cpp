@@ -4,6 +4,8 @@
 // Usage: landmark_eval [--noise none|kinect] [--every k] [--tolerance m] [--seed n]
 //        [--verbose 1] [--width m] [--half-rows n] [--min-angle deg] [--min-length m]
 //        [--max-range m]   (crease detector settings; defaults are CreaseOptions')
+//        landmark_eval --list-corners 1: prints the default world's true corners (staircase ones
+//        marked) and a count, then exits.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -62,6 +64,7 @@ int main(int argc, char** argv) {
   double tolerance = 0.1;
   uint64_t seed = 1;
   bool verbose = false;
+  bool list_corners = false;
   CreaseOptions crease;  // the crease detector's settings, from the command line
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--noise")) noise = argv[i + 1];
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--tolerance")) tolerance = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
     else if (!std::strcmp(argv[i], "--verbose")) verbose = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--list-corners")) list_corners = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--width")) crease.window_width = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--half-rows")) crease.window_half_rows = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--min-angle")) crease.min_angle = Deg2Rad(std::atof(argv[i + 1]));
@@ -92,6 +96,24 @@ int main(int argc, char** argv) {
       keep.keep_staircase = true;
       for (const eval::TrueCorner& c : eval::ExtractTrueCorners(world, keep))
         if (c.staircase) staircase.push_back(c);
+    }
+    if (list_corners) {
+      eval::TrueCornerOptions keep;
+      keep.keep_staircase = true;
+      size_t n[2][2][2] = {};  // [source][kind][staircase]
+      for (const eval::TrueCorner& c : eval::ExtractTrueCorners(world, keep)) {
+        const bool object = c.source == eval::CornerSource::kObject;
+        const bool concave = c.kind == eval::CornerKind::kConcave;
+        ++n[object][concave][c.staircase];
+        std::printf("%-6s %-7s (%.3f, %.3f, %.3f)%s\n", object ? "object" : "wall",
+                    concave ? "concave" : "convex", c.bottom.x(), c.bottom.y(), c.bottom.z(),
+                    c.staircase ? " staircase" : "");
+      }
+      std::printf("kept: wall %zu convex + %zu concave, object %zu convex + %zu concave; "
+                  "staircase: wall %zu, object %zu\n",
+                  n[0][0][0], n[0][1][0], n[1][0][0], n[1][1][0], n[0][0][1] + n[0][1][1],
+                  n[1][0][1] + n[1][1][1]);
+      return 0;
     }
     std::vector<Config> configs = Configs();
     for (Config& c : configs) {

@@ -11,11 +11,30 @@ int NeedCells(double min_edge, double cell) {
   return std::max(2, int(std::ceil(min_edge / cell - 1e-9)));
 }
 
+// Class of grid vertex (vx, vy) from its 2x2 cells: 1 wall cell = convex, 3 = concave, 2
+// diagonal = both corners of two wall cells that touch at the vertex, else none.
+enum class VertexClass { kNone, kConvex, kConcave, kDiagonal };
+
+VertexClass ClassifyVertex(const World& w, int vx, int vy) {
+  std::array<bool, 4> wall;
+  int n = 0;
+  for (int q = 0; q < 4; ++q) {
+    wall[q] = w.IsWall(vx - 1 + (q & 1), vy - 1 + (q >> 1));
+    n += wall[q];
+  }
+  if (n == 1) return VertexClass::kConvex;
+  if (n == 3) return VertexClass::kConcave;
+  if (n == 2 && wall[0] == wall[3]) return VertexClass::kDiagonal;
+  return VertexClass::kNone;
+}
+
 // Wall corners: vertex (vx, vy) sits at the grid's south-west corner of cell (vx, vy).
 void WallCorners(const World& w, const TrueCornerOptions& o, std::vector<TrueCorner>* out) {
   const int need = NeedCells(o.min_edge, w.scale);
   // Straight run, in cells, of the boundary edge leaving the vertex along axis (0 = x, 1 = y)
   // with sign s: the two cells either side of each unit edge keep the first edge's pattern.
+  // Counts up to `need`; a shorter run ends at the vertex where the pattern changes, always
+  // another corner vertex (one side's cell flips: convex, concave or diagonal).
   auto run = [&](int vx, int vy, int axis, int s) {
     auto pattern = [&](int m) {
       const int along = s > 0 ? m : -1 - m;
@@ -27,24 +46,31 @@ void WallCorners(const World& w, const TrueCornerOptions& o, std::vector<TrueCor
     while (m < need && pattern(m) == first) ++m;
     return m;
   };
+  // A short edge is a staircase step unless it is an END CAP: the boundary turns the same way
+  // at both its ends (convex-convex: a thin wall's end face; concave-concave: a thin slot's
+  // back), i.e. it turns back on itself. A step of a digitised curve or slant joins a convex
+  // to a concave vertex; a diagonal vertex continues the wall into the touching cell, so an
+  // edge to or from one is never a cap.
+  auto staircase_edge = [&](int vx, int vy, VertexClass here, int axis, int s) {
+    const int m = run(vx, vy, axis, s);
+    if (m >= need) return false;
+    if (here == VertexClass::kDiagonal) return true;
+    const VertexClass there =
+        axis == 0 ? ClassifyVertex(w, vx + s * m, vy) : ClassifyVertex(w, vx, vy + s * m);
+    return there != here;
+  };
   for (int vy = 0; vy <= w.rows; ++vy) {
     for (int vx = 0; vx <= w.cols; ++vx) {
+      const VertexClass cls = ClassifyVertex(w, vx, vy);
+      if (cls == VertexClass::kNone) continue;
       // Quadrants: index q = (sy > 0) * 2 + (sx > 0), cell (vx + (sx-1)/2, vy + (sy-1)/2).
       std::array<bool, 4> wall;
-      int n = 0;
-      for (int q = 0; q < 4; ++q) {
-        wall[q] = w.IsWall(vx - 1 + (q & 1), vy - 1 + (q >> 1));
-        n += wall[q];
-      }
+      for (int q = 0; q < 4; ++q) wall[q] = w.IsWall(vx - 1 + (q & 1), vy - 1 + (q >> 1));
       std::vector<std::pair<int, CornerKind>> odd;  // (quadrant of the odd cell, kind)
-      if (n == 1 || n == 3) {
-        for (int q = 0; q < 4; ++q)
-          if (wall[q] == (n == 1)) odd.emplace_back(q, n == 1 ? CornerKind::kConvex : CornerKind::kConcave);
-      } else if (n == 2 && wall[0] == wall[3]) {  // diagonal: two convex corners
-        for (int q = 0; q < 4; ++q)
-          if (wall[q]) odd.emplace_back(q, CornerKind::kConvex);
+      for (int q = 0; q < 4; ++q) {
+        if (cls == VertexClass::kConcave && !wall[q]) odd.emplace_back(q, CornerKind::kConcave);
+        if (cls != VertexClass::kConcave && wall[q]) odd.emplace_back(q, CornerKind::kConvex);
       }
-      if (odd.empty()) continue;
       double floor_z = -1e300;
       for (int q = 0; q < 4; ++q)
         if (!wall[q]) floor_z = std::max(floor_z, w.FloorAt(vx - 1 + (q & 1), vy - 1 + (q >> 1)));
@@ -59,7 +85,7 @@ void WallCorners(const World& w, const TrueCornerOptions& o, std::vector<TrueCor
         // Convex: free space lies away from the wall cell; concave: towards the free cell.
         const double toward = kind == CornerKind::kConvex ? -1.0 : 1.0;
         c.free_direction = toward * Eigen::Vector2d(sx, sy).normalized();
-        c.staircase = run(vx, vy, 0, sx) < need || run(vx, vy, 1, sy) < need;
+        c.staircase = staircase_edge(vx, vy, cls, 0, sx) || staircase_edge(vx, vy, cls, 1, sy);
         c.vertex = {vx, vy, 0};
         if (!c.staircase || o.keep_staircase) out->push_back(c);
       }
