@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/io.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/relocalization/relocalizer.h"
 #include "ceilsim/sim/simulation.h"
@@ -56,7 +58,8 @@ std::vector<Eigen::Vector2d> ReachableCells(const World& w, const PlanarPose& st
   return out;
 }
 
-int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, double turn_deg) {
+int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, double turn_deg,
+          const std::string& map_cache) {
   if (trials < 1) throw InputError("--trials = " + std::to_string(trials) + ": must be >= 1");
   if (frames_max < 1) throw InputError("--frames = " + std::to_string(frames_max) + ": must be >= 1");
   Scenario s = DefaultScenario();
@@ -69,6 +72,10 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
   }
   Simulation sim(s);
   const auto t_map = std::chrono::steady_clock::now();
+  std::vector<Eigen::Vector3d> map_points;
+  if (!map_cache.empty() && std::filesystem::exists(map_cache)) {
+    map_points = ReadPly(map_cache).points;
+  } else {
   sim.Measure();
   if (s.tour) {
     while (sim.StepScript()) {
@@ -89,9 +96,10 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
         }
       }
   }
-  const double map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_map).count();
-  std::vector<Eigen::Vector3d> map_points;
   for (const MapPoint& p : sim.map().Points()) map_points.push_back(p.position);
+  if (!map_cache.empty()) WritePly(map_cache, PointCloud{map_points, {}, {}});
+  }
+  const double map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_map).count();
 
   relocalization::RelocalizerOptions ro;
   ro.robot_radius = s.robot_radius;
@@ -176,12 +184,14 @@ const VerbRegistration kRelocalizeBench{
        auto seed = std::make_shared<uint64_t>(1);
        auto frames = std::make_shared<int>(10);
        auto turn = std::make_shared<double>(36.0);
+       auto cache = std::make_shared<std::string>();
        sub.add_option("--world", *world, "World YAML, or 'default' (mapped by its tour)")->capture_default_str();
        sub.add_option("--trials", *trials, "Number of seeded random kidnaps")->capture_default_str();
        sub.add_option("--seed", *seed, "Seed of the kidnaps and of the particle filter")->capture_default_str();
        sub.add_option("--frames", *frames, "Frames allowed per trial")->capture_default_str();
        sub.add_option("--turn", *turn, "Degrees turned in place between frames")->capture_default_str();
-       return [=] { return Bench(*world, *trials, *seed, *frames, *turn); };
+       sub.add_option("--map-cache", *cache, "PLY file: read the mapped world from it if it exists, else write it");
+       return [=] { return Bench(*world, *trials, *seed, *frames, *turn, *cache); };
      },
      "Kidnap the robot on a fully mapped world and measure global relocalization"}};
 

@@ -72,6 +72,11 @@ void RelocalizerOptions::Validate() const {
   Require(verify_max_rmse > 0 && finite(verify_max_rmse), "verify_max_rmse", verify_max_rmse, "> 0");
   Require(verify_max_shift > 0 && finite(verify_max_shift), "verify_max_shift", verify_max_shift, "> 0");
   Require(verify_max_turn > 0 && finite(verify_max_turn), "verify_max_turn", verify_max_turn, "> 0");
+  Require(verify_beam_distance > 0 && finite(verify_beam_distance), "verify_beam_distance",
+          verify_beam_distance, "> 0");
+  Require(verify_min_explained >= 0 && verify_min_explained <= 1, "verify_min_explained",
+          verify_min_explained, "in [0, 1]");
+  Require(verify_frame_yaw >= 0 && verify_frame_yaw <= kPi, "verify_frame_yaw", verify_frame_yaw, "in [0, pi]");
   Require(threads >= 1, "threads", threads, ">= 1");
 }
 
@@ -150,6 +155,8 @@ void Relocalizer::Reset(uint64_t seed) {
   found_ = false;
   w_slow_ = w_fast_ = 0.0;
   best_ = {};
+  history_.clear();
+  odometry_ = {};
   SpreadUniform(size_t(options_.initial_particles), &particles_);
 }
 
@@ -200,33 +207,86 @@ std::vector<double> Relocalizer::ScanLogLikelihoods(const std::vector<Eigen::Vec
   return L;
 }
 
-PlanarPose Relocalizer::BestCluster(double* mass) const {
+std::vector<Relocalizer::Cluster> Relocalizer::Clusters(int count) const {
   // The heaviest bin of a (cluster_radius x cluster_radius x cluster_yaw) histogram, then the
-  // weighted mean (circular for yaw) of the particles near that bin's mean.
+  // weighted mean (circular for yaw) of the particles near that bin's mean; those particles are
+  // taken out and the next cluster is sought among the rest.
   const double r = options_.cluster_radius, a = options_.cluster_yaw;
-  std::unordered_map<uint64_t, double> bins;
   auto key = [&](const Particle& p) {
     const int64_t k = int64_t(std::floor((p.yaw + kPi) / a));
     return CellKey(int64_t(std::floor(p.x / r)), int64_t(std::floor(p.y / r))) * 64u + uint64_t(k);
   };
-  for (const Particle& p : particles_) bins[key(p)] += p.weight;
-  uint64_t best_key = 0;
-  double best_w = -1.0;
-  for (const auto& [k, w] : bins)
-    if (w > best_w || (w == best_w && k < best_key)) best_key = k, best_w = w;
-  double sx = 0, sy = 0, sc = 0, ss = 0, sw = 0;
-  for (const Particle& p : particles_)
-    if (key(p) == best_key) sx += p.weight * p.x, sy += p.weight * p.y, sc += p.weight * std::cos(p.yaw),
-                           ss += p.weight * std::sin(p.yaw), sw += p.weight;
-  PlanarPose centre{sx / sw, sy / sw, std::atan2(ss, sc)};
-  sx = sy = sc = ss = sw = 0;
-  for (const Particle& p : particles_) {
-    if (std::hypot(p.x - centre.x, p.y - centre.y) > r || std::abs(WrapAngle(p.yaw - centre.yaw)) > a) continue;
-    sx += p.weight * p.x, sy += p.weight * p.y, sc += p.weight * std::cos(p.yaw), ss += p.weight * std::sin(p.yaw);
-    sw += p.weight;
+  std::vector<uint8_t> taken(particles_.size(), 0);
+  std::vector<Cluster> out;
+  for (int c = 0; c < count; ++c) {
+    std::unordered_map<uint64_t, double> bins;
+    for (size_t i = 0; i < particles_.size(); ++i)
+      if (!taken[i]) bins[key(particles_[i])] += particles_[i].weight;
+    if (bins.empty()) break;
+    uint64_t best_key = 0;
+    double best_w = -1.0;
+    for (const auto& [k, w] : bins)
+      if (w > best_w || (w == best_w && k < best_key)) best_key = k, best_w = w;
+    double sx = 0, sy = 0, sc = 0, ss = 0, sw = 0;
+    for (size_t i = 0; i < particles_.size(); ++i) {
+      const Particle& p = particles_[i];
+      if (taken[i] || key(p) != best_key) continue;
+      sx += p.weight * p.x, sy += p.weight * p.y, sc += p.weight * std::cos(p.yaw);
+      ss += p.weight * std::sin(p.yaw), sw += p.weight;
+    }
+    const PlanarPose centre{sx / sw, sy / sw, std::atan2(ss, sc)};
+    sx = sy = sc = ss = sw = 0;
+    for (size_t i = 0; i < particles_.size(); ++i) {
+      const Particle& p = particles_[i];
+      if (taken[i] || std::hypot(p.x - centre.x, p.y - centre.y) > r ||
+          std::abs(WrapAngle(p.yaw - centre.yaw)) > a)
+        continue;
+      taken[i] = 1;
+      sx += p.weight * p.x, sy += p.weight * p.y, sc += p.weight * std::cos(p.yaw);
+      ss += p.weight * std::sin(p.yaw), sw += p.weight;
+    }
+    out.push_back({sw > 0 ? PlanarPose{sx / sw, sy / sw, std::atan2(ss, sc)} : centre, sw});
   }
-  *mass = sw;
-  return sw > 0 ? PlanarPose{sx / sw, sy / sw, std::atan2(ss, sc)} : centre;
+  return out;
+}
+
+Relocalizer::Explanation Relocalizer::Explain(const PlanarPose& now) const {
+  // Frame k's pose: now * (odometry_now^-1 * odometry_k), then the best yaw tweak per frame.
+  const double c0 = std::cos(odometry_.yaw), s0 = std::sin(odometry_.yaw);
+  const int steps = int(std::round(Rad2Deg(options_.verify_frame_yaw)));
+  const double res = field_.resolution(), near = options_.verify_beam_distance;
+  size_t explained = 0, contradicted = 0, total = 0;
+  for (const Seen& f : history_) {
+    const double dx = f.odometry.x - odometry_.x, dy = f.odometry.y - odometry_.y;
+    const double rx = c0 * dx + s0 * dy, ry = -s0 * dx + c0 * dy;  // in the current frame
+    const double c = std::cos(now.yaw), s = std::sin(now.yaw);
+    const double fx = now.x + c * rx - s * ry, fy = now.y + s * rx + c * ry;
+    const double base_yaw = now.yaw + WrapAngle(f.odometry.yaw - odometry_.yaw);
+    size_t best = 0;
+    double best_yaw = base_yaw;
+    for (int k = -steps; k <= steps; ++k) {
+      const double yaw = base_yaw + Deg2Rad(double(k));
+      const double cy = std::cos(yaw), sy = std::sin(yaw);
+      size_t n = 0;
+      for (const Eigen::Vector2d& b : f.beams)
+        n += field_.Distance(fx + cy * b.x() - sy * b.y(), fy + sy * b.x() + cy * b.y()) <= near;
+      if (n > best) best = n, best_yaw = yaw;
+    }
+    const double cy = std::cos(best_yaw), sy = std::sin(best_yaw);
+    for (const Eigen::Vector2d& b : f.beams) {  // march the ray at half-cell steps
+      const double len = b.norm() - 2.0 * near;
+      const double ux = (cy * b.x() - sy * b.y()) / b.norm(), uy = (sy * b.x() + cy * b.y()) / b.norm();
+      for (double t = 0.5 * res; t < len; t += 0.5 * res)
+        if (field_.Distance(fx + t * ux, fy + t * uy) < 1e-6) {
+          ++contradicted;
+          break;
+        }
+    }
+    explained += best;
+    total += f.beams.size();
+  }
+  if (total == 0) return {};
+  return {double(explained) / double(total), double(contradicted) / double(total)};
 }
 
 void Relocalizer::Resample(size_t count, double inject_share, size_t* injected) {
@@ -252,7 +312,10 @@ void Relocalizer::Resample(size_t count, double inject_share, size_t* injected) 
 RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReading& since_last) {
   const auto t0 = Clock::now();
   RelocalizationStep step;
-  if (frames_ > 0) ApplyMotion(since_last);
+  if (frames_ > 0) {
+    ApplyMotion(since_last);
+    odometry_ = Compose(odometry_, since_last.distance, since_last.turn);
+  }
   const std::vector<Eigen::Vector2d> beams = ScanBeams(m, sensor_pitch_, options_.beams);
   step.beams = beams.size();
   step.particles = particles_.size();
@@ -267,6 +330,7 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     return finish();
   }
   ++frames_;
+  history_.push_back({beams, odometry_});
 
   // Weights: w_i <- w_i * p(z | x_i)^(effective_beams / n) (tempered likelihood field).
   const std::vector<double> L = ScanLogLikelihoods(beams);
@@ -292,41 +356,64 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
   step.w_fast = w_fast_;
   step.likelihood_collapsed = w_fast_ < 0.5 * w_slow_;
 
-  double mass = 0.0;
-  step.estimate = BestCluster(&mass);
-  step.cluster_mass = mass;
+  const std::vector<Cluster> clusters = Clusters(std::max(1, options_.hypotheses_checked));
+  step.estimate = clusters[0].pose;
+  step.cluster_mass = clusters[0].mass;
   best_ = step.estimate;
   step.status = RelocalizationStatus::kSearching;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "cluster holds %.0f %% of the weight (< %.0f %%)", 100 * mass,
-                100 * options_.converge_mass);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "best cluster holds %.0f %% of the weight", 100 * clusters[0].mass);
   step.message = buf;
 
-  if (mass >= options_.converge_mass && frames_ >= options_.min_frames) {
-    Pose guess;
-    guess.position = {best_.x, best_.y, sensor_height_};
-    guess.yaw = best_.yaw;
-    guess.pitch = sensor_pitch_;
-    const std::vector<Eigen::Vector3d> source = localization::VoxelDownsample(BackProject(m), options_.icp_voxel);
-    localization::RegistrationOptions ro;
-    ro.convergence.max_correspondence_distance = options_.icp_max_correspondence;
-    ro.threads = options_.threads;
-    step.icp = localization::Register(source, *target_, guess.ToIsometry(), ro);
-    step.icp_run = true;
-    const Pose refined = Pose::FromIsometry(step.icp.pose);
-    const double shift = std::hypot(refined.position.x() - best_.x, refined.position.y() - best_.y);
-    const double turn = std::abs(WrapAngle(refined.yaw - best_.yaw));
-    const bool ok = step.icp.fitness >= options_.verify_min_fitness &&
-                    step.icp.inlier_rmse <= options_.verify_max_rmse &&
-                    shift <= options_.verify_max_shift && turn <= options_.verify_max_turn;
-    std::snprintf(buf, sizeof buf, "ICP fitness %.2f, RMSE %.3f m, shift %.2f m, turn %.1f deg: %s",
-                  step.icp.fitness, step.icp.inlier_rmse, shift, Rad2Deg(turn), ok ? "verified" : "refused");
-    step.message = buf;
-    if (ok) {
-      found_ = true;
-      best_ = {refined.position.x(), refined.position.y(), refined.yaw};
-      step.estimate = best_;
-      step.status = RelocalizationStatus::kFound;
+  if (frames_ >= options_.min_frames) {
+    // Pre-check the clusters with the whole search's scans; ICP on the best explained one.
+    int pick = -1;
+    double pick_score = -1e9;
+    for (size_t k = 0; k < clusters.size(); ++k) {
+      if (k > 0 && clusters[k].mass < 0.02) break;
+      const Explanation e = Explain(clusters[k].pose);
+      const double score = e.explained - 3.0 * e.contradicted;
+      if (score > pick_score) pick_score = score, pick = int(k);
+    }
+    const bool heavy = clusters[size_t(pick)].mass >= options_.converge_mass ||
+                       (pick > 0 && clusters[size_t(pick)].mass >= 0.02);
+    if (heavy || clusters[0].mass >= options_.converge_mass) {
+      const PlanarPose start = clusters[size_t(pick)].pose;
+      Pose guess;
+      guess.position = {start.x, start.y, sensor_height_};
+      guess.yaw = start.yaw;
+      guess.pitch = sensor_pitch_;
+      const std::vector<Eigen::Vector3d> source = localization::VoxelDownsample(BackProject(m), options_.icp_voxel);
+      localization::RegistrationOptions ro;
+      ro.convergence.max_correspondence_distance = options_.icp_max_correspondence;
+      ro.threads = options_.threads;
+      step.icp = localization::Register(source, *target_, guess.ToIsometry(), ro);
+      step.icp_run = true;
+      const Pose refined = Pose::FromIsometry(step.icp.pose);
+      const double shift = std::hypot(refined.position.x() - start.x, refined.position.y() - start.y);
+      const double turn = std::abs(WrapAngle(refined.yaw - start.yaw));
+      const PlanarPose refined_planar{refined.position.x(), refined.position.y(), refined.yaw};
+      const Explanation e = Explain(refined_planar);
+      step.explained = e.explained;
+      step.contradicted = e.contradicted;
+      const bool ok = e.explained >= options_.verify_min_explained &&
+                      e.contradicted <= options_.verify_max_contradicted &&
+                      step.icp.fitness >= options_.verify_min_fitness &&
+                      step.icp.inlier_rmse <= options_.verify_max_rmse && shift <= options_.verify_max_shift &&
+                      turn <= options_.verify_max_turn;
+      std::snprintf(buf, sizeof buf,
+                    "cluster %d (%.0f %%): explained %.1f %%, contradicted %.1f %% of %zu frames, ICP fitness "
+                    "%.2f, RMSE %.3f m, shift %.2f m, turn %.1f deg: %s",
+                    pick, 100 * clusters[size_t(pick)].mass, 100 * e.explained, 100 * e.contradicted,
+                    history_.size(), step.icp.fitness, step.icp.inlier_rmse, shift, Rad2Deg(turn),
+                    ok ? "verified" : "refused");
+      step.message = buf;
+      if (ok) {
+        found_ = true;
+        best_ = refined_planar;
+        step.estimate = best_;
+        step.status = RelocalizationStatus::kFound;
+      }
     }
   }
 

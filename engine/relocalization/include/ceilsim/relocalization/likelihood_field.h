@@ -11,7 +11,7 @@ namespace ceilsim::relocalization {
 
 struct LikelihoodFieldOptions {
   double resolution = 0.05;   // metres per cell
-  double sigma_hit = 0.1;     // metres
+  double sigma_hit = 0.15;    // metres
   double z_hit = 1.0;         // weight of the Gaussian around the nearest obstacle
   double z_rand = 0.05;       // weight of the uniform part (per beam floor of the likelihood)
   double padding = 1.0;       // metres of grid around the obstacles' bounding box

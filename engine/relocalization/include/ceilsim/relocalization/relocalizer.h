@@ -31,8 +31,8 @@ struct RelocalizerOptions {
   double free_cell = 0.1;           // m: cells of the floor-evidence grid
   double floor_max_z = 0.15;        // m: map points below this height are floor evidence
   int initial_particles = 200000;   // spread over the free space at the start
-  int particles = 20000;            // kept after the first resampling
-  double effective_beams = 10.0;    // log-likelihood tempering: the scan counts as this many beams
+  int particles = 30000;            // kept after the first resampling
+  double effective_beams = 6.0;     // log-likelihood tempering: the scan counts as this many beams
   double motion_distance_sigma = 0.1;  // m per m driven (sample_motion_model, Table 5.6 style)
   double motion_turn_sigma = 0.1;      // rad per rad turned
   double jitter_xy = 0.02;          // m: roughening after resampling
@@ -42,14 +42,24 @@ struct RelocalizerOptions {
   double max_injection = 0.25;      // at most this share of random particles per frame
   double cluster_radius = 0.3;      // m: a cluster around the best hypothesis
   double cluster_yaw = 0.1745;      // rad (10 deg)
-  double converge_mass = 0.8;       // weight share in the cluster that triggers the ICP check
-  int min_frames = 1;               // frames before "found" can be declared
+  double converge_mass = 0.5;       // weight share in the cluster that triggers the ICP check
+  int min_frames = 3;               // frames before "found" can be declared
   double icp_voxel = 0.05;          // m: scan downsampling for ICP
   double icp_max_correspondence = 0.3;  // m
   double verify_min_fitness = 0.8;
   double verify_max_rmse = 0.04;    // m
   double verify_max_shift = 0.3;    // m: ICP may move the cluster's pose at most this far...
   double verify_max_turn = 0.1745;  // rad: ...and turn it at most this much
+  // The refined pose must also explain the planar scans of ALL frames since the search began
+  // (placed by odometry; each frame may turn by up to +-verify_frame_yaw to absorb turn noise):
+  double verify_beam_distance = 0.1;  // m: a beam is explained when a map obstacle is this near
+  double verify_min_explained = 0.9;  // share of all those beams that must be explained
+  double verify_frame_yaw = 0.0873;   // rad (5 deg), searched in 1 deg steps
+  // Negative information the likelihood field ignores: a beam whose ray crosses an obstacle
+  // cell of the map before its end contradicts the pose (this separates rooms that are 180-deg
+  // images of each other). At most this share may be contradicted:
+  double verify_max_contradicted = 0.03;
+  int hypotheses_checked = 4;         // clusters pre-checked per frame; the best one gets ICP
   int threads = 2;                  // result independent of it
   uint64_t seed = 1;
   // Throws InputError naming the field.
@@ -74,6 +84,8 @@ struct RelocalizationStep {
   size_t beams = 0, particles = 0, injected = 0;
   bool icp_run = false;
   localization::RegistrationResult icp;
+  double explained = 0.0;       // share of the search's beams explained at the ICP pose
+  double contradicted = 0.0;    // share of the search's beams whose ray crosses the map
   std::string message;          // why not found yet (or the ICP figures)
   double compute_ms = 0.0;
 };
@@ -109,7 +121,17 @@ class Relocalizer {
   Particle RandomFreeParticle();
   void ApplyMotion(const OdometryReading& odo);
   std::vector<double> ScanLogLikelihoods(const std::vector<Eigen::Vector2d>& beams) const;
-  PlanarPose BestCluster(double* mass) const;
+  struct Cluster {
+    PlanarPose pose;
+    double mass = 0.0;
+  };
+  // Up to `count` clusters, heaviest first, each removed before the next is sought.
+  std::vector<Cluster> Clusters(int count) const;
+  struct Explanation {
+    double explained = 0.0;     // share of the search's beams with a map obstacle near the end
+    double contradicted = 0.0;  // share whose ray passes through a map obstacle before the end
+  };
+  Explanation Explain(const PlanarPose& now) const;
   void Resample(size_t count, double inject_share, size_t* injected);
 
   RelocalizerOptions options_;
@@ -118,6 +140,12 @@ class Relocalizer {
   std::vector<Eigen::Vector2d> free_cells_;  // south-west corners
   std::unique_ptr<localization::TargetIndex> target_;
   std::vector<Particle> particles_;
+  struct Seen {  // a frame's planar scan and its pose in the search's odometry frame
+    std::vector<Eigen::Vector2d> beams;
+    PlanarPose odometry;
+  };
+  std::vector<Seen> history_;
+  PlanarPose odometry_;  // integrated since Reset
   Rng rng_{1};
   int frames_ = 0;
   double w_slow_ = 0.0, w_fast_ = 0.0;
