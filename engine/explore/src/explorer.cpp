@@ -129,7 +129,7 @@ bool Explorer::ChooseGoal(GridCell start) {
           if (!grid_.InGrid(c)) continue;
           const double g = cost[grid_.Index(c)];
           if (!(g < f_best)) continue;
-          if (NearVisited(grid_.Centre(c))) continue;
+          if (!Traversable(grid_, clearance_, po, c) || NearVisited(grid_.Centre(c))) continue;
           // Line of sight over non-occupied cells.
           bool clear = true;
           const int steps = std::max(std::abs(dx), std::abs(dy));
