@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -311,6 +312,7 @@ void WebServer::Routes() {
       it->second->closed = true;
       viewers_.erase(it);
     }
+    sequencer_.Forget(req.get_param_value("viewer"));
     res.status = 204;
   });
 
@@ -322,7 +324,21 @@ void WebServer::Routes() {
       Error(res, 400, std::string("input: ") + e.what());
       return;
     }
-    loop_.PushInput(std::move(batch.events));
+    // The page numbers its batches (?viewer=ID&seq=N) and keeps several in flight; scripts may
+    // send unnumbered batches, applied as they come.
+    const std::string seq = req.get_param_value("seq");
+    if (!seq.empty()) {
+      char* end = nullptr;
+      const unsigned long long n = std::strtoull(seq.c_str(), &end, 10);
+      if (seq.size() > 18 || *end != '\0' || n == 0) {
+        Error(res, 400, "input: seq '" + seq.substr(0, 20) + "' is not a positive integer");
+        return;
+      }
+      std::string page = req.get_param_value("viewer");
+      if (page.size() > 64) page.resize(64);
+      batch.events = sequencer_.Accept(page, n, std::move(batch.events));
+    }
+    if (!batch.events.empty()) loop_.PushInput(std::move(batch.events));
     res.status = 204;
   });
 

@@ -2,7 +2,8 @@
 // The HTTP side of `ceilsim serve` (cpp-httplib): fixed routes only.
 //   GET  /               the page (embedded), or the "too many viewers" page (503)
 //   GET  /stream         multipart/x-mixed-replace JPEG frames, one connection per viewer
-//   POST /input          a JSON batch of input events (browser_input.h) -> 204, 400
+//   POST /input          a JSON batch of input events (browser_input.h) -> 204, 400;
+//                        ?viewer=ID&seq=N puts a page's batches back in order (input_sequencer.h)
 //   POST /bye            the page is going away: end its stream now
 //   GET  /viewers        {"viewers": n, "limit": N}
 //   GET  /api/widgets         where each named widget was drawn, framebuffer pixels
@@ -16,6 +17,7 @@
 #include <string>
 
 #include "web/frame_hub.h"
+#include "web/input_sequencer.h"
 #include "web/render_loop.h"
 
 namespace httplib {
@@ -63,6 +65,7 @@ class WebServer {
   mutable std::mutex viewers_mutex_;
   std::map<std::string, std::shared_ptr<Viewer>> viewers_;
   uint64_t viewer_counter_ = 0;
+  InputSequencer sequencer_;
 };
 
 }  // namespace ceilsim::web

@@ -5,6 +5,7 @@
 #include "web/access_token.h"
 #include "web/browser_input.h"
 #include "web/frame_hub.h"
+#include "web/input_sequencer.h"
 #include "web/json_value.h"
 
 namespace ceilsim::web {
@@ -140,6 +141,42 @@ TEST(FrameHub, LatestFrameWins) {
   EXPECT_EQ(hub.WaitNewer(2, std::chrono::milliseconds(1)), nullptr);
   hub.Close();
   EXPECT_EQ(hub.WaitNewer(0, std::chrono::milliseconds(1000)), nullptr);  // at once once closed
+}
+
+}  // namespace
+}  // namespace ceilsim::web
+
+namespace ceilsim::web {
+namespace {
+
+std::vector<gui::InputEvent> Moves(std::initializer_list<double> xs) {
+  std::vector<gui::InputEvent> v;
+  for (double x : xs) v.push_back(gui::InputEvent::MouseMove(x, 0));
+  return v;
+}
+std::vector<double> Xs(const std::vector<gui::InputEvent>& v) {
+  std::vector<double> xs;
+  for (const auto& e : v) xs.push_back(e.x);
+  return xs;
+}
+
+TEST(InputSequencer, ReordersOvertakingBatches) {
+  InputSequencer s;
+  const auto t = InputSequencer::Clock::now();
+  EXPECT_EQ(Xs(s.Accept("p", 1, Moves({1, 2}), t)), (std::vector<double>{1, 2}));
+  EXPECT_TRUE(s.Accept("p", 3, Moves({5}), t).empty());  // 2 is missing: 3 waits
+  EXPECT_EQ(Xs(s.Accept("p", 2, Moves({3, 4}), t)), (std::vector<double>{3, 4, 5}));
+  EXPECT_TRUE(s.Accept("p", 2, Moves({9}), t).empty());  // duplicate
+  EXPECT_EQ(Xs(s.Accept("q", 1, Moves({7}), t)), (std::vector<double>{7}));  // pages are independent
+}
+
+TEST(InputSequencer, SkipsAGapThatStaysOpen) {
+  InputSequencer s(std::chrono::milliseconds(500), 16);
+  const auto t = InputSequencer::Clock::now();
+  EXPECT_TRUE(s.Accept("p", 2, Moves({2}), t).empty());
+  // 1 never comes; 600 ms later the next batch releases both in order.
+  EXPECT_EQ(Xs(s.Accept("p", 3, Moves({3}), t + std::chrono::milliseconds(600))), (std::vector<double>{2, 3}));
+  EXPECT_TRUE(s.Accept("p", 1, Moves({1}), t + std::chrono::milliseconds(700)).empty());  // too late
 }
 
 }  // namespace

@@ -45,11 +45,14 @@ async function quiet(page, ms = 400) {  // waits until no frame arrived for `ms`
     await page.mouse.move(x0 + 4, s.y);
     await page.mouse.down();
     const f0 = await page.evaluate(() => window.ceilsim.frames), t0 = Date.now();
+    let moves = 0;
     for (let i = 0; Date.now() - t0 < 5000; i++) {
-      const phase = (i % 120) / 60;  // 2 s period
+      const phase = ((Date.now() - t0) % 2000) / 1000;  // 2 s period
       const f = phase < 1 ? phase : 2 - phase;
       await page.mouse.move(x0 + 4 + f * (x1 - x0 - 8), s.y);
-      await sleep(1000 / 60);
+      moves++;
+      const wait = t0 + (i + 1) * 1000 / 60 - Date.now();  // 60 moves/s when the browser keeps up
+      if (wait > 0) await sleep(wait);
     }
     const f1 = await page.evaluate(() => window.ceilsim.frames), seconds = (Date.now() - t0) / 1000;
     await page.mouse.up();
@@ -84,7 +87,7 @@ async function quiet(page, ms = 400) {  // waits until no frame arrived for `ms`
 
     console.log(JSON.stringify({
       ui, size: `${W}x${H}`, slider, toggle,
-      slider_drag_fps: +fps.toFixed(1),
+      slider_drag_fps: +fps.toFixed(1), mouse_moves_per_s: +(moves / seconds).toFixed(1),
       click_latency_ms: { median: +median(latencies).toFixed(1), min: +Math.min(...latencies).toFixed(1),
                           max: +Math.max(...latencies).toFixed(1) },
       idle_cpu_percent_of_core: +idle.toFixed(2),
