@@ -169,6 +169,20 @@ TEST(TrueCorners, OneCellSlotBackIsACapButANotchIsAStep) {
   }
 }
 
+// A single free-standing wall cell (a 2.5 cm post) in a 5x5 room: each of its 4 convex corners
+// has two 1-cell edges, each an end cap to another convex corner, so all 4 are kept, with the
+// room's 4 concave corners. min_edge 0.1 m = 4 cells.
+TEST(TrueCorners, SingleCellPostKeepsItsFourCorners) {
+  const World w = FromText({".....", ".....", "..#..", ".....", "....."}, 0.025);
+  const auto X = CornerKind::kConvex, V = CornerKind::kConcave;
+  std::vector<Key> expect = {{0, 0, V, false}, {5, 0, V, false}, {0, 5, V, false}, {5, 5, V, false},
+                             {2, 2, X, false}, {3, 2, X, false}, {2, 3, X, false}, {3, 3, X, false}};
+  std::sort(expect.begin(), expect.end());
+  TrueCornerOptions o;
+  o.keep_staircase = true;
+  EXPECT_EQ(Keys(ExtractTrueCorners(w, o)), expect);
+}
+
 TEST(TrueCorners, RoundPillarDoesNotFlood) {
   // 5 m x 5 m room at 2.5 cm cells, a disc of radius 0.5 m (20 cells) in the middle.
   World w;

@@ -101,7 +101,10 @@ int main(int argc, char** argv) {
       eval::TrueCornerOptions keep;
       keep.keep_staircase = true;
       size_t n[2][2][2] = {};  // [source][kind][staircase]
-      for (const eval::TrueCorner& c : eval::ExtractTrueCorners(world, keep)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::vector<eval::TrueCorner> all = eval::ExtractTrueCorners(world, keep);
+      const double ms = 1000.0 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (const eval::TrueCorner& c : all) {
         const bool object = c.source == eval::CornerSource::kObject;
         const bool concave = c.kind == eval::CornerKind::kConcave;
         ++n[object][concave][c.staircase];
@@ -110,9 +113,9 @@ int main(int argc, char** argv) {
                     c.staircase ? " staircase" : "");
       }
       std::printf("kept: wall %zu convex + %zu concave, object %zu convex + %zu concave; "
-                  "staircase: wall %zu, object %zu\n",
+                  "staircase: wall %zu, object %zu; ExtractTrueCorners %.2f ms\n",
                   n[0][0][0], n[0][1][0], n[1][0][0], n[1][1][0], n[0][0][1] + n[0][1][1],
-                  n[1][0][1] + n[1][1][1]);
+                  n[1][0][1] + n[1][1][1], ms);
       return 0;
     }
     std::vector<Config> configs = Configs();

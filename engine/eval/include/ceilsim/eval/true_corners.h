@@ -14,6 +14,11 @@
 // Staircases: a digitised curve or slanted wall is a staircase of 1-cell steps. A corner is
 // marked `staircase` when one of its edges runs straight for fewer than min_edge (objects:
 // object_min_edge) and at least 2 cells; such corners are dropped unless keep_staircase.
+// Walls: a short edge that is an END CAP does not count: both its ends are corners of the same
+// kind at single-kind vertices (convex-convex: a thin wall's end face; concave-concave: a thin
+// slot's back), so the boundary turns back on itself. Steps join a convex to a concave corner,
+// and an edge to or from a diagonal vertex is never a cap (the wall goes on into the touching
+// cell). Objects keep the plain rule.
 #include <Eigen/Core>
 #include <vector>
 
@@ -32,13 +37,13 @@ struct TrueCorner {
   // Horizontal unit vector from the vertex into the free space, bisecting the free angle
   // (walls only; zero for objects). Tells the two corners of a diagonal vertex apart.
   Eigen::Vector2d free_direction = Eigen::Vector2d::Zero();
-  bool staircase = false;  // an edge shorter than min_edge: part of a digitised curve/slant
+  bool staircase = false;  // an edge shorter than min_edge, not an end cap: a curve/slant step
   Eigen::Vector3i vertex = Eigen::Vector3i::Zero();  // grid vertex (ix, iy, 0) or object (ix, iy, k)
   int object = -1;                                   // index into World::objects, or -1
 };
 
 struct TrueCornerOptions {
-  double min_edge = 0.1;          // metres; a wall corner needs both edges this long
+  double min_edge = 0.1;          // metres; a wall corner needs both edges this long (or caps)
   double object_min_edge = 0.02;  // metres; an object corner needs all three edges this long
   bool keep_staircase = false;  // return staircase corners too (marked)
   bool objects = true;          // include voxel-object corners
