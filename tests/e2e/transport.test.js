@@ -108,6 +108,31 @@ test("probe UI in the browser", async t => {
     await second.context().close();
   });
 
+  await t.test("a viewer that stops reading does not hold up the others", async () => {
+    const net = require("node:net");
+    const stuck = net.connect({ host: "127.0.0.1", port: server.port });
+    await new Promise(r => stuck.once("connect", r));
+    stuck.setRecvBufferSize?.(4096);
+    stuck.write(`GET /stream HTTP/1.1\r\nHost: 127.0.0.1:${server.port}\r\n\r\n`);
+    stuck.pause();  // never reads: its socket buffers fill after a few frames
+    try {
+      // Make many different frames (hover on and off the button) and check the page gets them.
+      const b = await h.widgetCentre(server.url, "Click me");
+      const before = await page.evaluate(() => window.ceilsim.frames);
+      for (let i = 0; i < 20; i++) {
+        await page.mouse.move(b.x, b.y);
+        await page.mouse.move(600, 500);
+      }
+      await h.until(() => page.evaluate(n => window.ceilsim.frames >= n + 10, before),
+                    { what: "frames while a viewer is stuck", timeoutMs: 20000 });
+      const t0 = Date.now();
+      assert.equal((await h.getJson(`${server.url}/api/state`)).status, 200);
+      assert.ok(Date.now() - t0 < 5000, "the API answered slowly");
+    } finally {
+      stuck.destroy();
+    }
+  });
+
   await t.test("a malformed input batch gets 400 and the server keeps serving", async () => {
     const bad = ["{", "[{\"t\":\"move\",\"x\":1}]", "[{\"t\":\"warp\"}]", "{\"t\":\"move\"}",
                  "[{\"t\":\"button\",\"button\":7,\"down\":true}]", "[{\"t\":\"resize\",\"width\":1e9,\"height\":5}]",
