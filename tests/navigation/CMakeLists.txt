@@ -4,3 +4,5 @@ ceilsim_test(NAME navigation_tests
 ceilsim_test(NAME explore_tests
   SOURCES explore_test.cpp coverage_test.cpp
   DEPS ceilsim_explore)
+ceilsim_test(NAME explore_cli_tests SOURCES explore_cli_test.cpp DEPS ceilsim_core)
+add_dependencies(explore_cli_tests ceilsim)
