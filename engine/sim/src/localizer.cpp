@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ceilsim/landmarks/landmark_association.h"
+#include "ceilsim/landmarks/landmark_pose.h"
 #include "ceilsim/localization/registration_guard.h"
 #include "ceilsim/localization/voxel_downsample.h"
 
@@ -69,8 +71,11 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   o.method = settings_.point_to_plane ? localization::IcpMethod::kPointToPlane
                                       : localization::IcpMethod::kPointToPoint;
   o.convergence.max_correspondence_distance = settings_.max_correspondence;
-  const double wt = std::pow(settings_.residual_sigma / settings_.prior_sigma_translation, 2);
-  const double wr = std::pow(settings_.residual_sigma / settings_.prior_sigma_rotation, 2);
+  // Point residuals are not independent (the map and the scan share systematic errors), so the
+  // scan counts as prior_effective_points independent measurements against the prior.
+  const double n_eff = double(source.size()) / settings_.prior_effective_points;
+  const double wt = n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_translation, 2);
+  const double wr = n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_rotation, 2);
   const double fixed = settings_.planar ? 1e8 : 0.0;  // z, roll, pitch held at the mount's values
   o.prior_weight << wt, wt, std::max(wt, fixed), std::max(wr, fixed), std::max(wr, fixed), wr;
   const localization::RegistrationResult r = localization::Register(source, target_, *pose, o);
@@ -85,6 +90,72 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   rep.message = v.accepted ? "" : "registration refused: " + v.reason + "; keeping odometry";
   if (v.accepted) *pose = r.pose;
   return rep;
+}
+
+namespace {
+DetectorOptions DetectorFor(const Eigen::Isometry3d& world_from_body) {
+  DetectorOptions o;
+  // Gravity in the body frame from the mount's known tilt (yaw does not matter).
+  o.crease.gravity = world_from_body.linear().transpose() * Eigen::Vector3d(0, 0, -1);
+  return o;
+}
+}  // namespace
+
+void Localizer::DetectOnly(const Measurement& m, const Eigen::Isometry3d& pose) {
+  current_landmarks_ = DetectLandmarks(m, DetectorFor(pose));
+}
+
+LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::Isometry3d* pose) {
+  LocalizationReport rep;
+  current_landmarks_ = DetectLandmarks(m, DetectorFor(*pose));
+  if (!has_landmark_reference_ || previous_landmarks_.empty() || current_landmarks_.empty()) return rep;
+  rep.attempted = true;
+  // Predicted motion T(current <- previous) from odometry.
+  const Eigen::Isometry3d predicted = pose->inverse() * landmark_reference_;
+  AssociationOptions ao;
+  const std::vector<LandmarkMatch> matches =
+      AssociateLandmarks(previous_landmarks_, current_landmarks_, predicted, ao);
+  LandmarkPoseOptions po;
+  po.seed = landmark_frame_;
+  const LandmarkPoseResult r = EstimatePoseFromLandmarks(matches, po);
+  rep.fitness = matches.empty() ? 0.0 : double(r.inliers.size()) / double(matches.size());
+  rep.rmse = r.rmse;
+  if (!r.ok || r.inliers.size() < 4) {
+    rep.message = "landmarks: " + std::to_string(r.inliers.size()) + " inliers of " +
+                  std::to_string(matches.size()) + " matches; keeping odometry";
+    return rep;
+  }
+  // The corners must span more than one vertical line to fix yaw and both translations.
+  double spread = 0.0;
+  const Eigen::Vector3d& a = matches[size_t(r.inliers[0])].target;
+  for (int i : r.inliers) spread = std::max(spread, (matches[size_t(i)].target - a).head<2>().norm());
+  if (spread < 0.3) {
+    rep.message = "landmarks: inliers on one edge only; keeping odometry";
+    return rep;
+  }
+  Eigen::Isometry3d corrected = landmark_reference_ * r.transform.inverse();
+  // Keep the mount's known height and tilt: take x, y, yaw only.
+  const Pose p = Pose::FromIsometry(corrected), q = Pose::FromIsometry(*pose);
+  Pose out = q;
+  out.position.x() = p.position.x();
+  out.position.y() = p.position.y();
+  out.yaw = p.yaw;
+  const double dev = (out.position - q.position).norm();
+  if (dev > 0.2 || std::abs(WrapAngle(out.yaw - q.yaw)) > Deg2Rad(5.0)) {
+    rep.message = "landmarks: correction too far from odometry; refused";
+    return rep;
+  }
+  rep.accepted = true;
+  rep.iterations = int(r.inliers.size());
+  *pose = out.ToIsometry();
+  return rep;
+}
+
+void Localizer::EndFrame(const Eigen::Isometry3d& final_pose) {
+  previous_landmarks_ = current_landmarks_;
+  landmark_reference_ = final_pose;
+  has_landmark_reference_ = true;
+  ++landmark_frame_;
 }
 
 void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T) {

@@ -7,6 +7,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "ceilsim/landmarks/landmark.h"
+#include "ceilsim/landmarks/landmark_detector.h"
 #include "ceilsim/localization/frame_to_frame.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
@@ -21,6 +23,15 @@ class Localizer {
 
   // Returns the corrected T(world <- body) in *pose (unchanged when refused or not attempted).
   LocalizationReport Correct(const std::vector<Eigen::Vector3d>& body_points, Eigen::Isometry3d* pose);
+  // Landmark odometry: detects landmarks in `m`, associates them with the previous frame's by
+  // the predicted motion and, when a rigid fit over >= 2 corners agrees, corrects *pose.
+  LocalizationReport CorrectWithLandmarks(const Measurement& m, Eigen::Isometry3d* pose);
+  // Landmarks detected in the current frame (body frame), for the UI and for scoring.
+  const std::vector<Landmark>& landmarks() const { return current_landmarks_; }
+  // Detects without correcting (for scoring when the mode does not use landmarks).
+  void DetectOnly(const Measurement& m, const Eigen::Isometry3d& pose);
+  // Ends the frame: the final pose becomes the reference of the next landmark step.
+  void EndFrame(const Eigen::Isometry3d& final_pose);
   // Adds a frame inserted into the map with pose T to the registration target.
   void AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T);
   size_t target_size() const { return target_.size(); }
@@ -40,6 +51,10 @@ class Localizer {
   int frames_since_rebuild_ = 0;
   std::unique_ptr<localization::FrameToFrame> f2f_;
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
+  std::vector<Landmark> previous_landmarks_, current_landmarks_;
+  Eigen::Isometry3d landmark_reference_ = Eigen::Isometry3d::Identity();
+  bool has_landmark_reference_ = false;
+  uint64_t landmark_frame_ = 0;
   bool has_previous_ = false;
 };
 

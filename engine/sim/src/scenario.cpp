@@ -224,6 +224,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("prior_sigma_translation", &s.localization.prior_sigma_translation, 1e-5, 100);
     l.Number("prior_sigma_rotation", &s.localization.prior_sigma_rotation, 1e-6, 10);
     l.Number("residual_sigma", &s.localization.residual_sigma, 1e-5, 1);
+    l.Number("prior_effective_points", &s.localization.prior_effective_points, 1, 1e9);
     l.Get("planar", &s.localization.planar);
   }
   if (f.Has("robot")) {
@@ -369,7 +370,8 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.max_rmse << YAML::Key << "prior_sigma_translation" << YAML::Value
     << s.localization.prior_sigma_translation << YAML::Key << "prior_sigma_rotation"
     << YAML::Value << s.localization.prior_sigma_rotation << YAML::Key << "residual_sigma"
-    << YAML::Value << s.localization.residual_sigma << YAML::Key << "planar" << YAML::Value
+    << YAML::Value << s.localization.residual_sigma << YAML::Key << "prior_effective_points"
+    << YAML::Value << s.localization.prior_effective_points << YAML::Key << "planar" << YAML::Value
     << s.localization.planar << YAML::EndMap;
   e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap << YAML::Key << "radius" << YAML::Value
     << s.robot_radius << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq

@@ -6,7 +6,10 @@
 #include <unordered_set>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/eval/landmark_score.h"
 #include "ceilsim/eval/map_score.h"
+#include "ceilsim/eval/true_corners.h"
+#include "ceilsim/eval/visible_corners.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/sensor/range_camera.h"
 #include "ceilsim/world/world_loader.h"
@@ -34,6 +37,8 @@ struct KeyHash {
 struct Simulation::Impl {
   std::unordered_map<Eigen::Vector3i, Eigen::Vector3d, KeyHash> seen_surface;
   std::vector<Eigen::Vector3i> seen_order;  // insertion order, for deterministic scoring
+  std::vector<eval::TrueCorner> corners;    // the world's true corners
+  LandmarkTotals landmarks;
 };
 
 Simulation::Simulation(const Scenario& scenario) : Simulation(scenario, LoadWorldOrDefault(scenario.world)) {}
@@ -59,6 +64,7 @@ void Simulation::Init() {
   map_ = std::make_unique<PointMap>(scenario_.map);
   impl_ = std::make_unique<Impl>();
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
+  impl_->corners = eval::ExtractTrueCorners(*world_);
   truth_ = odometry_only_ = scenario_.start;
   robot_ = Robot(scenario_.start, scenario_.sensor_height, scenario_.sensor_pitch);
   odometry_rng_ = Rng(scenario_.odometry.seed, 0x0D0);
@@ -190,10 +196,17 @@ const FrameRecord& Simulation::Measure() {
   const Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
   map_->InsertFrame(body, T, last_.intrinsics);
   localizer_->AddToMap(body, T);
+  localizer_->EndFrame(T);
   last_points_world_.resize(body.size());
   for (size_t i = 0; i < body.size(); ++i) last_points_world_[i] = T * body[i];
   const auto t4 = Clock::now();
-  RecordSeenSurface(true_pose);
+  // The noiseless view of the same pose (what the sensor could have seen), for scoring.
+  const ImageF exact = scenario_.camera.noise.AnyOn()
+                           ? RenderRangeExact(*world_, true_pose, scenario_.camera)
+                           : last_.range;
+  RecordSeenSurface(true_pose, exact);
+  if (landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0)
+    ScoreLandmarks(true_pose, exact, T);
   ++frame_counter_;
   rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t0, t4)};
   rec.truth = true_pose;
@@ -208,11 +221,7 @@ const FrameRecord& Simulation::Measure() {
   return frames_.back();
 }
 
-void Simulation::RecordSeenSurface(const Pose& true_pose) {
-  // The noiseless view of the same pose: what the sensor could have seen.
-  const ImageF exact = scenario_.camera.noise.AnyOn()
-                           ? RenderRangeExact(*world_, true_pose, scenario_.camera)
-                           : last_.range;
+void Simulation::RecordSeenSurface(const Pose& true_pose, const ImageF& exact) {
   const Eigen::Isometry3d T = true_pose.ToIsometry();
   const double r = scenario_.map.threshold;
   const CameraIntrinsics& K = scenario_.camera.intrinsics;
@@ -225,6 +234,29 @@ void Simulation::RecordSeenSurface(const Pose& true_pose) {
       if (impl_->seen_surface.emplace(key, p).second) impl_->seen_order.push_back(key);
     }
 }
+
+void Simulation::ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
+                                const Eigen::Isometry3d& estimate) {
+  const LocalizationMode mode = scenario_.localization.mode;
+  if (mode != LocalizationMode::kLandmarks && mode != LocalizationMode::kBoth)
+    localizer_->DetectOnly(last_, estimate);
+  // The detector is scored, not the pose: detections go to the world with the TRUE pose.
+  const Eigen::Isometry3d T = true_pose.ToIsometry();
+  std::vector<Eigen::Vector3d> detected;
+  for (const Landmark& l : localizer_->landmarks()) detected.push_back(T * l.point);
+  const auto visible = eval::VisibleCorners(impl_->corners, true_pose, last_.intrinsics, exact);
+  const eval::LandmarkScore s = eval::MatchLandmarks(detected, visible, 0.1);
+  LandmarkTotals& t = impl_->landmarks;
+  ++t.frames;
+  t.detections += detected.size();
+  t.true_positives += s.true_positives;
+  t.false_positives += s.false_positives;
+  t.visible += s.visible;
+  t.matched += s.matched_corners;
+}
+
+const std::vector<Landmark>& Simulation::last_landmarks() const { return localizer_->landmarks(); }
+const LandmarkTotals& Simulation::landmark_totals() const { return impl_->landmarks; }
 
 const FrameRecord& Simulation::Step(const Motion& m) {
   switch (m.kind) {
@@ -247,8 +279,25 @@ bool Simulation::StepScript() {
 
 LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body) {
   Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
-  LocalizationReport rep = localizer_->Correct(body, &T);
-  if (rep.accepted) robot_.SetEstimateFromCamera(T);
+  const LocalizationMode mode = scenario_.localization.mode;
+  LocalizationReport rep;
+  if (mode == LocalizationMode::kLandmarks || mode == LocalizationMode::kBoth) {
+    rep = localizer_->CorrectWithLandmarks(last_, &T);  // in "both", ICP starts from it
+    if (rep.accepted) robot_.SetEstimateFromCamera(T);
+  }
+  if (mode == LocalizationMode::kIcp || mode == LocalizationMode::kBoth) {
+    const LocalizationReport icp = localizer_->Correct(body, &T);
+    if (icp.attempted) {
+      if (!rep.message.empty() && !icp.message.empty()) rep.message += "; ";
+      rep.message += icp.message;
+      rep.attempted = true;
+      rep.accepted = icp.accepted || rep.accepted;
+      rep.fitness = icp.fitness;
+      rep.rmse = icp.rmse;
+      rep.iterations = icp.iterations;
+    }
+    if (icp.accepted) robot_.SetEstimateFromCamera(T);
+  }
   return rep;
 }
 

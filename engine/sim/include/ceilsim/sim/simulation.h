@@ -11,6 +11,7 @@
 
 #include "ceilsim/core/intrinsics.h"
 #include "ceilsim/core/io.h"
+#include "ceilsim/landmarks/landmark.h"
 #include "ceilsim/robot/robot.h"
 #include "ceilsim/sim/scenario.h"
 #include "ceilsim/world/world.h"
@@ -39,6 +40,16 @@ struct FrameRecord {
   StepTimings timings;
   LocalizationReport localization;
   size_t map_points = 0;
+};
+
+// Landmark detections scored against the world's true corners (simulator only).
+struct LandmarkTotals {
+  size_t frames = 0, detections = 0, true_positives = 0, false_positives = 0;
+  size_t visible = 0, matched = 0;  // visible true corners, and those with a detection
+  double precision() const {
+    return detections ? double(true_positives) / double(true_positives + false_positives) : 0.0;
+  }
+  double recall() const { return visible ? double(matched) / double(visible) : 0.0; }
 };
 
 class Simulation {
@@ -93,6 +104,11 @@ class Simulation {
   const std::vector<PlanarPose>& true_trail() const { return true_trail_; }
   const std::vector<PlanarPose>& estimate_trail() const { return estimate_trail_; }
   int bumps() const { return bumps_; }
+  // Landmarks the robot detected in the last frame (camera body frame).
+  const std::vector<Landmark>& last_landmarks() const;
+  // Detector precision/recall so far, scored every `landmark_score_every` frames (0 = never).
+  const LandmarkTotals& landmark_totals() const;
+  void set_landmark_score_every(int n) { landmark_score_every_ = n; }
   // Tells the robot it is lost (it must relocalize before trusting its estimate).
   void TellLost() { lost_ = true; }
   bool lost() const { return lost_; }
@@ -113,7 +129,8 @@ class Simulation {
   void Init();
   LocalizationReport Localize(const std::vector<Eigen::Vector3d>& body_points);
   void ResetLocalizer();
-  void RecordSeenSurface(const Pose& true_pose);
+  void RecordSeenSurface(const Pose& true_pose, const ImageF& exact);
+  void ScoreLandmarks(const Pose& true_pose, const ImageF& exact, const Eigen::Isometry3d& estimate);
   double FreeDistance(const PlanarPose& from, double distance) const;
   bool DiscFree(double x, double y) const;
 
@@ -123,6 +140,7 @@ class Simulation {
   std::unique_ptr<Impl> impl_;
   std::unique_ptr<Localizer> localizer_;
   bool lost_ = false;
+  int landmark_score_every_ = 5;
   PlanarPose truth_;
   PlanarPose odometry_only_;  // pure dead reckoning, for comparison
   Robot robot_;
