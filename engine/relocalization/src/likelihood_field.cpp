@@ -78,7 +78,17 @@ LikelihoodField::LikelihoodField(const std::vector<Eigen::Vector2d>& obstacles,
   const size_t n = size_t(cols_) * size_t(rows_);
   const double big = 1e20;
   std::vector<double> g(n, big);
-  for (const Eigen::Vector2d& p : obstacles) g[size_t(Cell(p.x(), p.y()))] = 0.0;
+  count_.assign(n, 0);
+  for (const Eigen::Vector2d& p : obstacles) {
+    const size_t c = size_t(Cell(p.x(), p.y()));
+    g[c] = 0.0;
+    if (count_[c] < 65535) ++count_[c];
+  }
+  std::vector<uint16_t> nonzero;
+  for (uint16_t c : count_)
+    if (c) nonzero.push_back(c);
+  std::nth_element(nonzero.begin(), nonzero.begin() + ptrdiff_t(nonzero.size() / 2), nonzero.end());
+  median_count_ = int(nonzero[nonzero.size() / 2]);
   // Separable: columns, then rows (Felzenszwalb & Huttenlocher 2012, section 2.2).
   std::vector<double> line;
   for (int ix = 0; ix < cols_; ++ix) {

@@ -77,6 +77,10 @@ void RelocalizerOptions::Validate() const {
   Require(verify_min_explained >= 0 && verify_min_explained <= 1, "verify_min_explained",
           verify_min_explained, "in [0, 1]");
   Require(verify_frame_yaw >= 0 && verify_frame_yaw <= kPi, "verify_frame_yaw", verify_frame_yaw, "in [0, pi]");
+  Require(solid_cell_share > 0 && solid_cell_share <= 1, "solid_cell_share", solid_cell_share, "in (0, 1]");
+  Require(hypotheses_checked >= 1, "hypotheses_checked", hypotheses_checked, ">= 1");
+  Require(verify_max_contradicted >= 0 && verify_max_contradicted <= 1, "verify_max_contradicted",
+          verify_max_contradicted, "in [0, 1]");
   Require(threads >= 1, "threads", threads, ">= 1");
 }
 
@@ -255,6 +259,7 @@ Relocalizer::Explanation Relocalizer::Explain(const PlanarPose& now) const {
   const double c0 = std::cos(odometry_.yaw), s0 = std::sin(odometry_.yaw);
   const int steps = int(std::round(Rad2Deg(options_.verify_frame_yaw)));
   const double res = field_.resolution(), near = options_.verify_beam_distance;
+  const int solid = std::max(1, int(std::ceil(options_.solid_cell_share * field_.median_count())));
   size_t explained = 0, contradicted = 0, total = 0;
   for (const Seen& f : history_) {
     const double dx = f.odometry.x - odometry_.x, dy = f.odometry.y - odometry_.y;
@@ -274,10 +279,10 @@ Relocalizer::Explanation Relocalizer::Explain(const PlanarPose& now) const {
     }
     const double cy = std::cos(best_yaw), sy = std::sin(best_yaw);
     for (const Eigen::Vector2d& b : f.beams) {  // march the ray at half-cell steps
-      const double len = b.norm() - 2.0 * near;
+      const double len = b.norm() - 3.0 * near;
       const double ux = (cy * b.x() - sy * b.y()) / b.norm(), uy = (sy * b.x() + cy * b.y()) / b.norm();
       for (double t = 0.5 * res; t < len; t += 0.5 * res)
-        if (field_.Distance(fx + t * ux, fy + t * uy) < 1e-6) {
+        if (field_.Count(fx + t * ux, fy + t * uy) >= solid) {
           ++contradicted;
           break;
         }
@@ -369,15 +374,19 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     // Pre-check the clusters with the whole search's scans; ICP on the best explained one.
     int pick = -1;
     double pick_score = -1e9;
+    Explanation pre;
     for (size_t k = 0; k < clusters.size(); ++k) {
       if (k > 0 && clusters[k].mass < 0.02) break;
       const Explanation e = Explain(clusters[k].pose);
       const double score = e.explained - 3.0 * e.contradicted;
-      if (score > pick_score) pick_score = score, pick = int(k);
+      if (score > pick_score) pick_score = score, pick = int(k), pre = e;
     }
-    const bool heavy = clusters[size_t(pick)].mass >= options_.converge_mass ||
-                       (pick > 0 && clusters[size_t(pick)].mass >= 0.02);
-    if (heavy || clusters[0].mass >= options_.converge_mass) {
+    // ICP only for a cluster that already nearly passes (ICP costs more than the rest).
+    std::snprintf(buf, sizeof buf, "best cluster holds %.0f %%; cluster %d explains %.1f %%, contradicts %.1f %%",
+                  100 * clusters[0].mass, pick, 100 * pre.explained, 100 * pre.contradicted);
+    step.message = buf;
+    if (pre.explained >= options_.verify_min_explained - 0.1 &&
+        pre.contradicted <= 2.0 * options_.verify_max_contradicted + 0.02) {
       const PlanarPose start = clusters[size_t(pick)].pose;
       Pose guess;
       guess.position = {start.x, start.y, sensor_height_};

@@ -5,6 +5,7 @@
 // (z_rand stands for z_random / z_max). Distances come from the exact Euclidean distance
 // transform of Felzenszwalb & Huttenlocher (2012), "Distance Transforms of Sampled Functions".
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 namespace ceilsim::relocalization {
@@ -49,6 +50,13 @@ class LikelihoodField {
   Eigen::Vector2d CellCentre(int ix, int iy) const {
     return origin_ + options_.resolution * Eigen::Vector2d(ix + 0.5, iy + 0.5);
   }
+  // Obstacle points that fell into the cell holding (x, y) (0 outside the grid), saturating.
+  int Count(double x, double y) const {
+    const int c = Cell(x, y);
+    return c < 0 ? 0 : int(count_[size_t(c)]);
+  }
+  // Median obstacle-point count over the cells that hold any (a wall cell's typical count).
+  int median_count() const { return median_count_; }
   double DistanceAtCell(int ix, int iy) const { return double(dist_[size_t(iy) * cols_ + ix]); }
   const LikelihoodFieldOptions& options() const { return options_; }
 
@@ -59,6 +67,8 @@ class LikelihoodField {
   int cols_ = 0, rows_ = 0;
   std::vector<float> dist_;   // metres
   std::vector<float> log_p_;  // log p(z | d)
+  std::vector<uint16_t> count_;  // obstacle points per cell
+  int median_count_ = 0;
   double log_outside_ = 0.0;
 };
 

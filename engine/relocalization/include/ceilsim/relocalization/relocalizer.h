@@ -53,12 +53,15 @@ struct RelocalizerOptions {
   // The refined pose must also explain the planar scans of ALL frames since the search began
   // (placed by odometry; each frame may turn by up to +-verify_frame_yaw to absorb turn noise):
   double verify_beam_distance = 0.1;  // m: a beam is explained when a map obstacle is this near
-  double verify_min_explained = 0.9;  // share of all those beams that must be explained
+  double verify_min_explained = 0.96; // share of all those beams that must be explained
   double verify_frame_yaw = 0.0873;   // rad (5 deg), searched in 1 deg steps
   // Negative information the likelihood field ignores: a beam whose ray crosses an obstacle
   // cell of the map before its end contradicts the pose (this separates rooms that are 180-deg
   // images of each other). At most this share may be contradicted:
-  double verify_max_contradicted = 0.03;
+  double verify_max_contradicted = 1.0;  // 1 = off: see docs (true poses measured 50-65 %)
+  // A cell blocks a ray when it holds >= this share of the median occupied cell's map points
+  // (sparse sensor noise in free space does not block).
+  double solid_cell_share = 0.25;
   int hypotheses_checked = 4;         // clusters pre-checked per frame; the best one gets ICP
   int threads = 2;                  // result independent of it
   uint64_t seed = 1;
