@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
   CLI::App app{"ceilsim: a simulator for SLAM with a 3D range camera on an indoor robot"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print every verb's options");
-  std::sort(Verbs().begin(), Verbs().end(), [](const Verb& a, const Verb& b) { return a.name < b.name; });
+  std::sort(Verbs().begin(), Verbs().end(),
+            [](const Verb& a, const Verb& b) { return a.name < b.name; });
   std::function<int()> run;
   for (Verb& v : Verbs()) {
     CLI::App* sub = app.add_subcommand(v.name, v.description);

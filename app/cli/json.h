@@ -12,8 +12,10 @@ class JsonObject {
  public:
   JsonObject& Add(const std::string& key, double v) {
     char buf[64];
-    if (!std::isfinite(v)) std::snprintf(buf, sizeof buf, "null");
-    else std::snprintf(buf, sizeof buf, "%.9g", v);
+    if (!std::isfinite(v))
+      std::snprintf(buf, sizeof buf, "null");
+    else
+      std::snprintf(buf, sizeof buf, "%.9g", v);
     items_.emplace_back(key, buf);
     return *this;
   }
@@ -40,19 +42,23 @@ class JsonObject {
     const std::string pad(size_t(2 * indent + 2), ' '), end(size_t(2 * indent), ' ');
     std::string s = "{\n";
     for (size_t i = 0; i < items_.size(); ++i)
-      s += pad + Quote(items_[i].first) + ": " + items_[i].second + (i + 1 < items_.size() ? ",\n" : "\n");
+      s += pad + Quote(items_[i].first) + ": " + items_[i].second +
+           (i + 1 < items_.size() ? ",\n" : "\n");
     return s + end + "}";
   }
   static std::string Quote(const std::string& v) {
     std::string q = "\"";
     for (char c : v) {
-      if (c == '"' || c == '\\') q += '\\', q += c;
-      else if (c == '\n') q += "\\n";
+      if (c == '"' || c == '\\')
+        q += '\\', q += c;
+      else if (c == '\n')
+        q += "\\n";
       else if (static_cast<unsigned char>(c) < 0x20) {
         char b[8];
         std::snprintf(b, sizeof b, "\\u%04x", c);
         q += b;
-      } else q += c;
+      } else
+        q += c;
     }
     return q + "\"";
   }

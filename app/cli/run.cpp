@@ -32,11 +32,13 @@ void MakeDir(const std::string& dir, const std::string& option) {
     throw InputError(option + ": cannot create directory '" + dir + "' (" + ec.message() + ")");
 }
 
-void WriteTumExport(const Simulation& sim, const std::vector<ImageF>& depths, const std::string& dir) {
+void WriteTumExport(const Simulation& sim, const std::vector<ImageF>& depths,
+                    const std::string& dir) {
   MakeDir(dir + "/depth", "--tum");
   std::ofstream list(dir + "/depth.txt");
   if (!list) throw InputError(dir + "/depth.txt: cannot open for writing");
-  list << "# depth maps\n# ceilsim export, 16-bit PNG, 5000 units per metre\n# timestamp filename\n";
+  list
+      << "# depth maps\n# ceilsim export, 16-bit PNG, 5000 units per metre\n# timestamp filename\n";
   const auto truth = sim.TrueTrajectory();
   char name[64];
   for (size_t i = 0; i < depths.size(); ++i) {
@@ -60,10 +62,13 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   size_t done = 0;
   const auto t0 = std::chrono::steady_clock::now();
   sim.Measure();  // the first view, before any motion
-  if (!tum.empty()) depths.push_back(RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
+  if (!tum.empty())
+    depths.push_back(RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
   while (sim.StepScript()) {
     ++done;
-    if (!tum.empty()) depths.push_back(RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
+    if (!tum.empty())
+      depths.push_back(
+          RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
     if (tty && (done % 5 == 0 || done == total)) {
       const int width = 40, filled = int(width * double(done) / double(std::max<size_t>(total, 1)));
       std::fprintf(stderr, "\r[%s%s] %zu/%zu frames", std::string(size_t(filled), '#').c_str(),
@@ -71,7 +76,8 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     }
   }
   if (tty) std::fprintf(stderr, "\n");
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   WritePly(out + "/map.ply", sim.map().ToCloud());
   WriteTum(out + "/trajectory_true.txt", sim.TrueTrajectory());
@@ -121,30 +127,35 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
               sim.distance_travelled(), sim.bumps(), wall_s);
   std::printf("  map             %zu points in %zu cells, %.1f MB\n", stats.points, stats.cells,
               double(stats.bytes) / 1e6);
-  std::printf("  map accuracy    mean %.4f m, max %.4f m; completeness %.1f %%\n", score.accuracy_mean,
-              score.accuracy_max, 100.0 * score.completeness);
-  std::printf("  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
-              Median(render), Median(backproject), Median(localize), Median(insert));
+  std::printf("  map accuracy    mean %.4f m, max %.4f m; completeness %.1f %%\n",
+              score.accuracy_mean, score.accuracy_max, 100.0 * score.completeness);
+  std::printf(
+      "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
+      Median(render), Median(backproject), Median(localize), Median(insert));
   PrintRunReport(sim);
-  std::printf("  wrote           %s/{map.ply, trajectory_true.txt, trajectory_odom.txt, trajectory_est.txt, metrics.json}\n",
-              out.c_str());
-  if (!tum.empty()) std::printf("  TUM export      %s (%zu depth images)\n", tum.c_str(), depths.size());
+  std::printf(
+      "  wrote           %s/{map.ply, trajectory_true.txt, trajectory_odom.txt, "
+      "trajectory_est.txt, metrics.json}\n",
+      out.c_str());
+  if (!tum.empty())
+    std::printf("  TUM export      %s (%zu depth images)\n", tum.c_str(), depths.size());
   return 0;
 }
 
-const VerbRegistration kRun{{"run",
-                             [](CLI::App& sub) {
-                               auto scenario = std::make_shared<std::string>();
-                               auto out = std::make_shared<std::string>("out");
-                               auto tum = std::make_shared<std::string>();
-                               sub.add_option("--scenario", *scenario,
-                                              "Scenario YAML (default: the built-in world and tour)");
-                               sub.add_option("--out", *out, "Output directory")->capture_default_str();
-                               sub.add_option("--tum", *tum,
-                                              "Also export a depth sequence in the TUM RGB-D layout into this directory");
-                               return [=] { return Run(*scenario, *out, *tum); };
-                             },
-                             "Run a scenario headless: map, trajectories and metrics"}};
+const VerbRegistration kRun{
+    {"run",
+     [](CLI::App& sub) {
+       auto scenario = std::make_shared<std::string>();
+       auto out = std::make_shared<std::string>("out");
+       auto tum = std::make_shared<std::string>();
+       sub.add_option("--scenario", *scenario,
+                      "Scenario YAML (default: the built-in world and tour)");
+       sub.add_option("--out", *out, "Output directory")->capture_default_str();
+       sub.add_option("--tum", *tum,
+                      "Also export a depth sequence in the TUM RGB-D layout into this directory");
+       return [=] { return Run(*scenario, *out, *tum); };
+     },
+     "Run a scenario headless: map, trajectories and metrics"}};
 
 }  // namespace
 }  // namespace ceilsim::cli

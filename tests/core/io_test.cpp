@@ -73,7 +73,8 @@ TEST(IoTest, PlyRoundTripWithNormalsAndCounts) {
 TEST(IoTest, TumRoundTrip) {
   std::vector<StampedPose> t(2);
   t[1].timestamp = 0.1;
-  t[1].pose = Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  t[1].pose =
+      Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
   WriteTum(Tmp("t.txt"), t);
   const auto b = ReadTum(Tmp("t.txt"));
   ASSERT_EQ(b.size(), 2u);

@@ -53,7 +53,8 @@ TEST(PoseTest, OpticalFrameZIsForwardYIsDown) {
   const Eigen::Isometry3d opt = BodyToOpticalPose(p.ToIsometry());
   EXPECT_NEAR((opt.linear().col(2) - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-12);  // forward
   EXPECT_NEAR((opt.linear().col(1) + Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-12);  // down
-  EXPECT_NEAR((opt.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 0.0, 1e-12);  // right = east when facing north
+  EXPECT_NEAR((opt.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 0.0,
+              1e-12);  // right = east when facing north
   EXPECT_NEAR((OpticalToBodyPose(opt).matrix() - p.ToIsometry().matrix()).norm(), 0.0, 1e-12);
 }
 

@@ -1,9 +1,10 @@
+#include "ceilsim/robot/odometry.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "ceilsim/core/error.h"
-#include "ceilsim/robot/odometry.h"
 #include "ceilsim/robot/robot.h"
 
 namespace ceilsim {

@@ -22,7 +22,8 @@ fs::path Dir() {
 
 int Ceilsim(const std::string& args, std::string* err = nullptr) {
   const std::string errfile = (Dir() / "stderr.txt").string();
-  const int rc = std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
+  const int rc =
+      std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
   if (err) {
     std::ifstream in(errfile);
     std::stringstream ss;
@@ -45,21 +46,24 @@ const char* kScenario =
 
 TEST(RunCliTest, WritesMapTrajectoriesMetricsAndTum) {
   std::ofstream(Dir() / "s.yaml") << kScenario;
-  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " + (Dir() / "a").string() +
-                " --tum " + (Dir() / "tum").string()),
+  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " +
+                    (Dir() / "a").string() + " --tum " + (Dir() / "tum").string()),
             0);
-  for (const char* f : {"map.ply", "trajectory_true.txt", "trajectory_odom.txt", "trajectory_est.txt", "metrics.json"})
+  for (const char* f : {"map.ply", "trajectory_true.txt", "trajectory_odom.txt",
+                        "trajectory_est.txt", "metrics.json"})
     EXPECT_TRUE(fs::exists(Dir() / "a" / f)) << f;
   const std::string m = Slurp(Dir() / "a" / "metrics.json");
-  for (const char* key : {"\"frames\": 8", "\"map.points\"", "\"map.cells\"", "\"map.bytes\"", "\"timing_ms.render\"",
-                          "\"timing_ms.insert\"", "\"map.accuracy_mean_m\"", "\"map.accuracy_max_m\"",
-                          "\"map.completeness\"", "\"ate.odometry_m\"", "\"ate.estimate_m\"", "\"rpe.translation_per_m\""})
+  for (const char* key : {"\"frames\": 8", "\"map.points\"", "\"map.cells\"", "\"map.bytes\"",
+                          "\"timing_ms.render\"", "\"timing_ms.insert\"", "\"map.accuracy_mean_m\"",
+                          "\"map.accuracy_max_m\"", "\"map.completeness\"", "\"ate.odometry_m\"",
+                          "\"ate.estimate_m\"", "\"rpe.translation_per_m\""})
     EXPECT_NE(m.find(key), std::string::npos) << key;
   // 1 + 3 + 2 + 2 frames; the TUM export has one depth image and one ground-truth line each.
   const auto truth = ceilsim::ReadTum((Dir() / "tum" / "groundtruth.txt").string());
   EXPECT_EQ(truth.size(), 8u);
   size_t pngs = 0;
-  for (const auto& e : fs::directory_iterator(Dir() / "tum" / "depth")) pngs += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(Dir() / "tum" / "depth"))
+    pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, 8u);
   // The first true pose is the start (1.5, 2.8, 0.6) looking east: optical z = +x.
   EXPECT_NEAR(truth[0].pose.translation().x(), 1.5, 1e-9);
@@ -68,8 +72,12 @@ TEST(RunCliTest, WritesMapTrajectoriesMetricsAndTum) {
 
 TEST(RunCliTest, SameSeedSameBytes) {
   std::ofstream(Dir() / "s.yaml") << kScenario;
-  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " + (Dir() / "b1").string()), 0);
-  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " + (Dir() / "b2").string()), 0);
+  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " +
+                    (Dir() / "b1").string()),
+            0);
+  ASSERT_EQ(Ceilsim("run --scenario " + (Dir() / "s.yaml").string() + " --out " +
+                    (Dir() / "b2").string()),
+            0);
   EXPECT_EQ(Slurp(Dir() / "b1" / "map.ply"), Slurp(Dir() / "b2" / "map.ply"));
   EXPECT_EQ(Slurp(Dir() / "b1" / "trajectory_est.txt"), Slurp(Dir() / "b2" / "trajectory_est.txt"));
 }

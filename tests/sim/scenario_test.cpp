@@ -33,7 +33,8 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.camera.intrinsics.width = 160;
   s.map.threshold = 0.03;
   s.tour = false;
-  s.motions = {{Motion::Kind::kDrive, 1.5, {}}, {Motion::Kind::kTurn, kPi / 2, {}},
+  s.motions = {{Motion::Kind::kDrive, 1.5, {}},
+               {Motion::Kind::kTurn, kPi / 2, {}},
                {Motion::Kind::kKidnap, 0, {3, 6, kPi}}};
   const std::string path = Write("rt.yaml", "");
   SaveScenario(s, path);
@@ -52,7 +53,8 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(ErrorOf("camra: {}\n").find("unknown key 'camra'"), std::string::npos);
   const std::string e = ErrorOf("camera: {hfov_deg: 200}\n");
   EXPECT_NE(e.find("bad.yaml.camera.hfov_deg = 200"), std::string::npos) << e;
-  EXPECT_NE(ErrorOf("map: {threshold: 0.5, cell_size: 0.1}\n").find("threshold"), std::string::npos);
+  EXPECT_NE(ErrorOf("map: {threshold: 0.5, cell_size: 0.1}\n").find("threshold"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("trajectory: [{fly: 2}]\n").find("unknown motion 'fly'"), std::string::npos);
   EXPECT_NE(ErrorOf("noise: loud\n").find("'loud'"), std::string::npos);
   EXPECT_NE(ErrorOf("camera: {width: abc}\n").find("camera.width"), std::string::npos);
@@ -61,7 +63,8 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
 }
 
 TEST(ScenarioTest, SplitMotionsKeepsTotals) {
-  const auto m = SplitMotions({{Motion::Kind::kDrive, 0.35, {}}, {Motion::Kind::kTurn, -0.5, {}}}, 0.1, 0.2);
+  const auto m =
+      SplitMotions({{Motion::Kind::kDrive, 0.35, {}}, {Motion::Kind::kTurn, -0.5, {}}}, 0.1, 0.2);
   ASSERT_EQ(m.size(), 4u + 3u);
   double d = 0, t = 0;
   for (const Motion& x : m) (x.kind == Motion::Kind::kDrive ? d : t) += x.value;
@@ -70,7 +73,8 @@ TEST(ScenarioTest, SplitMotionsKeepsTotals) {
 }
 
 TEST(ScenarioTest, RelativeWorldPathIsRelativeToTheFile) {
-  const Scenario s = LoadScenario(Write("rel.yaml", "world: worlds/w.yaml\ntrajectory: [{drive: 1}]\n"));
+  const Scenario s =
+      LoadScenario(Write("rel.yaml", "world: worlds/w.yaml\ntrajectory: [{drive: 1}]\n"));
   EXPECT_NE(s.world.find("ceilsim_scenario_test/worlds/w.yaml"), std::string::npos);
 }
 

@@ -128,7 +128,9 @@ TEST(SimulationTest, SameSeedSameTrajectoryAndMapWithOneOrTwoThreads) {
   s.camera.intrinsics.width = 64;
   s.camera.intrinsics.height = 48;
   s.tour = false;
-  s.motions = {{Motion::Kind::kDrive, 0.3, {}}, {Motion::Kind::kTurn, 0.3, {}}, {Motion::Kind::kDrive, 0.2, {}}};
+  s.motions = {{Motion::Kind::kDrive, 0.3, {}},
+               {Motion::Kind::kTurn, 0.3, {}},
+               {Motion::Kind::kDrive, 0.2, {}}};
   s.camera.threads = 1;
   Simulation a(s);
   while (a.StepScript()) {

@@ -13,9 +13,7 @@ Eigen::Vector3d CameraIntrinsics::Ray(double u, double row) const {
   return {Focal(), width / 2.0 - (u + 0.5), height / 2.0 - (row + 0.5)};
 }
 
-Eigen::Vector3d CameraIntrinsics::UnitRay(int u, int row) const {
-  return Ray(u, row).normalized();
-}
+Eigen::Vector3d CameraIntrinsics::UnitRay(int u, int row) const { return Ray(u, row).normalized(); }
 
 void CameraIntrinsics::Validate(const std::string& what) const {
   auto fail = [&](const std::string& field, const std::string& value, const std::string& need) {

@@ -25,14 +25,17 @@ ImageF ReadPfm(const std::string& path) {
   int w = 0, h = 0;
   double scale = 0;
   in >> magic >> w >> h >> scale;
-  if (!in || magic != "Pf") throw InputError(path + ": not a one-channel PFM (header '" + magic + "')");
+  if (!in || magic != "Pf")
+    throw InputError(path + ": not a one-channel PFM (header '" + magic + "')");
   if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
-    throw InputError(path + ": PFM size " + std::to_string(w) + "x" + std::to_string(h) + " is invalid");
+    throw InputError(path + ": PFM size " + std::to_string(w) + "x" + std::to_string(h) +
+                     " is invalid");
   if (scale >= 0) throw InputError(path + ": big-endian PFM (scale > 0) is not supported");
   in.get();  // the single whitespace after the scale
   ImageF image(w, h);
   for (int row = h - 1; row >= 0; --row)
-    in.read(reinterpret_cast<char*>(&image.data[size_t(row) * w]), std::streamsize(sizeof(float) * w));
+    in.read(reinterpret_cast<char*>(&image.data[size_t(row) * w]),
+            std::streamsize(sizeof(float) * w));
   if (!in) throw InputError(path + ": PFM data is truncated");
   return image;
 }

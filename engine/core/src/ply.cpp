@@ -26,11 +26,13 @@ void WritePly(const std::string& path, const PointCloud& cloud) {
   buf.resize(stride * cloud.points.size());
   char* p = buf.data();
   for (size_t i = 0; i < cloud.points.size(); ++i) {
-    float xyz[3] = {float(cloud.points[i].x()), float(cloud.points[i].y()), float(cloud.points[i].z())};
+    float xyz[3] = {float(cloud.points[i].x()), float(cloud.points[i].y()),
+                    float(cloud.points[i].z())};
     std::memcpy(p, xyz, 12);
     p += 12;
     if (has_n) {
-      float n[3] = {float(cloud.normals[i].x()), float(cloud.normals[i].y()), float(cloud.normals[i].z())};
+      float n[3] = {float(cloud.normals[i].x()), float(cloud.normals[i].y()),
+                    float(cloud.normals[i].z())};
       std::memcpy(p, n, 12);
       p += 12;
     }
@@ -66,7 +68,9 @@ PointCloud ReadPly(const std::string& path) {
       std::string fmt;
       ls >> fmt;
       binary_le = fmt == "binary_little_endian";
-      if (!binary_le) throw InputError(path + ": PLY format '" + fmt + "' is not supported (binary_little_endian only)");
+      if (!binary_le)
+        throw InputError(path + ": PLY format '" + fmt +
+                         "' is not supported (binary_little_endian only)");
     } else if (word == "element") {
       std::string name;
       ls >> name;
@@ -82,19 +86,27 @@ PointCloud ReadPly(const std::string& path) {
       ls >> type >> name;
       if (type == "list") throw InputError(path + ": list property in vertex is not supported");
       Prop p{name, 0, false, false, false};
-      if (type == "float" || type == "float32") p = {name, 4, true, false, false};
-      else if (type == "double" || type == "float64") p = {name, 8, false, true, false};
-      else if (type == "uint" || type == "uint32" || type == "int" || type == "int32") p = {name, 4, false, false, true};
-      else if (type == "uchar" || type == "uint8" || type == "char" || type == "int8") p = {name, 1, false, false, false};
-      else if (type == "ushort" || type == "uint16" || type == "short" || type == "int16") p = {name, 2, false, false, false};
-      else throw InputError(path + ": property type '" + type + "' is not supported");
+      if (type == "float" || type == "float32")
+        p = {name, 4, true, false, false};
+      else if (type == "double" || type == "float64")
+        p = {name, 8, false, true, false};
+      else if (type == "uint" || type == "uint32" || type == "int" || type == "int32")
+        p = {name, 4, false, false, true};
+      else if (type == "uchar" || type == "uint8" || type == "char" || type == "int8")
+        p = {name, 1, false, false, false};
+      else if (type == "ushort" || type == "uint16" || type == "short" || type == "int16")
+        p = {name, 2, false, false, false};
+      else
+        throw InputError(path + ": property type '" + type + "' is not supported");
       props.push_back(p);
     } else if (word == "end_header") {
       break;
     }
   }
-  if (!binary_le || !seen_vertex) throw InputError(path + ": PLY header lacks format or vertex element");
-  if (count > (size_t(1) << 31)) throw InputError(path + ": vertex count " + std::to_string(count) + " is too large");
+  if (!binary_le || !seen_vertex)
+    throw InputError(path + ": PLY header lacks format or vertex element");
+  if (count > (size_t(1) << 31))
+    throw InputError(path + ": vertex count " + std::to_string(count) + " is too large");
   int off[7] = {-1, -1, -1, -1, -1, -1, -1};
   const char* names[7] = {"x", "y", "z", "nx", "ny", "nz", "count"};
   size_t stride = 0;
@@ -105,7 +117,8 @@ PointCloud ReadPly(const std::string& path) {
     offsets.push_back(int(stride));
     stride += size_t(p.size);
   }
-  if (off[0] < 0 || off[1] < 0 || off[2] < 0) throw InputError(path + ": PLY vertex lacks x, y or z");
+  if (off[0] < 0 || off[1] < 0 || off[2] < 0)
+    throw InputError(path + ": PLY vertex lacks x, y or z");
   auto prop_of = [&](int k) -> const Prop& {
     for (size_t i = 0; i < props.size(); ++i)
       if (offsets[i] == off[k]) return props[i];
@@ -113,12 +126,26 @@ PointCloud ReadPly(const std::string& path) {
   };
   std::vector<char> buf(stride * count);
   in.read(buf.data(), std::streamsize(buf.size()));
-  if (!in) throw InputError(path + ": PLY data is truncated (" + std::to_string(count) + " vertices expected)");
+  if (!in)
+    throw InputError(path + ": PLY data is truncated (" + std::to_string(count) +
+                     " vertices expected)");
   auto value = [&](const char* rec, int k) -> double {
     const Prop& p = prop_of(k);
-    if (p.is_float) { float f; std::memcpy(&f, rec + off[k], 4); return f; }
-    if (p.is_double) { double d; std::memcpy(&d, rec + off[k], 8); return d; }
-    if (p.is_uint) { uint32_t u; std::memcpy(&u, rec + off[k], 4); return u; }
+    if (p.is_float) {
+      float f;
+      std::memcpy(&f, rec + off[k], 4);
+      return f;
+    }
+    if (p.is_double) {
+      double d;
+      std::memcpy(&d, rec + off[k], 8);
+      return d;
+    }
+    if (p.is_uint) {
+      uint32_t u;
+      std::memcpy(&u, rec + off[k], 4);
+      return u;
+    }
     throw InputError(path + ": property '" + p.name + "' has an unsupported type");
   };
   PointCloud cloud;

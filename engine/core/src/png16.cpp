@@ -98,7 +98,8 @@ ImageF ReadPng16(const std::string& path) {
   uint16_t* data = stbi_load_16(path.c_str(), &w, &h, &channels, 1);
   if (!data) throw InputError(path + ": cannot read 16-bit PNG (" + stbi_failure_reason() + ")");
   ImageF image(w, h);
-  for (size_t i = 0; i < image.data.size(); ++i) image.data[i] = float(data[i] / kPng16UnitsPerMetre);
+  for (size_t i = 0; i < image.data.size(); ++i)
+    image.data[i] = float(data[i] / kPng16UnitsPerMetre);
   stbi_image_free(data);
   return image;
 }

@@ -39,9 +39,11 @@ std::vector<StampedPose> ReadTum(const std::string& path) {
     for (double& x : v) ls >> x;
     std::string rest;
     if (!ls || (ls >> rest))
-      throw InputError(path + ":" + std::to_string(lineno) + ": expected 'timestamp tx ty tz qx qy qz qw', got '" + line + "'");
+      throw InputError(path + ":" + std::to_string(lineno) +
+                       ": expected 'timestamp tx ty tz qx qy qz qw', got '" + line + "'");
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    if (!(q.norm() > 1e-6)) throw InputError(path + ":" + std::to_string(lineno) + ": quaternion has zero norm");
+    if (!(q.norm() > 1e-6))
+      throw InputError(path + ":" + std::to_string(lineno) + ": quaternion has zero norm");
     StampedPose s;
     s.timestamp = v[0];
     s.pose.linear() = q.normalized().toRotationMatrix();

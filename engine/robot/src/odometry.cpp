@@ -27,7 +27,8 @@ void OdometryNoise::Validate(const std::string& what) const {
   check("yaw_bias_per_m", yaw_bias_per_m, -0.5, 0.5);
 }
 
-OdometryReading CorruptOdometry(const OdometryReading& truth, const OdometryNoise& noise, Rng& rng) {
+OdometryReading CorruptOdometry(const OdometryReading& truth, const OdometryNoise& noise,
+                                Rng& rng) {
   OdometryReading r = truth;
   const double d = std::abs(truth.distance);
   // Always draw both numbers so the stream stays aligned whatever the motion.

@@ -15,7 +15,8 @@ uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel) {
   const Eigen::Vector3i v = (p / voxel).array().floor().cast<int>();
   const uint64_t b = uint64_t(1) << 20, m = (uint64_t(1) << 21) - 1;
   return ((uint64_t(int64_t(v.x()) + int64_t(b)) & m) << 42) |
-         ((uint64_t(int64_t(v.y()) + int64_t(b)) & m) << 21) | (uint64_t(int64_t(v.z()) + int64_t(b)) & m);
+         ((uint64_t(int64_t(v.y()) + int64_t(b)) & m) << 21) |
+         (uint64_t(int64_t(v.z()) + int64_t(b)) & m);
 }
 
 }  // namespace
@@ -35,7 +36,8 @@ Localizer::Localizer(const LocalizationSettings& settings) : settings_(settings)
 LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_points,
                                       Eigen::Isometry3d* pose) {
   LocalizationReport rep;
-  if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth) return rep;
+  if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth)
+    return rep;
   if (body_points.size() < 10) {
     if (body_points.empty()) return rep;
     rep.attempted = true;
@@ -43,7 +45,8 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     return rep;
   }
   if (f2f_) {
-    const Eigen::Isometry3d guess = has_previous_ ? previous_pose_.inverse() * *pose : Eigen::Isometry3d::Identity();
+    const Eigen::Isometry3d guess =
+        has_previous_ ? previous_pose_.inverse() * *pose : Eigen::Isometry3d::Identity();
     const localization::FrameToFrameStep step = f2f_->Add(body_points, guess);
     rep.attempted = has_previous_;
     rep.accepted = step.accepted;
@@ -62,7 +65,8 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   near.reserve(body_points.size());
   for (const Eigen::Vector3d& b : body_points)
     if (b.norm() <= settings_.max_range) near.push_back(b);
-  const std::vector<Eigen::Vector3d> source = localization::VoxelDownsample(near, settings_.downsample);
+  const std::vector<Eigen::Vector3d> source =
+      localization::VoxelDownsample(near, settings_.downsample);
   if (source.size() < 10) {
     rep.message = "too few points within " + std::to_string(settings_.max_range) + " m to register";
     return rep;
@@ -74,7 +78,8 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   // Point residuals are not independent (the map and the scan share systematic errors), so the
   // scan counts as prior_effective_points independent measurements against the prior.
   const double n_eff = double(source.size()) / settings_.prior_effective_points;
-  const double wt = n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_translation, 2);
+  const double wt =
+      n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_translation, 2);
   const double wr = n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_rotation, 2);
   const double fixed = settings_.planar ? 1e8 : 0.0;  // z, roll, pitch held at the mount's values
   o.prior_weight << wt, wt, std::max(wt, fixed), std::max(wr, fixed), std::max(wr, fixed), wr;
@@ -108,7 +113,8 @@ void Localizer::DetectOnly(const Measurement& m, const Eigen::Isometry3d& pose) 
 LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::Isometry3d* pose) {
   LocalizationReport rep;
   current_landmarks_ = DetectLandmarks(m, DetectorFor(*pose));
-  if (!has_landmark_reference_ || previous_landmarks_.empty() || current_landmarks_.empty()) return rep;
+  if (!has_landmark_reference_ || previous_landmarks_.empty() || current_landmarks_.empty())
+    return rep;
   rep.attempted = true;
   // Predicted motion T(current <- previous) from odometry.
   const Eigen::Isometry3d predicted = pose->inverse() * landmark_reference_;
@@ -128,7 +134,8 @@ LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::
   // The corners must span more than one vertical line to fix yaw and both translations.
   double spread = 0.0;
   const Eigen::Vector3d& a = matches[size_t(r.inliers[0])].target;
-  for (int i : r.inliers) spread = std::max(spread, (matches[size_t(i)].target - a).head<2>().norm());
+  for (int i : r.inliers)
+    spread = std::max(spread, (matches[size_t(i)].target - a).head<2>().norm());
   if (spread < 0.3) {
     rep.message = "landmarks: inliers on one edge only; keeping odometry";
     return rep;
@@ -158,7 +165,8 @@ void Localizer::EndFrame(const Eigen::Isometry3d& final_pose) {
   ++landmark_frame_;
 }
 
-void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T) {
+void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
+                         const Eigen::Isometry3d& T) {
   if (f2f_) return;
   if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth) return;
   for (const Eigen::Vector3d& b : body_points) {

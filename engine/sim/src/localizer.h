@@ -22,7 +22,8 @@ class Localizer {
   explicit Localizer(const LocalizationSettings& settings);
 
   // Returns the corrected T(world <- body) in *pose (unchanged when refused or not attempted).
-  LocalizationReport Correct(const std::vector<Eigen::Vector3d>& body_points, Eigen::Isometry3d* pose);
+  LocalizationReport Correct(const std::vector<Eigen::Vector3d>& body_points,
+                             Eigen::Isometry3d* pose);
   // Landmark odometry: detects landmarks in `m`, associates them with the previous frame's by
   // the predicted motion and, when a rigid fit over >= 2 corners agrees, corrects *pose.
   LocalizationReport CorrectWithLandmarks(const Measurement& m, Eigen::Isometry3d* pose);
@@ -46,8 +47,8 @@ class Localizer {
     int count = 0;
   };
   std::unordered_map<uint64_t, size_t> voxel_slot_;
-  std::vector<VoxelSum> voxels_;   // in creation order (deterministic)
-  size_t indexed_ = 0;             // voxels_[0, indexed_) are in target_
+  std::vector<VoxelSum> voxels_;  // in creation order (deterministic)
+  size_t indexed_ = 0;            // voxels_[0, indexed_) are in target_
   int frames_since_rebuild_ = 0;
   std::unique_ptr<localization::FrameToFrame> f2f_;
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();

@@ -75,9 +75,12 @@ class Fields {
 void ReadNoise(const YAML::Node& n, const std::string& where, uint64_t seed, SensorNoise* noise) {
   if (n.IsScalar()) {
     const std::string v = n.as<std::string>();
-    if (v == "none") *noise = SensorNoise{};
-    else if (v == "kinect") *noise = SensorNoise::Kinect(seed);
-    else throw InputError(where + " = '" + v + "' is not none, kinect or a mapping");
+    if (v == "none")
+      *noise = SensorNoise{};
+    else if (v == "kinect")
+      *noise = SensorNoise::Kinect(seed);
+    else
+      throw InputError(where + " = '" + v + "' is not none, kinect or a mapping");
     noise->seed = seed;
     return;
   }
@@ -102,7 +105,8 @@ void ReadNoise(const YAML::Node& n, const std::string& where, uint64_t seed, Sen
 
 Motion ReadMotion(const YAML::Node& n, const std::string& where) {
   if (!n.IsMap() || n.size() != 1)
-    throw InputError(where + ": a motion is one of {drive: m}, {turn: deg}, {height: m}, "
+    throw InputError(where +
+                     ": a motion is one of {drive: m}, {turn: deg}, {height: m}, "
                      "{pitch: deg}, {measure: true}, {kidnap: [x, y, yaw_deg]}, {lost: true}");
   const std::string key = n.begin()->first.as<std::string>();
   const YAML::Node v = n.begin()->second;
@@ -110,22 +114,32 @@ Motion ReadMotion(const YAML::Node& n, const std::string& where) {
   auto number = [&]() {
     try {
       const double d = v.as<double>();
-      if (!std::isfinite(d) || std::abs(d) > 1e4) throw InputError(where + "." + key + " is out of range");
+      if (!std::isfinite(d) || std::abs(d) > 1e4)
+        throw InputError(where + "." + key + " is out of range");
       return d;
     } catch (const YAML::Exception&) {
       throw InputError(where + "." + key + ": '" + Fields::Dump(v) + "' is not a number");
     }
   };
-  if (key == "drive") m = {Motion::Kind::kDrive, number(), {}};
-  else if (key == "turn") m = {Motion::Kind::kTurn, Deg2Rad(number()), {}};
-  else if (key == "height") m = {Motion::Kind::kHeight, number(), {}};
-  else if (key == "pitch") m = {Motion::Kind::kPitch, Deg2Rad(number()), {}};
-  else if (key == "measure") m = {Motion::Kind::kMeasure, 0, {}};
-  else if (key == "lost") m = {Motion::Kind::kLost, 0, {}};
+  if (key == "drive")
+    m = {Motion::Kind::kDrive, number(), {}};
+  else if (key == "turn")
+    m = {Motion::Kind::kTurn, Deg2Rad(number()), {}};
+  else if (key == "height")
+    m = {Motion::Kind::kHeight, number(), {}};
+  else if (key == "pitch")
+    m = {Motion::Kind::kPitch, Deg2Rad(number()), {}};
+  else if (key == "measure")
+    m = {Motion::Kind::kMeasure, 0, {}};
+  else if (key == "lost")
+    m = {Motion::Kind::kLost, 0, {}};
   else if (key == "kidnap") {
-    if (!v.IsSequence() || v.size() != 3) throw InputError(where + ".kidnap: expected [x, y, yaw_deg]");
+    if (!v.IsSequence() || v.size() != 3)
+      throw InputError(where + ".kidnap: expected [x, y, yaw_deg]");
     try {
-      m = {Motion::Kind::kKidnap, 0, {v[0].as<double>(), v[1].as<double>(), Deg2Rad(v[2].as<double>())}};
+      m = {Motion::Kind::kKidnap,
+           0,
+           {v[0].as<double>(), v[1].as<double>(), Deg2Rad(v[2].as<double>())}};
     } catch (const YAML::Exception&) {
       throw InputError(where + ".kidnap: '" + Fields::Dump(v) + "' is not three numbers");
     }
@@ -205,9 +219,12 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     if (l.Has("method")) {
       std::string v;
       l.Get("method", &v);
-      if (v == "point2plane") s.localization.point_to_plane = true;
-      else if (v == "point2point") s.localization.point_to_plane = false;
-      else throw InputError(l.Sub("method") + " = '" + v + "' is not point2plane or point2point");
+      if (v == "point2plane")
+        s.localization.point_to_plane = true;
+      else if (v == "point2point")
+        s.localization.point_to_plane = false;
+      else
+        throw InputError(l.Sub("method") + " = '" + v + "' is not point2plane or point2point");
     }
     l.Get("frame_to_frame", &s.localization.frame_to_frame);
     l.Number("downsample", &s.localization.downsample, 0.005, 1);
@@ -217,7 +234,8 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     if (l.Has("rebuild_every")) {
       l.Get("rebuild_every", &s.localization.rebuild_every);
       if (s.localization.rebuild_every < 1 || s.localization.rebuild_every > 100000)
-        throw InputError(l.Sub("rebuild_every") + " = " + std::to_string(s.localization.rebuild_every) + " must be >= 1");
+        throw InputError(l.Sub("rebuild_every") + " = " +
+                         std::to_string(s.localization.rebuild_every) + " must be >= 1");
     }
     l.Number("min_fitness", &s.localization.min_fitness, 0, 1);
     l.Number("max_rmse", &s.localization.max_rmse, 0.001, 10);
@@ -277,10 +295,14 @@ LocalizationMode ParseLocalizationMode(const std::string& text, const std::strin
 
 const char* ToString(LocalizationMode m) {
   switch (m) {
-    case LocalizationMode::kOdometry: return "odometry";
-    case LocalizationMode::kIcp: return "icp";
-    case LocalizationMode::kLandmarks: return "landmarks";
-    case LocalizationMode::kBoth: return "both";
+    case LocalizationMode::kOdometry:
+      return "odometry";
+    case LocalizationMode::kIcp:
+      return "icp";
+    case LocalizationMode::kLandmarks:
+      return "landmarks";
+    case LocalizationMode::kBoth:
+      return "both";
   }
   return "?";
 }
@@ -317,7 +339,12 @@ Scenario LoadScenario(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML error: " + e.msg);
   }
-  if (root.IsNull()) return [&] { Scenario s = DefaultScenario(); s.source = path; return s; }();
+  if (root.IsNull())
+    return [&] {
+      Scenario s = DefaultScenario();
+      s.source = path;
+      return s;
+    }();
   return FromYaml(root, path);
 }
 
@@ -351,27 +378,27 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Value << s.odometry.distance_sigma << YAML::Key << "turn_sigma_deg_per_rad"
     << YAML::Value << Rad2Deg(s.odometry.turn_sigma) << YAML::Key << "yaw_bias_deg_per_m"
     << YAML::Value << Rad2Deg(s.odometry.yaw_bias_per_m) << YAML::EndMap;
-  e << YAML::Key << "map" << YAML::Value << YAML::BeginMap << YAML::Key << "cell_size" << YAML::Value
-    << s.map.cell_size << YAML::Key << "threshold" << YAML::Value << s.map.threshold << YAML::Key
-    << "weighted" << YAML::Value << s.map.weighted << YAML::Key << "merge_across_borders"
-    << YAML::Value << s.map.merge_across_borders << YAML::Key << "remerge" << YAML::Value
-    << s.map.remerge << YAML::Key << "near_filter" << YAML::Value << ToString(s.map.near_filter)
-    << YAML::EndMap;
+  e << YAML::Key << "map" << YAML::Value << YAML::BeginMap << YAML::Key << "cell_size"
+    << YAML::Value << s.map.cell_size << YAML::Key << "threshold" << YAML::Value << s.map.threshold
+    << YAML::Key << "weighted" << YAML::Value << s.map.weighted << YAML::Key
+    << "merge_across_borders" << YAML::Value << s.map.merge_across_borders << YAML::Key << "remerge"
+    << YAML::Value << s.map.remerge << YAML::Key << "near_filter" << YAML::Value
+    << ToString(s.map.near_filter) << YAML::EndMap;
   e << YAML::Key << "localization" << YAML::Value << YAML::BeginMap << YAML::Key << "mode"
     << YAML::Value << ToString(s.localization.mode) << YAML::Key << "method" << YAML::Value
     << (s.localization.point_to_plane ? "point2plane" : "point2point") << YAML::Key
-    << "frame_to_frame" << YAML::Value << s.localization.frame_to_frame << YAML::Key
-    << "downsample" << YAML::Value << s.localization.downsample << YAML::Key << "map_voxel"
-    << YAML::Value << s.localization.map_voxel << YAML::Key << "max_correspondence" << YAML::Value
+    << "frame_to_frame" << YAML::Value << s.localization.frame_to_frame << YAML::Key << "downsample"
+    << YAML::Value << s.localization.downsample << YAML::Key << "map_voxel" << YAML::Value
+    << s.localization.map_voxel << YAML::Key << "max_correspondence" << YAML::Value
     << s.localization.max_correspondence << YAML::Key << "max_range" << YAML::Value
     << s.localization.max_range << YAML::Key << "rebuild_every" << YAML::Value
     << s.localization.rebuild_every << YAML::Key << "min_fitness" << YAML::Value
     << s.localization.min_fitness << YAML::Key << "max_rmse" << YAML::Value
     << s.localization.max_rmse << YAML::Key << "prior_sigma_translation" << YAML::Value
-    << s.localization.prior_sigma_translation << YAML::Key << "prior_sigma_rotation"
-    << YAML::Value << s.localization.prior_sigma_rotation << YAML::Key << "residual_sigma"
-    << YAML::Value << s.localization.residual_sigma << YAML::Key << "prior_effective_points"
-    << YAML::Value << s.localization.prior_effective_points << YAML::Key << "planar" << YAML::Value
+    << s.localization.prior_sigma_translation << YAML::Key << "prior_sigma_rotation" << YAML::Value
+    << s.localization.prior_sigma_rotation << YAML::Key << "residual_sigma" << YAML::Value
+    << s.localization.residual_sigma << YAML::Key << "prior_effective_points" << YAML::Value
+    << s.localization.prior_effective_points << YAML::Key << "planar" << YAML::Value
     << s.localization.planar << YAML::EndMap;
   e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap << YAML::Key << "radius" << YAML::Value
     << s.robot_radius << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq
@@ -389,12 +416,24 @@ std::string ScenarioToYaml(const Scenario& s) {
     for (const Motion& m : s.motions) {
       e << YAML::Flow << YAML::BeginMap;
       switch (m.kind) {
-        case Motion::Kind::kDrive: e << YAML::Key << "drive" << YAML::Value << m.value; break;
-        case Motion::Kind::kTurn: e << YAML::Key << "turn" << YAML::Value << Rad2Deg(m.value); break;
-        case Motion::Kind::kHeight: e << YAML::Key << "height" << YAML::Value << m.value; break;
-        case Motion::Kind::kPitch: e << YAML::Key << "pitch" << YAML::Value << Rad2Deg(m.value); break;
-        case Motion::Kind::kMeasure: e << YAML::Key << "measure" << YAML::Value << true; break;
-        case Motion::Kind::kLost: e << YAML::Key << "lost" << YAML::Value << true; break;
+        case Motion::Kind::kDrive:
+          e << YAML::Key << "drive" << YAML::Value << m.value;
+          break;
+        case Motion::Kind::kTurn:
+          e << YAML::Key << "turn" << YAML::Value << Rad2Deg(m.value);
+          break;
+        case Motion::Kind::kHeight:
+          e << YAML::Key << "height" << YAML::Value << m.value;
+          break;
+        case Motion::Kind::kPitch:
+          e << YAML::Key << "pitch" << YAML::Value << Rad2Deg(m.value);
+          break;
+        case Motion::Kind::kMeasure:
+          e << YAML::Key << "measure" << YAML::Value << true;
+          break;
+        case Motion::Kind::kLost:
+          e << YAML::Key << "lost" << YAML::Value << true;
+          break;
         case Motion::Kind::kKidnap:
           e << YAML::Key << "kidnap" << YAML::Value << YAML::Flow << YAML::BeginSeq << m.target.x
             << m.target.y << Rad2Deg(m.target.yaw) << YAML::EndSeq;

@@ -23,7 +23,6 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-
 struct KeyHash {
   size_t operator()(const Eigen::Vector3i& k) const {
     return size_t(k.x()) * 73856093u ^ size_t(k.y()) * 19349663u ^ size_t(k.z()) * 83492791u;
@@ -41,7 +40,8 @@ struct Simulation::Impl {
   LandmarkTotals landmarks;
 };
 
-Simulation::Simulation(const Scenario& scenario) : Simulation(scenario, LoadWorldOrDefault(scenario.world)) {}
+Simulation::Simulation(const Scenario& scenario)
+    : Simulation(scenario, LoadWorldOrDefault(scenario.world)) {}
 
 Simulation::Simulation(const Scenario& scenario, World world)
     : scenario_(scenario), world_(std::make_unique<World>(std::move(world))) {
@@ -55,11 +55,14 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 void Simulation::Init() {
   scenario_.Validate();
   if (scenario_.tour && scenario_.world != "default")
-    throw InputError(scenario_.source + ": trajectory 'tour' is the default world's tour; give "
-                     "'trajectory' as a list of motions for world " + scenario_.world);
+    throw InputError(scenario_.source +
+                     ": trajectory 'tour' is the default world's tour; give "
+                     "'trajectory' as a list of motions for world " +
+                     scenario_.world);
   if (!DiscFree(scenario_.start.x, scenario_.start.y))
-    throw InputError(scenario_.source + ".robot.start = " + std::to_string(scenario_.start.x) + "," +
-                     std::to_string(scenario_.start.y) + " is not free for a robot of radius " +
+    throw InputError(scenario_.source + ".robot.start = " + std::to_string(scenario_.start.x) +
+                     "," + std::to_string(scenario_.start.y) +
+                     " is not free for a robot of radius " +
                      std::to_string(scenario_.robot_radius) + " m");
   map_ = std::make_unique<PointMap>(scenario_.map);
   impl_ = std::make_unique<Impl>();
@@ -135,7 +138,8 @@ bool Simulation::Drive(double metres) {
 
 bool Simulation::Turn(double radians) {
   truth_ = Compose(truth_, 0.0, radians);
-  const OdometryReading reading = CorruptOdometry({0.0, radians, false}, scenario_.odometry, odometry_rng_);
+  const OdometryReading reading =
+      CorruptOdometry({0.0, radians, false}, scenario_.odometry, odometry_rng_);
   robot_.ApplyOdometry(reading);
   odometry_only_ = Compose(odometry_only_, reading.distance, reading.turn);
   return true;
@@ -151,7 +155,8 @@ void Simulation::SetSensorHeight(double z) {
 
 void Simulation::SetSensorPitch(double pitch) {
   if (!(std::abs(pitch) <= kPi / 2))
-    throw InputError("sensor pitch " + std::to_string(Rad2Deg(pitch)) + " deg is outside [-90, 90]");
+    throw InputError("sensor pitch " + std::to_string(Rad2Deg(pitch)) +
+                     " deg is outside [-90, 90]");
   robot_.SetSensorPitch(pitch);
 }
 
@@ -260,13 +265,26 @@ const LandmarkTotals& Simulation::landmark_totals() const { return impl_->landma
 
 const FrameRecord& Simulation::Step(const Motion& m) {
   switch (m.kind) {
-    case Motion::Kind::kDrive: Drive(m.value); break;
-    case Motion::Kind::kTurn: Turn(m.value); break;
-    case Motion::Kind::kHeight: SetSensorHeight(m.value); break;
-    case Motion::Kind::kPitch: SetSensorPitch(m.value); break;
-    case Motion::Kind::kKidnap: Kidnap(m.target); break;
-    case Motion::Kind::kLost: lost_ = true; break;
-    case Motion::Kind::kMeasure: break;
+    case Motion::Kind::kDrive:
+      Drive(m.value);
+      break;
+    case Motion::Kind::kTurn:
+      Turn(m.value);
+      break;
+    case Motion::Kind::kHeight:
+      SetSensorHeight(m.value);
+      break;
+    case Motion::Kind::kPitch:
+      SetSensorPitch(m.value);
+      break;
+    case Motion::Kind::kKidnap:
+      Kidnap(m.target);
+      break;
+    case Motion::Kind::kLost:
+      lost_ = true;
+      break;
+    case Motion::Kind::kMeasure:
+      break;
   }
   return Measure();
 }
@@ -301,7 +319,9 @@ LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body
   return rep;
 }
 
-void Simulation::ResetLocalizer() { localizer_ = std::make_unique<Localizer>(scenario_.localization); }
+void Simulation::ResetLocalizer() {
+  localizer_ = std::make_unique<Localizer>(scenario_.localization);
+}
 
 void Simulation::ResetMap() {
   map_ = std::make_unique<PointMap>(scenario_.map);
@@ -331,14 +351,16 @@ void Simulation::LoadWorld(const std::string& path_or_default) {
       bool found = false;
       for (int iy = 0; iy < world_->rows && !found; ++iy)
         for (int ix = 0; ix < world_->cols && !found; ++ix) {
-          const Eigen::Vector2d c = world_->CellMin(ix, iy) + Eigen::Vector2d::Constant(world_->scale / 2);
+          const Eigen::Vector2d c =
+              world_->CellMin(ix, iy) + Eigen::Vector2d::Constant(world_->scale / 2);
           if (DiscFree(c.x(), c.y())) {
             scenario_.start = {c.x(), c.y(), 0.0};
             found = true;
           }
         }
-      if (!found) throw InputError(path_or_default + ": no free place for a robot of radius " +
-                                   std::to_string(scenario_.robot_radius) + " m");
+      if (!found)
+        throw InputError(path_or_default + ": no free place for a robot of radius " +
+                         std::to_string(scenario_.robot_radius) + " m");
     }
     Init();
   } catch (...) {
@@ -394,8 +416,14 @@ std::vector<StampedPose> ToTum(const std::vector<FrameRecord>& frames, Pose Fram
 }
 }  // namespace
 
-std::vector<StampedPose> Simulation::TrueTrajectory() const { return ToTum(frames_, &FrameRecord::truth); }
-std::vector<StampedPose> Simulation::OdometryTrajectory() const { return ToTum(frames_, &FrameRecord::odometry); }
-std::vector<StampedPose> Simulation::EstimatedTrajectory() const { return ToTum(frames_, &FrameRecord::estimate); }
+std::vector<StampedPose> Simulation::TrueTrajectory() const {
+  return ToTum(frames_, &FrameRecord::truth);
+}
+std::vector<StampedPose> Simulation::OdometryTrajectory() const {
+  return ToTum(frames_, &FrameRecord::odometry);
+}
+std::vector<StampedPose> Simulation::EstimatedTrajectory() const {
+  return ToTum(frames_, &FrameRecord::estimate);
+}
 
 }  // namespace ceilsim

@@ -14,14 +14,15 @@ struct Waypoint {
 
 // Robot radius 0.2 m: every leg keeps >= 0.3 m from walls, pillars and the teacup.
 constexpr Waypoint kTour[] = {
-    {1.5, 2.8},  // SW room, start
-    {4.3, 2.8}, {4.5, 2.0}, {5.8, 2.0},                  // east door into SE
-    {6.5, 3.2}, {9.2, 3.2}, {9.2, 0.8}, {6.2, 0.8},      // round the SE room and square pillar
-    {6.2, 2.6}, {7.5, 3.9}, {7.5, 5.2},                  // thin-wall door into NE
-    {9.2, 5.2}, {9.2, 7.3}, {6.0, 7.3}, {5.8, 6.0},      // round the NE room, north of the pit
-    {4.4, 6.0}, {3.9, 7.3}, {1.0, 7.3}, {0.8, 5.0},      // west door into NW, round the pillar
-    {2.5, 4.7}, {2.5, 3.4},                              // south door into SW
-    {0.7, 3.4}, {0.6, 1.8}, {0.6, 0.6}, {1.6, 0.5}, {4.2, 0.6}, {4.2, 2.8},  // round SW, clear of teacup
+    {1.5, 2.8},                                      // SW room, start
+    {4.3, 2.8}, {4.5, 2.0}, {5.8, 2.0},              // east door into SE
+    {6.5, 3.2}, {9.2, 3.2}, {9.2, 0.8}, {6.2, 0.8},  // round the SE room and square pillar
+    {6.2, 2.6}, {7.5, 3.9}, {7.5, 5.2},              // thin-wall door into NE
+    {9.2, 5.2}, {9.2, 7.3}, {6.0, 7.3}, {5.8, 6.0},  // round the NE room, north of the pit
+    {4.4, 6.0}, {3.9, 7.3}, {1.0, 7.3}, {0.8, 5.0},  // west door into NW, round the pillar
+    {2.5, 4.7}, {2.5, 3.4},                          // south door into SW
+    {0.7, 3.4}, {0.6, 1.8}, {0.6, 0.6}, {1.6, 0.5},
+    {4.2, 0.6}, {4.2, 2.8},  // round SW, clear of teacup
     {2.0, 2.8},
 };
 

@@ -18,9 +18,9 @@ struct OdometryReading {
 // Noise added to true motion: Gaussian with sigma proportional to distance and to angle,
 // plus a constant yaw bias per metre driven (a drifting gyro or unequal wheel radii).
 struct OdometryNoise {
-  double distance_sigma = 0.0;   // sigma per metre driven (0.05 = 5 % of distance)
-  double turn_sigma = 0.0;       // sigma per radian turned (rad/rad)
-  double yaw_bias_per_m = 0.0;   // radians of yaw error per metre driven
+  double distance_sigma = 0.0;  // sigma per metre driven (0.05 = 5 % of distance)
+  double turn_sigma = 0.0;      // sigma per radian turned (rad/rad)
+  double yaw_bias_per_m = 0.0;  // radians of yaw error per metre driven
   uint64_t seed = 0;
 
   // The default scenario's values: 5 % of distance, 2 deg per radian, 0.5 deg/m bias.

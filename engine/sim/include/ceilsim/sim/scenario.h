@@ -17,8 +17,8 @@ namespace ceilsim {
 struct Motion {
   enum class Kind { kDrive, kTurn, kHeight, kPitch, kMeasure, kKidnap, kLost };
   Kind kind = Kind::kMeasure;
-  double value = 0.0;   // metres (drive, height) or radians (turn, pitch)
-  PlanarPose target;    // kKidnap: the new true pose
+  double value = 0.0;  // metres (drive, height) or radians (turn, pitch)
+  PlanarPose target;   // kKidnap: the new true pose
 };
 
 enum class LocalizationMode { kOdometry, kIcp, kLandmarks, kBoth };
@@ -33,14 +33,14 @@ struct LocalizationSettings {
   LocalizationMode mode = LocalizationMode::kIcp;
   bool point_to_plane = true;
   bool frame_to_frame = false;
-  double downsample = 0.05;       // m, voxel size of the scan (source)
-  double map_voxel = 0.03;        // m, voxel size of the map points used as the ICP target
+  double downsample = 0.05;          // m, voxel size of the scan (source)
+  double map_voxel = 0.03;           // m, voxel size of the map points used as the ICP target
   double max_correspondence = 0.15;  // m
-  double max_range = 4.0;         // m: only points this near register and build the target
-                                  // (the Kinect model's axial sigma is < 2.5 cm there)
-  int rebuild_every = 10;         // frames between rebuilds of the target from its centroids
-  double min_fitness = 0.3;       // below it a registration is refused
-  double max_rmse = 0.05;         // m, above it a registration is refused
+  double max_range = 4.0;            // m: only points this near register and build the target
+                                     // (the Kinect model's axial sigma is < 2.5 cm there)
+  int rebuild_every = 10;            // frames between rebuilds of the target from its centroids
+  double min_fitness = 0.3;          // below it a registration is refused
+  double max_rmse = 0.05;            // m, above it a registration is refused
   // Odometry prior in the ICP objective (docs/localization.md): how far one step's prediction
   // may be off, against the point residuals' sigma. It keeps ICP from sliding along directions
   // a scan does not constrain (a flat wall seen alone).
@@ -59,15 +59,15 @@ struct Scenario {
   OdometryNoise odometry;
   MapSettings map;
   LocalizationSettings localization;
-  double robot_radius = 0.2;        // m
-  PlanarPose start;                 // true start = the robot's initial belief
-  double sensor_height = 0.6;       // m above z = 0
-  double sensor_pitch = 0.0;        // rad
-  double max_step_distance = 0.1;   // m: longer drives are split, one measurement per part
+  double robot_radius = 0.2;       // m
+  PlanarPose start;                // true start = the robot's initial belief
+  double sensor_height = 0.6;      // m above z = 0
+  double sensor_pitch = 0.0;       // rad
+  double max_step_distance = 0.1;  // m: longer drives are split, one measurement per part
   double max_step_turn = 0.1745329251994330;  // rad (10 deg)
-  double steps_per_second = 10.0;   // for the UI's play mode and TUM timestamps
-  bool tour = true;                 // run the built-in tour of the default world
-  std::vector<Motion> motions;      // used when tour is false
+  double steps_per_second = 10.0;             // for the UI's play mode and TUM timestamps
+  bool tour = true;                           // run the built-in tour of the default world
+  std::vector<Motion> motions;                // used when tour is false
 
   void Validate() const;
 };
@@ -85,6 +85,7 @@ void SaveScenario(const Scenario& s, const std::string& path);
 std::string ScenarioToYaml(const Scenario& s);
 
 // Splits a motion list so that no drive exceeds max_step_distance and no turn max_step_turn.
-std::vector<Motion> SplitMotions(const std::vector<Motion>& motions, double max_distance, double max_turn);
+std::vector<Motion> SplitMotions(const std::vector<Motion>& motions, double max_distance,
+                                 double max_turn);
 
 }  // namespace ceilsim

@@ -27,7 +27,7 @@ struct StepTimings {  // milliseconds
 
 struct LocalizationReport {
   bool attempted = false;
-  bool accepted = false;     // false: the robot kept the odometry pose (and says why)
+  bool accepted = false;  // false: the robot kept the odometry pose (and says why)
   double fitness = 0.0, rmse = 0.0;
   int iterations = 0;
   std::string message;
@@ -36,7 +36,7 @@ struct LocalizationReport {
 struct FrameRecord {
   int index = 0;
   double timestamp = 0.0;
-  Pose truth, odometry, estimate;   // camera poses
+  Pose truth, odometry, estimate;  // camera poses
   StepTimings timings;
   LocalizationReport localization;
   size_t map_points = 0;
@@ -130,7 +130,8 @@ class Simulation {
   LocalizationReport Localize(const std::vector<Eigen::Vector3d>& body_points);
   void ResetLocalizer();
   void RecordSeenSurface(const Pose& true_pose, const ImageF& exact);
-  void ScoreLandmarks(const Pose& true_pose, const ImageF& exact, const Eigen::Isometry3d& estimate);
+  void ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
+                      const Eigen::Isometry3d& estimate);
   double FreeDistance(const PlanarPose& from, double distance) const;
   bool DiscFree(double x, double y) const;
 
