@@ -7,7 +7,7 @@ target_include_directories(ceilsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ceilsim PRIVATE CLI11::CLI11)
 ceilsim_warnings(ceilsim)
 # Module libraries the verbs use; a module that does not exist yet is skipped.
-foreach(m core world sensor robot mapping sim localization landmarks eval navigation)
+foreach(m core world sensor robot mapping sim localization landmarks eval navigation relocalization explore)
   if(TARGET ceilsim_${m})
     target_link_libraries(ceilsim PRIVATE ceilsim_${m})
     string(TOUPPER ${m} M)

@@ -62,6 +62,10 @@ void AddRunReport(const Simulation& sim, JsonObject* m) {
       .Add("rpe.translation_per_m", s.rpe_est.translation_per_metre)
       .Add("rpe.rotation_deg_per_m", s.rpe_est.rotation_per_metre)
       .Add("rpe.odometry_translation_per_m", s.rpe_odom.translation_per_metre)
+      .Add("landmarks.precision", sim.landmark_totals().precision())
+      .Add("landmarks.recall", sim.landmark_totals().recall())
+      .Add("landmarks.scored_frames", sim.landmark_totals().frames)
+      .Add("landmarks.detections", sim.landmark_totals().detections)
       .Add("registration.attempted", s.attempted)
       .Add("registration.accepted", s.accepted)
       .Add("registration.fitness_mean", s.fitness_mean)
@@ -78,6 +82,9 @@ void PrintRunReport(const Simulation& sim) {
   std::printf("  RPE             odometry %.4f m/m, estimate %.4f m/m, %.4f deg/m\n",
               s.rpe_odom.translation_per_metre, s.rpe_est.translation_per_metre,
               s.rpe_est.rotation_per_metre);
+  const LandmarkTotals& lm = sim.landmark_totals();
+  std::printf("  landmarks       precision %.3f, recall %.3f (%zu detections in %zu scored frames)\n",
+              lm.precision(), lm.recall(), lm.detections, lm.frames);
   std::printf("  registration    %d of %d accepted (fitness %.3f, rmse %.4f m, %.1f iterations)\n",
               s.accepted, s.attempted, s.fitness_mean, s.rmse_mean, s.iterations_mean);
 }

@@ -56,7 +56,7 @@ TEST(RunCliTest, WritesMapTrajectoriesMetricsAndTum) {
   for (const char* key : {"\"frames\": 8", "\"map.points\"", "\"map.cells\"", "\"map.bytes\"",
                           "\"timing_ms.render\"", "\"timing_ms.insert\"", "\"map.accuracy_mean_m\"",
                           "\"map.accuracy_max_m\"", "\"map.completeness\"", "\"ate.odometry_m\"",
-                          "\"ate.estimate_m\"", "\"rpe.translation_per_m\""})
+                          "\"ate.estimate_m\"", "\"rpe.translation_per_m\"", "\"landmarks.precision\"", "\"landmarks.recall\""})
     EXPECT_NE(m.find(key), std::string::npos) << key;
   // 1 + 3 + 2 + 2 frames; the TUM export has one depth image and one ground-truth line each.
   const auto truth = ceilsim::ReadTum((Dir() / "tum" / "groundtruth.txt").string());

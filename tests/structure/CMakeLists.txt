@@ -2,7 +2,7 @@
 # (excluded from the normal build) that includes world.h with only that module's usage
 # requirements; CTest builds it and expects failure. The simulation is the control: it must
 # build, which proves the check can tell the two apart.
-foreach(m robot mapping localization landmarks sim)
+foreach(m robot mapping localization landmarks navigation relocalization sim)
   if(TARGET ceilsim_${m})
     add_executable(structure_${m}_sees_world EXCLUDE_FROM_ALL sees_world.cpp)
     target_link_libraries(structure_${m}_sees_world PRIVATE ceilsim_${m})

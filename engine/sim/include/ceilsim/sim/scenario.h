@@ -35,7 +35,7 @@ struct LocalizationSettings {
   bool frame_to_frame = false;
   double downsample = 0.05;          // m, voxel size of the scan (source)
   double map_voxel = 0.03;           // m, voxel size of the map points used as the ICP target
-  double max_correspondence = 0.15;  // m
+  double max_correspondence = 0.3;  // m
   double max_range = 4.0;            // m: only points this near register and build the target
                                      // (the Kinect model's axial sigma is < 2.5 cm there)
   int rebuild_every = 10;            // frames between rebuilds of the target from its centroids
@@ -47,7 +47,7 @@ struct LocalizationSettings {
   double prior_sigma_translation = 0.01;  // m
   double prior_sigma_rotation = 0.005;    // rad
   double residual_sigma = 0.01;           // m
-  double prior_effective_points = 10;     // the scan's weight against the prior, in points
+  double prior_effective_points = 50;     // the scan's weight against the prior, in points
   bool planar = true;  // sensor height and tilt are known: register x, y, yaw only
 };
 
