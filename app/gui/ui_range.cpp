@@ -89,6 +89,14 @@ void DrawRangePanel(UiApp& app) {
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   ImGui::Image(TextureId(app.range_texture), img_size);
   app.Track("Range image");
+  // Landmarks the robot detected (red), at their pixels: every frame in the landmark
+  // localization modes, every fifth frame (when they are scored) otherwise.
+  {
+    ImDrawList* ov = ImGui::GetWindowDrawList();
+    for (const Landmark& l : app.sim->last_landmarks())
+      ov->AddCircle(ImVec2(p0.x + (float(l.u) + 0.5f) * scale, p0.y + (float(l.row) + 0.5f) * scale),
+                    4.0f, IM_COL32(255, 40, 40, 255), 12, 2.0f);
+  }
   if (ImGui::IsItemHovered()) {
     const ImVec2 m = ImGui::GetIO().MousePos;
     const int u = std::clamp(int((m.x - p0.x) / scale), 0, shown.width - 1);
