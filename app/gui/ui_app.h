@@ -121,6 +121,7 @@ class UiApp {
 
   // Range panel.
   bool show_depth = false, color_map = false, fixed_scale = false;
+  bool show_landmarks = true;  // red circles on the range image
   std::optional<ImageF> preview;  // re-rendered while a camera slider moves
   CameraIntrinsics preview_intrinsics;
   unsigned range_texture = 0;

@@ -45,6 +45,9 @@ void DrawRangePanel(UiApp& app) {
   ImGui::SameLine();
   if (ImGui::Checkbox("Fixed scale", &app.fixed_scale)) ++app.range_version;
   app.Track("Fixed scale");
+  ImGui::SameLine();
+  ImGui::Checkbox("Landmarks", &app.show_landmarks);
+  app.Track("Landmarks");
   if (use_preview) {
     ImGui::SameLine();
     ImGui::TextDisabled("(preview)");
@@ -91,7 +94,7 @@ void DrawRangePanel(UiApp& app) {
   app.Track("Range image");
   // Landmarks the robot detected (red), at their pixels: every frame in the landmark
   // localization modes, every fifth frame (when they are scored) otherwise.
-  {
+  if (app.show_landmarks) {
     ImDrawList* ov = ImGui::GetWindowDrawList();
     for (const Landmark& l : app.sim->last_landmarks())
       ov->AddCircle(ImVec2(p0.x + (float(l.u) + 0.5f) * scale, p0.y + (float(l.row) + 0.5f) * scale),

@@ -27,7 +27,7 @@ TEST(IoTest, PfmRoundTripAndBottomToTopRows) {
   // The first stored row is the image's bottom row (PFM order).
   std::ifstream in(Tmp("a.pfm"), std::ios::binary);
   std::string header((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_EQ(header.substr(0, 11), "Pf\n3 2\n-1\n");
+  EXPECT_EQ(header.substr(0, 10), "Pf\n3 2\n-1\n");
   float first;
   std::memcpy(&first, header.data() + 10, 4);
   EXPECT_EQ(first, img.at(0, 1));

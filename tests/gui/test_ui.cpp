@@ -62,6 +62,7 @@ bool Near(const uint8_t* p, int r, int g, int b, int tol) {
 
 TEST_F(UiTest, RangePanelShowsGrayGradientMatchingTheMeasurement) {
   app_->panel_mode = PanelMode::kRange;
+  app_->show_landmarks = false;  // the red overlay would hide the gray levels it checks
   app_->Measure();
   const RgbaImage img = Frames(2);
   const auto rect = app_->FindWidget("Range image");
