@@ -59,6 +59,9 @@ TEST_F(PlatformTest, RendersPixelsWhereImGuiDrewThem) {
 
 TEST_F(PlatformTest, PressAndReleaseInOneBurstIsOneClick) {
   TestUi ui;
+  // The window must exist before it can be hovered: CTest runs each test in a fresh process.
+  context_->Frame(std::ref(ui));
+  context_->Frame(std::ref(ui));
   platform_->PushEvent(InputEvent::MouseMove(130, 115));
   platform_->PushEvent(InputEvent::MouseButton(0, true));
   platform_->PushEvent(InputEvent::MouseButton(0, false));
