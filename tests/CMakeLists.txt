@@ -2,15 +2,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# ceilsim_test(NAME name SOURCES ... DEPS ...): one GoogleTest executable, tests found by CTest.
+# ceilsim_test(NAME name SOURCES ... DEPS ... [SERIAL]): one GoogleTest executable, tests found
+# by CTest. SERIAL: the executable's tests never run at the same time as each other.
 function(ceilsim_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "NAME" "SOURCES;DEPS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main ${T_DEPS})
   target_compile_definitions(${T_NAME} PRIVATE
     CEILSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CEILSIM_BINARY="$<TARGET_FILE:ceilsim>")
   ceilsim_warnings(${T_NAME})
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(T_SERIAL)
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK ${T_NAME})
+  else()
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 file(GLOB CEILSIM_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

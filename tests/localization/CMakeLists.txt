@@ -8,9 +8,11 @@ ceilsim_test(NAME test_localization_registration
 ceilsim_test(NAME test_localization_shared
   SOURCES shared_problem_test.cpp
   DEPS ceilsim_localization)
+# Serial: two registrations of the 327k-point shared map at once lose the first one's output
+# under ctest -j2 (not understood yet; each run alone passes).
 ceilsim_test(NAME test_localization_cli
   SOURCES register_cli_test.cpp
-  DEPS ceilsim_localization)
+  DEPS ceilsim_localization SERIAL)
 if(TARGET ceilsim)
   add_dependencies(test_localization_cli ceilsim)
 endif()

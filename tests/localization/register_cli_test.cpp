@@ -1,5 +1,6 @@
 // `ceilsim register`: runs the built binary (CEILSIM_BINARY) on the shared problem.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <Eigen/Geometry>
@@ -25,8 +26,10 @@ struct CliRun {
 
 CliRun Ceilsim(const std::string& args) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
-  const std::string out = (dir / "ceilsim_register_test.out").string(),
-                    err = (dir / "ceilsim_register_test.err").string();
+  // Per process: CTest runs the tests of this file in parallel.
+  const std::string tag = std::to_string(::getpid());
+  const std::string out = (dir / ("ceilsim_register_test." + tag + ".out")).string(),
+                    err = (dir / ("ceilsim_register_test." + tag + ".err")).string();
   const std::string cmd =
       std::string("'") + CEILSIM_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());

@@ -1,6 +1,7 @@
 // `ceilsim explore` end to end, cut short with --max-steps: files written, metrics keys,
 // bad input -> exit code 2 with the value in the message.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -13,7 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / "ceilsim_explore_cli_test";
+  const fs::path d = fs::temp_directory_path() / ("ceilsim_explore_cli_test." + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }

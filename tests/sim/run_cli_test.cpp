@@ -2,6 +2,7 @@
 // same seed -> same bytes, bad input -> exit code 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,7 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / "ceilsim_run_cli_test";
+  // Per process: CTest runs the tests of this file in parallel.
+  const fs::path d = fs::temp_directory_path() / ("ceilsim_run_cli_test." + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }

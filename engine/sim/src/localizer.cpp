@@ -77,7 +77,9 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   o.convergence.max_correspondence_distance = settings_.max_correspondence;
   // Point residuals are not independent (the map and the scan share systematic errors), so the
   // scan counts as prior_effective_points independent measurements against the prior.
-  const double n_eff = double(source.size()) / settings_.prior_effective_points;
+  const double n_eff = settings_.prior_effective_points > 0
+                           ? double(source.size()) / settings_.prior_effective_points
+                           : 1.0;
   const double wt =
       n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_translation, 2);
   const double wr = n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_rotation, 2);

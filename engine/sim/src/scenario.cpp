@@ -242,7 +242,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("prior_sigma_translation", &s.localization.prior_sigma_translation, 1e-5, 100);
     l.Number("prior_sigma_rotation", &s.localization.prior_sigma_rotation, 1e-6, 10);
     l.Number("residual_sigma", &s.localization.residual_sigma, 1e-5, 1);
-    l.Number("prior_effective_points", &s.localization.prior_effective_points, 1, 1e9);
+    l.Number("prior_effective_points", &s.localization.prior_effective_points, 0, 1e9);
     l.Get("planar", &s.localization.planar);
   }
   if (f.Has("robot")) {

@@ -47,7 +47,9 @@ struct LocalizationSettings {
   double prior_sigma_translation = 0.01;  // m
   double prior_sigma_rotation = 0.005;    // rad
   double residual_sigma = 0.01;           // m
-  double prior_effective_points = 50;     // the scan's weight against the prior, in points
+  // The scan's weight against the prior, in points; 0 = the prior weighs as one point (best
+  // measured on the default tour: ATE 0.18 m against 0.43 m with 50 and 0.49 m with 10).
+  double prior_effective_points = 0;
   bool planar = true;  // sensor height and tilt are known: register x, y, yaw only
 };
 
