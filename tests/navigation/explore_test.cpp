@@ -77,6 +77,9 @@ TEST(ExploreTest, WithKinectNoiseOdometryNoiseAndIcp) {
   Scenario sc = Small(true);
   sc.camera.intrinsics.width = 160;  // ICP needs more than 64 x 48 pixels to stay locked
   sc.camera.intrinsics.height = 120;
+  // The ICP settings this test was measured with (a tighter prior than the default tour's).
+  sc.localization.prior_effective_points = 10;
+  sc.localization.max_correspondence = 0.15;
   Simulation sim(sc, TwoRooms());
   const ExploreResult r = RunExploration(sim, ExploreOptions{}, 10, {}, Debug("noisy"));
   EXPECT_GE(r.coverage, 0.95);

@@ -1,5 +1,6 @@
 // `ceilsim info --world ...`: runs the built binary (CEILSIM_BINARY).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -18,7 +19,10 @@ struct CliRun {
 
 CliRun Ceilsim(const std::string& args) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
-  const std::string out = (dir / "ceilsim_info_test.out").string(), err = (dir / "ceilsim_info_test.err").string();
+  // Per process: CTest runs the tests of this file in parallel.
+  const std::string tag = std::to_string(::getpid());
+  const std::string out = (dir / ("ceilsim_info_test." + tag + ".out")).string(),
+                    err = (dir / ("ceilsim_info_test." + tag + ".err")).string();
   const std::string cmd = std::string("'") + CEILSIM_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   CliRun r;
