@@ -340,6 +340,7 @@ void Simulation::ResetRobot() {
 
 void Simulation::LoadWorld(const std::string& path_or_default) {
   World w = LoadWorldOrDefault(path_or_default);  // throws before anything changes
+  const Scenario old = scenario_;
   Scenario s = scenario_;
   s.world = path_or_default;
   if (path_or_default != "default") s.tour = false;
@@ -347,7 +348,7 @@ void Simulation::LoadWorld(const std::string& path_or_default) {
   try {
     scenario_ = s;
     if (!DiscFree(scenario_.start.x, scenario_.start.y)) {
-      // Find the free cell nearest the grid centre for the start.
+      // The start is not free in the new world: take the first free cell from the south-west.
       bool found = false;
       for (int iy = 0; iy < world_->rows && !found; ++iy)
         for (int ix = 0; ix < world_->cols && !found; ++ix) {
@@ -364,8 +365,9 @@ void Simulation::LoadWorld(const std::string& path_or_default) {
     }
     Init();
   } catch (...) {
+    // Init() checks before it resets anything, so restoring world and scenario is enough.
     std::swap(*world_, w);
-    scenario_.world = w.source;
+    scenario_ = old;
     throw;
   }
 }
