@@ -13,7 +13,10 @@ foreach(f ${CEILSIM_E2E_TESTS})
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(e2e.${name} PROPERTIES
     ENVIRONMENT "CEILSIM_BINARY=$<TARGET_FILE:ceilsim>"
-    TIMEOUT 180 LABELS e2e)
+    TIMEOUT 180 LABELS e2e
+    # Timed browser checks (frames after a hover, latency bounds) flaked once when run beside
+    # other tests on 2 cores: they run alone.
+    RUN_SERIAL TRUE)
 endforeach()
 
 # The web pieces that need no browser (JSON reader, input batches, token, frame hub).
