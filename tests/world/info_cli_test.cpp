@@ -1,5 +1,7 @@
 // `ceilsim info --world ...`: runs the built binary (CEILSIM_BINARY).
 #include <gtest/gtest.h>
+
+#include "../common/cli_run.h"
 #include <unistd.h>
 #include <sys/wait.h>
 
@@ -12,33 +14,8 @@
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliRun Ceilsim(const std::string& args) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path();
-  // Per process: CTest runs the tests of this file in parallel.
-  const std::string tag = std::to_string(::getpid());
-  const std::string out = (dir / ("ceilsim_info_test." + tag + ".out")).string(),
-                    err = (dir / ("ceilsim_info_test." + tag + ".err")).string();
-  const std::string cmd = std::string("'") + CEILSIM_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
-  return r;
-}
+using ceilsim::testing::CliRun;
+CliRun Ceilsim(const std::string& args) { return ceilsim::testing::RunCeilsim(args); }
 
 TEST(InfoCli, DefaultWorld) {
   const CliRun r = Ceilsim("info --world default");
