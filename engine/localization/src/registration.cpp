@@ -1,6 +1,7 @@
 #include "ceilsim/localization/registration.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -16,6 +17,8 @@ namespace {
 // Fixed chunk size: part of the arithmetic's definition (sums are formed per chunk), so it
 // must not depend on the thread count.
 constexpr size_t kChunk = 256;
+// Planar point-to-plane skips pairs whose target normal is within 45 deg of vertical.
+constexpr double kPlanarMaxNormalZ = 0.7071067811865476;
 
 inline double Square(double x) { return x * x; }
 
@@ -37,7 +40,8 @@ struct ChunkSum {
 // normal equations J^T W J, J^T W r with left-perturbation Jacobians (docs Eq. 5-6).
 ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
                    const Eigen::Isometry3d& T, double max_distance, double kernel_scale,
-                   IcpMethod method, bool linearize, int threads, std::vector<int64_t>* hint) {
+                   IcpMethod method, bool linearize, int threads, std::vector<int64_t>* hint,
+                   const std::vector<double>* weights, bool planar) {
   const double mu = kernel_scale * kernel_scale;
   std::vector<ChunkSum> sums(detail::ChunkCount(source.size(), kChunk));
   const auto& tp = target.points();
@@ -60,11 +64,14 @@ ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex
       if (!linearize) continue;
       if (method == IcpMethod::kPointToPlane) {
         const Eigen::Vector3d& n = tn[size_t(j)];
+        // Planar: a floor or ceiling pair informs only z, roll and pitch, which are held; its
+        // normal's small horizontal part would only add noise to x, y and yaw.
+        if (planar && std::abs(n.z()) > kPlanarMaxNormalZ) continue;
         const double r = n.dot(p - tp[size_t(j)]);
         Vector6d J;
         J.head<3>() = n;
         J.tail<3>() = p.cross(n);
-        const double w = Square(mu / (mu + r * r));
+        const double w = Square(mu / (mu + r * r)) * (weights ? (*weights)[i] : 1.0);
         s.JTJ.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
         s.JTr += J * (w * r);
       } else {
@@ -72,7 +79,7 @@ ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex
         Eigen::Matrix<double, 3, 6> J;
         J.leftCols<3>().setIdentity();
         J.rightCols<3>() = -Hat(p);
-        const double w = Square(mu / (mu + d2));
+        const double w = Square(mu / (mu + d2)) * (weights ? (*weights)[i] : 1.0);
         s.JTJ.selfadjointView<Eigen::Upper>().rankUpdate(J.transpose(), w);
         s.JTr += J.transpose() * (w * r);
       }
@@ -110,13 +117,29 @@ void RegistrationOptions::Validate() const {
     throw InputError("kernel_scale: " + std::to_string(kernel_scale) + " is not a length >= 0");
   if (!prior_weight.allFinite() || (prior_weight.array() < 0.0).any())
     throw InputError("prior_weight: every weight must be finite and >= 0");
+  if (!(degeneracy_threshold >= 0.0) || !std::isfinite(degeneracy_threshold))
+    throw InputError("degeneracy_threshold: " + std::to_string(degeneracy_threshold) +
+                     " is not >= 0");
   if (threads < 1 || threads > 256)
     throw InputError("threads: " + std::to_string(threads) + " not in 1..256");
 }
 
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
                             const Eigen::Isometry3d& T_init, const RegistrationOptions& options) {
+  return Register(source, {}, target, T_init, options);
+}
+
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
+                            const std::vector<double>& weights, const TargetIndex& target,
+                            const Eigen::Isometry3d& T_init, const RegistrationOptions& options) {
   options.Validate();
+  if (!weights.empty() && weights.size() != source.size())
+    throw std::invalid_argument("Register: " + std::to_string(weights.size()) + " weights for " +
+                                std::to_string(source.size()) + " source points");
+  for (double w : weights)
+    if (!(w >= 0.0) || !std::isfinite(w))
+      throw std::invalid_argument("Register: a source weight is negative or not finite");
+  const std::vector<double>* W = weights.empty() ? nullptr : &weights;
   if (options.method == IcpMethod::kPointToPlane && !target.has_normals())
     throw std::logic_error("Register: point-to-plane needs target normals");
   const auto& c = options.convergence;
@@ -127,24 +150,57 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const Ta
   std::vector<int64_t> hint(source.size(), -1);
   for (int it = 0; it < c.max_iterations; ++it) {
     const ChunkSum s = Linearize(source, target, out.pose, tau, k, options.method, true,
-                                 options.threads, &hint);
+                                 options.threads, &hint, W, options.planar);
     if (s.inliers < 6) break;  // too few pairs to fix 6 degrees of freedom
     // Gauss-Newton step (docs Eq. 7): (J^T W J) xi = -J^T W r, then T <- Exp(xi) T.
     Matrix6d H = s.JTJ;
     Vector6d g = s.JTr;
+    // Prior residual e(xi) ~= e0 + xi for the left perturbation Exp(xi) T.
+    const Eigen::Matrix3d dR = out.pose.linear() * T_init.linear().transpose();
+    Vector6d e0;
+    e0.head<3>() = out.pose.translation() - dR * T_init.translation();
+    const Eigen::AngleAxisd aa(dR);
+    e0.tail<3>() = aa.angle() * aa.axis();
     if (!options.prior_weight.isZero()) {
-      // Prior residual e(xi) ~= e0 + xi for the left perturbation Exp(xi) T.
-      const Eigen::Matrix3d dR = out.pose.linear() * T_init.linear().transpose();
-      Vector6d e0;
-      e0.head<3>() = out.pose.translation() - dR * T_init.translation();
-      const Eigen::AngleAxisd aa(dR);
-      e0.tail<3>() = aa.angle() * aa.axis();
       H.diagonal() += options.prior_weight;
       g += options.prior_weight.cwiseProduct(e0);
     }
-    const Eigen::LDLT<Matrix6d> ldlt(H);
-    if (ldlt.info() != Eigen::Success) break;
-    const Vector6d xi = ldlt.solve(-g);
+    // The free degrees of freedom: all six, or x, y, yaw for planar registration.
+    const std::vector<int> free = options.planar ? std::vector<int>{0, 1, 5}
+                                                 : std::vector<int>{0, 1, 2, 3, 4, 5};
+    const int nf = int(free.size());
+    Eigen::MatrixXd Hd(nf, nf);
+    for (int a = 0; a < nf; ++a)
+      for (int b = 0; b < nf; ++b) Hd(a, b) = s.JTJ(free[size_t(a)], free[size_t(b)]);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hd);
+    out.information_eigenvalues = eig.eigenvalues();
+    out.degenerate_directions = 0;
+    if (options.degeneracy_threshold > 0.0) {
+      // Zhang, Kaess & Singh (2016): along eigen-directions of the data's information below
+      // the threshold the scan says nothing reliable; hold them at T_init (a stiff prior there).
+      const double stiff = 1e6 * std::max(1.0, eig.eigenvalues().maxCoeff());
+      for (int e = 0; e < nf; ++e) {
+        if (eig.eigenvalues()(e) >= options.degeneracy_threshold) continue;
+        ++out.degenerate_directions;
+        Vector6d v = Vector6d::Zero();
+        for (int a = 0; a < nf; ++a) v(free[size_t(a)]) = eig.eigenvectors()(a, e);
+        H += stiff * v * v.transpose();
+        g += stiff * v * v.dot(e0);
+      }
+    }
+    Vector6d xi = Vector6d::Zero();
+    {
+      Eigen::MatrixXd Hf(nf, nf);
+      Eigen::VectorXd gf(nf);
+      for (int a = 0; a < nf; ++a) {
+        gf(a) = g(free[size_t(a)]);
+        for (int b = 0; b < nf; ++b) Hf(a, b) = H(free[size_t(a)], free[size_t(b)]);
+      }
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(Hf);
+      if (ldlt.info() != Eigen::Success) break;
+      const Eigen::VectorXd xf = ldlt.solve(-gf);
+      for (int a = 0; a < nf; ++a) xi(free[size_t(a)]) = xf(a);
+    }
     if (!xi.allFinite()) break;
     out.pose = ExpSE3(xi) * out.pose;
     out.iterations = it + 1;
@@ -154,7 +210,7 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const Ta
     }
   }
   const ChunkSum final_pass =
-      Linearize(source, target, out.pose, tau, k, options.method, false, options.threads, &hint);
+      Linearize(source, target, out.pose, tau, k, options.method, false, options.threads, &hint, W, options.planar);
   Summarize(final_pass, source.size(), &out);
   return out;
 }
@@ -170,7 +226,7 @@ RegistrationResult EvaluateRegistration(const std::vector<Eigen::Vector3d>& sour
   out.pose = pose;
   std::vector<int64_t> hint(source.size(), -1);
   Summarize(Linearize(source, target, pose, max_correspondence_distance, 1.0,
-                      IcpMethod::kPointToPoint, false, threads, &hint),
+                      IcpMethod::kPointToPoint, false, threads, &hint, nullptr, false),
             source.size(), &out);
   return out;
 }

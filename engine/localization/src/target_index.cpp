@@ -74,6 +74,9 @@ void TargetIndexOptions::Validate() const {
 }
 
 TargetIndex::TargetIndex() = default;
+TargetIndex::TargetIndex(const TargetIndexOptions& options) : options_(options) {
+  options_.Validate();
+}
 TargetIndex::~TargetIndex() = default;
 TargetIndex::TargetIndex(TargetIndex&&) noexcept = default;
 TargetIndex& TargetIndex::operator=(TargetIndex&&) noexcept = default;
@@ -138,11 +141,26 @@ void TargetIndex::EstimateNormalsFrom(size_t first) {
   const auto t0 = std::chrono::steady_clock::now();
   normals_.resize(points_.size(), Eigen::Vector3d::Zero());
   const int k = options_.normal_neighbours;
+  std::vector<Eigen::Vector3d> moved(options_.project_to_surface ? points_.size() - first : 0);
   detail::ForEachChunk(points_.size() - first, 4096, options_.threads,
                        [&](size_t, size_t begin, size_t end) {
-                         for (size_t i = first + begin; i < first + end; ++i)
-                           normals_[i] = PcaNormal(points_, KNearest(points_[i], k));
+                         for (size_t i = first + begin; i < first + end; ++i) {
+                           const std::vector<size_t> nb = KNearest(points_[i], k);
+                           normals_[i] = PcaNormal(points_, nb);
+                           if (!options_.project_to_surface) continue;
+                           Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+                           for (size_t j : nb) mean += points_[j];
+                           mean /= double(std::max<size_t>(nb.size(), 1));
+                           const Eigen::Vector3d& n = normals_[i];
+                           moved[i - first] = points_[i] - n * n.dot(points_[i] - mean);
+                         }
                        });
+  if (options_.project_to_surface) {
+    for (size_t i = first; i < points_.size(); ++i) points_[i] = moved[i - first];
+    timing_.normals_ms = MsSince(t0);
+    RebuildTree();
+    return;
+  }
   timing_.normals_ms = MsSince(t0);
 }
 

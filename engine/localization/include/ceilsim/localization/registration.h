@@ -41,6 +41,16 @@ struct RegistrationOptions {
   // weights on z, rx, ry it turns ICP into planar (x, y, yaw) registration for a ground robot
   // whose sensor height and tilt are known (Zhang, Kaess & Singh 2016 discuss degeneracy).
   Vector6d prior_weight = Vector6d::Zero();
+  // Planar registration: only x, y and yaw move (left perturbation in the target frame); z,
+  // roll and pitch stay at T_init's. For a ground robot whose sensor height and tilt are known.
+  // Point-to-plane pairs whose target normal is within 45 deg of vertical (floor, ceiling)
+  // then stay out of the normal equations: they inform only the held z, roll and pitch.
+  bool planar = false;
+  // Degeneracy-aware update (Zhang, Kaess & Singh 2016, "On degeneracy of optimization-based
+  // state estimation problems"): eigen-directions of the data's information J^T W J over the
+  // free degrees of freedom whose eigenvalue is below this (units: weight-1 points per m^2, or
+  // per m^2 rad^-2 where rotation mixes in) are held at T_init. 0 = off.
+  double degeneracy_threshold = 0.0;
   // Threads for correspondence search and normal equations; the result is bit-identical
   // for every value (fixed chunks summed in chunk order).
   int threads = 2;
@@ -55,6 +65,10 @@ struct RegistrationResult {
   int iterations = 0;        // Gauss-Newton steps taken
   bool converged = false;    // step fell below both epsilons before max_iterations
   size_t inliers = 0;        // number of inlier pairs behind fitness and inlier_rmse
+  // Eigenvalues (ascending) of the data's information over the free degrees of freedom at the
+  // last Gauss-Newton step (3 when planar, else 6), and how many were held as degenerate.
+  Eigen::VectorXd information_eigenvalues;
+  int degenerate_directions = 0;
 };
 
 // Aligns `source` (points in the source frame) to the target: finds T(target <- source)
@@ -63,6 +77,13 @@ struct RegistrationResult {
 // a failed registration comes back with converged = false / low fitness (see RegistrationGuard).
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
                             const Eigen::Isometry3d& T_init, const RegistrationOptions& options = {});
+// The same with one weight per source point (its inverse residual variance, e.g. from the
+// sensor's depth noise model; relative values matter against prior_weight, which is in units
+// of a weight-1 point). Empty = every weight 1. Throws std::invalid_argument when the count
+// differs from the source's or a weight is negative or not finite.
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
+                            const std::vector<double>& weights, const TargetIndex& target,
+                            const Eigen::Isometry3d& T_init, const RegistrationOptions& options);
 
 // Fitness and inlier RMSE of `pose` without moving it (the evaluation Register ends with).
 RegistrationResult EvaluateRegistration(const std::vector<Eigen::Vector3d>& source,

@@ -16,6 +16,12 @@ struct TargetIndexOptions {
   int leaf_size = 20;            // KD-tree leaf size (nanoflann leaf_max_size; 20 measured fastest)
   bool compute_normals = true;   // estimate normals by PCA when the cloud has none
   int normal_neighbours = 10;    // k of the k-nearest-neighbour PCA
+  // After the PCA normals, each new point moves onto the plane of its neighbourhood (through
+  // the neighbours' centroid, along the normal): one moving-least-squares step of degree 1
+  // (Alexa et al. 2003, "Computing and rendering point set surfaces"). A noisy surface sampled
+  // as voxel centroids forms grid-aligned sheets a voxel apart, which make ICP snap to the
+  // grid; projected, they collapse to one surface.
+  bool project_to_surface = false;
   int threads = 2;               // threads for normal estimation (result independent of it)
   // Throws InputError naming the field when a value is out of range.
   void Validate() const;
@@ -30,6 +36,7 @@ struct TargetIndexTiming {
 class TargetIndex {
  public:
   TargetIndex();
+  explicit TargetIndex(const TargetIndexOptions& options);  // empty, built later
   // Builds from a cloud's points and, when given (one per point), its normals.
   explicit TargetIndex(const PointCloud& cloud, const TargetIndexOptions& options = {});
   TargetIndex(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
