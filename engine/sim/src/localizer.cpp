@@ -6,7 +6,6 @@
 #include "ceilsim/landmarks/landmark_association.h"
 #include "ceilsim/landmarks/landmark_pose.h"
 #include "ceilsim/localization/registration_guard.h"
-#include "ceilsim/localization/voxel_downsample.h"
 
 namespace ceilsim {
 namespace {
@@ -21,7 +20,87 @@ uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel) {
 
 }  // namespace
 
-Localizer::Localizer(const LocalizationSettings& settings) : settings_(settings) {
+double Localizer::DepthWeight(double depth) const {
+  if (!settings_.depth_weighting) return 1.0;
+  const double dz = std::max(depth, 0.0) - settings_.depth_sigma_c;
+  const double sigma = settings_.depth_sigma_a + settings_.depth_sigma_b * dz * dz;
+  return std::pow(settings_.residual_sigma / sigma, 2);
+}
+
+void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
+                              std::vector<Eigen::Vector3d>* source,
+                              std::vector<double>* weights) const {
+  source->clear();
+  weights->clear();
+  const double voxel = settings_.downsample;
+  std::unordered_map<uint64_t, size_t> slot;
+  std::vector<int> count;
+  for (const Eigen::Vector3d& b : body_points) {
+    if (!(b.norm() <= settings_.max_range) || !b.allFinite()) continue;
+    const auto [it, fresh] = slot.emplace(VoxelKey(b, voxel), source->size());
+    if (fresh) {
+      source->push_back(b);
+      weights->push_back(DepthWeight(b.x()));
+      count.push_back(1);
+    } else if (settings_.source_centroids) {
+      (*source)[it->second] += b;
+      ++count[it->second];
+    }
+  }
+  for (size_t i = 0; i < source->size(); ++i) {
+    (*source)[i] /= double(count[i]);
+    (*weights)[i] = DepthWeight((*source)[i].x());
+  }
+}
+
+std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m) const {
+  std::vector<int> pixel;
+  std::vector<Eigen::Vector3d> body = BackProject(m, &pixel);
+  const int margin = settings_.edge_margin_px;
+  if (margin < 0) return body;
+  // Depth discontinuities: neighbouring valid pixels whose ranges differ by more than
+  // max(0.05 m, 3 % of the range). Pixels within `margin` of one carry the sensor's edge
+  // artefacts (flying pixels, lateral jitter) and view-dependent silhouettes: dropped.
+  const int W = m.range.width, H = m.range.height;
+  std::vector<uint8_t> edge(size_t(W) * H, 0);
+  auto jump = [&](float a, float b) {
+    return a > 0.0f && b > 0.0f && std::abs(a - b) > std::max(0.05f, 0.03f * std::min(a, b));
+  };
+  for (int row = 0; row < H; ++row)
+    for (int u = 0; u < W; ++u) {
+      const float r = m.range.at(u, row);
+      if (u + 1 < W && jump(r, m.range.at(u + 1, row)))
+        edge[size_t(row) * W + u] = edge[size_t(row) * W + u + 1] = 1;
+      if (row + 1 < H && jump(r, m.range.at(u, row + 1)))
+        edge[size_t(row) * W + u] = edge[size_t(row + 1) * W + u] = 1;
+    }
+  // Dilate by `margin` (separable: rows, then columns).
+  std::vector<uint8_t> tmp(edge.size(), 0);
+  for (int row = 0; row < H; ++row)
+    for (int u = 0; u < W; ++u)
+      if (edge[size_t(row) * W + u])
+        for (int d = std::max(0, u - margin); d <= std::min(W - 1, u + margin); ++d)
+          tmp[size_t(row) * W + d] = 1;
+  std::fill(edge.begin(), edge.end(), 0);
+  for (int row = 0; row < H; ++row)
+    for (int u = 0; u < W; ++u)
+      if (tmp[size_t(row) * W + u])
+        for (int d = std::max(0, row - margin); d <= std::min(H - 1, row + margin); ++d)
+          edge[size_t(d) * W + u] = 1;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(body.size());
+  for (size_t i = 0; i < body.size(); ++i)
+    if (!edge[size_t(pixel[i])]) out.push_back(body[i]);
+  return out;
+}
+
+Localizer::Localizer(const LocalizationSettings& settings)
+    : settings_(settings), target_([&] {
+        localization::TargetIndexOptions o;
+        o.normal_neighbours = settings.normal_neighbours;
+        o.project_to_surface = settings.project_to_surface;
+        return o;
+      }()) {
   if (settings_.frame_to_frame) {
     localization::FrameToFrameOptions o;
     o.registration.method = settings_.point_to_plane ? localization::IcpMethod::kPointToPlane
@@ -61,12 +140,9 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   }
   if (target_.size() < 50) return rep;  // nothing to register against yet
   rep.attempted = true;
-  std::vector<Eigen::Vector3d> near;
-  near.reserve(body_points.size());
-  for (const Eigen::Vector3d& b : body_points)
-    if (b.norm() <= settings_.max_range) near.push_back(b);
-  const std::vector<Eigen::Vector3d> source =
-      localization::VoxelDownsample(near, settings_.downsample);
+  std::vector<Eigen::Vector3d> source;
+  std::vector<double> weights;
+  PrepareSource(body_points, &source, &weights);
   if (source.size() < 10) {
     rep.message = "too few points within " + std::to_string(settings_.max_range) + " m to register";
     return rep;
@@ -83,9 +159,11 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   const double wt =
       n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_translation, 2);
   const double wr = n_eff * std::pow(settings_.residual_sigma / settings_.prior_sigma_rotation, 2);
-  const double fixed = settings_.planar ? 1e8 : 0.0;  // z, roll, pitch held at the mount's values
-  o.prior_weight << wt, wt, std::max(wt, fixed), std::max(wr, fixed), std::max(wr, fixed), wr;
-  const localization::RegistrationResult r = localization::Register(source, target_, *pose, o);
+  o.planar = settings_.planar;  // z, roll, pitch held at the mount's values
+  o.prior_weight << wt, wt, wt, wr, wr, wr;
+  o.degeneracy_threshold = settings_.degeneracy_threshold;
+  const localization::RegistrationResult r =
+      localization::Register(source, weights, target_, *pose, o);
   localization::RegistrationGuardOptions g;
   g.min_fitness = settings_.min_fitness;
   g.max_inlier_rmse = settings_.max_rmse;
@@ -93,6 +171,8 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   rep.fitness = r.fitness;
   rep.rmse = r.inlier_rmse;
   rep.iterations = r.iterations;
+  rep.information_min = r.information_eigenvalues.size() ? r.information_eigenvalues(0) : 0.0;
+  rep.degenerate = r.degenerate_directions;
   rep.accepted = v.accepted;
   rep.message = v.accepted ? "" : "registration refused: " + v.reason + "; keeping odometry";
   if (v.accepted) *pose = r.pose;
@@ -171,16 +251,33 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
                          const Eigen::Isometry3d& T) {
   if (f2f_) return;
   if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth) return;
+  // The frame's points per map voxel, averaged first: each voxel's observation weighs by the
+  // inverse depth variance at the frame centroid's depth times its point count (a weight from
+  // each noisy point's own depth would favour points measured too near).
+  std::unordered_map<uint64_t, size_t> frame_slot;
+  std::vector<std::pair<Eigen::Vector3d, int>> frame_sum;  // body-frame sum, count
+  std::vector<uint64_t> frame_key;
   for (const Eigen::Vector3d& b : body_points) {
-    if (b.norm() > settings_.max_range) continue;
-    const Eigen::Vector3d p = T * b;
-    const auto [it, fresh] = voxel_slot_.emplace(VoxelKey(p, settings_.map_voxel), voxels_.size());
+    if (!(b.norm() <= settings_.max_range)) continue;
+    const uint64_t key = VoxelKey(T * b, settings_.map_voxel);
+    const auto [it, fresh] = frame_slot.emplace(key, frame_sum.size());
+    if (fresh) {
+      frame_sum.emplace_back(Eigen::Vector3d::Zero(), 0);
+      frame_key.push_back(key);
+    }
+    frame_sum[it->second].first += b;
+    ++frame_sum[it->second].second;
+  }
+  for (size_t i = 0; i < frame_sum.size(); ++i) {
+    const Eigen::Vector3d c = frame_sum[i].first / double(frame_sum[i].second);
+    const auto [it, fresh] = voxel_slot_.emplace(frame_key[i], voxels_.size());
     if (fresh) voxels_.emplace_back();
     VoxelSum& v = voxels_[it->second];
-    v.sum += p;
-    ++v.count;
+    const double w = DepthWeight(c.x()) * double(frame_sum[i].second);
+    v.sum += w * (T * c);
+    v.weight += w;
   }
-  auto centroid = [](const VoxelSum& v) { return Eigen::Vector3d(v.sum / double(v.count)); };
+  auto centroid = [](const VoxelSum& v) { return Eigen::Vector3d(v.sum / v.weight); };
   // Rebuild from the refined centroids every few frames; in between append new voxels only.
   if (++frames_since_rebuild_ >= settings_.rebuild_every || target_.empty()) {
     std::vector<Eigen::Vector3d> all;

@@ -36,6 +36,9 @@ class Localizer {
   // Adds a frame inserted into the map with pose T to the registration target.
   void AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T);
   size_t target_size() const { return target_.size(); }
+  // The measurement's body-frame points that ICP and its target use: every valid pixel but
+  // those within edge_margin_px of a depth discontinuity.
+  std::vector<Eigen::Vector3d> RegistrationPoints(const Measurement& m) const;
 
  private:
   LocalizationSettings settings_;
@@ -43,9 +46,15 @@ class Localizer {
   // The target: the centroid of every map voxel (side map_voxel) of the frames inserted so
   // far. Averaging many observations puts the centroid on the surface despite sensor noise.
   struct VoxelSum {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int count = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // of weight * point
+    double weight = 0.0;
   };
+  // Inverse depth variance of a point at `depth` (body x) against residual_sigma (1 when
+  // depth_weighting is off).
+  double DepthWeight(double depth) const;
+  // The scan within max_range, downsampled to one point per voxel, with its weights.
+  void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
+                     std::vector<Eigen::Vector3d>* source, std::vector<double>* weights) const;
   std::unordered_map<uint64_t, size_t> voxel_slot_;
   std::vector<VoxelSum> voxels_;  // in creation order (deterministic)
   size_t indexed_ = 0;            // voxels_[0, indexed_) are in target_

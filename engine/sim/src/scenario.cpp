@@ -244,6 +244,25 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("residual_sigma", &s.localization.residual_sigma, 1e-5, 1);
     l.Number("prior_effective_points", &s.localization.prior_effective_points, 0, 1e9);
     l.Get("planar", &s.localization.planar);
+    l.Get("source_centroids", &s.localization.source_centroids);
+    l.Get("project_to_surface", &s.localization.project_to_surface);
+    if (l.Has("normal_neighbours")) {
+      l.Get("normal_neighbours", &s.localization.normal_neighbours);
+      if (s.localization.normal_neighbours < 3 || s.localization.normal_neighbours > 200)
+        throw InputError(l.Sub("normal_neighbours") + " = " +
+                         std::to_string(s.localization.normal_neighbours) + " not in 3..200");
+    }
+    if (l.Has("edge_margin_px")) {
+      l.Get("edge_margin_px", &s.localization.edge_margin_px);
+      if (s.localization.edge_margin_px < -1 || s.localization.edge_margin_px > 50)
+        throw InputError(l.Sub("edge_margin_px") + " = " +
+                         std::to_string(s.localization.edge_margin_px) + " not in -1..50");
+    }
+    l.Number("degeneracy_threshold", &s.localization.degeneracy_threshold, 0, 1e12);
+    l.Get("depth_weighting", &s.localization.depth_weighting);
+    l.Number("depth_sigma_a", &s.localization.depth_sigma_a, 0, 1);
+    l.Number("depth_sigma_b", &s.localization.depth_sigma_b, 0, 1);
+    l.Number("depth_sigma_c", &s.localization.depth_sigma_c, 0, 10);
   }
   if (f.Has("robot")) {
     Fields r(f.Node("robot"), f.Sub("robot"));
@@ -312,6 +331,10 @@ void Scenario::Validate() const {
   odometry.Validate(source + ".odometry");
   map.Validate(source + ".map");
   if (!(robot_radius > 0)) throw InputError(source + ".robot.radius must be > 0");
+  if (localization.depth_weighting && !(localization.depth_sigma_a > 0))
+    throw InputError(source + ".localization.depth_sigma_a = " +
+                     std::to_string(localization.depth_sigma_a) +
+                     " must be > 0 when depth_weighting is on");
 }
 
 Scenario DefaultScenario() {
@@ -399,7 +422,16 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.prior_sigma_rotation << YAML::Key << "residual_sigma" << YAML::Value
     << s.localization.residual_sigma << YAML::Key << "prior_effective_points" << YAML::Value
     << s.localization.prior_effective_points << YAML::Key << "planar" << YAML::Value
-    << s.localization.planar << YAML::EndMap;
+    << s.localization.planar << YAML::Key << "source_centroids" << YAML::Value
+    << s.localization.source_centroids << YAML::Key << "project_to_surface" << YAML::Value
+    << s.localization.project_to_surface << YAML::Key << "normal_neighbours" << YAML::Value
+    << s.localization.normal_neighbours << YAML::Key << "edge_margin_px" << YAML::Value
+    << s.localization.edge_margin_px << YAML::Key << "degeneracy_threshold" << YAML::Value
+    << s.localization.degeneracy_threshold << YAML::Key << "depth_weighting" << YAML::Value
+    << s.localization.depth_weighting << YAML::Key << "depth_sigma_a" << YAML::Value
+    << s.localization.depth_sigma_a << YAML::Key << "depth_sigma_b" << YAML::Value
+    << s.localization.depth_sigma_b << YAML::Key << "depth_sigma_c" << YAML::Value
+    << s.localization.depth_sigma_c << YAML::EndMap;
   e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap << YAML::Key << "radius" << YAML::Value
     << s.robot_radius << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq
     << s.start.x << s.start.y << Rad2Deg(s.start.yaw) << YAML::EndSeq << YAML::Key

@@ -196,11 +196,12 @@ const FrameRecord& Simulation::Measure() {
   const auto t1 = Clock::now();
   std::vector<Eigen::Vector3d> body = BackProject(last_);
   const auto t2 = Clock::now();
-  rec.localization = Localize(body);
+  const std::vector<Eigen::Vector3d> registration_points = localizer_->RegistrationPoints(last_);
+  rec.localization = Localize(registration_points);
   const auto t3 = Clock::now();
   const Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
   map_->InsertFrame(body, T, last_.intrinsics);
-  localizer_->AddToMap(body, T);
+  localizer_->AddToMap(registration_points, T);
   localizer_->EndFrame(T);
   last_points_world_.resize(body.size());
   for (size_t i = 0; i < body.size(); ++i) last_points_world_[i] = T * body[i];
@@ -313,6 +314,8 @@ LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body
       rep.fitness = icp.fitness;
       rep.rmse = icp.rmse;
       rep.iterations = icp.iterations;
+      rep.information_min = icp.information_min;
+      rep.degenerate = icp.degenerate;
     }
     if (icp.accepted) robot_.SetEstimateFromCamera(T);
   }

@@ -51,6 +51,24 @@ struct LocalizationSettings {
   // measured on the default tour: ATE 0.18 m against 0.43 m with 50 and 0.49 m with 10).
   double prior_effective_points = 0;
   bool planar = true;  // sensor height and tilt are known: register x, y, yaw only
+  // The scan is downsampled to voxel centroids (true) or to the first point of each voxel.
+  bool source_centroids = true;
+  int normal_neighbours = 20;  // k of the target's PCA normals
+  // Target points move onto their neighbourhood's plane (localization::TargetIndexOptions).
+  bool project_to_surface = true;
+  // Pixels within this many pixels of a depth discontinuity are left out of registration and
+  // of its target (edge artefacts); -1 = keep every pixel.
+  int edge_margin_px = 2;
+  // Directions whose information from the scan is below this stay at the odometry prediction
+  // (localization::RegistrationOptions::degeneracy_threshold); 0 = off.
+  double degeneracy_threshold = 0.0;
+  // Each source point and map observation weighs as its inverse depth variance from the
+  // robot's belief of its sensor, sigma(z) = a + b (z - c)^2 (the Kinect v1 figures by
+  // default), relative to residual_sigma; false: every point weighs 1.
+  bool depth_weighting = true;
+  double depth_sigma_a = 0.0012;  // m
+  double depth_sigma_b = 0.0019;  // 1/m
+  double depth_sigma_c = 0.4;     // m
 };
 
 struct Scenario {

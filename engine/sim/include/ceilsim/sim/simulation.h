@@ -30,6 +30,8 @@ struct LocalizationReport {
   bool accepted = false;  // false: the robot kept the odometry pose (and says why)
   double fitness = 0.0, rmse = 0.0;
   int iterations = 0;
+  double information_min = 0.0;  // smallest eigenvalue of the scan's information (ICP)
+  int degenerate = 0;            // directions the scan left to odometry (ICP)
   std::string message;
 };
 
