@@ -61,7 +61,8 @@ std::vector<Eigen::Vector2d> ReachableCells(const World& w, const PlanarPose& st
 int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, double turn_deg,
           const std::string& map_cache) {
   if (trials < 1) throw InputError("--trials = " + std::to_string(trials) + ": must be >= 1");
-  if (frames_max < 1) throw InputError("--frames = " + std::to_string(frames_max) + ": must be >= 1");
+  if (frames_max < 1)
+    throw InputError("--frames = " + std::to_string(frames_max) + ": must be >= 1");
   Scenario s = DefaultScenario();
   s.seed = seed;
   s.odometry = OdometryNoise{};  // the map is built with noise-free odometry (see the docs)
@@ -72,39 +73,42 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
   }
   Simulation sim(s);
   const auto t_map = std::chrono::steady_clock::now();
-  std::vector<Eigen::Vector3d> map_points;
+  PointCloud map_cloud;  // with each point's observation count
   if (!map_cache.empty() && std::filesystem::exists(map_cache)) {
-    map_points = ReadPly(map_cache).points;
+    map_cloud = ReadPly(map_cache);
   } else {
-  sim.Measure();
-  if (s.tour) {
-    while (sim.StepScript()) {
-    }
-  } else {  // a sweep: every free cell of a 1 m lattice, eight views each
-    const World& w = sim.world();
-    for (double y = w.origin.y() + 0.5; y < w.origin.y() + w.Extent().y(); y += 1.0)
-      for (double x = w.origin.x() + 0.5; x < w.origin.x() + w.Extent().x(); x += 1.0) {
-        try {
-          sim.Kidnap({x, y, 0.0});
-        } catch (const InputError&) {
-          continue;
-        }
-        AlignEstimate(sim);
-        for (int k = 0; k < 8; ++k) {
-          sim.Measure();
-          sim.Turn(kPi / 4);
-        }
+    sim.Measure();
+    if (s.tour) {
+      while (sim.StepScript()) {
       }
+    } else {  // a sweep: every free cell of a 1 m lattice, eight views each
+      const World& w = sim.world();
+      for (double y = w.origin.y() + 0.5; y < w.origin.y() + w.Extent().y(); y += 1.0)
+        for (double x = w.origin.x() + 0.5; x < w.origin.x() + w.Extent().x(); x += 1.0) {
+          try {
+            sim.Kidnap({x, y, 0.0});
+          } catch (const InputError&) {
+            continue;
+          }
+          AlignEstimate(sim);
+          for (int k = 0; k < 8; ++k) {
+            sim.Measure();
+            sim.Turn(kPi / 4);
+          }
+        }
+    }
+    map_cloud = sim.map().ToCloud();
+    if (!map_cache.empty()) WritePly(map_cache, map_cloud);
   }
-  for (const MapPoint& p : sim.map().Points()) map_points.push_back(p.position);
-  if (!map_cache.empty()) WritePly(map_cache, PointCloud{map_points, {}, {}});
-  }
-  const double map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_map).count();
+  const std::vector<Eigen::Vector3d>& map_points = map_cloud.points;
+  const double map_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_map).count();
 
   relocalization::RelocalizerOptions ro;
   ro.robot_radius = s.robot_radius;
   ro.seed = seed;
-  relocalization::Relocalizer reloc(map_points, sim.robot().SensorHeight(), sim.robot().SensorPitch(), ro);
+  relocalization::Relocalizer reloc(map_cloud, sim.robot().SensorHeight(),
+                                    sim.robot().SensorPitch(), ro);
 
   // Trials: the robot moves with the default odometry noise from here on.
   sim.SetOdometryNoise(OdometryNoise::Default(seed + 17));
@@ -112,16 +116,20 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
   Rng rng(seed, 0xB3C4);
   int ok = 0, wrong = 0, found_any = 0;
   std::vector<double> compute_ms, frames_used, errors;
-  std::printf("ceilsim relocalize-bench: %s, %d trials, seed %llu\n", sim.world().source.c_str(), trials,
-              (unsigned long long)seed);
-  std::printf("  map: %zu points (%.1f s to build), free area %.1f m^2 from the map, relocalizer built in %.0f ms\n",
-              map_points.size(), map_s, reloc.free_area(), reloc.build_ms());
+  relocalization::ScanAgreement truth_beams;  // the search's beams placed at the true pose
+  std::printf("ceilsim relocalize-bench: %s, %d trials, seed %llu\n", sim.world().source.c_str(),
+              trials, (unsigned long long)seed);
+  std::printf(
+      "  map: %zu points (%.1f s to build), free area %.1f m^2 from the map, relocalizer built in "
+      "%.0f ms\n",
+      map_points.size(), map_s, reloc.free_area(), reloc.build_ms());
   for (int t = 0; t < trials; ++t) {
     PlanarPose target;
     for (;;) {
-      const Eigen::Vector2d c = cells[std::min(cells.size() - 1, size_t(rng.Uniform() * double(cells.size())))];
-      target = {c.x() + rng.Uniform() * sim.world().scale, c.y() + rng.Uniform() * sim.world().scale,
-                (2 * rng.Uniform() - 1) * kPi};
+      const Eigen::Vector2d c =
+          cells[std::min(cells.size() - 1, size_t(rng.Uniform() * double(cells.size())))];
+      target = {c.x() + rng.Uniform() * sim.world().scale,
+                c.y() + rng.Uniform() * sim.world().scale, (2 * rng.Uniform() - 1) * kPi};
       try {
         sim.Kidnap(target);
         break;
@@ -140,7 +148,8 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
         sim.Turn(Deg2Rad(turn_deg));
         const PlanarPose after = sim.robot().Estimate();
         odo.turn = WrapAngle(after.yaw - before.yaw);
-        odo.distance = std::cos(before.yaw) * (after.x - before.x) + std::sin(before.yaw) * (after.y - before.y);
+        odo.distance = std::cos(before.yaw) * (after.x - before.x) +
+                       std::sin(before.yaw) * (after.y - before.y);
         before = after;
       }
       sim.Measure();
@@ -153,26 +162,40 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
     const double e = std::hypot(est.x - truth.x, est.y - truth.y);
     const double ey = Rad2Deg(std::abs(WrapAngle(est.yaw - truth.yaw)));
     const bool found = reloc.found();
+    const relocalization::ScanAgreement at_truth = reloc.AgreementOfSearch(truth);
+    truth_beams += at_truth;
     found_any += found;
     ok += found && e < 0.1 && ey < 3.0;
     wrong += found && e > 0.5;
     compute_ms.push_back(ms);
     frames_used.push_back(used);
     errors.push_back(e);
-    std::printf("  trial %3d  true %6.2f %6.2f %7.1f  est %6.2f %6.2f %7.1f  err %.3f m %5.2f deg  %-9s %2d frames %7.0f ms  %s\n",
-                t, truth.x, truth.y, Rad2Deg(truth.yaw), est.x, est.y, Rad2Deg(est.yaw), e, ey,
-                found ? "found" : "not found", used, ms, step.message.c_str());
+    std::printf(
+        "  trial %3d  true %6.2f %6.2f %7.1f  est %6.2f %6.2f %7.1f  err %.3f m %5.2f deg  %-9s "
+        "%2d frames %7.0f ms  "
+        "(at the truth: explained %.1f %%, contradicted %.1f %%)  %s\n",
+        t, truth.x, truth.y, Rad2Deg(truth.yaw), est.x, est.y, Rad2Deg(est.yaw), e, ey,
+        found ? "found" : "not found", used, ms, 100 * at_truth.explained_share(),
+        100 * at_truth.contradicted_share(), step.message.c_str());
   }
   std::printf("\n  | metric                                   | value   | target  |\n");
   std::printf("  |------------------------------------------|---------|---------|\n");
-  std::printf("  | relocalized within %2d frames (<0.1 m, <3 deg) | %5.1f %% | >= 95 %% |\n", frames_max,
-              100.0 * ok / trials);
-  std::printf("  | found at all                             | %5.1f %% |         |\n", 100.0 * found_any / trials);
-  std::printf("  | wrong found (error > 0.5 m)              | %5.1f %% | <= 1 %%  |\n", 100.0 * wrong / trials);
-  std::printf("  | compute per trial, median                | %5.0f ms | <= 1000 |\n", Percentile(compute_ms, 0.5));
-  std::printf("  | compute per trial, p90                   | %5.0f ms |         |\n", Percentile(compute_ms, 0.9));
-  std::printf("  | frames used, median / p90                | %.0f / %.0f   |         |\n", Percentile(frames_used, 0.5),
-              Percentile(frames_used, 0.9));
+  std::printf("  | relocalized within %2d frames (<0.1 m, <3 deg) | %5.1f %% | >= 95 %% |\n",
+              frames_max, 100.0 * ok / trials);
+  std::printf("  | found at all                             | %5.1f %% |         |\n",
+              100.0 * found_any / trials);
+  std::printf("  | wrong found (error > 0.5 m)              | %5.1f %% | <= 1 %%  |\n",
+              100.0 * wrong / trials);
+  std::printf("  | compute per trial, median                | %5.0f ms | <= 1000 |\n",
+              Percentile(compute_ms, 0.5));
+  std::printf("  | compute per trial, p90                   | %5.0f ms |         |\n",
+              Percentile(compute_ms, 0.9));
+  std::printf("  | beams at the true pose: explained         | %5.1f %% |         |\n",
+              100 * truth_beams.explained_share());
+  std::printf("  | beams at the true pose: contradicted     | %5.1f %% |         |\n",
+              100 * truth_beams.contradicted_share());
+  std::printf("  | frames used, median / p90                | %.0f / %.0f   |         |\n",
+              Percentile(frames_used, 0.5), Percentile(frames_used, 0.9));
   return 0;
 }
 
@@ -185,12 +208,17 @@ const VerbRegistration kRelocalizeBench{
        auto frames = std::make_shared<int>(10);
        auto turn = std::make_shared<double>(36.0);
        auto cache = std::make_shared<std::string>();
-       sub.add_option("--world", *world, "World YAML, or 'default' (mapped by its tour)")->capture_default_str();
-       sub.add_option("--trials", *trials, "Number of seeded random kidnaps")->capture_default_str();
-       sub.add_option("--seed", *seed, "Seed of the kidnaps and of the particle filter")->capture_default_str();
+       sub.add_option("--world", *world, "World YAML, or 'default' (mapped by its tour)")
+           ->capture_default_str();
+       sub.add_option("--trials", *trials, "Number of seeded random kidnaps")
+           ->capture_default_str();
+       sub.add_option("--seed", *seed, "Seed of the kidnaps and of the particle filter")
+           ->capture_default_str();
        sub.add_option("--frames", *frames, "Frames allowed per trial")->capture_default_str();
-       sub.add_option("--turn", *turn, "Degrees turned in place between frames")->capture_default_str();
-       sub.add_option("--map-cache", *cache, "PLY file: read the mapped world from it if it exists, else write it");
+       sub.add_option("--turn", *turn, "Degrees turned in place between frames")
+           ->capture_default_str();
+       sub.add_option("--map-cache", *cache,
+                      "PLY file: read the mapped world from it if it exists, else write it");
        return [=] { return Bench(*world, *trials, *seed, *frames, *turn, *cache); };
      },
      "Kidnap the robot on a fully mapped world and measure global relocalization"}};

@@ -52,8 +52,9 @@ void GoTo(Simulation& sim, const PlanarPose& p) {
 }
 
 std::vector<Eigen::Vector3d> MapTheRoom(Simulation& sim) {
-  for (const PlanarPose& p : {PlanarPose{1.0, 1.0, 0}, PlanarPose{1.0, 3.2, 0}, PlanarPose{3.0, 2.5, 0},
-                              PlanarPose{3.2, 0.6, 0}, PlanarPose{5.2, 1.4, 0}, PlanarPose{3.6, 3.5, 0}}) {
+  for (const PlanarPose& p :
+       {PlanarPose{1.0, 1.0, 0}, PlanarPose{1.0, 3.2, 0}, PlanarPose{3.0, 2.5, 0},
+        PlanarPose{3.2, 0.6, 0}, PlanarPose{5.2, 1.4, 0}, PlanarPose{3.6, 3.5, 0}}) {
     GoTo(sim, p);
     for (int k = 0; k < 8; ++k) {
       sim.Measure();
@@ -129,14 +130,16 @@ TEST_F(KidnapTest, FreeSpaceComesFromTheMap) {
 }
 
 TEST_F(KidnapTest, RelocalizesAfterAKnownKidnap) {
-  for (const PlanarPose& where : {PlanarPose{4.7, 1.0, Deg2Rad(100.0)}, PlanarPose{0.8, 3.5, Deg2Rad(-30.0)},
-                                  PlanarPose{3.4, 3.6, Deg2Rad(170.0)}}) {
+  for (const PlanarPose& where :
+       {PlanarPose{4.7, 1.0, Deg2Rad(100.0)}, PlanarPose{0.8, 3.5, Deg2Rad(-30.0)},
+        PlanarPose{3.4, 3.6, Deg2Rad(170.0)}}) {
     Relocalizer reloc(*map_, 0.6, 0.0, Small(7));
     const Outcome o = Relocalize(*sim_, reloc, where);
     ASSERT_TRUE(o.found) << where.x << "," << where.y;
     const PlanarPose truth = sim_->true_pose();
     EXPECT_LT(std::hypot(o.best.x - truth.x, o.best.y - truth.y), 0.1) << where.x << "," << where.y;
-    EXPECT_LT(std::abs(WrapAngle(o.best.yaw - truth.yaw)), Deg2Rad(3.0)) << where.x << "," << where.y;
+    EXPECT_LT(std::abs(WrapAngle(o.best.yaw - truth.yaw)), Deg2Rad(3.0))
+        << where.x << "," << where.y;
   }
 }
 

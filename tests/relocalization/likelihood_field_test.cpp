@@ -45,11 +45,11 @@ TEST(LikelihoodFieldTest, DistancesOnAHandMadeMap) {
   EXPECT_EQ(f.cols(), 21);  // x from -0.5 to 1.55 -> floor(2.05/0.1) + 1
   EXPECT_EQ(f.rows(), 11);
   EXPECT_NEAR(f.Distance(0.05, 0.05), 0.0, 1e-6);
-  EXPECT_NEAR(f.Distance(0.55, 0.05), 0.5, 1e-6);             // half way: 0.5 to either
+  EXPECT_NEAR(f.Distance(0.55, 0.05), 0.5, 1e-6);  // half way: 0.5 to either
   EXPECT_NEAR(f.Distance(0.05, 0.45), 0.4, 1e-6);
-  EXPECT_NEAR(f.Distance(0.35, 0.45), 0.5, 1e-6);             // 3-4-5 triangle
+  EXPECT_NEAR(f.Distance(0.35, 0.45), 0.5, 1e-6);                    // 3-4-5 triangle
   EXPECT_NEAR(f.Distance(0.85, -0.35), std::hypot(0.2, 0.4), 1e-6);  // nearer the second point
-  EXPECT_NEAR(f.Distance(0.51, 0.09), 0.5, 1e-6);             // any point of the same cell
+  EXPECT_NEAR(f.Distance(0.51, 0.09), 0.5, 1e-6);                    // any point of the same cell
   EXPECT_TRUE(std::isinf(f.Distance(5.0, 5.0)));
 }
 

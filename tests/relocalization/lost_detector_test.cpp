@@ -11,12 +11,12 @@ TEST(LostDetectorTest, ThreeBadRegistrationsInARowMeanLost) {
   LostDetectorOptions o;  // fitness >= 0.3, RMSE <= 0.08 m, 3 frames
   LostDetector d(o);
   EXPECT_FALSE(d.Update(true, 0.9, 0.01).bad_frame);
-  EXPECT_TRUE(d.Update(true, 0.1, 0.01).bad_frame);   // fitness collapses
-  EXPECT_FALSE(d.Update(true, 0.9, 0.01).lost);       // a good frame clears the streak
+  EXPECT_TRUE(d.Update(true, 0.1, 0.01).bad_frame);  // fitness collapses
+  EXPECT_FALSE(d.Update(true, 0.9, 0.01).lost);      // a good frame clears the streak
   EXPECT_EQ(d.streak(), 0);
   EXPECT_FALSE(d.Update(true, 0.2, 0.01).lost);
-  EXPECT_FALSE(d.Update(true, 0.9, 0.20).lost);       // residual grows: bad too
-  EXPECT_FALSE(d.Update(false, 0.0, 0.0).lost);       // no registration: streak unchanged
+  EXPECT_FALSE(d.Update(true, 0.9, 0.20).lost);  // residual grows: bad too
+  EXPECT_FALSE(d.Update(false, 0.0, 0.0).lost);  // no registration: streak unchanged
   EXPECT_EQ(d.streak(), 2);
   const LostVerdict v = d.Update(true, 0.25, 0.01);
   EXPECT_TRUE(v.lost);

@@ -19,7 +19,9 @@ std::string ErrorOf(const std::function<void(RelocalizerOptions&)>& change) {
   return "";
 }
 
-TEST(RelocalizerOptionsTest, DefaultsAreValid) { EXPECT_EQ(ErrorOf([](RelocalizerOptions&) {}), ""); }
+TEST(RelocalizerOptionsTest, DefaultsAreValid) {
+  EXPECT_EQ(ErrorOf([](RelocalizerOptions&) {}), "");
+}
 
 TEST(RelocalizerOptionsTest, EachBadValueNamesItsField) {
   const struct {
@@ -27,7 +29,8 @@ TEST(RelocalizerOptionsTest, EachBadValueNamesItsField) {
     const char* field;
   } cases[] = {
       {[](RelocalizerOptions& o) { o.particles = 0; }, "relocalization.particles = 0"},
-      {[](RelocalizerOptions& o) { o.initial_particles = -5; }, "relocalization.initial_particles = -5"},
+      {[](RelocalizerOptions& o) { o.initial_particles = -5; },
+       "relocalization.initial_particles = -5"},
       {[](RelocalizerOptions& o) { o.robot_radius = -0.2; }, "relocalization.robot_radius"},
       {[](RelocalizerOptions& o) { o.alpha_fast = 0.01; }, "relocalization.alpha_fast"},
       {[](RelocalizerOptions& o) { o.converge_mass = 1.5; }, "relocalization.converge_mass"},
@@ -38,7 +41,8 @@ TEST(RelocalizerOptionsTest, EachBadValueNamesItsField) {
   };
   for (const auto& c : cases) {
     const std::string msg = ErrorOf(c.change);
-    EXPECT_NE(msg.find(c.field), std::string::npos) << "want '" << c.field << "', got '" << msg << "'";
+    EXPECT_NE(msg.find(c.field), std::string::npos)
+        << "want '" << c.field << "', got '" << msg << "'";
   }
 }
 

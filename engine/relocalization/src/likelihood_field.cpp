@@ -64,7 +64,8 @@ LikelihoodField::LikelihoodField(const std::vector<Eigen::Vector2d>& obstacles,
                                  const LikelihoodFieldOptions& options)
     : options_(options) {
   options_.Validate();
-  if (obstacles.empty()) throw InputError("relocalization: the map has no points in the height band");
+  if (obstacles.empty())
+    throw InputError("relocalization: the map has no points in the height band");
   const double res = options_.resolution;
   Eigen::Vector2d lo = obstacles[0], hi = obstacles[0];
   for (const Eigen::Vector2d& p : obstacles) {
@@ -78,17 +79,7 @@ LikelihoodField::LikelihoodField(const std::vector<Eigen::Vector2d>& obstacles,
   const size_t n = size_t(cols_) * size_t(rows_);
   const double big = 1e20;
   std::vector<double> g(n, big);
-  count_.assign(n, 0);
-  for (const Eigen::Vector2d& p : obstacles) {
-    const size_t c = size_t(Cell(p.x(), p.y()));
-    g[c] = 0.0;
-    if (count_[c] < 65535) ++count_[c];
-  }
-  std::vector<uint16_t> nonzero;
-  for (uint16_t c : count_)
-    if (c) nonzero.push_back(c);
-  std::nth_element(nonzero.begin(), nonzero.begin() + ptrdiff_t(nonzero.size() / 2), nonzero.end());
-  median_count_ = int(nonzero[nonzero.size() / 2]);
+  for (const Eigen::Vector2d& p : obstacles) g[size_t(Cell(p.x(), p.y()))] = 0.0;
   // Separable: columns, then rows (Felzenszwalb & Huttenlocher 2012, section 2.2).
   std::vector<double> line;
   for (int ix = 0; ix < cols_; ++ix) {
@@ -101,7 +92,8 @@ LikelihoodField::LikelihoodField(const std::vector<Eigen::Vector2d>& obstacles,
   log_p_.resize(n);
   const double s2 = 2.0 * options_.sigma_hit * options_.sigma_hit;
   for (int iy = 0; iy < rows_; ++iy) {
-    line.assign(g.begin() + ptrdiff_t(size_t(iy) * cols_), g.begin() + ptrdiff_t(size_t(iy + 1) * cols_));
+    line.assign(g.begin() + ptrdiff_t(size_t(iy) * cols_),
+                g.begin() + ptrdiff_t(size_t(iy + 1) * cols_));
     const std::vector<double> d = DistanceTransform1D(line);
     for (int ix = 0; ix < cols_; ++ix) {
       const double dm = std::sqrt(d[size_t(ix)]) * res;

@@ -9,10 +9,13 @@ namespace ceilsim::relocalization {
 
 void LostDetectorOptions::Validate() const {
   if (!(min_fitness >= 0 && min_fitness <= 1))
-    throw InputError("relocalization.lost.min_fitness = " + std::to_string(min_fitness) + ": must be in [0, 1]");
+    throw InputError("relocalization.lost.min_fitness = " + std::to_string(min_fitness) +
+                     ": must be in [0, 1]");
   if (!(max_rmse > 0 && std::isfinite(max_rmse)))
-    throw InputError("relocalization.lost.max_rmse = " + std::to_string(max_rmse) + ": must be > 0");
-  if (frames < 1) throw InputError("relocalization.lost.frames = " + std::to_string(frames) + ": must be >= 1");
+    throw InputError("relocalization.lost.max_rmse = " + std::to_string(max_rmse) +
+                     ": must be > 0");
+  if (frames < 1)
+    throw InputError("relocalization.lost.frames = " + std::to_string(frames) + ": must be >= 1");
 }
 
 LostVerdict JudgeRegistration(double fitness, double rmse, const LostDetectorOptions& options) {
@@ -29,7 +32,9 @@ LostVerdict JudgeRegistration(double fitness, double rmse, const LostDetectorOpt
   return v;
 }
 
-LostDetector::LostDetector(const LostDetectorOptions& options) : options_(options) { options_.Validate(); }
+LostDetector::LostDetector(const LostDetectorOptions& options) : options_(options) {
+  options_.Validate();
+}
 
 LostVerdict LostDetector::Update(bool attempted, double fitness, double rmse) {
   if (!attempted) {

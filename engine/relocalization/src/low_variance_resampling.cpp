@@ -4,7 +4,8 @@
 
 namespace ceilsim::relocalization {
 
-std::vector<size_t> LowVarianceResample(const std::vector<double>& weights, size_t count, double u01) {
+std::vector<size_t> LowVarianceResample(const std::vector<double>& weights, size_t count,
+                                        double u01) {
   assert(!weights.empty());
   double total = 0.0;
   for (double w : weights) total += w;

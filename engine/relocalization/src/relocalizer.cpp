@@ -19,7 +19,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 void Require(bool ok, const std::string& field, double value, const std::string& rule) {
-  if (!ok) throw InputError("relocalization." + field + " = " + std::to_string(value) + ": must be " + rule);
+  if (!ok)
+    throw InputError("relocalization." + field + " = " + std::to_string(value) + ": must be " +
+                     rule);
 }
 
 uint64_t CellKey(int64_t ix, int64_t iy) {
@@ -30,9 +32,12 @@ uint64_t CellKey(int64_t ix, int64_t iy) {
 
 const char* ToString(RelocalizationStatus s) {
   switch (s) {
-    case RelocalizationStatus::kSearching: return "searching";
-    case RelocalizationStatus::kFound: return "found";
-    case RelocalizationStatus::kNoData: return "no data";
+    case RelocalizationStatus::kSearching:
+      return "searching";
+    case RelocalizationStatus::kFound:
+      return "found";
+    case RelocalizationStatus::kNoData:
+      return "no data";
   }
   return "?";
 }
@@ -40,8 +45,10 @@ const char* ToString(RelocalizationStatus s) {
 void RelocalizerOptions::Validate() const {
   field.Validate();
   auto finite = [](double v) { return std::isfinite(v); };
-  Require(beams.band.below >= 0 && finite(beams.band.below), "beams.band.below", beams.band.below, ">= 0");
-  Require(beams.band.above >= 0 && finite(beams.band.above), "beams.band.above", beams.band.above, ">= 0");
+  Require(beams.band.below >= 0 && finite(beams.band.below), "beams.band.below", beams.band.below,
+          ">= 0");
+  Require(beams.band.above >= 0 && finite(beams.band.above), "beams.band.above", beams.band.above,
+          ">= 0");
   Require(beams.band.below + beams.band.above > 0, "beams.band.above", beams.band.above,
           "> 0 when band.below is 0 (the band is empty)");
   Require(beams.voxel > 0 && finite(beams.voxel), "beams.voxel", beams.voxel, "> 0");
@@ -52,14 +59,17 @@ void RelocalizerOptions::Validate() const {
   Require(finite(floor_max_z), "floor_max_z", floor_max_z, "finite");
   Require(initial_particles >= 1, "initial_particles", initial_particles, ">= 1");
   Require(particles >= 1, "particles", particles, ">= 1");
-  Require(effective_beams > 0 && finite(effective_beams), "effective_beams", effective_beams, "> 0");
+  Require(effective_beams > 0 && finite(effective_beams), "effective_beams", effective_beams,
+          "> 0");
   Require(motion_distance_sigma >= 0 && finite(motion_distance_sigma), "motion_distance_sigma",
           motion_distance_sigma, ">= 0");
-  Require(motion_turn_sigma >= 0 && finite(motion_turn_sigma), "motion_turn_sigma", motion_turn_sigma, ">= 0");
+  Require(motion_turn_sigma >= 0 && finite(motion_turn_sigma), "motion_turn_sigma",
+          motion_turn_sigma, ">= 0");
   Require(jitter_xy >= 0 && finite(jitter_xy), "jitter_xy", jitter_xy, ">= 0");
   Require(jitter_yaw >= 0 && finite(jitter_yaw), "jitter_yaw", jitter_yaw, ">= 0");
   Require(alpha_slow > 0 && alpha_slow < 1, "alpha_slow", alpha_slow, "in (0, 1)");
-  Require(alpha_fast > alpha_slow && alpha_fast <= 1, "alpha_fast", alpha_fast, "in (alpha_slow, 1]");
+  Require(alpha_fast > alpha_slow && alpha_fast <= 1, "alpha_fast", alpha_fast,
+          "in (alpha_slow, 1]");
   Require(max_injection >= 0 && max_injection <= 1, "max_injection", max_injection, "in [0, 1]");
   Require(cluster_radius > 0 && finite(cluster_radius), "cluster_radius", cluster_radius, "> 0");
   Require(cluster_yaw > 0 && cluster_yaw <= kPi, "cluster_yaw", cluster_yaw, "in (0, pi]");
@@ -68,16 +78,20 @@ void RelocalizerOptions::Validate() const {
   Require(icp_voxel > 0 && finite(icp_voxel), "icp_voxel", icp_voxel, "> 0");
   Require(icp_max_correspondence > 0 && finite(icp_max_correspondence), "icp_max_correspondence",
           icp_max_correspondence, "> 0");
-  Require(verify_min_fitness >= 0 && verify_min_fitness <= 1, "verify_min_fitness", verify_min_fitness, "in [0, 1]");
-  Require(verify_max_rmse > 0 && finite(verify_max_rmse), "verify_max_rmse", verify_max_rmse, "> 0");
-  Require(verify_max_shift > 0 && finite(verify_max_shift), "verify_max_shift", verify_max_shift, "> 0");
-  Require(verify_max_turn > 0 && finite(verify_max_turn), "verify_max_turn", verify_max_turn, "> 0");
-  Require(verify_beam_distance > 0 && finite(verify_beam_distance), "verify_beam_distance",
-          verify_beam_distance, "> 0");
+  Require(verify_min_fitness >= 0 && verify_min_fitness <= 1, "verify_min_fitness",
+          verify_min_fitness, "in [0, 1]");
+  Require(verify_max_rmse > 0 && finite(verify_max_rmse), "verify_max_rmse", verify_max_rmse,
+          "> 0");
+  Require(verify_max_shift > 0 && finite(verify_max_shift), "verify_max_shift", verify_max_shift,
+          "> 0");
+  Require(verify_max_turn > 0 && finite(verify_max_turn), "verify_max_turn", verify_max_turn,
+          "> 0");
+  agreement.Validate();
+  solid.Validate();
   Require(verify_min_explained >= 0 && verify_min_explained <= 1, "verify_min_explained",
           verify_min_explained, "in [0, 1]");
-  Require(verify_frame_yaw >= 0 && verify_frame_yaw <= kPi, "verify_frame_yaw", verify_frame_yaw, "in [0, pi]");
-  Require(solid_cell_share > 0 && solid_cell_share <= 1, "solid_cell_share", solid_cell_share, "in (0, 1]");
+  Require(verify_frame_yaw >= 0 && verify_frame_yaw <= kPi, "verify_frame_yaw", verify_frame_yaw,
+          "in [0, pi]");
   Require(hypotheses_checked >= 1, "hypotheses_checked", hypotheses_checked, ">= 1");
   Require(verify_max_contradicted >= 0 && verify_max_contradicted <= 1, "verify_max_contradicted",
           verify_max_contradicted, "in [0, 1]");
@@ -86,12 +100,32 @@ void RelocalizerOptions::Validate() const {
 
 Relocalizer::Relocalizer(const std::vector<Eigen::Vector3d>& map_points, double sensor_height,
                          double sensor_pitch, const RelocalizerOptions& options)
+    : Relocalizer(PointCloud{map_points, {}, {}}, sensor_height, sensor_pitch, options) {}
+
+Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sensor_pitch,
+                         const RelocalizerOptions& options)
     : options_(options), sensor_height_(sensor_height), sensor_pitch_(sensor_pitch) {
   const auto t0 = Clock::now();
   options_.Validate();
   Require(std::isfinite(sensor_height), "sensor_height", sensor_height, "finite");
   Require(std::abs(sensor_pitch) <= kPi / 2, "sensor_pitch", sensor_pitch, "in [-pi/2, pi/2]");
-  field_ = LikelihoodField(MapFootprint(map_points, sensor_height, options_.beams.band), options_.field);
+  const std::vector<Eigen::Vector3d>& map_points = map.points;
+  const bool counted = !map.counts.empty();
+  if (counted && map.counts.size() != map_points.size())
+    throw InputError("relocalization: " + std::to_string(map.counts.size()) +
+                     " observation counts for " + std::to_string(map_points.size()) +
+                     " map points");
+  std::vector<Eigen::Vector2d> band;
+  std::vector<uint32_t> band_counts;
+  const HeightBand& hb = options_.beams.band;
+  for (size_t i = 0; i < map_points.size(); ++i) {
+    const Eigen::Vector3d& p = map_points[i];
+    if (p.z() < sensor_height - hb.below || p.z() > sensor_height + hb.above) continue;
+    band.emplace_back(p.x(), p.y());
+    if (counted) band_counts.push_back(map.counts[i]);
+  }
+  field_ = LikelihoodField(band, options_.field);
+  solid_ = SolidCells(field_, band, band_counts, options_.solid);
 
   // Free space: floor-evidence cells (dilated by one) whose centre keeps the robot's radius
   // from the band's obstacles; without floor points, every such cell of the field.
@@ -101,7 +135,8 @@ Relocalizer::Relocalizer(const std::vector<Eigen::Vector3d>& map_points, double 
     if (p.z() < options_.floor_max_z && p.z() < sensor_height - options_.beams.band.below)
       floor.insert(CellKey(int64_t(std::floor(p.x() / s)), int64_t(std::floor(p.y() / s))));
   const Eigen::Vector2d lo = field_.origin();
-  const Eigen::Vector2d hi = lo + field_.resolution() * Eigen::Vector2d(field_.cols(), field_.rows());
+  const Eigen::Vector2d hi =
+      lo + field_.resolution() * Eigen::Vector2d(field_.cols(), field_.rows());
   const int64_t x0 = int64_t(std::floor(lo.x() / s)), x1 = int64_t(std::ceil(hi.x() / s));
   const int64_t y0 = int64_t(std::floor(lo.y() / s)), y1 = int64_t(std::ceil(hi.y() / s));
   for (int64_t iy = y0; iy < y1; ++iy)
@@ -110,7 +145,8 @@ Relocalizer::Relocalizer(const std::vector<Eigen::Vector3d>& map_points, double 
       if (!(field_.Distance(centre.x(), centre.y()) >= options_.robot_radius)) continue;
       bool floor_near = floor.empty();
       for (int dy = -1; dy <= 1 && !floor_near; ++dy)
-        for (int dx = -1; dx <= 1 && !floor_near; ++dx) floor_near = floor.count(CellKey(ix + dx, iy + dy)) > 0;
+        for (int dx = -1; dx <= 1 && !floor_near; ++dx)
+          floor_near = floor.count(CellKey(ix + dx, iy + dy)) > 0;
       if (floor_near) free_cells_.emplace_back(double(ix) * s, double(iy) * s);
     }
   if (free_cells_.empty())
@@ -120,7 +156,8 @@ Relocalizer::Relocalizer(const std::vector<Eigen::Vector3d>& map_points, double 
   localization::TargetIndexOptions to;
   to.threads = options_.threads;
   target_ = std::make_unique<localization::TargetIndex>(
-      localization::VoxelDownsample(map_points, options_.icp_voxel), std::vector<Eigen::Vector3d>{}, to);
+      localization::VoxelDownsample(map_points, options_.icp_voxel), std::vector<Eigen::Vector3d>{},
+      to);
   Reset(options_.seed);
   build_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -129,7 +166,9 @@ Relocalizer::~Relocalizer() = default;
 Relocalizer::Relocalizer(Relocalizer&&) noexcept = default;
 Relocalizer& Relocalizer::operator=(Relocalizer&&) noexcept = default;
 
-double Relocalizer::free_area() const { return double(free_cells_.size()) * options_.free_cell * options_.free_cell; }
+double Relocalizer::free_area() const {
+  return double(free_cells_.size()) * options_.free_cell * options_.free_cell;
+}
 
 void Relocalizer::SetSensorMount(double height, double pitch) {
   sensor_height_ = height;
@@ -137,7 +176,8 @@ void Relocalizer::SetSensorMount(double height, double pitch) {
 }
 
 Particle Relocalizer::RandomFreeParticle() {
-  const size_t k = std::min(free_cells_.size() - 1, size_t(rng_.Uniform() * double(free_cells_.size())));
+  const size_t k =
+      std::min(free_cells_.size() - 1, size_t(rng_.Uniform() * double(free_cells_.size())));
   Particle p;
   p.x = free_cells_[k].x() + rng_.Uniform() * options_.free_cell;
   p.y = free_cells_[k].y() + rng_.Uniform() * options_.free_cell;
@@ -177,7 +217,8 @@ void Relocalizer::ApplyMotion(const OdometryReading& odo) {
   }
 }
 
-std::vector<double> Relocalizer::ScanLogLikelihoods(const std::vector<Eigen::Vector2d>& beams) const {
+std::vector<double> Relocalizer::ScanLogLikelihoods(
+    const std::vector<Eigen::Vector2d>& beams) const {
   std::vector<double> L(particles_.size());
   const float* table = field_.log_table();
   const double lo = field_.log_outside();
@@ -192,8 +233,10 @@ std::vector<double> Relocalizer::ScanLogLikelihoods(const std::vector<Eigen::Vec
       for (const Eigen::Vector2d& b : beams) {
         const double fx = px + (c * b.x() - s * b.y()) * inv;
         const double fy = py + (s * b.x() + c * b.y()) * inv;
-        if (fx >= 0 && fy >= 0 && fx < cols && fy < rows) sum += double(table[size_t(int(fy) * cols + int(fx))]);
-        else sum += lo;
+        if (fx >= 0 && fy >= 0 && fx < cols && fy < rows)
+          sum += double(table[size_t(int(fy) * cols + int(fx))]);
+        else
+          sum += lo;
       }
       L[i] = sum;
     }
@@ -204,7 +247,8 @@ std::vector<double> Relocalizer::ScanLogLikelihoods(const std::vector<Eigen::Vec
   } else {
     std::vector<std::thread> pool;
     const size_t chunk = (n + t - 1) / t;
-    for (size_t k = 1; k < t; ++k) pool.emplace_back(work, std::min(n, k * chunk), std::min(n, (k + 1) * chunk));
+    for (size_t k = 1; k < t; ++k)
+      pool.emplace_back(work, std::min(n, k * chunk), std::min(n, (k + 1) * chunk));
     work(0, std::min(n, chunk));
     for (std::thread& th : pool) th.join();
   }
@@ -254,44 +298,28 @@ std::vector<Relocalizer::Cluster> Relocalizer::Clusters(int count) const {
   return out;
 }
 
-Relocalizer::Explanation Relocalizer::Explain(const PlanarPose& now) const {
+ScanAgreement Relocalizer::AgreementOfSearch(const PlanarPose& now) const {
   // Frame k's pose: now * (odometry_now^-1 * odometry_k), then the best yaw tweak per frame.
   const double c0 = std::cos(odometry_.yaw), s0 = std::sin(odometry_.yaw);
   const int steps = int(std::round(Rad2Deg(options_.verify_frame_yaw)));
-  const double res = field_.resolution(), near = options_.verify_beam_distance;
-  const int solid = std::max(1, int(std::ceil(options_.solid_cell_share * field_.median_count())));
-  size_t explained = 0, contradicted = 0, total = 0;
+  const double near = options_.agreement.explained_distance;
+  ScanAgreement total;
   for (const Seen& f : history_) {
     const double dx = f.odometry.x - odometry_.x, dy = f.odometry.y - odometry_.y;
     const double rx = c0 * dx + s0 * dy, ry = -s0 * dx + c0 * dy;  // in the current frame
     const double c = std::cos(now.yaw), s = std::sin(now.yaw);
-    const double fx = now.x + c * rx - s * ry, fy = now.y + s * rx + c * ry;
-    const double base_yaw = now.yaw + WrapAngle(f.odometry.yaw - odometry_.yaw);
+    PlanarPose at{now.x + c * rx - s * ry, now.y + s * rx + c * ry,
+                  now.yaw + WrapAngle(f.odometry.yaw - odometry_.yaw)};
+    const double base_yaw = at.yaw;
     size_t best = 0;
-    double best_yaw = base_yaw;
     for (int k = -steps; k <= steps; ++k) {
-      const double yaw = base_yaw + Deg2Rad(double(k));
-      const double cy = std::cos(yaw), sy = std::sin(yaw);
-      size_t n = 0;
-      for (const Eigen::Vector2d& b : f.beams)
-        n += field_.Distance(fx + cy * b.x() - sy * b.y(), fy + sy * b.x() + cy * b.y()) <= near;
-      if (n > best) best = n, best_yaw = yaw;
+      const PlanarPose tweaked{at.x, at.y, base_yaw + Deg2Rad(double(k))};
+      const size_t n = CountExplained(field_, f.beams, tweaked, near);
+      if (n > best) best = n, at.yaw = tweaked.yaw;
     }
-    const double cy = std::cos(best_yaw), sy = std::sin(best_yaw);
-    for (const Eigen::Vector2d& b : f.beams) {  // march the ray at half-cell steps
-      const double len = b.norm() - 3.0 * near;
-      const double ux = (cy * b.x() - sy * b.y()) / b.norm(), uy = (sy * b.x() + cy * b.y()) / b.norm();
-      for (double t = 0.5 * res; t < len; t += 0.5 * res)
-        if (field_.Count(fx + t * ux, fy + t * uy) >= solid) {
-          ++contradicted;
-          break;
-        }
-    }
-    explained += best;
-    total += f.beams.size();
+    total += CheckScan(field_, solid_, f.beams, at, options_.agreement);
   }
-  if (total == 0) return {};
-  return {double(explained) / double(total), double(contradicted) / double(total)};
+  return total;
 }
 
 void Relocalizer::Resample(size_t count, double inject_share, size_t* injected) {
@@ -367,55 +395,61 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
   best_ = step.estimate;
   step.status = RelocalizationStatus::kSearching;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "best cluster holds %.0f %% of the weight", 100 * clusters[0].mass);
+  std::snprintf(buf, sizeof buf, "best cluster holds %.0f %% of the weight",
+                100 * clusters[0].mass);
   step.message = buf;
 
   if (frames_ >= options_.min_frames) {
     // Pre-check the clusters with the whole search's scans; ICP on the best explained one.
     int pick = -1;
     double pick_score = -1e9;
-    Explanation pre;
+    ScanAgreement pre;
     for (size_t k = 0; k < clusters.size(); ++k) {
       if (k > 0 && clusters[k].mass < 0.02) break;
-      const Explanation e = Explain(clusters[k].pose);
-      const double score = e.explained - 3.0 * e.contradicted;
+      const ScanAgreement e = AgreementOfSearch(clusters[k].pose);
+      const double score = e.explained_share() - 3.0 * e.contradicted_share();
       if (score > pick_score) pick_score = score, pick = int(k), pre = e;
     }
     // ICP only for a cluster that already nearly passes (ICP costs more than the rest).
-    std::snprintf(buf, sizeof buf, "best cluster holds %.0f %%; cluster %d explains %.1f %%, contradicts %.1f %%",
-                  100 * clusters[0].mass, pick, 100 * pre.explained, 100 * pre.contradicted);
+    std::snprintf(buf, sizeof buf,
+                  "best cluster holds %.0f %%; cluster %d explains %.1f %%, contradicts %.1f %%",
+                  100 * clusters[0].mass, pick, 100 * pre.explained_share(),
+                  100 * pre.contradicted_share());
     step.message = buf;
-    if (pre.explained >= options_.verify_min_explained - 0.1 &&
-        pre.contradicted <= 2.0 * options_.verify_max_contradicted + 0.02) {
+    if (pre.explained_share() >= options_.verify_min_explained - 0.1 &&
+        pre.contradicted_share() <= 2.0 * options_.verify_max_contradicted + 0.02) {
       const PlanarPose start = clusters[size_t(pick)].pose;
       Pose guess;
       guess.position = {start.x, start.y, sensor_height_};
       guess.yaw = start.yaw;
       guess.pitch = sensor_pitch_;
-      const std::vector<Eigen::Vector3d> source = localization::VoxelDownsample(BackProject(m), options_.icp_voxel);
+      const std::vector<Eigen::Vector3d> source =
+          localization::VoxelDownsample(BackProject(m), options_.icp_voxel);
       localization::RegistrationOptions ro;
       ro.convergence.max_correspondence_distance = options_.icp_max_correspondence;
       ro.threads = options_.threads;
       step.icp = localization::Register(source, *target_, guess.ToIsometry(), ro);
       step.icp_run = true;
       const Pose refined = Pose::FromIsometry(step.icp.pose);
-      const double shift = std::hypot(refined.position.x() - start.x, refined.position.y() - start.y);
+      const double shift =
+          std::hypot(refined.position.x() - start.x, refined.position.y() - start.y);
       const double turn = std::abs(WrapAngle(refined.yaw - start.yaw));
       const PlanarPose refined_planar{refined.position.x(), refined.position.y(), refined.yaw};
-      const Explanation e = Explain(refined_planar);
-      step.explained = e.explained;
-      step.contradicted = e.contradicted;
-      const bool ok = e.explained >= options_.verify_min_explained &&
-                      e.contradicted <= options_.verify_max_contradicted &&
+      const ScanAgreement e = AgreementOfSearch(refined_planar);
+      step.explained = e.explained_share();
+      step.contradicted = e.contradicted_share();
+      const bool ok = step.explained >= options_.verify_min_explained &&
+                      step.contradicted <= options_.verify_max_contradicted &&
                       step.icp.fitness >= options_.verify_min_fitness &&
-                      step.icp.inlier_rmse <= options_.verify_max_rmse && shift <= options_.verify_max_shift &&
-                      turn <= options_.verify_max_turn;
+                      step.icp.inlier_rmse <= options_.verify_max_rmse &&
+                      shift <= options_.verify_max_shift && turn <= options_.verify_max_turn;
       std::snprintf(buf, sizeof buf,
-                    "cluster %d (%.0f %%): explained %.1f %%, contradicted %.1f %% of %zu frames, ICP fitness "
+                    "cluster %d (%.0f %%): explained %.1f %%, contradicted %.1f %% of %zu frames, "
+                    "ICP fitness "
                     "%.2f, RMSE %.3f m, shift %.2f m, turn %.1f deg: %s",
-                    pick, 100 * clusters[size_t(pick)].mass, 100 * e.explained, 100 * e.contradicted,
-                    history_.size(), step.icp.fitness, step.icp.inlier_rmse, shift, Rad2Deg(turn),
-                    ok ? "verified" : "refused");
+                    pick, 100 * clusters[size_t(pick)].mass, 100 * step.explained,
+                    100 * step.contradicted, history_.size(), step.icp.fitness,
+                    step.icp.inlier_rmse, shift, Rad2Deg(turn), ok ? "verified" : "refused");
       step.message = buf;
       if (ok) {
         found_ = true;
@@ -426,8 +460,8 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     }
   }
 
-  const double inject = frames_ == 1 ? 0.0
-                                     : std::clamp(1.0 - w_fast_ / w_slow_, 0.0, options_.max_injection);
+  const double inject =
+      frames_ == 1 ? 0.0 : std::clamp(1.0 - w_fast_ / w_slow_, 0.0, options_.max_injection);
   Resample(size_t(options_.particles), inject, &step.injected);
   return finish();
 }

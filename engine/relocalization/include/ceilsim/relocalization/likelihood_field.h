@@ -11,11 +11,11 @@
 namespace ceilsim::relocalization {
 
 struct LikelihoodFieldOptions {
-  double resolution = 0.05;   // metres per cell
-  double sigma_hit = 0.15;    // metres
-  double z_hit = 1.0;         // weight of the Gaussian around the nearest obstacle
-  double z_rand = 0.05;       // weight of the uniform part (per beam floor of the likelihood)
-  double padding = 1.0;       // metres of grid around the obstacles' bounding box
+  double resolution = 0.05;  // metres per cell
+  double sigma_hit = 0.15;   // metres
+  double z_hit = 1.0;        // weight of the Gaussian around the nearest obstacle
+  double z_rand = 0.05;      // weight of the uniform part (per beam floor of the likelihood)
+  double padding = 1.0;      // metres of grid around the obstacles' bounding box
   // Throws InputError naming the field when a value is out of range.
   void Validate() const;
 };
@@ -24,7 +24,8 @@ class LikelihoodField {
  public:
   LikelihoodField() = default;
   // Obstacles are 2-D points (x, y); each marks the cell it falls in. Needs at least one.
-  LikelihoodField(const std::vector<Eigen::Vector2d>& obstacles, const LikelihoodFieldOptions& options);
+  LikelihoodField(const std::vector<Eigen::Vector2d>& obstacles,
+                  const LikelihoodFieldOptions& options);
 
   // Cell index of (x, y), or -1 outside the grid.
   int Cell(double x, double y) const {
@@ -50,13 +51,6 @@ class LikelihoodField {
   Eigen::Vector2d CellCentre(int ix, int iy) const {
     return origin_ + options_.resolution * Eigen::Vector2d(ix + 0.5, iy + 0.5);
   }
-  // Obstacle points that fell into the cell holding (x, y) (0 outside the grid), saturating.
-  int Count(double x, double y) const {
-    const int c = Cell(x, y);
-    return c < 0 ? 0 : int(count_[size_t(c)]);
-  }
-  // Median obstacle-point count over the cells that hold any (a wall cell's typical count).
-  int median_count() const { return median_count_; }
   double DistanceAtCell(int ix, int iy) const { return double(dist_[size_t(iy) * cols_ + ix]); }
   const LikelihoodFieldOptions& options() const { return options_; }
 
@@ -67,8 +61,6 @@ class LikelihoodField {
   int cols_ = 0, rows_ = 0;
   std::vector<float> dist_;   // metres
   std::vector<float> log_p_;  // log p(z | d)
-  std::vector<uint16_t> count_;  // obstacle points per cell
-  int median_count_ = 0;
   double log_outside_ = 0.0;
 };
 

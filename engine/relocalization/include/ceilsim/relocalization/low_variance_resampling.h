@@ -10,6 +10,7 @@ namespace ceilsim::relocalization {
 
 // Indices of the drawn samples (ascending). `weights` need not be normalised; they must be >= 0
 // with a positive sum. `u01` is the one uniform draw in [0, 1).
-std::vector<size_t> LowVarianceResample(const std::vector<double>& weights, size_t count, double u01);
+std::vector<size_t> LowVarianceResample(const std::vector<double>& weights, size_t count,
+                                        double u01);
 
 }  // namespace ceilsim::relocalization

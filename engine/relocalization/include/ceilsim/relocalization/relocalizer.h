@@ -15,10 +15,13 @@
 #include <vector>
 
 #include "ceilsim/core/intrinsics.h"
+#include "ceilsim/core/io.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
 #include "ceilsim/relocalization/likelihood_field.h"
+#include "ceilsim/relocalization/scan_agreement.h"
 #include "ceilsim/relocalization/scan_beams.h"
+#include "ceilsim/relocalization/solid_cells.h"
 #include "ceilsim/robot/odometry.h"
 #include "ceilsim/robot/robot.h"
 
@@ -27,43 +30,39 @@ namespace ceilsim::relocalization {
 struct RelocalizerOptions {
   LikelihoodFieldOptions field;
   ScanBeamOptions beams;
-  double robot_radius = 0.2;        // m: particles keep this far from the band's obstacles
-  double free_cell = 0.1;           // m: cells of the floor-evidence grid
-  double floor_max_z = 0.15;        // m: map points below this height are floor evidence
-  int initial_particles = 200000;   // spread over the free space at the start
-  int particles = 30000;            // kept after the first resampling
-  double effective_beams = 6.0;     // log-likelihood tempering: the scan counts as this many beams
+  double robot_radius = 0.2;       // m: particles keep this far from the band's obstacles
+  double free_cell = 0.1;          // m: cells of the floor-evidence grid
+  double floor_max_z = 0.15;       // m: map points below this height are floor evidence
+  int initial_particles = 200000;  // spread over the free space at the start
+  int particles = 30000;           // kept after the first resampling
+  double effective_beams = 6.0;    // log-likelihood tempering: the scan counts as this many beams
   double motion_distance_sigma = 0.1;  // m per m driven (sample_motion_model, Table 5.6 style)
   double motion_turn_sigma = 0.1;      // rad per rad turned
-  double jitter_xy = 0.02;          // m: roughening after resampling
-  double jitter_yaw = 0.01;         // rad
-  double alpha_slow = 0.05;         // augmented MCL averaging rates, 0 < slow < fast <= 1
+  double jitter_xy = 0.02;             // m: roughening after resampling
+  double jitter_yaw = 0.01;            // rad
+  double alpha_slow = 0.05;            // augmented MCL averaging rates, 0 < slow < fast <= 1
   double alpha_fast = 0.5;
-  double max_injection = 0.25;      // at most this share of random particles per frame
-  double cluster_radius = 0.3;      // m: a cluster around the best hypothesis
-  double cluster_yaw = 0.1745;      // rad (10 deg)
-  double converge_mass = 0.5;       // weight share in the cluster that triggers the ICP check
-  int min_frames = 3;               // frames before "found" can be declared
-  double icp_voxel = 0.05;          // m: scan downsampling for ICP
+  double max_injection = 0.25;          // at most this share of random particles per frame
+  double cluster_radius = 0.3;          // m: a cluster around the best hypothesis
+  double cluster_yaw = 0.1745;          // rad (10 deg)
+  double converge_mass = 0.5;           // weight share in the cluster that triggers the ICP check
+  int min_frames = 3;                   // frames before "found" can be declared
+  double icp_voxel = 0.05;              // m: scan downsampling for ICP
   double icp_max_correspondence = 0.3;  // m
   double verify_min_fitness = 0.8;
   double verify_max_rmse = 0.04;    // m
   double verify_max_shift = 0.3;    // m: ICP may move the cluster's pose at most this far...
   double verify_max_turn = 0.1745;  // rad: ...and turn it at most this much
-  // The refined pose must also explain the planar scans of ALL frames since the search began
-  // (placed by odometry; each frame may turn by up to +-verify_frame_yaw to absorb turn noise):
-  double verify_beam_distance = 0.1;  // m: a beam is explained when a map obstacle is this near
-  double verify_min_explained = 0.96; // share of all those beams that must be explained
-  double verify_frame_yaw = 0.0873;   // rad (5 deg), searched in 1 deg steps
-  // Negative information the likelihood field ignores: a beam whose ray crosses an obstacle
-  // cell of the map before its end contradicts the pose (this separates rooms that are 180-deg
-  // images of each other). At most this share may be contradicted:
-  double verify_max_contradicted = 1.0;  // 1 = off: see docs (true poses measured 50-65 %)
-  // A cell blocks a ray when it holds >= this share of the median occupied cell's map points
-  // (sparse sensor noise in free space does not block).
-  double solid_cell_share = 0.25;
-  int hypotheses_checked = 4;         // clusters pre-checked per frame; the best one gets ICP
-  int threads = 2;                  // result independent of it
+  // The refined pose must also agree with the planar scans of ALL frames since the search
+  // began (placed by odometry; each frame may turn by up to +-verify_frame_yaw to absorb turn
+  // noise): explained and contradicted beams as scan_agreement.h defines them.
+  ScanAgreementOptions agreement;
+  SolidCellOptions solid;                 // which map cells block a ray
+  double verify_min_explained = 0.96;     // share of all those beams that must be explained
+  double verify_frame_yaw = 0.0873;       // rad (5 deg), searched in 1 deg steps
+  double verify_max_contradicted = 0.05;  // share of them that may be contradicted
+  int hypotheses_checked = 4;             // clusters pre-checked per frame; the best one gets ICP
+  int threads = 2;                        // result independent of it
   uint64_t seed = 1;
   // Throws InputError naming the field.
   void Validate() const;
@@ -79,24 +78,27 @@ const char* ToString(RelocalizationStatus s);
 
 struct RelocalizationStep {
   RelocalizationStatus status = RelocalizationStatus::kNoData;
-  PlanarPose estimate;          // the best cluster's mean, or the ICP-refined pose when found
-  double cluster_mass = 0.0;    // weight share in the best cluster
-  double mean_likelihood = 0.0; // w_avg: mean over particles of the per-beam geometric mean
+  PlanarPose estimate;           // the best cluster's mean, or the ICP-refined pose when found
+  double cluster_mass = 0.0;     // weight share in the best cluster
+  double mean_likelihood = 0.0;  // w_avg: mean over particles of the per-beam geometric mean
   double w_slow = 0.0, w_fast = 0.0;
   bool likelihood_collapsed = false;  // w_fast < w_slow / 2: the scan fits the belief badly
   size_t beams = 0, particles = 0, injected = 0;
   bool icp_run = false;
   localization::RegistrationResult icp;
-  double explained = 0.0;       // share of the search's beams explained at the ICP pose
-  double contradicted = 0.0;    // share of the search's beams whose ray crosses the map
-  std::string message;          // why not found yet (or the ICP figures)
+  double explained = 0.0;     // share of the search's beams explained at the ICP pose
+  double contradicted = 0.0;  // share of the search's beams whose ray crosses the map
+  std::string message;        // why not found yet (or the ICP figures)
   double compute_ms = 0.0;
 };
 
 class Relocalizer {
  public:
-  // map_points: the robot's own map (world frame). Builds the likelihood field, the free space
+  // map: the robot's own map (world frame), with each point's observation count (PointMap's
+  // ToCloud) or without counts. Builds the likelihood field, the solid cells, the free space
   // and the ICP target once. Throws InputError on bad options or a map without points in the band.
+  Relocalizer(const PointCloud& map, double sensor_height, double sensor_pitch,
+              const RelocalizerOptions& options = {});
   Relocalizer(const std::vector<Eigen::Vector3d>& map_points, double sensor_height,
               double sensor_pitch, const RelocalizerOptions& options = {});
   ~Relocalizer();
@@ -113,6 +115,11 @@ class Relocalizer {
   PlanarPose best() const { return best_; }
   const std::vector<Particle>& hypotheses() const { return particles_; }
   const LikelihoodField& field() const { return field_; }
+  const SolidCells& solid() const { return solid_; }
+  // The planar scans of every frame of this search placed at `now` (the current frame's pose)
+  // by the odometry, each frame turned by its best yaw tweak: how many beams are explained and
+  // contradicted. For diagnostics (a simulator can ask it at the true pose).
+  ScanAgreement AgreementOfSearch(const PlanarPose& now) const;
   size_t free_cells() const { return free_cells_.size(); }
   double free_area() const;  // m^2
   double build_ms() const { return build_ms_; }
@@ -130,16 +137,12 @@ class Relocalizer {
   };
   // Up to `count` clusters, heaviest first, each removed before the next is sought.
   std::vector<Cluster> Clusters(int count) const;
-  struct Explanation {
-    double explained = 0.0;     // share of the search's beams with a map obstacle near the end
-    double contradicted = 0.0;  // share whose ray passes through a map obstacle before the end
-  };
-  Explanation Explain(const PlanarPose& now) const;
   void Resample(size_t count, double inject_share, size_t* injected);
 
   RelocalizerOptions options_;
   double sensor_height_ = 0.0, sensor_pitch_ = 0.0;
   LikelihoodField field_;
+  SolidCells solid_;
   std::vector<Eigen::Vector2d> free_cells_;  // south-west corners
   std::unique_ptr<localization::TargetIndex> target_;
   std::vector<Particle> particles_;
