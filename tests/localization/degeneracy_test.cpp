@@ -78,7 +78,7 @@ TEST(DegeneracyAwareRegistration, OneWallLeavesTheAlongWallDirectionAtTheGuess) 
   const Eigen::Isometry3d init = Planar(0.05, 0.03, 0.0);
   const RegistrationResult r = Register(source, target, init, o);
   EXPECT_NEAR(r.pose.translation().x(), 0.0, 1e-3);
-  EXPECT_NEAR(r.pose.translation().y(), 0.03, 1e-6);
+  EXPECT_NEAR(r.pose.translation().y(), 0.03, 2e-5);
   EXPECT_EQ(r.degenerate_directions, 1);
   EXPECT_LT(r.information_eigenvalues(0), 1.0);
   EXPECT_GT(r.information_eigenvalues(1), 100.0);

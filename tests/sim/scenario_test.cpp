@@ -60,6 +60,19 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(ErrorOf("camera: {width: abc}\n").find("camera.width"), std::string::npos);
   EXPECT_NE(ErrorOf("seed: [1\n").find("YAML error"), std::string::npos);
   EXPECT_THROW(LoadScenario("/nonexistent/x.yaml"), InputError);
+  // The registration keys: range checks name the key and the value.
+  EXPECT_NE(ErrorOf("localization: {edge_margin_px: 99}\n").find("edge_margin_px = 99"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {normal_neighbours: 2}\n").find("normal_neighbours = 2"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {max_surface_variation: 2}\n").find("max_surface_variation"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {degeneracy_threshold: -1}\n").find("degeneracy_threshold"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {depth_sigma_a: 0}\n").find("depth_sigma_a = 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {source_centroids: maybe}\n").find("source_centroids"),
+            std::string::npos);
 }
 
 TEST(ScenarioTest, SplitMotionsKeepsTotals) {

@@ -43,6 +43,10 @@ ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex
                    IcpMethod method, bool linearize, int threads, std::vector<int64_t>* hint,
                    const std::vector<double>* weights, bool planar) {
   const double mu = kernel_scale * kernel_scale;
+  // Rotations act about the sensor's position c (not the target's origin): the perturbation
+  // Exp_c(xi) = Trans(c) Exp(xi) Trans(-c). Yaw then means turning in place, so the
+  // information's eigen-directions separate turning from sliding (the degeneracy test needs it).
+  const Eigen::Vector3d centre = T.translation();
   std::vector<ChunkSum> sums(detail::ChunkCount(source.size(), kChunk));
   const auto& tp = target.points();
   const auto& tn = target.normals();
@@ -70,7 +74,7 @@ ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex
         const double r = n.dot(p - tp[size_t(j)]);
         Vector6d J;
         J.head<3>() = n;
-        J.tail<3>() = p.cross(n);
+        J.tail<3>() = (p - centre).cross(n);
         const double w = Square(mu / (mu + r * r)) * (weights ? (*weights)[i] : 1.0);
         s.JTJ.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
         s.JTr += J * (w * r);
@@ -78,7 +82,7 @@ ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex
         const Eigen::Vector3d r = p - tp[size_t(j)];
         Eigen::Matrix<double, 3, 6> J;
         J.leftCols<3>().setIdentity();
-        J.rightCols<3>() = -Hat(p);
+        J.rightCols<3>() = -Hat(p - centre);
         const double w = Square(mu / (mu + d2)) * (weights ? (*weights)[i] : 1.0);
         s.JTJ.selfadjointView<Eigen::Upper>().rankUpdate(J.transpose(), w);
         s.JTr += J.transpose() * (w * r);
@@ -158,7 +162,8 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
     // Prior residual e(xi) ~= e0 + xi for the left perturbation Exp(xi) T.
     const Eigen::Matrix3d dR = out.pose.linear() * T_init.linear().transpose();
     Vector6d e0;
-    e0.head<3>() = out.pose.translation() - dR * T_init.translation();
+    // (in the frame centred on the current position c = out.pose.translation())
+    e0.head<3>() = dR * (out.pose.translation() - T_init.translation());
     const Eigen::AngleAxisd aa(dR);
     e0.tail<3>() = aa.angle() * aa.axis();
     if (!options.prior_weight.isZero()) {
@@ -202,7 +207,12 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
       for (int a = 0; a < nf; ++a) xi(free[size_t(a)]) = xf(a);
     }
     if (!xi.allFinite()) break;
-    out.pose = ExpSE3(xi) * out.pose;
+    {
+      Eigen::Isometry3d shift = Eigen::Isometry3d::Identity(), back = Eigen::Isometry3d::Identity();
+      shift.translation() = out.pose.translation();
+      back.translation() = -out.pose.translation();
+      out.pose = shift * ExpSE3(xi) * back * out.pose;
+    }
     out.iterations = it + 1;
     if (xi.head<3>().norm() < c.translation_epsilon && xi.tail<3>().norm() < c.rotation_epsilon) {
       out.converged = true;

@@ -146,8 +146,16 @@ void TargetIndex::EstimateNormalsFrom(size_t first) {
                        [&](size_t, size_t begin, size_t end) {
                          for (size_t i = first + begin; i < first + end; ++i) {
                            const std::vector<size_t> nb = KNearest(points_[i], k);
-                           normals_[i] = PcaNormal(points_, nb);
+                           double variation = 0.0;
+                           normals_[i] = PcaNormal(points_, nb, &variation);
+                           if (options_.max_surface_variation > 0.0 &&
+                               variation > options_.max_surface_variation)
+                             normals_[i].setZero();  // a crease or corner: no plane
                            if (!options_.project_to_surface) continue;
+                           if (normals_[i].isZero()) {
+                             moved[i - first] = points_[i];
+                             continue;
+                           }
                            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
                            for (size_t j : nb) mean += points_[j];
                            mean /= double(std::max<size_t>(nb.size(), 1));
@@ -187,7 +195,8 @@ std::vector<size_t> TargetIndex::KNearest(const Eigen::Vector3d& query, int k) c
 }
 
 Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
-                          const std::vector<size_t>& neighbours) {
+                          const std::vector<size_t>& neighbours, double* surface_variation) {
+  if (surface_variation) *surface_variation = 1.0;
   if (neighbours.size() < 3) return Eigen::Vector3d::Zero();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (size_t i : neighbours) mean += points[i];
@@ -198,6 +207,10 @@ Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
     cov += d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  if (surface_variation) {
+    const double sum = es.eigenvalues().sum();
+    *surface_variation = sum > 0.0 ? std::max(0.0, es.eigenvalues()(0)) / sum : 1.0;
+  }
   return es.eigenvectors().col(0).normalized();  // eigenvalues ascend
 }
 

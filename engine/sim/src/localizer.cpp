@@ -99,6 +99,7 @@ Localizer::Localizer(const LocalizationSettings& settings)
         localization::TargetIndexOptions o;
         o.normal_neighbours = settings.normal_neighbours;
         o.project_to_surface = settings.project_to_surface;
+        o.max_surface_variation = settings.max_surface_variation;
         return o;
       }()) {
   if (settings_.frame_to_frame) {

@@ -246,6 +246,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Get("planar", &s.localization.planar);
     l.Get("source_centroids", &s.localization.source_centroids);
     l.Get("project_to_surface", &s.localization.project_to_surface);
+    l.Number("max_surface_variation", &s.localization.max_surface_variation, 0, 1);
     if (l.Has("normal_neighbours")) {
       l.Get("normal_neighbours", &s.localization.normal_neighbours);
       if (s.localization.normal_neighbours < 3 || s.localization.normal_neighbours > 200)
@@ -424,7 +425,8 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.prior_effective_points << YAML::Key << "planar" << YAML::Value
     << s.localization.planar << YAML::Key << "source_centroids" << YAML::Value
     << s.localization.source_centroids << YAML::Key << "project_to_surface" << YAML::Value
-    << s.localization.project_to_surface << YAML::Key << "normal_neighbours" << YAML::Value
+    << s.localization.project_to_surface << YAML::Key << "max_surface_variation" << YAML::Value
+    << s.localization.max_surface_variation << YAML::Key << "normal_neighbours" << YAML::Value
     << s.localization.normal_neighbours << YAML::Key << "edge_margin_px" << YAML::Value
     << s.localization.edge_margin_px << YAML::Key << "degeneracy_threshold" << YAML::Value
     << s.localization.degeneracy_threshold << YAML::Key << "depth_weighting" << YAML::Value

@@ -22,6 +22,10 @@ struct TargetIndexOptions {
   // as voxel centroids forms grid-aligned sheets a voxel apart, which make ICP snap to the
   // grid; projected, they collapse to one surface.
   bool project_to_surface = false;
+  // Points whose neighbourhood's surface variation (PcaNormal) exceeds this sit on a crease or
+  // a corner, where a PCA normal mixes two planes and biases point-to-plane ICP: they get a
+  // zero normal (no plane constraint) and are not projected. 0 = keep every normal.
+  double max_surface_variation = 0.0;
   int threads = 2;               // threads for normal estimation (result independent of it)
   // Throws InputError naming the field when a value is out of range.
   void Validate() const;
@@ -83,7 +87,10 @@ class TargetIndex {
 // PCA normal of a neighbourhood: the eigenvector of the smallest eigenvalue of the
 // covariance (Hoppe et al. 1992, "Surface reconstruction from unorganized points").
 // Zero vector when fewer than 3 points. The sign is arbitrary (point-to-plane ignores it).
+// When `surface_variation` is given it receives lambda0 / (lambda0 + lambda1 + lambda2) of the
+// covariance (Pauly, Gross & Kobbelt 2002): 0 on a plane, about 1/3 at a corner.
 Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
-                          const std::vector<size_t>& neighbours);
+                          const std::vector<size_t>& neighbours,
+                          double* surface_variation = nullptr);
 
 }  // namespace ceilsim::localization

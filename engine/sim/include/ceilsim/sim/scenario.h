@@ -35,7 +35,7 @@ struct LocalizationSettings {
   bool frame_to_frame = false;
   double downsample = 0.05;          // m, voxel size of the scan (source)
   double map_voxel = 0.03;           // m, voxel size of the map points used as the ICP target
-  double max_correspondence = 0.3;  // m
+  double max_correspondence = 0.1;  // m
   double max_range = 4.0;            // m: only points this near register and build the target
                                      // (the Kinect model's axial sigma is < 2.5 cm there)
   int rebuild_every = 10;            // frames between rebuilds of the target from its centroids
@@ -56,12 +56,14 @@ struct LocalizationSettings {
   int normal_neighbours = 20;  // k of the target's PCA normals
   // Target points move onto their neighbourhood's plane (localization::TargetIndexOptions).
   bool project_to_surface = true;
+  // Target points on creases and corners get no plane (TargetIndexOptions); 0 = off.
+  double max_surface_variation = 0.1;
   // Pixels within this many pixels of a depth discontinuity are left out of registration and
   // of its target (edge artefacts); -1 = keep every pixel.
   int edge_margin_px = 2;
   // Directions whose information from the scan is below this stay at the odometry prediction
   // (localization::RegistrationOptions::degeneracy_threshold); 0 = off.
-  double degeneracy_threshold = 0.0;
+  double degeneracy_threshold = 5.0;
   // Each source point and map observation weighs as its inverse depth variance from the
   // robot's belief of its sensor, sigma(z) = a + b (z - c)^2 (the Kinect v1 figures by
   // default), relative to residual_sigma; false: every point weighs 1.
