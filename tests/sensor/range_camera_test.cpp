@@ -1,5 +1,6 @@
 // The camera: image orientation and pose signs (CONVENTIONS.md), DEPTH vs RANGE, the shared
-// column fast path against the per-pixel path, thread-count independence.
+// column fast path against the per-pixel path, jittered (lateral-noise) rays against casting
+// each on its own, thread-count independence.
 #include "ceilsim/sensor/range_camera.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cstring>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/sensor/exact_caster.h"
 #include "test_worlds.h"
 
 namespace ceilsim {
@@ -135,6 +137,62 @@ TEST(RangeCamera, BisectedColumnsEqualPerPixel) {
     for (size_t i = 0; i < fast.data.size(); ++i)
       ASSERT_NEAR(fast.data[i], slow.data[i], 1e-9) << FormatPose(p) << " pixel " << i;
   }
+}
+
+// The lateral-noise reference: every jittered ray cast on its own with ExactCaster::Cast (what
+// RenderRange did before the jittered rays shared wall faces).
+ImageF JitteredPerPixel(const World& w, const Pose& p, const CameraOptions& o, uint64_t frame) {
+  const CameraIntrinsics& K = o.intrinsics;
+  const SensorNoise& n = o.noise;
+  const PixelRays rays(p, K);
+  const ExactCaster caster(w, /*accelerate_floor=*/true);
+  ImageF out(K.width, K.height, 0.0f);
+  for (int row = 0; row < K.height; ++row)
+    for (int u = 0; u < K.width; ++u) {
+      const uint64_t i = uint64_t(row) * K.width + u;
+      const double du = n.lateral_sigma_px * NoiseGaussian(n, frame, NoiseStage::kLateralU, i);
+      const double dv = n.lateral_sigma_px * NoiseGaussian(n, frame, NoiseStage::kLateralV, i);
+      const double t = caster.Cast(p.position, rays.Dir(u + du, row + dv), K.max_range);
+      out.data[i] = (t <= K.max_range && t >= K.min_range && t > 0.0) ? float(t) : 0.0f;
+    }
+  if (n.edges || n.axial || n.quantize || n.dropout) ApplyImageNoise(K, n, frame, &out);
+  return out;
+}
+
+TEST(RangeCamera, JitteredSharedFacesEqualPerPixel) {
+  // Lateral noise: jittered rays share wall faces between traced key boundaries. Level and
+  // tilted poses, looking straight down and up, a 90 degree roll, a 150 degree field of view,
+  // a large sigma; byte for byte against casting every jittered ray, for 1 to 3 threads.
+  const World w = Cluttered();
+  CameraOptions o = Options(160, 120);
+  o.noise.lateral = true;
+  const Pose poses[] = {At(2.5, 2.5, 1.0, 10),          At(0.6, 0.7, 0.4, 37),
+                        At(4.2, 0.8, 0.1, 135),         At(1.0, 4.0, 2.2, -80, -90, 0),
+                        At(2.0, 3.5, 0.3, 200, 60, 90), At(1.7, 2.9, 1.0, 0, -50, 3),
+                        At(2.5, 2.5, 1.2, 180, 90, 0),  At(3.5, 2.5, 1.2, 180, 8, -4)};
+  int valid = 0;
+  for (int variant = 0; variant < 4; ++variant) {
+    o.noise.seed = 7 + variant;
+    o.noise.lateral_sigma_px = variant == 2 ? 5.0 : 0.8;
+    o.intrinsics.hfov = Deg2Rad(variant == 1 ? 150.0 : 60.0);
+    if (variant == 3) o.noise = SensorNoise::Kinect(11);  // the other stages after it
+    for (const Pose& p : poses) {
+      const ImageF slow = JitteredPerPixel(w, p, o, 5);
+      for (int threads : {1, 2, 3}) {
+        o.threads = threads;
+        const ImageF fast = RenderRange(w, p, o, 5);
+        ASSERT_EQ(fast.data.size(), slow.data.size());
+        for (size_t i = 0; i < fast.data.size(); ++i)
+          ASSERT_EQ(fast.data[i], slow.data[i])
+              << FormatPose(p) << " variant " << variant << " pixel " << i;
+      }
+      for (float v : slow.data) valid += v > 0.0f;
+    }
+  }
+  EXPECT_GT(valid, 4 * 8 * 160 * 120 * 8 / 10);  // most pixels hit something
+  // Starting inside a wall: nothing at all, as Cast gives.
+  const ImageF inside = RenderRange(w, At(3.1, 2.5, 1.0, 0), o, 5);
+  for (float v : inside.data) ASSERT_EQ(v, 0.0f);
 }
 
 TEST(RangeCamera, SameBytesForAnyThreadCount) {

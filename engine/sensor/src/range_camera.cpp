@@ -9,6 +9,7 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/sensor/exact_caster.h"
 #include "ceilsim/sensor/march_caster.h"
+#include "noise_memo.h"
 
 namespace ceilsim {
 
@@ -157,6 +158,147 @@ void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntri
   });
 }
 
+// Diamond angle of the 2-D vector (x, y) != 0: a number in [0, 4) that grows with the angle
+// from +x counter-clockwise, one unit a quadrant (monotone like atan2, without the cost).
+double DiamondAngle(double x, double y) {
+  if (y >= 0.0) return x >= 0.0 ? y / (x + y) : 1.0 - x / (y - x);
+  return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
+}
+
+// A 2-D direction whose diamond angle is p (DiamondAngle's inverse, up to rounding).
+Eigen::Vector2d DiamondDirection(double p) {
+  const double q = std::floor(p), f = p - q;
+  switch (int(q) & 3) {
+    case 0:
+      return {1.0 - f, f};
+    case 1:
+      return {-f, 1.0 - f};
+    case 2:
+      return {f - 1.0, -f};
+    default:
+      return {f, f - 1.0};
+  }
+}
+
+// Lateral noise with the exact caster (docs/sensor.md "Sharing work", lateral noise). Each
+// pixel casts its own jittered ray, so pixels share no column, but a ray's wall face depends
+// only on its horizontal direction. A ray's key is the diamond angle of that direction turned
+// so that the camera's backward azimuth is 0 (the keys of an image do not wrap round). The
+// key range the image can reach is cut into buckets narrower than 180 degrees, a 2-D ray is
+// traced at each bucket boundary, and a bucket whose boundary rays stop at different faces is
+// halved (one more 2-D trace) down to about a pixel's width. By the shared-face lemma, every
+// ray whose key lies in a piece whose two boundary rays stop at the same face of the same
+// cell stops at that face too; a ray in an unresolved piece, or outside the range, is traced
+// on its own. Each pixel then takes its planes, objects, distance to its face and floor walk
+// as ExactCaster::Cast does, with the same formulas: the bytes of casting every jittered ray
+// with Cast (RangeCamera.JitteredSharedFacesEqualPerPixel).
+void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntrinsics& K,
+                         const SensorNoise& noise, uint64_t frame, int threads, ImageF* out) {
+  const ExactCaster caster(world, /*accelerate_floor=*/true);
+  const Eigen::Vector3d o = pose.position;
+  if (caster.StartsFilled(o)) return;
+  const PixelRays rays(pose, K);
+  const Eigen::Matrix3d& R = rays.R();
+  const int W = K.width, H = K.height;
+  const double forward = std::atan2(R(1, 0), R(0, 0));
+  const double c = std::cos(forward), s = std::sin(forward);
+  auto key_of = [&](const Eigen::Vector3d& d) {  // d not vertical
+    return DiamondAngle(-(c * d.x() + s * d.y()), -(c * d.y() - s * d.x()));
+  };
+  auto trace_key = [&](double k) {  // the 2-D ray whose key is k
+    const Eigen::Vector2d e = DiamondDirection(k);
+    return caster.TraceWalls(o.x(), o.y(), -(c * e.x() - s * e.y()), -(s * e.x() + c * e.y()),
+                             kNoHit);
+  };
+
+  // The key range: jitter rarely moves a ray more than 4 sigma, so the image grown by that
+  // margin. Over a rectangle of the image plane the azimuth is extreme at a corner unless the
+  // rectangle holds the zenith's or the nadir's image, when every azimuth occurs.
+  const double margin = std::ceil(4.0 * noise.lateral_sigma_px) + 1.0;
+  const double half_w = W / 2.0 + margin, half_h = H / 2.0 + margin, f = rays.focal();
+  bool all_round = false;
+  for (double up : {1.0, -1.0}) {
+    const Eigen::Vector3d v = R.transpose() * Eigen::Vector3d(0.0, 0.0, up);  // body axes
+    all_round = all_round || (v.x() > 0.0 && std::abs(f * v.y() / v.x()) <= half_w &&
+                              std::abs(f * v.z() / v.x()) <= half_h);
+  }
+  double kmin = 0.0, kmax = 4.0;
+  if (!all_round) {
+    kmin = 4.0, kmax = 0.0;
+    for (double a : {-half_w, half_w})
+      for (double b : {-half_h, half_h}) {
+        const double k = key_of(R * Eigen::Vector3d(f, a, b));
+        kmin = std::min(kmin, k), kmax = std::max(kmax, k);
+      }
+  }
+  // At least 3 buckets: each at most 4/3 key units wide, under 180 degrees (2 units).
+  const int buckets = int(std::min(4096.0, W + 2.0 * margin));
+  const double width = (kmax - kmin) / buckets;
+  std::vector<double> bound(size_t(buckets) + 1);
+  for (int j = 0; j <= buckets; ++j) bound[size_t(j)] = kmin + width * j;
+  bound[size_t(buckets)] = kmax;
+  std::vector<WallHit> bound_hit(bound.size());
+  ParallelFor(int(bound.size()), threads,
+              [&](int j) { bound_hit[size_t(j)] = trace_key(bound[size_t(j)]); });
+  // Pieces of each bucket in key order: keys up to `end` (from the previous piece's end) stop
+  // at `face` when `shared`, else each ray there is traced on its own.
+  struct Piece {
+    double end;
+    bool shared;
+    WallHit face;
+  };
+  const int depth = int(std::ceil(std::log2(std::max(2, H)))) + 1;  // down to ~ a pixel
+  std::vector<std::vector<Piece>> pieces(static_cast<size_t>(buckets));
+  std::function<void(double, double, const WallHit&, const WallHit&, int, std::vector<Piece>*)>
+      split = [&](double k0, double k1, const WallHit& h0, const WallHit& h1, int left,
+                  std::vector<Piece>* list) {
+        if (h0.SameFace(h1)) return list->push_back({k1, true, h0});
+        const double km = 0.5 * (k0 + k1);
+        if (left == 0 || !(km > k0 && km < k1)) return list->push_back({k1, false, WallHit{}});
+        const WallHit hm = trace_key(km);
+        split(k0, km, h0, hm, left - 1, list);
+        split(km, k1, hm, h1, left - 1, list);
+      };
+  ParallelFor(buckets, threads, [&](int j) {
+    split(bound[size_t(j)], bound[size_t(j) + 1], bound_hit[size_t(j)], bound_hit[size_t(j) + 1],
+          depth, &pieces[size_t(j)]);
+  });
+
+  GaussianMemo& gu = GaussianMemo::For(noise, frame, NoiseStage::kLateralU, size_t(W) * H);
+  GaussianMemo& gv = GaussianMemo::For(noise, frame, NoiseStage::kLateralV, size_t(W) * H);
+  const double inv_width = width > 0.0 ? 1.0 / width : 0.0;
+  ParallelFor(H, threads, [&](int row) {
+    for (int u = 0; u < W; ++u) {
+      const size_t i = size_t(row) * W + u;
+      const double du = noise.lateral_sigma_px * gu.Get(i);
+      const double dv = noise.lateral_sigma_px * gv.Get(i);
+      const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
+      const Piece* piece = nullptr;
+      if (d.x() != 0.0 || d.y() != 0.0) {
+        const double k = key_of(d);
+        if (k >= kmin && k <= kmax && width > 0.0) {
+          int j = std::min(buckets - 1, int((k - kmin) * inv_width));
+          while (j > 0 && k < bound[size_t(j)]) --j;  // now bound[j] <= k <= bound[j + 1]
+          while (j + 1 < buckets && k > bound[size_t(j) + 1]) ++j;
+          const std::vector<Piece>& list = pieces[size_t(j)];
+          piece = list.data();  // most buckets are one piece
+          while (piece->end < k) ++piece;
+        }
+      }
+      const WallHit h = piece && piece->shared
+                            ? piece->face
+                            : caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
+      double best = caster.Planes(o, d);
+      if (!world.objects.empty())
+        best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
+      if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
+      if (!caster.FlatFloor())
+        best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
+      out->data[i] = Clip(best, K);
+    }
+  });
+}
+
 }  // namespace
 
 ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOptions& options) {
@@ -196,24 +338,28 @@ ImageF RenderRange(const World& world, const Pose& pose, const CameraOptions& op
     // Lateral noise moves the point where the ray leaves the pixel, so each pixel is re-cast
     // through its jittered position (needs the world: done here, not in ApplyImageNoise).
     range = ImageF(K.width, K.height, 0.0f);
-    const PixelRays rays(pose, K);
-    const ExactCaster caster(world, /*accelerate_floor=*/true);
-    ParallelFor(K.height, options.threads, [&](int row) {
-      for (int u = 0; u < K.width; ++u) {
-        const uint64_t index = uint64_t(row) * uint64_t(K.width) + uint64_t(u);
-        const double du = noise.lateral_sigma_px * NoiseGaussian(noise, frame, NoiseStage::kLateralU, index);
-        const double dv = noise.lateral_sigma_px * NoiseGaussian(noise, frame, NoiseStage::kLateralV, index);
-        const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
-        const double t = options.method == CastMethod::kMarch
-                             ? MarchRay(world, pose.position, d, K.max_range, options.march_step)
-                             : caster.Cast(pose.position, d, K.max_range);
-        range.data[index] = Clip(t, K);
-      }
-    });
+    if (options.method == CastMethod::kExact) {
+      RenderJitteredExact(world, pose, K, noise, frame, options.threads, &range);
+    } else {
+      const PixelRays rays(pose, K);
+      const size_t n = size_t(K.width) * K.height;
+      GaussianMemo& gu = GaussianMemo::For(noise, frame, NoiseStage::kLateralU, n);
+      GaussianMemo& gv = GaussianMemo::For(noise, frame, NoiseStage::kLateralV, n);
+      ParallelFor(K.height, options.threads, [&](int row) {
+        for (int u = 0; u < K.width; ++u) {
+          const uint64_t index = uint64_t(row) * uint64_t(K.width) + uint64_t(u);
+          const double du = noise.lateral_sigma_px * gu.Get(index);
+          const double dv = noise.lateral_sigma_px * gv.Get(index);
+          const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
+          range.data[index] =
+              Clip(MarchRay(world, pose.position, d, K.max_range, options.march_step), K);
+        }
+      });
+    }
   } else {
     range = RenderRangeExact(world, pose, options);
   }
-  ApplyImageNoise(K, noise, frame, &range);
+  ApplyImageNoise(K, noise, frame, &range, options.threads);
   return range;
 }
 

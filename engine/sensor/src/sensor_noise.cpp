@@ -6,6 +6,8 @@
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/random.h"
+#include "ceilsim/sensor/range_camera.h"
+#include "noise_memo.h"
 
 namespace ceilsim {
 
@@ -45,14 +47,15 @@ double NoiseUniform(const SensorNoise& n, uint64_t frame, NoiseStage stage, uint
   return Uniform01(n.seed, Stream(frame, stage), index);
 }
 
-void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64_t frame, ImageF* range) {
+void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64_t frame,
+                     ImageF* range, int threads) {
   const int W = range->width, H = range->height;
   std::vector<float>& r = range->data;
   if (noise.edges) {
     // A valid pixel farther than a valid 4-neighbour by more than the threshold sits on the
     // far side of a depth discontinuity: missing, or a "flying" pixel between the two surfaces.
     const std::vector<float> src = r;
-    for (int row = 0; row < H; ++row) {
+    ParallelFor(H, threads, [&](int row) {
       for (int u = 0; u < W; ++u) {
         const size_t i = size_t(row) * W + u;
         const float far = src[i];
@@ -72,10 +75,13 @@ void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64
           r[i] = float(near + blend * (far - near));
         }
       }
-    }
+    });
   }
   const double f = K.Focal();
-  for (int row = 0; row < H; ++row) {
+  GaussianMemo* axial =
+      noise.axial ? &GaussianMemo::For(noise, frame, NoiseStage::kAxial, r.size()) : nullptr;
+  // Rows are independent (every draw is the pixel's own): the same bytes for any thread count.
+  ParallelFor(H, threads, [&](int row) {
     const double b = K.height / 2.0 - (row + 0.5);
     for (int u = 0; u < W; ++u) {
       const size_t i = size_t(row) * W + u;
@@ -86,7 +92,7 @@ void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64
       if (noise.axial) {
         // Nguyen, Izadi & Lovell (2012), eq. 4: sigma_z = a + b (z - c)^2.
         const double dz = z - noise.axial_c;
-        z += (noise.axial_a + noise.axial_b * dz * dz) * NoiseGaussian(noise, frame, NoiseStage::kAxial, i);
+        z += (noise.axial_a + noise.axial_b * dz * dz) * axial->Get(i);
       }
       if (noise.quantize && z > 0.0) {
         if (noise.quant_coefficient > 0.0) {
@@ -98,11 +104,13 @@ void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64
           z = std::round(z / noise.quant_step) * noise.quant_step;
         }
       }
-      if (noise.dropout && NoiseUniform(noise, frame, NoiseStage::kDropout, i) < noise.dropout_probability) z = 0.0;
+      if (noise.dropout &&
+          NoiseUniform(noise, frame, NoiseStage::kDropout, i) < noise.dropout_probability)
+        z = 0.0;
       const double t = z / cos_axis;
       r[i] = (z > 0.0 && t >= K.min_range && t <= K.max_range) ? float(t) : 0.0f;
     }
-  }
+  });
 }
 
 }  // namespace ceilsim

@@ -47,8 +47,9 @@ double NoiseUniform(const SensorNoise& n, uint64_t frame, NoiseStage stage, uint
 
 // Applies the stages that need no world, in this order: edges, axial, quantisation, dropout
 // (lateral noise is applied by RenderRange, which re-casts the rays). `range` is a RANGE image
-// taken with `intrinsics`; pixels pushed outside [min_range, max_range] become 0.
+// taken with `intrinsics`; pixels pushed outside [min_range, max_range] become 0. Rows go to
+// `threads` threads (0 = all hardware threads); the result does not depend on the count.
 void ApplyImageNoise(const CameraIntrinsics& intrinsics, const SensorNoise& noise, uint64_t frame,
-                     ImageF* range);
+                     ImageF* range, int threads = 1);
 
 }  // namespace ceilsim
