@@ -13,7 +13,7 @@ namespace {
 struct Scores {
   eval::AteResult ate_odom, ate_est, ate_est_unaligned;
   eval::RpeResult rpe_odom, rpe_est;
-  int attempted = 0, accepted = 0;
+  int attempted = 0, accepted = 0, degenerate = 0;
   double fitness_mean = 0, rmse_mean = 0, iterations_mean = 0;
 };
 
@@ -36,6 +36,7 @@ Scores Compute(const Simulation& sim) {
   for (const FrameRecord& f : sim.frames()) {
     if (!f.localization.attempted) continue;
     ++s.attempted;
+    s.degenerate += f.localization.degenerate > 0;
     if (!f.localization.accepted) continue;
     ++s.accepted;
     s.fitness_mean += f.localization.fitness;
@@ -70,7 +71,8 @@ void AddRunReport(const Simulation& sim, JsonObject* m) {
       .Add("registration.accepted", s.accepted)
       .Add("registration.fitness_mean", s.fitness_mean)
       .Add("registration.rmse_mean_m", s.rmse_mean)
-      .Add("registration.iterations_mean", s.iterations_mean);
+      .Add("registration.iterations_mean", s.iterations_mean)
+      .Add("registration.degenerate_frames", s.degenerate);
 }
 
 void PrintRunReport(const Simulation& sim) {
