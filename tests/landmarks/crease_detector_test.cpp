@@ -140,6 +140,75 @@ TEST(CreaseDetector, ShadowBorderIsNotACornerButTheNearEdgeIs) {
   EXPECT_TRUE(DetectCreaseLandmarks(m, no_silhouettes).empty());
 }
 
+// The panel-in-front-of-a-slanted-wall scene of the test above.
+test::RayCast PanelBeforeSlantedWall() {
+  const Eigen::Vector3d n(std::cos(0.5236), std::sin(0.5236), 0.0);
+  return [n](const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    if (d.x() > 1e-12) {
+      const double t = (2.0 - o.x()) / d.x();
+      if (o.y() + t * d.y() > 0.3) return t;
+    }
+    return test::Leave(n, 4.0, o, d);
+  };
+}
+
+TEST(CreaseDetector, SilhouetteWithFlyingPixelsAndRaggedBorderIsStillFound) {
+  // The panel edge (2, 0.3) with Kinect-like corruption: rays jittered by 0.8 px (the border
+  // column moves from row to row), flying pixels or holes on the far side of the border, and
+  // axial noise with disparity quantisation.
+  Measurement m = test::RenderJittered(CameraIntrinsics{}, {}, PanelBeforeSlantedWall(), 0.8, 5);
+  test::AddFlyingPixels(&m, 0.1, 5);
+  test::AddKinectDepthNoise(&m, 5);
+  // The border column (from u = 100, where the panel is at ~2.05 m, the first pixel beyond
+  // the panel in the row; the exact border is at u = 118.4) varies by row:
+  // ragged, as the test needs; many of those pixels are flying (the wall is at ~4.46 m).
+  std::set<int> border_columns;
+  int flying = 0;
+  for (int row = 0; row < m.range.height; ++row)
+    for (int u = 100; u < m.range.width; ++u) {
+      const float b = m.range.at(u, row);
+      if (b > 2.2f) {
+        if (u >= 115) border_columns.insert(u);  // (the top and bottom rows see > 2.2 m)
+        flying += b < 4.2f;
+        break;
+      }
+    }
+  ASSERT_GE(border_columns.size(), 4u);  // 117..121 with this seed
+  ASSERT_GE(flying, 30);
+
+  // Windows that must end at the border pixel (no gap) lose nearly every row of the edge.
+  DetectorOptions no_gap;
+  no_gap.crease.band_height = 0.0;
+  no_gap.crease.silhouette_gap = 0;
+  EXPECT_LE(DetectLandmarks(m, no_gap).size(), 0u);
+  // The default detector (median 3x3, gap 2) finds the edge along its height, one landmark per
+  // 0.25 m band: the image sees z = -0.86 .. 0.86 m at 2 m, so 5..7 bands.
+  const std::vector<Landmark> found = DetectLandmarks(m, {});
+  ASSERT_GE(found.size(), 5u);
+  ASSERT_LE(found.size(), 7u);
+  for (const Landmark& l : found) {
+    EXPECT_LT(test::DistanceToVertical(l.point, {2.0, 0.3}), 0.02);  // 3 pixels at 2 m
+    EXPECT_TRUE(l.convex);
+    EXPECT_NEAR(l.descriptor[0].x(), -1.0, 0.05);  // the panel's normal
+  }
+}
+
+TEST(CreaseDetector, FlatWallsWithKinectLikeNoiseGiveNothing) {
+  // A wall facing the camera at 3 m and one turned 50 degrees (at 3 m on the axis, 2..5 m
+  // across the image): with disparity quantisation the turned wall is a staircase of 2.6 cm
+  // terraces; with jitter, axial noise and dropouts no window may fold into a crease.
+  const Eigen::Vector3d turned(std::cos(0.8727), std::sin(0.8727), 0.0);
+  for (const auto& [name, scene] :
+       {std::pair{"facing", FlatWall()},
+        std::pair{"turned", test::ConvexRoom({{turned, 3.0 * turned.x()}})}}) {
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      Measurement m = test::RenderJittered(CameraIntrinsics{}, {}, scene, 0.8, seed);
+      test::AddKinectDepthNoise(&m, seed);
+      EXPECT_TRUE(DetectLandmarks(m, {}).empty()) << name << " seed " << seed;
+    }
+  }
+}
+
 TEST(CreaseDetector, NoisyCornerStaysPrecise) {
   Measurement m = Shoot(ConcaveCorner());
   test::AddNoise(&m, 0.005, 3);

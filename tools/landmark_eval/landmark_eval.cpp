@@ -3,7 +3,8 @@
 // visible true corners (engine/eval). Prints one line per configuration.
 // Usage: landmark_eval [--noise none|kinect] [--every k] [--tolerance m] [--seed n]
 //        [--verbose 1] [--width m] [--half-rows n] [--min-angle deg] [--min-length m]
-//        [--max-range m]   (crease detector settings; defaults are CreaseOptions')
+//        [--max-range m] [--gap px] [--min-support n]   (crease detector settings; defaults
+//        are CreaseOptions') [--only text]   (only the configurations whose name holds text)
 //        landmark_eval --list-corners 1: prints the default world's true corners (staircase ones
 //        marked) and a count, then exits.
 #include <chrono>
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
   bool verbose = false;
   bool list_corners = false;
   CreaseOptions crease;  // the crease detector's settings, from the command line
+  std::string only;      // run only the configurations whose name contains this
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--noise")) noise = argv[i + 1];
     else if (!std::strcmp(argv[i], "--every")) every = std::max(1, std::atoi(argv[i + 1]));
@@ -78,6 +80,12 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--min-angle")) crease.min_angle = Deg2Rad(std::atof(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--min-length")) crease.min_cluster_length = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--max-range")) crease.max_range = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--gap"))
+      crease.silhouette_gap = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--min-support"))
+      crease.min_support = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--only"))
+      only = argv[i + 1];
     else {
       std::fprintf(stderr, "landmark_eval: unknown option %s\n", argv[i]);
       return 2;
@@ -118,7 +126,9 @@ int main(int argc, char** argv) {
                   n[1][0][1] + n[1][1][1], ms);
       return 0;
     }
-    std::vector<Config> configs = Configs();
+    std::vector<Config> configs;
+    for (const Config& c : Configs())
+      if (c.name.find(only) != std::string::npos) configs.push_back(c);
     for (Config& c : configs) {
       const double band = c.options.crease.band_height;
       c.options.crease = crease;
@@ -169,7 +179,7 @@ int main(int argc, char** argv) {
             near_staircase = near_staircase || eval::DistanceToCorner(sc, p) <= tolerance;
           totals[c].fp_at_staircase += near_staircase;
         }
-        if (verbose && c == 2) {
+        if (verbose && configs[c].name.rfind("crease (default", 0) == 0) {
           // The visible corners this detector missed, and its false positives.
           for (const eval::VisibleCorner& v : visible) {
             bool hit = false;

@@ -26,6 +26,9 @@ void CreaseOptions::Validate(const std::string& what) const {
     fail("max_invalid_fraction", max_invalid_fraction, "0..1");
   if (!(max_incidence > 0.0 && max_incidence < 1.5708))
     fail("max_incidence", max_incidence, "0..pi/2 rad");
+  if (silhouette_gap < 0 || silhouette_gap > 8)
+    fail("silhouette_gap", silhouette_gap, "0..8 pixels");
+  if (min_support < 0 || min_support > 8) fail("min_support", min_support, "0..8 neighbours");
   if (window_half_rows < 1 || window_half_rows > 16)
     fail("window_half_rows", window_half_rows, "1..16 pixels");
   if (!(min_angle > 0.0 && min_angle < 3.1)) fail("min_angle", min_angle, "0..3.1 rad");
@@ -152,10 +155,36 @@ int FindRoot(std::vector<int>& parent, int i) {
   return i;
 }
 
+// Drops every valid pixel that fewer than `min_support` of its 8 neighbours agree with (range
+// within the jump tolerance): flying pixels blended between two surfaces and rays that the
+// lateral jitter threw onto the other surface. Their neighbours on either side stay.
+ImageF RemoveUnsupported(const ImageF& range, const CreaseOptions& o) {
+  ImageF out = range;
+  if (o.min_support <= 0) return out;
+  const int W = range.width, H = range.height;
+  for (int row = 0; row < H; ++row)
+    for (int u = 0; u < W; ++u) {
+      const float r = range.at(u, row);
+      if (!(r > 0.0f && std::isfinite(r))) continue;
+      const double tol = o.max_jump + o.max_jump_relative * r;
+      int support = 0;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int du = -1; du <= 1; ++du) {
+          const int v = u + du, q = row + dr;
+          if ((du == 0 && dr == 0) || v < 0 || q < 0 || v >= W || q >= H) continue;
+          const float s = range.at(v, q);
+          support += s > 0.0f && std::isfinite(s) && std::abs(double(s) - r) <= tol;
+        }
+      if (support < o.min_support) out.at(u, row) = 0.0f;
+    }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& o) {
-  const ImageF& range = m.range;
+  const ImageF cleaned = RemoveUnsupported(m.range, o);
+  const ImageF& range = cleaned;
   const int W = range.width, H = range.height;
   assert(W == m.intrinsics.width && H == m.intrinsics.height);
   const double f = m.intrinsics.Focal();
@@ -272,21 +301,46 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
           }
         }
       }
-      if (!found && o.silhouettes && (wl > 0) != (wr > 0)) {
+      if (!found && o.silhouettes) {
         // A silhouette: the surface on one side ends at a jump to something farther (or to no
         // data) on the other. The near side of a jump is the object's edge; the far side is a
         // shadow border and never a corner (Steder et al. 2011).
-        const bool face_left = wl > 0;
+        // The first valid pixel beyond u in direction `step`, skipping up to kBridge dropouts;
+        // u + step when there is none (a hole), -1 when the image ends first.
+        auto beyond = [&](int step) {
+          int other = u + step;
+          while (other >= 0 && other < W && std::abs(other - u) <= kBridge + 1 &&
+                 !valid[size_t(row) * size_t(W) + size_t(other)])
+            other += step;
+          if (other < 0 || other >= W) return -1;
+          return std::abs(other - u) > kBridge + 1 ? u + step : other;
+        };
+        auto ends = [&](int step) {
+          const int other = beyond(step);
+          if (other < 0) return false;
+          const size_t j = size_t(row) * size_t(W) + size_t(other);
+          return !valid[j] || std::abs(range.data[j] - r) > jump_tol;
+        };
+        const bool ends_right = ends(1), ends_left = ends(-1);
+        if (ends_right == ends_left) continue;
+        const bool face_left = ends_right;
         const int step = face_left ? 1 : -1;
-        // The first valid pixel beyond, skipping up to kBridge dropouts; none = no data beyond.
-        int other = u + step;
-        while (other >= 0 && other < W && std::abs(other - u) <= kBridge + 1 &&
-               !valid[size_t(row) * size_t(W) + size_t(other)])
-          other += step;
-        if (other < 0 || other >= W) continue;
-        if (std::abs(other - u) > kBridge + 1) other = u + step;  // a hole: treat as far
-        const Plane face = face_left ? FitPlane(moments.Box(u - wl, u, r0, r1))
-                                     : FitPlane(moments.Box(u, u + wr, r0, r1));
+        const int other = beyond(step);
+        // The face window stops silhouette_gap columns short of u (the lateral jitter makes the
+        // border ragged from row to row); in u's own row the gap must be on the face too.
+        const int g = o.silhouette_gap;
+        int a = 0, b = 0;  // face window columns [a, b]
+        bool usable = false;
+        for (int k = w; k >= o.min_window_cols && !usable; --k) {
+          a = face_left ? u - g - k : u + g;
+          b = face_left ? u - g : u + g + k;
+          if (a < 0 || b >= W) continue;
+          usable = few_invalid(a, b) && jump_count.Box(a, b - 1, r0, r1) == 0 &&
+                   (g == 0 || (face_left ? jump_count.Box(b, u - 1, row, row)
+                                         : jump_count.Box(u, a - 1, row, row)) == 0);
+        }
+        if (!usable) continue;
+        const Plane face = FitPlane(moments.Box(a, b, r0, r1));
         if (face.rms > planar_tol) continue;
         const Eigen::Vector3d ray = m.intrinsics.UnitRay(u, row);
         if (std::abs(face.normal.dot(ray)) < min_cos_incidence) continue;  // grazing

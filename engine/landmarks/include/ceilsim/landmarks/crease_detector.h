@@ -53,6 +53,14 @@ struct CreaseOptions {
   // seen at no more than max_incidence from its normal (a curved object's silhouette is grazing).
   bool silhouettes = true;
   double max_incidence = 1.22;  // rad (~70 deg)
+  // Columns between a silhouette's face window and its border pixel: with lateral ray jitter
+  // the border is ragged by a pixel or two from row to row, and a window that touches it in
+  // any of its rows would be rejected. 0 = the window ends at the border pixel.
+  int silhouette_gap = 2;
+  // Before anything else, a valid pixel that fewer than min_support of its 8 neighbours agree
+  // with (range within the jump tolerance) is dropped: flying pixels between two surfaces and
+  // rays jittered onto the other surface. 0 = off.
+  int min_support = 0;
   // m: pixels further away are not considered: depth noise grows as r^2 and with Kinect noise
   // detections beyond ~6 m were mostly wrong (precision 0.76 -> 0.81 on the tour at 6 m).
   double max_range = 6.0;
