@@ -28,10 +28,23 @@ struct ExploreArgs {
   std::string camera = "160x120";
   double radius = -1;  // < 0 with no option given: the scenario's
   bool radius_given = false;
+  bool progress = false;  // a progress line every 50 steps on stderr even when it is no terminal
 };
 
+// The scenario when none is given: the default one (Kinect noise, odometry noise, ICP) with the
+// ICP prior exploration was measured with (docs/navigation.md): the scan counts as 1/10 of its
+// points against the odometry prior and correspondences reach 0.15 m. With the default
+// tour's prior (one point) the estimate jumped by 0.7 m during the first spin in place, when
+// the narrow camera sees one flat wall and the registration slides along it.
+Scenario ExploreScenario() {
+  Scenario s = DefaultScenario();
+  s.localization.prior_effective_points = 10;
+  s.localization.max_correspondence = 0.15;
+  return s;
+}
+
 int Explore(const ExploreArgs& a) {
-  Scenario s = a.scenario.empty() ? DefaultScenario() : LoadScenario(a.scenario);
+  Scenario s = a.scenario.empty() ? ExploreScenario() : LoadScenario(a.scenario);
   if (a.seed >= 0) {
     s.seed = uint64_t(a.seed);
     s.camera.noise.seed = s.seed;
@@ -40,17 +53,23 @@ int Explore(const ExploreArgs& a) {
   if (!a.camera.empty())
     ParseSize(a.camera, "--camera", &s.camera.intrinsics.width, &s.camera.intrinsics.height);
   if (a.radius_given) {
-    if (!(a.radius > 0)) throw InputError("--radius " + std::to_string(a.radius) + ": the robot radius must be > 0 m");
+    if (!(a.radius > 0))
+      throw InputError("--radius " + std::to_string(a.radius) + ": the robot radius must be > 0 m");
     s.robot_radius = a.radius;
   }
-  if (a.max_steps < 0) throw InputError("--max-steps " + std::to_string(a.max_steps) + " must be >= 0");
+  if (a.max_steps < 0)
+    throw InputError("--max-steps " + std::to_string(a.max_steps) + " must be >= 0");
   const std::string world_name = a.world.empty() ? s.world : a.world;
   World world = LoadWorldOrDefault(world_name);  // throws InputError naming the file
+  // A scenario's start belongs to its own world; another world gets the tour start (default)
+  // or the freest place (ChooseExploreStart).
+  const bool scenario_start = !a.scenario.empty() && world_name == s.world;
   s.world = world_name;
   s.tour = false;
   s.motions.clear();
-  if (world_name == "default") s.start = DefaultTourStart();
-  else if (a.scenario.empty()) s.start = ChooseExploreStart(world, s.robot_radius);
+  if (!scenario_start)
+    s.start =
+        world_name == "default" ? DefaultTourStart() : ChooseExploreStart(world, s.robot_radius);
   Simulation sim(s, std::move(world));
 
   std::error_code ec;
@@ -64,34 +83,48 @@ int Explore(const ExploreArgs& a) {
   const ExploreResult r = RunExploration(
       sim, o, 10,
       [&](const CoverageSample& c) {
-        if (tty && c.step % 50 == 0)
-          std::fprintf(stderr, "\rstep %5d  path %6.1f m  coverage %5.1f %%  %6.1f s", c.step, c.path_length_m,
-                       100 * c.coverage, c.time_s);
+        if ((tty || a.progress) && c.step % 50 == 0)
+          std::fprintf(
+              stderr,
+              "%sstep %5d  path %6.1f m  coverage %5.1f %%  %6.1f s  error %.2f m %.1f deg%s",
+              tty ? "\r" : "", c.step, c.path_length_m, 100 * c.coverage, c.time_s,
+              c.position_error_m, c.yaw_error_deg, tty ? "" : "\n");
       },
-      [&](const Explorer& ex) { WriteExplorerGrid(a.out + "/grid.png", ex); });
+      [&](const Explorer& ex, const CoverageScorer& scorer) {
+        WriteExplorerGrid(a.out + "/grid.png", ex, 3);
+        WriteCoverageMisses(a.out + "/coverage_miss.png", sim.world(), scorer, ex.grid());
+      });
   if (tty) std::fprintf(stderr, "\n");
 
   std::ofstream csv(a.out + "/coverage.csv");
   if (!csv) throw InputError(a.out + "/coverage.csv: cannot open for writing");
-  csv << "step,path_length_m,coverage,time_s\n";
+  csv << "step,path_length_m,coverage,time_s,position_error_m,yaw_error_deg\n";
   for (const CoverageSample& c : r.samples) {
-    char line[128];
-    std::snprintf(line, sizeof line, "%d,%.4f,%.6f,%.3f\n", c.step, c.path_length_m, c.coverage, c.time_s);
+    char line[160];
+    std::snprintf(line, sizeof line, "%d,%.4f,%.6f,%.3f,%.4f,%.3f\n", c.step, c.path_length_m,
+                  c.coverage, c.time_s, c.position_error_m, c.yaw_error_deg);
     csv << line;
   }
-  WriteCoveragePlot(a.out + "/coverage.png", r.samples, "coverage of the reachable free floor: " + world_name);
+  WriteCoveragePlot(a.out + "/coverage.png", r.samples,
+                    "coverage of the reachable free floor: " + world_name);
   JsonObject m;
   m.Add("world", world_name)
       .Add("seed", (long long)s.seed)
-      .Add("camera", std::to_string(s.camera.intrinsics.width) + "x" + std::to_string(s.camera.intrinsics.height))
+      .Add("camera", std::to_string(s.camera.intrinsics.width) + "x" +
+                         std::to_string(s.camera.intrinsics.height))
       .Add("localization.mode", ToString(s.localization.mode))
       .Add("robot_radius_m", s.robot_radius)
       .Add("coverage", r.coverage)
       .Add("reachable_area_m2", r.reachable_area_m2)
+      .Add("missed_unknown_m2", r.missed_unknown_m2)
+      .Add("missed_occupied_m2", r.missed_occupied_m2)
       .Add("bumps", r.bumps)
       .Add("path_length_m", r.path_length_m)
       .Add("steps", r.steps)
       .Add("replans", r.replans)
+      .Add("drives", r.motions.drives)
+      .Add("turns", r.motions.turns())
+      .Add("turned_deg", Rad2Deg(r.motions.turned))
       .Add("time", r.time_s)
       .Add("time_s", r.time_s)
       .Add("stop_reason", r.stop_reason)
@@ -99,15 +132,31 @@ int Explore(const ExploreArgs& a) {
   std::ofstream mf(a.out + "/metrics.json");
   if (!mf) throw InputError(a.out + "/metrics.json: cannot open for writing");
   mf << m.Dump() << "\n";
-  std::printf("ceilsim explore: %s (seed %llu, camera %dx%d, %s localization)\n", world_name.c_str(),
-              (unsigned long long)s.seed, s.camera.intrinsics.width, s.camera.intrinsics.height,
-              ToString(s.localization.mode));
-  std::printf("  coverage        %.1f %% of %.2f m^2 reachable free floor\n", 100 * r.coverage, r.reachable_area_m2);
-  std::printf("  path            %.1f m in %d steps (%d re-plans), %d bumps\n", r.path_length_m, r.steps, r.replans,
-              r.bumps);
-  std::printf("  stopped         %s after %.1f s; final position error %.3f m\n", r.stop_reason.c_str(), r.time_s,
-              r.final_position_error_m);
-  std::printf("  wrote           %s/{metrics.json, coverage.csv, coverage.png, grid.png}\n", a.out.c_str());
+  std::printf("ceilsim explore: %s (seed %llu, camera %dx%d, %s localization)\n",
+              world_name.c_str(), (unsigned long long)s.seed, s.camera.intrinsics.width,
+              s.camera.intrinsics.height, ToString(s.localization.mode));
+  std::printf(
+      "  coverage        %.1f %% of %.2f m^2 reachable free floor (missed: %.2f m^2 unknown, %.2f "
+      "m^2 occupied)\n",
+      100 * r.coverage, r.reachable_area_m2, r.missed_unknown_m2, r.missed_occupied_m2);
+  std::printf("  path            %.1f m in %d steps (%d re-plans), %d bumps\n", r.path_length_m,
+              r.steps, r.replans, r.bumps);
+  const ExploreMotions& mo = r.motions;
+  std::printf(
+      "  motions         %d drives, %d turns (%.0f deg: spin %d, facing %d, onto the path %d, "
+      "stuck %d)\n",
+      mo.drives, mo.turns(), Rad2Deg(mo.turned), mo.spin, mo.face, mo.pursuit, mo.stuck);
+  for (const ExploreResult::Bump& b : r.bump_log)
+    std::printf(
+        "  bump            step %d at %.3f, %.3f m, %.1f deg (estimate %.3f, %.3f m, %.1f deg)\n",
+        b.step, b.truth.x, b.truth.y, Rad2Deg(b.truth.yaw), b.estimate.x, b.estimate.y,
+        Rad2Deg(b.estimate.yaw));
+  std::printf("  stopped         %s after %.1f s; final position error %.3f m\n",
+              r.stop_reason.c_str(), r.time_s, r.final_position_error_m);
+  std::printf(
+      "  wrote           %s/{metrics.json, coverage.csv, coverage.png, grid.png, "
+      "coverage_miss.png}\n",
+      a.out.c_str());
   return 0;
 }
 
@@ -115,14 +164,21 @@ const VerbRegistration kExplore{
     {"explore",
      [](CLI::App& sub) {
        auto a = std::make_shared<ExploreArgs>();
-       sub.add_option("--world", a->world, "World YAML or 'default' (default: the scenario's world)");
-       sub.add_option("--scenario", a->scenario, "Scenario YAML (camera, noise, odometry, localization, radius)");
-       sub.add_option("--seed", a->seed, "Seed for sensor and odometry noise (default: the scenario's)");
+       sub.add_option("--world", a->world,
+                      "World YAML or 'default' (default: the scenario's world)");
+       sub.add_option("--scenario", a->scenario,
+                      "Scenario YAML (camera, noise, odometry, localization, radius)");
+       sub.add_option("--seed", a->seed,
+                      "Seed for sensor and odometry noise (default: the scenario's)");
        sub.add_option("--out", a->out, "Output directory")->capture_default_str();
-       sub.add_option("--max-steps", a->max_steps, "Stop after this many motions")->capture_default_str();
-       sub.add_option("--camera", a->camera, "Camera size WxH used for exploration")->capture_default_str();
+       sub.add_option("--max-steps", a->max_steps, "Stop after this many motions")
+           ->capture_default_str();
+       sub.add_option("--camera", a->camera, "Camera size WxH used for exploration")
+           ->capture_default_str();
+       sub.add_flag("--progress", a->progress, "Print a progress line every 50 steps on stderr");
        sub.add_option_function<double>(
-           "--radius", [a](double r) { a->radius = r, a->radius_given = true; }, "Robot radius in metres");
+           "--radius", [a](double r) { a->radius = r, a->radius_given = true; },
+           "Robot radius in metres");
        return [a] { return Explore(*a); };
      },
      "Explore a world autonomously (frontiers, A*): coverage, bumps, path length"}};

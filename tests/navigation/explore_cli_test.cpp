@@ -1,8 +1,8 @@
 // `ceilsim explore` end to end, cut short with --max-steps: files written, metrics keys,
 // bad input -> exit code 2 with the value in the message.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,14 +14,16 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / ("ceilsim_explore_cli_test." + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("ceilsim_explore_cli_test." + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
 
 int Ceilsim(const std::string& args, std::string* err = nullptr) {
   const std::string errfile = (Dir() / "stderr.txt").string();
-  const int rc = std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
+  const int rc =
+      std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
   if (err) {
     std::ifstream in(errfile);
     std::stringstream ss;
@@ -43,21 +45,25 @@ TEST(ExploreCliTest, ShortRunWritesMetricsCsvAndPlot) {
   fs::remove_all(out);
   ASSERT_EQ(Ceilsim("explore --camera 64x48 --max-steps 12 --out " + out.string()), 0);
   const std::string m = Slurp(out / "metrics.json");
-  for (const char* key : {"\"coverage\"", "\"bumps\": 0", "\"path_length_m\"", "\"steps\": 12", "\"time\"",
-                          "\"stop_reason\": \"max_steps\""})
+  for (const char* key : {"\"coverage\"", "\"bumps\": 0", "\"path_length_m\"", "\"steps\": 12",
+                          "\"time\"", "\"stop_reason\": \"max_steps\""})
     EXPECT_NE(m.find(key), std::string::npos) << key << " in " << m;
   const std::string csv = Slurp(out / "coverage.csv");
-  EXPECT_EQ(csv.rfind("step,path_length_m,coverage,time_s\n0,", 0), 0u) << csv;
+  EXPECT_EQ(csv.rfind("step,path_length_m,coverage,time_s,position_error_m,yaw_error_deg\n0,", 0),
+            0u)
+      << csv;
   EXPECT_NE(csv.find("\n12,"), std::string::npos) << csv;
   const std::string png = Slurp(out / "coverage.png");
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
   EXPECT_TRUE(fs::exists(out / "grid.png"));
+  EXPECT_TRUE(fs::exists(out / "coverage_miss.png"));
 }
 
 TEST(ExploreCliTest, BadInputExitsWithCodeTwo) {
   std::string err;
-  EXPECT_EQ(Ceilsim("explore --world /nonexistent/world.yaml --out " + (Dir() / "x").string(), &err), 2);
+  EXPECT_EQ(
+      Ceilsim("explore --world /nonexistent/world.yaml --out " + (Dir() / "x").string(), &err), 2);
   EXPECT_NE(err.find("/nonexistent/world.yaml"), std::string::npos) << err;
   EXPECT_EQ(Ceilsim("explore --radius -0.2 --out " + (Dir() / "x").string(), &err), 2);
   EXPECT_NE(err.find("--radius -0.2"), std::string::npos) << err;

@@ -1,5 +1,3 @@
-#include "ceilsim/explore/explorer.h"
-
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,6 +5,7 @@
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/explore/exploration_run.h"
+#include "ceilsim/explore/explorer.h"
 #include "ceilsim/explore/grid_image.h"
 #include "ceilsim/sim/simulation.h"
 
@@ -34,10 +33,12 @@ World TwoRooms() {
 }
 
 // CEILSIM_NAV_DEBUG=DIR writes the final grid of each run there.
-std::function<void(const Explorer&)> Debug(const std::string& name) {
+std::function<void(const Explorer&, const CoverageScorer&)> Debug(const std::string& name) {
   const char* dir = std::getenv("CEILSIM_NAV_DEBUG");
   if (!dir) return {};
-  return [=](const Explorer& ex) { WriteExplorerGrid(std::string(dir) + "/" + name + ".png", ex); };
+  return [=](const Explorer& ex, const CoverageScorer&) {
+    WriteExplorerGrid(std::string(dir) + "/" + name + ".png", ex);
+  };
 }
 
 Scenario Small(bool noise) {
@@ -70,17 +71,21 @@ TEST(ExploreTest, TwoRoomsFullyCoveredWithoutBumps) {
   ASSERT_GE(r.samples.size(), 2u);
   EXPECT_EQ(r.samples.front().step, 0);
   EXPECT_EQ(r.samples.back().step, r.steps);
-  for (size_t i = 1; i < r.samples.size(); ++i) EXPECT_GE(r.samples[i].coverage, r.samples[i - 1].coverage - 0.01);
+  for (size_t i = 1; i < r.samples.size(); ++i)
+    EXPECT_GE(r.samples[i].coverage, r.samples[i - 1].coverage - 0.01);
 }
 
 TEST(ExploreTest, WithKinectNoiseOdometryNoiseAndIcp) {
   Scenario sc = Small(true);
-  sc.camera.intrinsics.width = 160;  // ICP needs more than 64 x 48 pixels to stay locked
-  sc.camera.intrinsics.height = 120;
+  // ICP needs more than 64 x 48 pixels to stay locked: 128 x 96 ended 0.04 m off (96 x 72:
+  // 0.095 m, 80 x 60: 0.104 m; 160 x 120: 0.05 m at 1.5 times the CPU time).
+  sc.camera.intrinsics.width = 128;
+  sc.camera.intrinsics.height = 96;
   // The ICP settings this test was measured with (a tighter prior than the default tour's).
   sc.localization.prior_effective_points = 10;
   sc.localization.max_correspondence = 0.15;
   Simulation sim(sc, TwoRooms());
+  sim.set_landmark_score_every(0);  // scoring the landmark detector is not this test's business
   const ExploreResult r = RunExploration(sim, ExploreOptions{}, 10, {}, Debug("noisy"));
   EXPECT_GE(r.coverage, 0.95);
   EXPECT_EQ(r.bumps, 0);
@@ -92,7 +97,8 @@ TEST(ExploreTest, MaxStepsStopsAndBadOptionsAreClearErrors) {
   ExploreOptions o;
   o.max_steps = 5;
   Explorer ex(sim, o);
-  while (ex.Step()) {}
+  while (ex.Step()) {
+  }
   EXPECT_EQ(ex.steps(), 5);
   EXPECT_EQ(ex.stop_reason(), "max_steps");
   ExploreOptions bad;
@@ -101,7 +107,8 @@ TEST(ExploreTest, MaxStepsStopsAndBadOptionsAreClearErrors) {
     Explorer e2(sim, bad);
     FAIL() << "no throw";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("explore.step_distance = 0.5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("explore.step_distance = 0.5"), std::string::npos)
+        << e.what();
   }
   bad = {};
   bad.step_turn = Deg2Rad(45);

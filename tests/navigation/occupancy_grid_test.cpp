@@ -70,11 +70,23 @@ TEST(OccupancyGridTest, RaysThroughACellBelowItsHitsOutvoteThem) {
   EXPECT_EQ(low.State({5, 5}), CellState::kOccupied);
 }
 
+TEST(OccupancyGridTest, MarkedObstaclesStayOccupiedWhateverTheRaysSay) {
+  OccupancyGrid g = Grid();
+  g.MarkObstacle({5, 5});  // a bump: the robot touched something in cell (5, 5)
+  EXPECT_EQ(g.State({5, 5}), CellState::kOccupied);
+  for (int k = 0; k < 10; ++k) g.InsertRays(kSensor, {{1.55, 0.55, 0.0}});  // 10 rays through it
+  EXPECT_EQ(g.State({5, 5}), CellState::kOccupied);
+  EXPECT_EQ(g.State({4, 5}), CellState::kFree);
+  g.Set({5, 5}, CellState::kFree);  // only a direct Set clears it
+  EXPECT_EQ(g.State({5, 5}), CellState::kFree);
+}
+
 TEST(OccupancyGridTest, MapObstaclesNeedTheirCountAndTheBand) {
   OccupancyGrid g = Grid();
   g.InsertRays(kSensor, {{1.02, 0.55, 0.3}});  // one ray hit in cell (10, 5)
-  g.SetObstaclesFromMap({{1.05, 0.55, 0.3}, {0.55, 0.55, 0.2}, {0.35, 0.55, 1.5}, {0.25, 0.55, 0.01}},
-                        {1, 2, 50, 50});
+  g.SetObstaclesFromMap(
+      {{1.05, 0.55, 0.3}, {0.55, 0.55, 0.2}, {0.35, 0.55, 1.5}, {0.25, 0.55, 0.01}},
+      {1, 2, 50, 50});
   EXPECT_EQ(g.State({10, 5}), CellState::kUnknown);  // 1 ray hit, 1 map count: neither reaches 2
   EXPECT_EQ(g.State({5, 5}), CellState::kOccupied);  // count 2 in the band beats the free ray
   EXPECT_EQ(g.State({3, 5}), CellState::kFree);      // 1.5 m: above the robot

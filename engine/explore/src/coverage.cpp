@@ -7,7 +7,8 @@
 
 namespace ceilsim {
 
-CoverageScorer::CoverageScorer(const World& w, const PlanarPose& start, double radius) : scale_(w.scale) {
+CoverageScorer::CoverageScorer(const World& w, const PlanarPose& start, double radius)
+    : scale_(w.scale) {
   if (!(radius > 0) || !std::isfinite(radius))
     throw InputError("coverage: robot radius " + std::to_string(radius) + " m must be > 0");
   const int cols = w.cols, rows = w.rows;
@@ -16,7 +17,8 @@ CoverageScorer::CoverageScorer(const World& w, const PlanarPose& start, double r
   std::vector<uint8_t> blocked(n, 0);
   const int reach = int(std::ceil(radius / w.scale)) + 1;
   auto stamp_box = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const Eigen::Vector2i lo = w.CellOf(a.x() - radius, a.y() - radius), hi = w.CellOf(b.x() + radius, b.y() + radius);
+    const Eigen::Vector2i lo = w.CellOf(a.x() - radius, a.y() - radius),
+                          hi = w.CellOf(b.x() + radius, b.y() + radius);
     for (int iy = std::max(0, lo.y()); iy <= std::min(rows - 1, hi.y()); ++iy)
       for (int ix = std::max(0, lo.x()); ix <= std::min(cols - 1, hi.x()); ++ix) {
         const Eigen::Vector2d c = w.CellMin(ix, iy) + Eigen::Vector2d::Constant(w.scale / 2);
@@ -28,16 +30,21 @@ CoverageScorer::CoverageScorer(const World& w, const PlanarPose& start, double r
   for (int iy = 0; iy < rows; ++iy)
     for (int ix = 0; ix < cols; ++ix) {
       if (!w.IsWall(ix, iy)) continue;
-      const bool border = !w.IsWall(ix + 1, iy) || !w.IsWall(ix - 1, iy) || !w.IsWall(ix, iy + 1) || !w.IsWall(ix, iy - 1);
-      if (border) stamp_box(w.CellMin(ix, iy), w.CellMin(ix, iy) + Eigen::Vector2d(w.scale, w.scale));
-      else blocked[size_t(iy) * cols + ix] = 1;
+      const bool border = !w.IsWall(ix + 1, iy) || !w.IsWall(ix - 1, iy) || !w.IsWall(ix, iy + 1) ||
+                          !w.IsWall(ix, iy - 1);
+      if (border)
+        stamp_box(w.CellMin(ix, iy), w.CellMin(ix, iy) + Eigen::Vector2d(w.scale, w.scale));
+      else
+        blocked[size_t(iy) * cols + ix] = 1;
     }
   for (const VoxelObject& o : w.objects) stamp_box(o.position.head<2>(), o.Max().head<2>());
   for (int iy = 0; iy < rows; ++iy)
     for (int ix = 0; ix < cols; ++ix) {
-      const Eigen::Vector2d c = w.CellMin(ix, iy) + Eigen::Vector2d::Constant(w.scale / 2) - w.origin;
+      const Eigen::Vector2d c =
+          w.CellMin(ix, iy) + Eigen::Vector2d::Constant(w.scale / 2) - w.origin;
       const Eigen::Vector2d e = w.Extent();
-      if (std::min({c.x(), c.y(), e.x() - c.x(), e.y() - c.y()}) < radius) blocked[size_t(iy) * cols + ix] = 1;
+      if (std::min({c.x(), c.y(), e.x() - c.x(), e.y() - c.y()}) < radius)
+        blocked[size_t(iy) * cols + ix] = 1;
     }
   // 2. Flood fill of the centre cells from the start.
   const Eigen::Vector2i s = w.CellOf(start.x, start.y);
@@ -65,9 +72,10 @@ CoverageScorer::CoverageScorer(const World& w, const PlanarPose& start, double r
   for (int iy = 0; iy < rows; ++iy)
     for (int ix = 0; ix < cols; ++ix) {
       if (!centre[size_t(iy) * cols + ix]) continue;
-      const bool edge = ix == 0 || iy == 0 || ix == cols - 1 || iy == rows - 1 || !centre[size_t(iy) * cols + ix + 1] ||
-                        !centre[size_t(iy) * cols + ix - 1] || !centre[size_t(iy + 1) * cols + ix] ||
-                        !centre[size_t(iy - 1) * cols + ix];
+      const bool edge = ix == 0 || iy == 0 || ix == cols - 1 || iy == rows - 1 ||
+                        !centre[size_t(iy) * cols + ix + 1] ||
+                        !centre[size_t(iy) * cols + ix - 1] ||
+                        !centre[size_t(iy + 1) * cols + ix] || !centre[size_t(iy - 1) * cols + ix];
       if (!edge) {
         reachable_[size_t(iy) * cols + ix] = 1;
         continue;
@@ -91,6 +99,15 @@ double CoverageScorer::Score(const OccupancyGrid& grid) const {
   size_t known = 0;
   for (const Eigen::Vector2d& c : cells_) known += grid.StateAt(c.x(), c.y()) == CellState::kFree;
   return double(known) / double(cells_.size());
+}
+
+CoverageScorer::Breakdown CoverageScorer::Classify(const OccupancyGrid& grid) const {
+  Breakdown b;
+  for (const Eigen::Vector2d& c : cells_) {
+    const CellState s = grid.StateAt(c.x(), c.y());
+    (s == CellState::kFree ? b.free : s == CellState::kOccupied ? b.occupied : b.unknown)++;
+  }
+  return b;
 }
 
 }  // namespace ceilsim

@@ -26,7 +26,8 @@ struct Canvas {
   }
   // Bresenham line, `thick` pixels wide.
   void Line(int x0, int y0, int x1, int y1, Rgb c, int thick = 1) {
-    const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1, dy = -std::abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
+    const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1, dy = -std::abs(y1 - y0),
+              sy = y0 < y1 ? 1 : -1;
     int err = dx + dy;
     for (;;) {
       Rect(x0 - thick / 2, y0 - thick / 2, x0 - thick / 2 + thick, y0 - thick / 2 + thick, c);
@@ -61,8 +62,8 @@ double NiceStep(double range, int ticks) {
 
 }  // namespace
 
-Image<Rgb> DrawCoveragePlot(const std::vector<CoverageSample>& samples, const std::string& title, int width,
-                            int height) {
+Image<Rgb> DrawCoveragePlot(const std::vector<CoverageSample>& samples, const std::string& title,
+                            int width, int height) {
   Image<Rgb> img(width, height, Rgb{255, 255, 255});
   Canvas cv{img};
   const Rgb black{0, 0, 0}, grid{220, 220, 220}, line{30, 90, 200};
@@ -93,13 +94,16 @@ Image<Rgb> DrawCoveragePlot(const std::vector<CoverageSample>& samples, const st
   cv.Text((left + right - Canvas::TextWidth("step")) / 2, bottom + 24, "step", black);
   cv.Text(left, 10, title, black);
   for (size_t i = 1; i < samples.size(); ++i)
-    cv.Line(X(samples[i - 1].step), Y(samples[i - 1].coverage), X(samples[i].step), Y(samples[i].coverage), line, 2);
-  if (samples.size() == 1) cv.Rect(X(samples[0].step) - 2, Y(samples[0].coverage) - 2, X(samples[0].step) + 3,
-                                   Y(samples[0].coverage) + 3, line);
+    cv.Line(X(samples[i - 1].step), Y(samples[i - 1].coverage), X(samples[i].step),
+            Y(samples[i].coverage), line, 2);
+  if (samples.size() == 1)
+    cv.Rect(X(samples[0].step) - 2, Y(samples[0].coverage) - 2, X(samples[0].step) + 3,
+            Y(samples[0].coverage) + 3, line);
   return img;
 }
 
-void WriteCoveragePlot(const std::string& path, const std::vector<CoverageSample>& samples, const std::string& title) {
+void WriteCoveragePlot(const std::string& path, const std::vector<CoverageSample>& samples,
+                       const std::string& title) {
   const Image<Rgb> img = DrawCoveragePlot(samples, title);
   static_assert(sizeof(Rgb) == 3);
   if (!stbi_write_png(path.c_str(), img.width, img.height, 3, img.data.data(), img.width * 3))

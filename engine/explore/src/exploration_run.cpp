@@ -8,10 +8,12 @@
 
 namespace ceilsim {
 
-ExploreResult RunExploration(Simulation& sim, const ExploreOptions& options, int sample_every,
-                             const std::function<void(const CoverageSample&)>& progress,
-                             const std::function<void(const Explorer&)>& at_end) {
-  if (sample_every < 1) throw InputError("explore: sample_every = " + std::to_string(sample_every) + " must be >= 1");
+ExploreResult RunExploration(
+    Simulation& sim, const ExploreOptions& options, int sample_every,
+    const std::function<void(const CoverageSample&)>& progress,
+    const std::function<void(const Explorer&, const CoverageScorer&)>& at_end) {
+  if (sample_every < 1)
+    throw InputError("explore: sample_every = " + std::to_string(sample_every) + " must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
   const CoverageScorer scorer(sim.world(), sim.true_pose(), sim.scenario().robot_radius);
   Explorer ex(sim, options);
@@ -23,28 +25,43 @@ ExploreResult RunExploration(Simulation& sim, const ExploreOptions& options, int
     s.path_length_m = sim.distance_travelled();
     s.coverage = scorer.Score(ex.grid());
     s.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const PlanarPose e = sim.robot().Estimate(), t = sim.true_pose();
+    s.position_error_m = std::hypot(e.x - t.x, e.y - t.y);
+    s.yaw_error_deg = std::abs(Rad2Deg(WrapAngle(e.yaw - t.yaw)));
     r.samples.push_back(s);
     if (progress) progress(s);
   };
   sample();
-  while (ex.Step())
+  int bumps = sim.bumps();
+  while (ex.Step()) {
+    if (sim.bumps() != bumps) {
+      bumps = sim.bumps();
+      r.bump_log.push_back({ex.steps(), sim.true_pose(), sim.robot().Estimate()});
+    }
     if (ex.steps() % sample_every == 0) sample();
+  }
   if (r.samples.back().step != ex.steps()) sample();
   r.coverage = r.samples.back().coverage;
   r.bumps = sim.bumps();
   r.path_length_m = sim.distance_travelled();
   r.steps = ex.steps();
   r.replans = ex.replans();
+  r.motions = ex.motions();
   r.stop_reason = ex.stop_reason();
   r.time_s = r.samples.back().time_s;
   const PlanarPose e = sim.robot().Estimate(), t = sim.true_pose();
   r.final_position_error_m = std::hypot(e.x - t.x, e.y - t.y);
-  if (at_end) at_end(ex);
+  const CoverageScorer::Breakdown b = scorer.Classify(ex.grid());
+  const double cell = sim.world().scale * sim.world().scale;
+  r.missed_unknown_m2 = double(b.unknown) * cell;
+  r.missed_occupied_m2 = double(b.occupied) * cell;
+  if (at_end) at_end(ex, scorer);
   return r;
 }
 
 PlanarPose ChooseExploreStart(const World& w, double radius) {
-  if (!(radius > 0)) throw InputError("explore: robot radius " + std::to_string(radius) + " m must be > 0");
+  if (!(radius > 0))
+    throw InputError("explore: robot radius " + std::to_string(radius) + " m must be > 0");
   int best = -1;
   double best_d = 0;
   PlanarPose p;
@@ -62,7 +79,8 @@ PlanarPose ChooseExploreStart(const World& w, double radius) {
     }
   // Chebyshev clearance c cells: the nearest wall square is at least (c - 1/2) cells away.
   if (best < 0 || (best - 0.5) * w.scale < radius)
-    throw InputError(w.source + ": no free place for a robot of radius " + std::to_string(radius) + " m");
+    throw InputError(w.source + ": no free place for a robot of radius " + std::to_string(radius) +
+                     " m");
   return p;
 }
 

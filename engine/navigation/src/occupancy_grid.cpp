@@ -10,7 +10,8 @@ namespace ceilsim {
 void OccupancyGridOptions::Validate(const std::string& what) const {
   auto need = [&](bool ok, const char* field, double v, const char* range) {
     if (!ok || !std::isfinite(v))
-      throw InputError(what + "." + field + " = " + std::to_string(v) + " is invalid (" + range + ")");
+      throw InputError(what + "." + field + " = " + std::to_string(v) + " is invalid (" + range +
+                       ")");
   };
   need(resolution >= 0.005 && resolution <= 1.0, "resolution", resolution, "0.005 .. 1 m");
   need(half_extent > 0 && half_extent / resolution <= 4000, "half_extent", half_extent,
@@ -30,19 +31,22 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::V
   cols_ = rows_ = 2 * half;
   origin_ = centre - Eigen::Vector2d::Constant(half * options_.resolution);
   seen_free_.assign(size_t(cols_) * rows_, 0);
+  fixed_.assign(seen_free_.size(), 0);
   map_hits_.assign(seen_free_.size(), 0);
   ray_hits_.assign(seen_free_.size(), 0);
   passes_.assign(seen_free_.size(), 0);
   max_hit_z_.assign(seen_free_.size(), -1e30f);
 }
 
-OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& origin, int cols,
-                             int rows)
+OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& origin,
+                             int cols, int rows)
     : options_(options), origin_(origin), cols_(cols), rows_(rows) {
   options_.Validate();
   if (cols <= 0 || rows <= 0)
-    throw InputError("grid: size " + std::to_string(cols) + " x " + std::to_string(rows) + " is not positive");
+    throw InputError("grid: size " + std::to_string(cols) + " x " + std::to_string(rows) +
+                     " is not positive");
   seen_free_.assign(size_t(cols_) * rows_, 0);
+  fixed_.assign(seen_free_.size(), 0);
   map_hits_.assign(seen_free_.size(), 0);
   ray_hits_.assign(seen_free_.size(), 0);
   passes_.assign(seen_free_.size(), 0);
@@ -57,13 +61,16 @@ OccupancyGrid OccupancyGrid::FromText(const std::vector<std::string>& text, doub
   OccupancyGrid g(o, Eigen::Vector2d::Zero(), cols, rows);
   for (int r = 0; r < rows; ++r) {
     if (int(text[size_t(r)].size()) != cols)
-      throw InputError("grid text: row " + std::to_string(r) + " has " + std::to_string(text[size_t(r)].size()) +
-                       " cells, expected " + std::to_string(cols));
+      throw InputError("grid text: row " + std::to_string(r) + " has " +
+                       std::to_string(text[size_t(r)].size()) + " cells, expected " +
+                       std::to_string(cols));
     for (int x = 0; x < cols; ++x) {
       const char ch = text[size_t(r)][size_t(x)];
       const GridCell c{x, rows - 1 - r};
-      if (ch == '.') g.Set(c, CellState::kFree);
-      else if (ch == '#') g.Set(c, CellState::kOccupied);
+      if (ch == '.')
+        g.Set(c, CellState::kFree);
+      else if (ch == '#')
+        g.Set(c, CellState::kOccupied);
       else if (ch != '?')
         throw InputError(std::string("grid text: cell '") + ch + "' is not '.', '#' or '?'");
     }
@@ -83,8 +90,9 @@ Eigen::Vector2d OccupancyGrid::Centre(GridCell c) const {
 CellState OccupancyGrid::State(GridCell c) const {
   if (!InGrid(c)) return CellState::kUnknown;
   const size_t i = Index(c);
-  if (map_hits_[i] >= uint32_t(options_.min_hits) ||
-      (ray_hits_[i] >= uint32_t(options_.min_hits) && double(passes_[i]) <= options_.pass_ratio * ray_hits_[i]))
+  if (fixed_[i] || map_hits_[i] >= uint32_t(options_.min_hits) ||
+      (ray_hits_[i] >= uint32_t(options_.min_hits) &&
+       double(passes_[i]) <= options_.pass_ratio * ray_hits_[i]))
     return CellState::kOccupied;
   return seen_free_[i] ? CellState::kFree : CellState::kUnknown;
 }
@@ -109,13 +117,21 @@ void OccupancyGrid::Set(GridCell c, CellState s) {
   if (!InGrid(c)) return;
   const size_t i = Index(c);
   seen_free_[i] = s != CellState::kUnknown;
+  fixed_[i] = 0;
   map_hits_[i] = s == CellState::kOccupied ? uint32_t(options_.min_hits) : 0;
   ray_hits_[i] = 0;
   passes_[i] = 0;
   Touch(c);
 }
 
-void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor, const std::vector<Eigen::Vector3d>& points) {
+void OccupancyGrid::MarkObstacle(GridCell c) {
+  if (!InGrid(c)) return;
+  fixed_[Index(c)] = 1;
+  Touch(c);
+}
+
+void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor,
+                               const std::vector<Eigen::Vector3d>& points) {
   const double z_lo = options_.floor_z + options_.obstacle_min_height;
   const double z_top = options_.floor_z + options_.obstacle_max_height;
   const GridCell s = CellOf(sensor.x(), sensor.y());

@@ -20,6 +20,12 @@ class CoverageScorer {
   CoverageScorer(const World& world, const PlanarPose& start, double robot_radius);
 
   double Score(const OccupancyGrid& grid) const;
+  // How the reachable cells are labelled in the grid (the misses split into never seen and
+  // marked occupied: exploration left them out, or the estimate's drift moved a wall there).
+  struct Breakdown {
+    size_t free = 0, occupied = 0, unknown = 0;
+  };
+  Breakdown Classify(const OccupancyGrid& grid) const;
   size_t reachable_cells() const { return cells_.size(); }
   double reachable_area() const { return double(cells_.size()) * scale_ * scale_; }
   // Row-major world cells (iy * cols + ix), 1 = reachable free floor.

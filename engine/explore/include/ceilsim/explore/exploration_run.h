@@ -14,9 +14,10 @@ class Simulation;
 
 struct CoverageSample {
   int step = 0;
-  double path_length_m = 0.0;  // true distance driven
-  double coverage = 0.0;       // 0 .. 1
-  double time_s = 0.0;         // wall time since the start
+  double path_length_m = 0.0;                          // true distance driven
+  double coverage = 0.0;                               // 0 .. 1
+  double time_s = 0.0;                                 // wall time since the start
+  double position_error_m = 0.0, yaw_error_deg = 0.0;  // |estimate - truth| (scoring only)
 };
 
 struct ExploreResult {
@@ -25,18 +26,28 @@ struct ExploreResult {
   double path_length_m = 0.0;
   int steps = 0;
   int replans = 0;
+  ExploreMotions motions;
   double time_s = 0.0;
   std::string stop_reason;
   double reachable_area_m2 = 0.0;
   double final_position_error_m = 0.0;  // |estimate - truth| at the end (scoring only)
+  // The reachable floor the grid misses at the end: never seen, or marked occupied.
+  double missed_unknown_m2 = 0.0, missed_occupied_m2 = 0.0;
+  // Where each bump happened: the step, the true pose and the estimate then (scoring only).
+  struct Bump {
+    int step = 0;
+    PlanarPose truth, estimate;
+  };
+  std::vector<Bump> bump_log;
   std::vector<CoverageSample> samples;  // every sample_every steps and at the end
 };
 
-// Explores until the explorer stops; at_end sees the explorer last. Throws InputError on bad
-// options.
-ExploreResult RunExploration(Simulation& sim, const ExploreOptions& options, int sample_every = 10,
-                             const std::function<void(const CoverageSample&)>& progress = {},
-                             const std::function<void(const Explorer&)>& at_end = {});
+// Explores until the explorer stops; at_end sees the explorer and the scorer last. Throws
+// InputError on bad options.
+ExploreResult RunExploration(
+    Simulation& sim, const ExploreOptions& options, int sample_every = 10,
+    const std::function<void(const CoverageSample&)>& progress = {},
+    const std::function<void(const Explorer&, const CoverageScorer&)>& at_end = {});
 
 // A start for a world without one (setup, not a decision of the robot): the free cell with the
 // largest clearance, nearest the world's centre among equals. Throws InputError when no cell

@@ -6,7 +6,10 @@
 //
 // It decides from what the robot knows only: robot().Estimate(), map(), last_points_world(),
 // the bump count. It never reads true_pose() or world().
+#include <cstdint>
+#include <deque>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "ceilsim/core/pose.h"
@@ -28,15 +31,27 @@ struct ExploreOptions {
   double step_turn = Deg2Rad(10.0);         // rad, <= 10 deg
   double heading_tolerance = Deg2Rad(6.0);  // turn in place first when the heading is off more
   double lookahead = 0.25;                  // m along the path
-  double goal_tolerance = 0.12;             // m
-  double view_distance = 0.8;               // m: goal cells are within this of the frontier
-  double visited_radius = 0.3;              // m: no new goal this near a goal already reached
+  // Line-of-sight pursuit: the robot heads for the farthest path cell up to this far that a
+  // straight line over traversable cells reaches, so it turns at the path's corners only (an
+  // A* path on 8 neighbours zig-zags, and every turn adds odometry yaw error).
+  double max_lookahead = 1.5;             // m, >= lookahead
+  double face_tolerance = Deg2Rad(20.0);  // on arrival, turn until the frontier is this near ahead
+  double turn_weight = 0.2;               // m of path traded for 1 rad of turn towards a goal
+  double goal_tolerance = 0.12;           // m
+  double view_distance = 0.8;             // m: goal cells are within this of the frontier
+  double visited_radius = 0.3;            // m: no new goal this near a goal already reached
   int min_frontier_cells = 4;
-  double gain_weight = 1.0;                 // m of path traded for 1 m of frontier
-  double gain_cap = 3.0;                    // m of frontier counted at most
-  int replan_every = 10;                    // steps
+  double gain_weight = 1.0;  // m of path traded for 1 m of frontier
+  double gain_cap = 3.0;     // m of frontier counted at most
+  int replan_every = 10;     // steps
+  // The last few frames' obstacle points (in the band), kept apart from the grid: they lie where
+  // the current estimate puts them, however far it has drifted since the frames that built the
+  // grid, so a drive that would bring the disc within drive_margin of one (seen in at least
+  // recent_min_count frames) is refused and its cell becomes an obstacle of the grid.
+  int recent_frames = 20;
+  int recent_min_count = 2;
   int max_steps = 6000;
-  bool initial_spin = true;                 // one full turn in place before the first plan
+  bool initial_spin = true;  // one full turn in place before the first plan
   // Also mark the map's points in the band as obstacles at each re-plan. Off by default: map
   // points carry no ray, so each wall face on a cell border would also block the free cell in
   // front of it (about 2.5 % of the default world's floor); the measured points are the same
@@ -44,6 +59,15 @@ struct ExploreOptions {
   bool obstacles_from_map = false;
   // Throws InputError naming `what`, the field and the value.
   void Validate(const std::string& what = "explore") const;
+};
+
+// What the explorer's motions were: drives, and turns by why it turned.
+struct ExploreMotions {
+  int drives = 0;
+  // Turn steps: the first spin, facing a frontier on arrival, turning onto the path, no safe move.
+  int spin = 0, face = 0, pursuit = 0, stuck = 0;
+  double turned = 0.0;  // rad, the sum of |turn|
+  int turns() const { return spin + face + pursuit + stuck; }
 };
 
 class Explorer {
@@ -54,10 +78,14 @@ class Explorer {
   // Plans if needed and applies one motion (followed by a measurement). Returns false when
   // exploration has finished (no reachable frontier, or max_steps) without moving.
   bool Step();
+  // After motions or measurements the explorer did not make (the UI's buttons): adds the last
+  // measurement to the grid and re-plans at the next step.
+  void Resync();
   bool finished() const { return finished_; }
   const std::string& stop_reason() const { return stop_reason_; }
   int steps() const { return steps_; }
   int replans() const { return replans_; }
+  const ExploreMotions& motions() const { return motions_; }
 
   const OccupancyGrid& grid() const { return grid_; }
   const Clearance& clearance() const { return clearance_; }
@@ -72,10 +100,24 @@ class Explorer {
   void RebuildObstacles();
   bool Replan(bool keep_goal);
   bool ChooseGoal(GridCell start);
-  bool SafeDrive(const PlanarPose& from, double distance) const;
-  bool TurnToward(double heading);
+  // A drive of `distance` from `from` is safe when the disc of radius + drive_margin, swept
+  // along it, comes no nearer than that to an occupied cell or a recent obstacle point (or, if it
+  // starts nearer, does not come any nearer), and its centre stays on known cells. When a
+  // recent point blocks it and `learn` is set, its cell becomes an obstacle of the grid.
+  bool SafeDrive(const PlanarPose& from, double distance, bool learn = false);
+  bool TurnToward(double heading, int ExploreMotions::*reason, double tolerance);
+  // Every cell along the segment (sampled every half cell) is traversable.
+  bool LineTraversable(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   bool NearVisited(const Eigen::Vector2d& p) const;
-  void Move(bool drive, double amount);
+  void Move(bool drive, double amount, int ExploreMotions::*reason = nullptr);
+
+  // Band points of the last recent_frames frames, in cells of kRecentCell: how many frames saw
+  // each cell.
+  static constexpr double kRecentCell = 0.025;  // m
+  std::unordered_map<uint64_t, int> recent_;
+  std::deque<std::vector<uint64_t>> recent_frames_;
+  int RecentCount(int ix, int iy) const;
+  void OnBump();
 
   Simulation& sim_;
   ExploreOptions options_;
@@ -94,6 +136,8 @@ class Explorer {
   int steps_ = 0, since_plan_ = 0, replans_ = 0, blocked_ = 0;
   bool finished_ = false;
   std::string stop_reason_;
+  ExploreMotions motions_;
+  bool trace_ = false;
 };
 
 }  // namespace ceilsim

@@ -17,9 +17,9 @@
 namespace ceilsim {
 
 struct OccupancyGridOptions {
-  double resolution = 0.05;          // m, cell side
-  double half_extent = 25.0;         // m, the grid covers the start +- half_extent
-  double floor_z = 0.0;              // m, the floor the robot stands on
+  double resolution = 0.05;   // m, cell side
+  double half_extent = 25.0;  // m, the grid covers the start +- half_extent
+  double floor_z = 0.0;       // m, the floor the robot stands on
   // The band: above the default world's 5 cm hump (plus noise), below the 7 cm teacup's top,
   // and up to the robot's height (sensor at 0.6 m plus its housing).
   double obstacle_min_height = 0.06;  // m above floor_z
@@ -45,7 +45,8 @@ class OccupancyGrid {
   // The grid is centred on `centre` (world x, y). Throws InputError on bad options.
   OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& centre);
   // A hand-made grid: cols x rows cells, south-west corner at `origin`; every cell unknown.
-  OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& origin, int cols, int rows);
+  OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& origin, int cols,
+                int rows);
   // Parses a hand-drawn grid, top row = north: '.' free, '#' occupied, '?' unknown.
   static OccupancyGrid FromText(const std::vector<std::string>& rows, double resolution = 0.05);
 
@@ -56,11 +57,15 @@ class OccupancyGrid {
   // Replaces the map layer of obstacle evidence by the map's points in the band (each weighted
   // by its count). A cell is occupied when either layer reaches min_hits. Map points carry no
   // ray, so a wall face on a cell border also occupies the free cell in front (docs).
-  void SetObstaclesFromMap(const std::vector<Eigen::Vector3d>& positions, const std::vector<uint32_t>& counts);
+  void SetObstaclesFromMap(const std::vector<Eigen::Vector3d>& positions,
+                           const std::vector<uint32_t>& counts);
   // Marks every cell whose centre is within `radius` of (x, y) free (the robot stands there).
   void MarkDiscFree(double x, double y, double radius);
   // Sets a cell's evidence directly (tests, hand-made grids).
   void Set(GridCell c, CellState s);
+  // Marks a cell occupied for good, whatever the rays say (a bump, an obstacle seen up close):
+  // no later evidence frees it.
+  void MarkObstacle(GridCell c);
 
   CellState State(GridCell c) const;
   CellState StateAt(double x, double y) const { return State(CellOf(x, y)); }
@@ -85,7 +90,7 @@ class OccupancyGrid {
   OccupancyGridOptions options_;
   Eigen::Vector2d origin_;
   int cols_ = 0, rows_ = 0;
-  std::vector<uint8_t> seen_free_;
+  std::vector<uint8_t> seen_free_, fixed_;
   std::vector<uint32_t> map_hits_, ray_hits_, passes_;
   std::vector<float> max_hit_z_;
   GridCell lo_{1 << 30, 1 << 30}, hi_{-1, -1};
