@@ -28,13 +28,13 @@ target_link_libraries(ceilsim_gui_platform PUBLIC ceilsim_core ${IMGUI_LIBRARY} 
   PkgConfig::OSMESA PkgConfig::GLFW)
 ceilsim_warnings(ceilsim_gui_platform)
 
-# The UI itself needs the simulation and the map; until those modules exist it is skipped.
-if(TARGET ceilsim_sim AND TARGET ceilsim_mapping)
+# The UI itself needs the simulation, the map and the explorer; until those exist it is skipped.
+if(TARGET ceilsim_sim AND TARGET ceilsim_mapping AND TARGET ceilsim_explore)
   file(GLOB CEILSIM_GUI_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui_*.cpp)
   add_library(ceilsim_gui STATIC ${CEILSIM_GUI_UI_SOURCES}
     map_view.cpp map_points.cpp ui_script.cpp gui_run.cpp)
   target_link_libraries(ceilsim_gui PUBLIC ceilsim_gui_platform ceilsim_sim ceilsim_mapping
-    ceilsim_world ceilsim_sensor)
+    ceilsim_world ceilsim_sensor ceilsim_explore)
   target_include_directories(ceilsim_gui PUBLIC ${CEILSIM_ROOT}/app)
   ceilsim_warnings(ceilsim_gui)
   # shaders/*.vert|frag embedded so the binary runs from any folder. Same as

@@ -41,6 +41,7 @@ UiApp::UiApp(const Scenario& scenario)
 UiApp::~UiApp() {
   if (world_texture) glDeleteTextures(1, &world_texture);
   if (range_texture) glDeleteTextures(1, &range_texture);
+  if (grid_texture) glDeleteTextures(1, &grid_texture);
 }
 
 void UiApp::Track(const std::string& name) {
@@ -107,6 +108,7 @@ void UiApp::StepTour() {
 }
 
 void UiApp::ResetMap() {
+  DropExplorer();
   sim->ResetMap();
   score.reset();
   ++map_version;
@@ -115,6 +117,7 @@ void UiApp::ResetMap() {
 }
 
 void UiApp::ResetRobot() {
+  DropExplorer();
   sim->ResetRobot();
   motions.clear();
   goal.reset();
@@ -132,6 +135,7 @@ bool UiApp::LoadWorld(const std::string& path) {
     status_is_error = true;
     return false;
   }
+  DropExplorer();
   ++world_version;
   plan.pixels_per_metre = 0;
   orbit_fitted = false;
@@ -147,6 +151,7 @@ bool UiApp::LoadScenarioFile(const std::string& path) {
   try {
     Scenario s = LoadScenario(path);
     auto next = std::make_unique<Simulation>(s);
+    DropExplorer();  // it holds the old simulation
     sim = std::move(next);
     edit = s;
   } catch (const std::exception& e) {
@@ -306,12 +311,18 @@ void UiApp::RunQueued() {
     if (motions.empty()) goal.reset();
     return;
   }
+  if (explore_queue > 0) {
+    --explore_queue;
+    StepExplorer();
+    return;
+  }
   const double dt = ImGui::GetIO().DeltaTime;
-  if (playing || continuous) {
+  if (playing || continuous || exploring) {
     play_accumulator += dt * edit.steps_per_second;
     if (play_accumulator >= 1.0) {
       play_accumulator = std::min(play_accumulator - 1.0, 1.0);  // at most one step a frame
-      if (playing) StepTour();
+      if (exploring) StepExplorer();
+      else if (playing) StepTour();
       else Measure();
     }
   } else {

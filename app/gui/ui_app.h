@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "ceilsim/explore/explorer.h"
 #include "ceilsim/sim/scenario.h"
 #include "ceilsim/sim/simulation.h"
 #include "gui/map_view.h"
@@ -91,7 +92,12 @@ class UiApp {
   // Sets a parameter (shown unit) and applies it as the panel would; false if unknown/invalid.
   bool SetParameter(const std::string& name, double value);
   void ApplyParameter(const ParamDef& p);  // pushes `edit` into the simulation
-  bool Busy() const { return !motions.empty(); }
+  bool Busy() const { return !motions.empty() || explore_queue > 0; }
+  // Exploration (Controls > Explore, docs/navigation.md): one explorer step per play tick.
+  void SetExploring(bool on);     // on: resumes the explorer, or starts one on the current state
+  void StepExplorer();            // one step; exploring ends when the explorer has finished
+  void QueueExploreSteps(int n);  // scripts: n explorer steps, one a frame
+  void DropExplorer();            // its grid no longer applies (reset, another world)
 
   // --- Widget registry: where each named widget was drawn last frame (for scripts). ---
   void Track(const std::string& name);  // records ImGui's last item under `name`
@@ -111,6 +117,14 @@ class UiApp {
   double inject[3] = {0.2, 0.0, 5.0};  // m, m, deg
   enum class ClickMode { kGoal, kKidnap } click_mode = ClickMode::kGoal;
   std::optional<Eigen::Vector2d> goal;
+
+  // Exploration: the explorer, and its grid, frontiers and plan drawn in the environment panel.
+  std::unique_ptr<Explorer> explorer;
+  bool exploring = false, show_grid = true;
+  int explore_queue = 0;
+  size_t explorer_frames = 0;  // sim frames when the explorer last stepped (others moved: resync)
+  unsigned grid_texture = 0;
+  int explore_version = 0, grid_texture_version = -1;
 
   // Environment panel.
   PlanView plan;
@@ -157,6 +171,8 @@ class UiApp {
 };
 
 // Panels.
+void DrawExploreControls(UiApp& app);                        // in the Controls panel
+void DrawExploreOverlay(UiApp& app, ImDrawList* draw_list);  // in the environment panel
 void DrawControlsPanel(UiApp& app);
 void DrawParametersPanel(UiApp& app);
 void DrawEnvironmentPanel(UiApp& app);
@@ -168,6 +184,11 @@ void DrawStatisticsPanel(UiApp& app);
 constexpr ImU32 kTrueColor = IM_COL32(60, 220, 90, 255);
 constexpr ImU32 kEstimateColor = IM_COL32(255, 150, 40, 255);
 constexpr ImU32 kGoalColor = IM_COL32(80, 160, 255, 255);
+// The explorer's grid over the world (alpha blended), its frontiers and its plan.
+constexpr ImU32 kGridFreeColor = IM_COL32(255, 240, 120, 80);
+constexpr ImU32 kGridOccupiedColor = IM_COL32(230, 40, 230, 255);
+constexpr ImU32 kFrontierColor = IM_COL32(40, 110, 255, 255);
+constexpr ImU32 kPlanColor = IM_COL32(255, 40, 40, 255);
 
 // Re-uploads an RGBA8 image into `*texture` (created on first use).
 void UploadTexture(unsigned* texture, int width, int height, const std::vector<uint8_t>& rgba);

@@ -45,6 +45,7 @@ void DrawControlsPanel(UiApp& app) {
   app.Track("Play/Pause");
   ImGui::SameLine();
   if (TrackedButton(app, "Step")) app.StepTour();
+  DrawExploreControls(app);
   if (TrackedButton(app, "Reset map")) app.ResetMap();
   ImGui::SameLine();
   if (TrackedButton(app, "Reset robot")) app.ResetRobot();

@@ -142,6 +142,8 @@ void DrawEnvironmentPanel(UiApp& app) {
       dl->AddRect(v.ToScreen(i * L, (j + 1) * L), v.ToScreen((i + 1) * L, j * L), IM_COL32(90, 200, 255, 140));
   }
 
+  DrawExploreOverlay(app, dl);  // the explorer's grid, frontiers and plan (ui_explore.cpp)
+
   const PlanarPose& truth = app.sim->true_pose();
   if (app.show_fov) {
     const double hfov = app.edit.camera.intrinsics.hfov;
@@ -182,6 +184,9 @@ void DrawEnvironmentPanel(UiApp& app) {
   ImGui::SameLine();
   ImGui::Checkbox("FOV", &app.show_fov);
   app.Track("FOV");
+  ImGui::SameLine();
+  ImGui::Checkbox("Grid", &app.show_grid);
+  app.Track("Grid");
   ImGui::SameLine();
   if (ImGui::SmallButton("Fit")) v.pixels_per_metre = 0;
   app.Track("Fit");

@@ -1,6 +1,7 @@
 #include "gui/ui_script.h"
 
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -58,7 +59,7 @@ const std::map<std::string, std::pair<int, int>>& Verbs() {
       {"type", {1, -1}},  {"set", {2, 2}},         {"load_world", {1, 1}}, {"mouse", {2, 2}},
       {"press", {0, 1}},  {"release", {0, 1}},     {"wheel", {1, 1}},    {"view3d", {3, 6}},
       {"kidnap", {2, 3}}, {"goal", {2, 2}},        {"reset", {1, 1}},    {"quit", {0, 0}},
-      {"color3d", {1, 1}}, {"inject", {3, 3}}};
+      {"color3d", {1, 1}}, {"inject", {3, 3}}, {"explore", {1, 1}}};
   return v;
 }
 
@@ -116,6 +117,17 @@ Script ParseScript(const std::string& text, const std::string& name) {
       throw InputError(where + ": unknown parameter '" + a.args[0] + "'");
     if (a.verb == "reset" && a.args[0] != "map" && a.args[0] != "robot")
       throw InputError(where + ": reset takes 'map' or 'robot', got '" + a.args[0] + "'");
+    if (a.verb == "explore" && a.args[0] != "on" && a.args[0] != "off") {
+      double steps = 0;
+      try {
+        steps = Number(a.args[0], where);
+      } catch (const InputError&) {
+        steps = 0;
+      }
+      if (!(steps >= 1 && steps <= 1e6 && steps == std::floor(steps)))
+        throw InputError(where + ": explore takes on, off or a number of steps >= 1, got '" +
+                         a.args[0] + "'");
+    }
     if (a.verb == "color3d" && a.args[0] != "height" && a.args[0] != "normal" && a.args[0] != "count")
       throw InputError(where + ": color3d takes height, normal or count, got '" + a.args[0] + "'");
     s.actions.push_back(std::move(a));
@@ -245,6 +257,9 @@ void ScriptRunner::Start(const ScriptAction& a, UiApp& app, InputFeeder& feeder)
   } else if (v == "reset") {
     if (a.args[0] == "map") app.ResetMap();
     else app.ResetRobot();
+  } else if (v == "explore") {
+    if (a.args[0] == "on" || a.args[0] == "off") app.SetExploring(a.args[0] == "on");
+    else app.QueueExploreSteps(int(num(0)));
   } else if (v == "quit") {
     quit_ = true;
   }
