@@ -59,7 +59,7 @@ std::vector<Eigen::Vector2d> ReachableCells(const World& w, const PlanarPose& st
 }
 
 int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, double turn_deg,
-          const std::string& map_cache) {
+          const std::string& map_cache, bool verbose, int min_frames) {
   if (trials < 1) throw InputError("--trials = " + std::to_string(trials) + ": must be >= 1");
   if (frames_max < 1)
     throw InputError("--frames = " + std::to_string(frames_max) + ": must be >= 1");
@@ -107,6 +107,7 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
   relocalization::RelocalizerOptions ro;
   ro.robot_radius = s.robot_radius;
   ro.seed = seed;
+  if (min_frames > 0) ro.min_frames = min_frames;
   relocalization::Relocalizer reloc(map_cloud, sim.robot().SensorHeight(),
                                     sim.robot().SensorPitch(), ro);
 
@@ -116,6 +117,7 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
   Rng rng(seed, 0xB3C4);
   int ok = 0, wrong = 0, found_any = 0;
   std::vector<double> compute_ms, frames_used, errors;
+  std::vector<double> pre_icp_errors, pre_icp_turns, post_icp_errors, post_icp_turns;
   relocalization::ScanAgreement truth_beams;  // the search's beams placed at the true pose
   std::printf("ceilsim relocalize-bench: %s, %d trials, seed %llu\n", sim.world().source.c_str(),
               trials, (unsigned long long)seed);
@@ -156,12 +158,56 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
       step = reloc.Update(sim.last_measurement(), odo);
       ms += step.compute_ms;
       used = f + 1;
+      if (verbose) {  // per frame: the best hypothesis against the truth
+        const PlanarPose tp = sim.true_pose(), bp = step.estimate;
+        const relocalization::ScanAgreement at = reloc.AgreementOfSearch(tp);
+        double mass = 0.0;  // the particles' weight near the truth
+        for (const relocalization::Particle& q : reloc.hypotheses())
+          if (std::hypot(q.x - tp.x, q.y - tp.y) < 0.3 &&
+              std::abs(WrapAngle(q.yaw - tp.yaw)) < Deg2Rad(10.0))
+            mass += q.weight;
+        int rank = -1;  // the first kept hypothesis near the truth
+        for (size_t k = 0; k < reloc.tracked().size() && rank < 0; ++k) {
+          const PlanarPose& h = reloc.tracked()[k];
+          if (std::hypot(h.x - tp.x, h.y - tp.y) < 0.3 &&
+              std::abs(WrapAngle(h.yaw - tp.yaw)) < Deg2Rad(10.0))
+            rank = int(k);
+        }
+        std::printf(
+            "    mass near the truth %.3f, kept hypothesis near it: %d of %zu; obstacle %.2f m "
+            "away\n",
+            mass, rank, reloc.tracked().size(), reloc.field().Distance(tp.x, tp.y));
+        std::printf(
+            "    frame %2d  best %6.2f %6.2f %7.1f (err %.2f m %5.1f deg) mass %.3f score %.3f "
+            "runner-up "
+            "%.3f  truth score %.3f  %s\n",
+            f + 1, bp.x, bp.y, Rad2Deg(bp.yaw), std::hypot(bp.x - tp.x, bp.y - tp.y),
+            Rad2Deg(std::abs(WrapAngle(bp.yaw - tp.yaw))), step.cluster_mass, step.best_score,
+            step.runner_up_score,
+            at.explained_share() - ro.contradiction_weight * at.contradicted_share(),
+            relocalization::ToString(step.status));
+        std::printf("    %.0f deg seen; ms: filter %.0f, hypotheses %.0f, ICP %.0f, total %.0f\n",
+                    Rad2Deg(step.view), step.filter_ms, step.hypotheses_ms, step.icp_ms,
+                    step.compute_ms);
+      }
       if (reloc.found()) break;
     }
     const PlanarPose truth = sim.true_pose(), est = reloc.best();
     const double e = std::hypot(est.x - truth.x, est.y - truth.y);
     const double ey = Rad2Deg(std::abs(WrapAngle(est.yaw - truth.yaw)));
     const bool found = reloc.found();
+    if (verbose && step.icp_run)
+      std::printf("    refined error %.3f m %.2f deg, ICP error %.3f m %.2f deg\n",
+                  std::hypot(step.refined.x - truth.x, step.refined.y - truth.y),
+                  Rad2Deg(std::abs(WrapAngle(step.refined.yaw - truth.yaw))),
+                  std::hypot(step.icp_pose.x - truth.x, step.icp_pose.y - truth.y),
+                  Rad2Deg(std::abs(WrapAngle(step.icp_pose.yaw - truth.yaw))));
+    if (found) {  // before ICP
+      pre_icp_errors.push_back(std::hypot(step.refined.x - truth.x, step.refined.y - truth.y));
+      pre_icp_turns.push_back(Rad2Deg(std::abs(WrapAngle(step.refined.yaw - truth.yaw))));
+      post_icp_errors.push_back(e);
+      post_icp_turns.push_back(ey);
+    }
     const relocalization::ScanAgreement at_truth = reloc.AgreementOfSearch(truth);
     truth_beams += at_truth;
     found_any += found;
@@ -190,6 +236,12 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
               Percentile(compute_ms, 0.5));
   std::printf("  | compute per trial, p90                   | %5.0f ms |         |\n",
               Percentile(compute_ms, 0.9));
+  std::printf("  | error when found, median / p90 (m, deg)  | %.3f / %.3f, %.2f / %.2f |\n",
+              Percentile(post_icp_errors, 0.5), Percentile(post_icp_errors, 0.9),
+              Percentile(post_icp_turns, 0.5), Percentile(post_icp_turns, 0.9));
+  std::printf("  | same before ICP                          | %.3f / %.3f, %.2f / %.2f |\n",
+              Percentile(pre_icp_errors, 0.5), Percentile(pre_icp_errors, 0.9),
+              Percentile(pre_icp_turns, 0.5), Percentile(pre_icp_turns, 0.9));
   std::printf("  | beams at the true pose: explained         | %5.1f %% |         |\n",
               100 * truth_beams.explained_share());
   std::printf("  | beams at the true pose: contradicted     | %5.1f %% |         |\n",
@@ -208,6 +260,8 @@ const VerbRegistration kRelocalizeBench{
        auto frames = std::make_shared<int>(10);
        auto turn = std::make_shared<double>(36.0);
        auto cache = std::make_shared<std::string>();
+       auto verbose = std::make_shared<bool>(false);
+       auto min_frames = std::make_shared<int>(0);
        sub.add_option("--world", *world, "World YAML, or 'default' (mapped by its tour)")
            ->capture_default_str();
        sub.add_option("--trials", *trials, "Number of seeded random kidnaps")
@@ -219,7 +273,12 @@ const VerbRegistration kRelocalizeBench{
            ->capture_default_str();
        sub.add_option("--map-cache", *cache,
                       "PLY file: read the mapped world from it if it exists, else write it");
-       return [=] { return Bench(*world, *trials, *seed, *frames, *turn, *cache); };
+       sub.add_flag("--verbose", *verbose, "Print every frame's best hypothesis against the truth");
+       sub.add_option("--min-frames", *min_frames,
+                      "Frames before 'found' may be declared (0: the relocalizer's default)");
+       return [=] {
+         return Bench(*world, *trials, *seed, *frames, *turn, *cache, *verbose, *min_frames);
+       };
      },
      "Kidnap the robot on a fully mapped world and measure global relocalization"}};
 

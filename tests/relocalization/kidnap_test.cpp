@@ -119,10 +119,12 @@ std::vector<Eigen::Vector3d>* KidnapTest::map_ = nullptr;
 
 TEST_F(KidnapTest, FreeSpaceComesFromTheMap) {
   Relocalizer reloc(*map_, 0.6, 0.0, Small(1));
-  // True free area with 0.2 m clearance: (6 - 0.4)(4 - 0.4) - notch - pillar, roughly
-  // 20.2 - 2 x 1.3... about 16-17 m^2; the map's floor evidence and 0.1 m cells give less.
-  EXPECT_GT(reloc.free_area(), 10.0);
-  EXPECT_LT(reloc.free_area(), 18.0);
+  // Free cells keep half the robot's radius (0.1 m) from the solid cells: x in [0.2, 6.0],
+  // y in [0.2, 4.0] (5.8 x 3.8 = 22.04 m^2) less the notch grown by 0.1 m (x > 4.0, y > 2.5:
+  // 2.0 x 1.5 = 3.0) and the pillar grown by 0.1 m (0.6 x 0.6 = 0.36): 18.68 m^2, in 0.1 m
+  // cells where the map saw the floor.
+  EXPECT_GT(reloc.free_area(), 17.0);
+  EXPECT_LT(reloc.free_area(), 19.5);
   for (const Particle& p : reloc.hypotheses()) {  // no particle inside the pillar or the notch
     EXPECT_FALSE(p.x > 2.05 && p.x < 2.35 && p.y > 1.05 && p.y < 1.35);
     ASSERT_FALSE(p.x > 4.2 && p.y > 2.7) << p.x << " " << p.y;

@@ -33,7 +33,7 @@ TEST(RelocalizerOptionsTest, EachBadValueNamesItsField) {
        "relocalization.initial_particles = -5"},
       {[](RelocalizerOptions& o) { o.robot_radius = -0.2; }, "relocalization.robot_radius"},
       {[](RelocalizerOptions& o) { o.alpha_fast = 0.01; }, "relocalization.alpha_fast"},
-      {[](RelocalizerOptions& o) { o.converge_mass = 1.5; }, "relocalization.converge_mass"},
+      {[](RelocalizerOptions& o) { o.unique_margin = -1; }, "relocalization.unique_margin"},
       {[](RelocalizerOptions& o) { o.beams.max_beams = 2; }, "relocalization.beams.max_beams"},
       {[](RelocalizerOptions& o) { o.verify_max_rmse = 0; }, "relocalization.verify_max_rmse"},
       {[](RelocalizerOptions& o) { o.field.z_rand = 0; }, "relocalization.likelihood_field.z_rand"},

@@ -105,6 +105,18 @@ LikelihoodField::LikelihoodField(const std::vector<Eigen::Vector2d>& obstacles,
   log_outside_ = std::log(options_.z_rand);
 }
 
+LikelihoodField LikelihoodField::WithSigma(double sigma_hit) const {
+  LikelihoodField f = *this;
+  f.options_.sigma_hit = sigma_hit;
+  f.options_.Validate();
+  const double s2 = 2.0 * sigma_hit * sigma_hit;
+  for (size_t c = 0; c < dist_.size(); ++c) {
+    const double d = double(dist_[c]);
+    f.log_p_[c] = float(std::log(options_.z_hit * std::exp(-d * d / s2) + options_.z_rand));
+  }
+  return f;
+}
+
 double LikelihoodField::Distance(double x, double y) const {
   const int c = Cell(x, y);
   return c < 0 ? std::numeric_limits<double>::infinity() : double(dist_[size_t(c)]);

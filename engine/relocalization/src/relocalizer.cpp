@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <thread>
-#include <unordered_map>
 #include <unordered_set>
 
 #include "ceilsim/core/error.h"
@@ -59,6 +58,11 @@ void RelocalizerOptions::Validate() const {
   Require(finite(floor_max_z), "floor_max_z", floor_max_z, "finite");
   Require(initial_particles >= 1, "initial_particles", initial_particles, ">= 1");
   Require(particles >= 1, "particles", particles, ">= 1");
+  for (double sigma : anneal_sigma)
+    Require(sigma > 0 && finite(sigma), "anneal_sigma", sigma, "> 0 (each)");
+  Require(probe_hit > 0 && probe_hit <= 1, "probe_hit", probe_hit, "in (0, 1]");
+  Require(probe_min_range >= 0.3 && finite(probe_min_range), "probe_min_range", probe_min_range,
+          ">= 0.3");
   Require(effective_beams > 0 && finite(effective_beams), "effective_beams", effective_beams,
           "> 0");
   Require(motion_distance_sigma >= 0 && finite(motion_distance_sigma), "motion_distance_sigma",
@@ -73,9 +77,28 @@ void RelocalizerOptions::Validate() const {
   Require(max_injection >= 0 && max_injection <= 1, "max_injection", max_injection, "in [0, 1]");
   Require(cluster_radius > 0 && finite(cluster_radius), "cluster_radius", cluster_radius, "> 0");
   Require(cluster_yaw > 0 && cluster_yaw <= kPi, "cluster_yaw", cluster_yaw, "in (0, pi]");
-  Require(converge_mass > 0 && converge_mass <= 1, "converge_mass", converge_mass, "in (0, 1]");
+  Require(min_cluster_mass >= 0 && min_cluster_mass <= 1, "min_cluster_mass", min_cluster_mass,
+          "in [0, 1]");
+  Require(refine_radius >= 0 && finite(refine_radius), "refine_radius", refine_radius, ">= 0");
+  Require(refine_turn >= 0 && refine_turn <= kPi, "refine_turn", refine_turn, "in [0, pi]");
+  Require(contradiction_weight >= 0 && finite(contradiction_weight), "contradiction_weight",
+          contradiction_weight, ">= 0");
+  Require(found_min_view >= 0 && found_min_view <= 2 * kPi, "found_min_view", found_min_view,
+          "in [0, 2 pi]");
+  Require(found_min_mass >= 0 && found_min_mass <= 1, "found_min_mass", found_min_mass,
+          "in [0, 1]");
+  Require(unique_margin >= 0 && finite(unique_margin), "unique_margin", unique_margin, ">= 0");
+  Require(distinct_distance > 0 && finite(distinct_distance), "distinct_distance",
+          distinct_distance, "> 0");
+  Require(distinct_turn > 0 && distinct_turn <= kPi, "distinct_turn", distinct_turn, "in (0, pi]");
+  Require(verify_beams >= 3, "verify_beams", verify_beams, ">= 3");
   Require(min_frames >= 1, "min_frames", min_frames, ">= 1");
   Require(icp_voxel > 0 && finite(icp_voxel), "icp_voxel", icp_voxel, "> 0");
+  Require(icp_degeneracy_threshold >= 0 && finite(icp_degeneracy_threshold),
+          "icp_degeneracy_threshold", icp_degeneracy_threshold, ">= 0");
+  Require(icp_max_range > 0 && finite(icp_max_range), "icp_max_range", icp_max_range, "> 0");
+  Require(icp_fine_correspondence > 0 && finite(icp_fine_correspondence), "icp_fine_correspondence",
+          icp_fine_correspondence, "> 0");
   Require(icp_max_correspondence > 0 && finite(icp_max_correspondence), "icp_max_correspondence",
           icp_max_correspondence, "> 0");
   Require(verify_min_fitness >= 0 && verify_min_fitness <= 1, "verify_min_fitness",
@@ -88,6 +111,7 @@ void RelocalizerOptions::Validate() const {
           "> 0");
   agreement.Validate();
   solid.Validate();
+  density.Validate();
   Require(verify_min_explained >= 0 && verify_min_explained <= 1, "verify_min_explained",
           verify_min_explained, "in [0, 1]");
   Require(verify_frame_yaw >= 0 && verify_frame_yaw <= kPi, "verify_frame_yaw", verify_frame_yaw,
@@ -126,13 +150,27 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
   }
   field_ = LikelihoodField(band, options_.field);
   solid_ = SolidCells(field_, band, band_counts, options_.solid);
+  {
+    std::vector<Eigen::Vector2d> repeated;
+    for (size_t i = 0; i < band.size(); ++i)
+      if (!counted || band_counts[i] >= uint32_t(options_.solid.min_observations))
+        repeated.push_back(band[i]);
+    density_ = DensityField(repeated.empty() ? band : repeated, options_.density);
+  }
+  for (double sigma : options_.anneal_sigma) annealed_.push_back(field_.WithSigma(sigma));
 
-  // Free space: floor-evidence cells (dilated by one) whose centre keeps the robot's radius
-  // from the band's obstacles; without floor points, every such cell of the field.
+  // Free space: floor-evidence cells (dilated by one) whose centre keeps half the robot's
+  // radius from the SOLID cells (noise in free space must not forbid the true pose; a noisy
+  // map holds its walls thick, so the full radius would forbid poses near them); without floor
+  // points, every such cell of the field.
+  const std::vector<Eigen::Vector2d> solid_centres = solid_.Centres();
+  if (solid_centres.empty()) throw InputError("relocalization: the map has no solid cell");
+  const LikelihoodField clearance(solid_centres, options_.field);
   const double s = options_.free_cell;
-  std::unordered_set<uint64_t> floor;
+  std::unordered_set<uint64_t> floor;  // (a wall's foot, at a solid cell, is not floor)
   for (const Eigen::Vector3d& p : map_points)
-    if (p.z() < options_.floor_max_z && p.z() < sensor_height - options_.beams.band.below)
+    if (p.z() < options_.floor_max_z && p.z() < sensor_height - options_.beams.band.below &&
+        clearance.Distance(p.x(), p.y()) > 1.5 * field_.resolution())
       floor.insert(CellKey(int64_t(std::floor(p.x() / s)), int64_t(std::floor(p.y() / s))));
   const Eigen::Vector2d lo = field_.origin();
   const Eigen::Vector2d hi =
@@ -142,7 +180,7 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
   for (int64_t iy = y0; iy < y1; ++iy)
     for (int64_t ix = x0; ix < x1; ++ix) {
       const Eigen::Vector2d centre((double(ix) + 0.5) * s, (double(iy) + 0.5) * s);
-      if (!(field_.Distance(centre.x(), centre.y()) >= options_.robot_radius)) continue;
+      if (!(clearance.Distance(centre.x(), centre.y()) >= 0.5 * options_.robot_radius)) continue;
       bool floor_near = floor.empty();
       for (int dy = -1; dy <= 1 && !floor_near; ++dy)
         for (int dx = -1; dx <= 1 && !floor_near; ++dx)
@@ -151,13 +189,20 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
     }
   if (free_cells_.empty())
     throw InputError("relocalization: the map has no free cell at least robot_radius = " +
-                     std::to_string(options_.robot_radius) + " m from its obstacles");
+                     std::to_string(options_.robot_radius) + " / 2 m from its solid cells");
 
   localization::TargetIndexOptions to;
   to.threads = options_.threads;
+  // The ICP target: voxel centroids of the points seen repeatedly (noise averages out and
+  // the mixed-pixel streaks stay out), or of every point when the map has no counts.
+  PointCloud repeated;
+  const uint32_t need = uint32_t(options_.solid.min_observations);
+  for (size_t i = 0; i < map_points.size(); ++i)
+    if (!counted || map.counts[i] >= need) repeated.points.push_back(map_points[i]);
+  if (repeated.points.size() < 3) repeated.points = map_points;
   target_ = std::make_unique<localization::TargetIndex>(
-      localization::VoxelDownsample(map_points, options_.icp_voxel), std::vector<Eigen::Vector3d>{},
-      to);
+      localization::VoxelDownsampleCentroids(repeated, options_.icp_voxel).points,
+      std::vector<Eigen::Vector3d>{}, to);
   Reset(options_.seed);
   build_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -200,6 +245,8 @@ void Relocalizer::Reset(uint64_t seed) {
   w_slow_ = w_fast_ = 0.0;
   best_ = {};
   history_.clear();
+  tracked_.clear();
+  looked_.assign(72, 0);
   odometry_ = {};
   SpreadUniform(size_t(options_.initial_particles), &particles_);
 }
@@ -218,12 +265,22 @@ void Relocalizer::ApplyMotion(const OdometryReading& odo) {
 }
 
 std::vector<double> Relocalizer::ScanLogLikelihoods(
-    const std::vector<Eigen::Vector2d>& beams) const {
+    const LikelihoodField& field, const std::vector<Eigen::Vector2d>& beams) const {
+  // Negative information: free-space probes on every 2nd beam longer than probe_min_range,
+  // at 1/3 and 2/3 of the way to 0.3 m before its end; each one in a solid cell multiplies
+  // the beam model by probe_hit.
+  std::vector<Eigen::Vector2d> probes;
+  for (size_t k = 0; k < beams.size(); k += 2) {
+    const double r = beams[k].norm();
+    if (r < options_.probe_min_range) continue;
+    for (double f : {1.0 / 3.0, 2.0 / 3.0}) probes.push_back(beams[k] * (f * (r - 0.3) / r));
+  }
+  const double log_probe = std::log(options_.probe_hit);
   std::vector<double> L(particles_.size());
-  const float* table = field_.log_table();
-  const double lo = field_.log_outside();
-  const double ox = field_.origin().x(), oy = field_.origin().y(), inv = 1.0 / field_.resolution();
-  const int cols = field_.cols(), rows = field_.rows();
+  const float* table = field.log_table();
+  const double lo = field.log_outside();
+  const double ox = field.origin().x(), oy = field.origin().y(), inv = 1.0 / field.resolution();
+  const int cols = field.cols(), rows = field.rows();
   auto work = [&](size_t first, size_t last) {
     for (size_t i = first; i < last; ++i) {
       const Particle& p = particles_[i];
@@ -238,6 +295,9 @@ std::vector<double> Relocalizer::ScanLogLikelihoods(
         else
           sum += lo;
       }
+      for (const Eigen::Vector2d& q : probes)
+        if (solid_.Solid(p.x + c * q.x() - s * q.y(), p.y + s * q.x() + c * q.y()))
+          sum += log_probe;
       L[i] = sum;
     }
   };
@@ -258,68 +318,215 @@ std::vector<double> Relocalizer::ScanLogLikelihoods(
 std::vector<Relocalizer::Cluster> Relocalizer::Clusters(int count) const {
   // The heaviest bin of a (cluster_radius x cluster_radius x cluster_yaw) histogram, then the
   // weighted mean (circular for yaw) of the particles near that bin's mean; those particles are
-  // taken out and the next cluster is sought among the rest.
+  // taken out (their weight leaves their bins) and the next cluster is sought among the rest.
   const double r = options_.cluster_radius, a = options_.cluster_yaw;
-  auto key = [&](const Particle& p) {
+  const size_t n = particles_.size();
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Particle& p = particles_[i];
     const int64_t k = int64_t(std::floor((p.yaw + kPi) / a));
-    return CellKey(int64_t(std::floor(p.x / r)), int64_t(std::floor(p.y / r))) * 64u + uint64_t(k);
-  };
-  std::vector<uint8_t> taken(particles_.size(), 0);
+    keyed[i] = {
+        CellKey(int64_t(std::floor(p.x / r)), int64_t(std::floor(p.y / r))) * 64u + uint64_t(k),
+        uint32_t(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<uint32_t> bin_of(n);
+  std::vector<double> bin_weight;  // bins in ascending key order: a tie keeps the smaller key
+  for (size_t j = 0; j < n; ++j) {
+    if (j == 0 || keyed[j].first != keyed[j - 1].first) bin_weight.push_back(0.0);
+    bin_of[keyed[j].second] = uint32_t(bin_weight.size() - 1);
+    bin_weight.back() += particles_[keyed[j].second].weight;
+  }
+  std::vector<uint8_t> taken(n, 0);
   std::vector<Cluster> out;
+  const double r2 = r * r;
   for (int c = 0; c < count; ++c) {
-    std::unordered_map<uint64_t, double> bins;
-    for (size_t i = 0; i < particles_.size(); ++i)
-      if (!taken[i]) bins[key(particles_[i])] += particles_[i].weight;
-    if (bins.empty()) break;
-    uint64_t best_key = 0;
-    double best_w = -1.0;
-    for (const auto& [k, w] : bins)
-      if (w > best_w || (w == best_w && k < best_key)) best_key = k, best_w = w;
+    size_t best = 0;
+    for (size_t b = 1; b < bin_weight.size(); ++b)
+      if (bin_weight[b] > bin_weight[best]) best = b;
+    if (bin_weight.empty() || !(bin_weight[best] > 0)) break;
     double sx = 0, sy = 0, sc = 0, ss = 0, sw = 0;
-    for (size_t i = 0; i < particles_.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       const Particle& p = particles_[i];
-      if (taken[i] || key(p) != best_key) continue;
+      if (taken[i] || bin_of[i] != best) continue;
       sx += p.weight * p.x, sy += p.weight * p.y, sc += p.weight * std::cos(p.yaw);
       ss += p.weight * std::sin(p.yaw), sw += p.weight;
     }
     const PlanarPose centre{sx / sw, sy / sw, std::atan2(ss, sc)};
     sx = sy = sc = ss = sw = 0;
-    for (size_t i = 0; i < particles_.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       const Particle& p = particles_[i];
-      if (taken[i] || std::hypot(p.x - centre.x, p.y - centre.y) > r ||
-          std::abs(WrapAngle(p.yaw - centre.yaw)) > a)
+      const double dx = p.x - centre.x, dy = p.y - centre.y;
+      if (taken[i] || dx * dx + dy * dy > r2 || std::abs(WrapAngle(p.yaw - centre.yaw)) > a)
         continue;
       taken[i] = 1;
+      bin_weight[bin_of[i]] -= p.weight;
       sx += p.weight * p.x, sy += p.weight * p.y, sc += p.weight * std::cos(p.yaw);
       ss += p.weight * std::sin(p.yaw), sw += p.weight;
     }
+    bin_weight[best] = 0.0;  // rounding must not bring it back
     out.push_back({sw > 0 ? PlanarPose{sx / sw, sy / sw, std::atan2(ss, sc)} : centre, sw});
   }
   return out;
 }
 
-ScanAgreement Relocalizer::AgreementOfSearch(const PlanarPose& now) const {
-  // Frame k's pose: now * (odometry_now^-1 * odometry_k), then the best yaw tweak per frame.
+PlanarPose Relocalizer::FramePose(const Seen& f, const PlanarPose& now) const {
+  // now * (odometry_now^-1 * odometry_k)
   const double c0 = std::cos(odometry_.yaw), s0 = std::sin(odometry_.yaw);
-  const int steps = int(std::round(Rad2Deg(options_.verify_frame_yaw)));
-  const double near = options_.agreement.explained_distance;
-  ScanAgreement total;
-  for (const Seen& f : history_) {
-    const double dx = f.odometry.x - odometry_.x, dy = f.odometry.y - odometry_.y;
-    const double rx = c0 * dx + s0 * dy, ry = -s0 * dx + c0 * dy;  // in the current frame
-    const double c = std::cos(now.yaw), s = std::sin(now.yaw);
-    PlanarPose at{now.x + c * rx - s * ry, now.y + s * rx + c * ry,
-                  now.yaw + WrapAngle(f.odometry.yaw - odometry_.yaw)};
-    const double base_yaw = at.yaw;
-    size_t best = 0;
-    for (int k = -steps; k <= steps; ++k) {
-      const PlanarPose tweaked{at.x, at.y, base_yaw + Deg2Rad(double(k))};
-      const size_t n = CountExplained(field_, f.beams, tweaked, near);
-      if (n > best) best = n, at.yaw = tweaked.yaw;
+  const double dx = f.odometry.x - odometry_.x, dy = f.odometry.y - odometry_.y;
+  const double rx = c0 * dx + s0 * dy, ry = -s0 * dx + c0 * dy;  // in the current frame
+  const double c = std::cos(now.yaw), s = std::sin(now.yaw);
+  return {now.x + c * rx - s * ry, now.y + s * rx + c * ry,
+          now.yaw + WrapAngle(f.odometry.yaw - odometry_.yaw)};
+}
+
+namespace {
+
+double ScanLogLikelihood(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& beams,
+                         const PlanarPose& at) {
+  const double c = std::cos(at.yaw), s = std::sin(at.yaw);
+  double sum = 0.0;
+  for (const Eigen::Vector2d& b : beams)
+    sum += field.LogLikelihood(at.x + c * b.x() - s * b.y(), at.y + s * b.x() + c * b.y());
+  return sum;
+}
+
+}  // namespace
+
+std::vector<double> Relocalizer::BestTweaks(const PlanarPose& now) const {
+  // The frames' turn errors form a chain: each turn adds Gaussian noise (the motion model's
+  // motion_turn_sigma), so the most probable tweaks given the scans are a Viterbi path over
+  // tweak values in 0.5 deg steps within +-verify_frame_yaw. Emission: the frame's tempered
+  // log-likelihood at its tweak; the current frame defines `now` and has tweak 0.
+  const size_t n = history_.size();
+  const double step = Deg2Rad(0.5);
+  const int half = int(std::floor(options_.verify_frame_yaw / step + 1e-9)), states = 2 * half + 1;
+  std::vector<double> tweaks(n, 0.0);
+  if (n < 2) return tweaks;
+  std::vector<double> cost(static_cast<size_t>(states)), next(static_cast<size_t>(states));
+  std::vector<int> from((n - 1) * size_t(states), 0);
+  auto emission = [&](size_t k, int j) {
+    const Seen& f = history_[k];
+    PlanarPose at = FramePose(f, now);
+    at.yaw += (j - half) * step;
+    const double tau = options_.effective_beams / double(std::max<size_t>(1, f.beams.size()));
+    return -tau * ScanLogLikelihood(field_, f.beams, at);
+  };
+  auto sigma = [&](size_t k) {  // of the turn error between frames k and k + 1
+    const double turn =
+        std::abs(WrapAngle(history_[k + 1].odometry.yaw - history_[k].odometry.yaw));
+    return std::max(options_.motion_turn_sigma * turn, Deg2Rad(0.25));
+  };
+  for (int j = 0; j < states; ++j) cost[size_t(j)] = emission(0, j);
+  for (size_t k = 1; k < n; ++k) {
+    const double s = sigma(k - 1), inv2s2 = 1.0 / (2.0 * s * s);
+    const bool last = k + 1 == n;
+    for (int j = 0; j < states; ++j) {
+      if (last && j != half) {
+        next[size_t(j)] = 1e300;
+        continue;
+      }
+      double best = 1e300;
+      int arg = 0;
+      for (int i = 0; i < states; ++i) {
+        const double d = (i - j) * step, c = cost[size_t(i)] + d * d * inv2s2;
+        if (c < best) best = c, arg = i;
+      }
+      from[(k - 1) * size_t(states) + size_t(j)] = arg;
+      next[size_t(j)] = best + (last ? 0.0 : emission(k, j));
     }
-    total += CheckScan(field_, solid_, f.beams, at, options_.agreement);
+    std::swap(cost, next);
+  }
+  int j = half;  // the current frame
+  for (size_t k = n - 1; k > 0; --k) {
+    j = from[(k - 1) * size_t(states) + size_t(j)];
+    tweaks[k - 1] = (j - half) * step;
+  }
+  return tweaks;
+}
+
+double Relocalizer::SearchLogLikelihood(const PlanarPose& now,
+                                        const std::vector<double>& tweaks) const {
+  double sum = 0.0;
+  for (size_t k = 0; k < history_.size(); ++k) {
+    PlanarPose at = FramePose(history_[k], now);
+    at.yaw += tweaks[k];
+    sum += ScanLogLikelihood(field_, history_[k].beams, at);
+  }
+  return sum;
+}
+
+PlanarPose Relocalizer::RefineByScans(const PlanarPose& start, bool coarse) const {
+  // Exhaustive search on a coarse lattice, then on a fine one around the best (Olson 2009),
+  // the frames' yaw tweaks chosen anew before each.
+  PlanarPose best = start;
+  const struct {
+    double xy, yaw, radius, turn;
+  } levels[] = {{0.05, Deg2Rad(1.0), options_.refine_radius, options_.refine_turn},
+                {0.02, Deg2Rad(0.5), 0.04, Deg2Rad(1.0)}};
+  for (const auto& level : levels) {
+    if (!coarse && &level == &levels[0]) continue;
+    const std::vector<double> tweaks = BestTweaks(best);
+    const int nxy = int(std::floor(level.radius / level.xy + 1e-9));
+    const int nyaw = int(std::floor(level.turn / level.yaw + 1e-9));
+    const PlanarPose centre = best;
+    double best_l = SearchLogLikelihood(centre, tweaks);
+    for (int a = -nyaw; a <= nyaw; ++a)
+      for (int j = -nxy; j <= nxy; ++j)
+        for (int i = -nxy; i <= nxy; ++i) {
+          const PlanarPose p{centre.x + i * level.xy, centre.y + j * level.xy,
+                             WrapAngle(centre.yaw + a * level.yaw)};
+          const double l = SearchLogLikelihood(p, tweaks);
+          if (l > best_l) best_l = l, best = p;
+        }
+  }
+  return best;
+}
+
+PlanarPose Relocalizer::RefineOnDensity(const PlanarPose& start) const {
+  // The same search, finer, on the point density with every frame's dense scan.
+  PlanarPose best = start;
+  const std::vector<double> tweaks = BestTweaks(start);
+  auto score = [&](const PlanarPose& now) {
+    double sum = 0.0;
+    for (size_t k = 0; k < history_.size(); ++k) {
+      PlanarPose at = FramePose(history_[k], now);
+      at.yaw += tweaks[k];
+      const double c = std::cos(at.yaw), s = std::sin(at.yaw);
+      for (const Eigen::Vector2d& b : history_[k].dense)
+        sum += density_.LogDensity(at.x + c * b.x() - s * b.y(), at.y + s * b.x() + c * b.y());
+    }
+    return sum;
+  };
+  for (const double step : {0.02, 0.01}) {
+    const double yaw_step = Deg2Rad(25.0 * step);  // 0.5 deg, then 0.25 deg
+    const PlanarPose centre = best;
+    double best_s = score(centre);
+    for (int a = -2; a <= 2; ++a)
+      for (int j = -2; j <= 2; ++j)
+        for (int i = -2; i <= 2; ++i) {
+          const PlanarPose p{centre.x + i * step, centre.y + j * step,
+                             WrapAngle(centre.yaw + a * yaw_step)};
+          const double v = score(p);
+          if (v > best_s) best_s = v, best = p;
+        }
+  }
+  return best;
+}
+
+ScanAgreement Relocalizer::AgreementWithTweaks(const PlanarPose& now,
+                                               const std::vector<double>& tweaks) const {
+  ScanAgreement total;
+  for (size_t k = 0; k < history_.size(); ++k) {
+    PlanarPose at = FramePose(history_[k], now);
+    at.yaw += tweaks[k];
+    total += CheckScan(field_, solid_, history_[k].dense, at, options_.agreement);
   }
   return total;
+}
+
+ScanAgreement Relocalizer::AgreementOfSearch(const PlanarPose& now) const {
+  return AgreementWithTweaks(now, BestTweaks(now));
 }
 
 void Relocalizer::Resample(size_t count, double inject_share, size_t* injected) {
@@ -348,14 +555,26 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
   if (frames_ > 0) {
     ApplyMotion(since_last);
     odometry_ = Compose(odometry_, since_last.distance, since_last.turn);
+    for (PlanarPose& t : tracked_) t = Compose(t, since_last.distance, since_last.turn);
   }
-  const std::vector<Eigen::Vector2d> beams = ScanBeams(m, sensor_pitch_, options_.beams);
+  ScanBeamOptions dense_options = options_.beams;  // the agreement's scan, and the filter's
+  dense_options.max_beams = std::max(options_.verify_beams, options_.beams.max_beams);
+  std::vector<Eigen::Vector2d> dense = ScanBeams(m, sensor_pitch_, dense_options);
+  const std::vector<Eigen::Vector2d> beams = SpreadOverBearing(dense, options_.beams.max_beams);
+  dense = SpreadOverBearing(dense, options_.verify_beams);
   step.beams = beams.size();
   step.particles = particles_.size();
   auto finish = [&]() {
     step.compute_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return step;
   };
+  {  // where the camera has looked (5 deg bins in the search's odometry frame), with data or
+     // not: a frame without beams in the band faces a wall nearer than the sensor's range
+    const double half = 0.5 * m.intrinsics.hfov, bin = Deg2Rad(5.0);
+    for (double a = -half; a <= half + 1e-9; a += 0.5 * bin)
+      looked_[std::min<size_t>(71, size_t((WrapAngle(odometry_.yaw + a) + kPi) / bin))] = 1;
+    step.view = bin * double(std::count(looked_.begin(), looked_.end(), uint8_t(1)));
+  }
   if (beams.size() < 3) {
     step.status = RelocalizationStatus::kNoData;
     step.message = "fewer than 3 beams in the height band";
@@ -363,10 +582,11 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     return finish();
   }
   ++frames_;
-  history_.push_back({beams, odometry_});
+  history_.push_back({beams, std::move(dense), odometry_});
 
   // Weights: w_i <- w_i * p(z | x_i)^(effective_beams / n) (tempered likelihood field).
-  const std::vector<double> L = ScanLogLikelihoods(beams);
+  const std::vector<double> L = ScanLogLikelihoods(
+      size_t(frames_) <= annealed_.size() ? annealed_[size_t(frames_ - 1)] : field_, beams);
   const double n = double(beams.size()), tau = options_.effective_beams / n;
   double max_lw = -1e300, w_avg = 0.0;
   std::vector<double> lw(L.size());
@@ -390,70 +610,156 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
   step.likelihood_collapsed = w_fast_ < 0.5 * w_slow_;
 
   const std::vector<Cluster> clusters = Clusters(std::max(1, options_.hypotheses_checked));
+  const auto t_hyp = Clock::now();
+  step.filter_ms = std::chrono::duration<double, std::milli>(t_hyp - t0).count();
   step.estimate = clusters[0].pose;
   step.cluster_mass = clusters[0].mass;
   best_ = step.estimate;
   step.status = RelocalizationStatus::kSearching;
-  char buf[200];
+  char buf[400];
   std::snprintf(buf, sizeof buf, "best cluster holds %.0f %% of the weight",
                 100 * clusters[0].mass);
   step.message = buf;
 
-  if (frames_ >= options_.min_frames) {
-    // Pre-check the clusters with the whole search's scans; ICP on the best explained one.
-    int pick = -1;
-    double pick_score = -1e9;
-    ScanAgreement pre;
+  {
+    // Hypotheses: those kept from the previous frame (moved by the odometry) and the filter's
+    // clusters, refined and scored against every scan of the search. Keeping them makes the
+    // search robust to the filter losing a mode the likelihood field alone cannot prefer.
+    struct Hypothesis {
+      PlanarPose pose;
+      double mass = 0.0;  // weight share of its cluster (0: kept from the previous frame)
+      ScanAgreement agreement;
+      double score = 0.0;
+    };
+    std::vector<Hypothesis> hyp;
+    const double r2 = options_.cluster_radius * options_.cluster_radius;
+    auto near = [&](const PlanarPose& a, const PlanarPose& b) {
+      const double dx = a.x - b.x, dy = a.y - b.y;
+      return dx * dx + dy * dy <= r2 && std::abs(WrapAngle(a.yaw - b.yaw)) <= options_.cluster_yaw;
+    };
+    auto add = [&](const PlanarPose& start, bool coarse, double mass) {
+      Hypothesis h;
+      h.pose = RefineByScans(start, coarse);
+      for (Hypothesis& o : hyp)
+        if (near(o.pose, h.pose)) {  // one hypothesis per place: the better fitting
+          if (SearchLogLikelihood(h.pose, BestTweaks(h.pose)) >
+              SearchLogLikelihood(o.pose, BestTweaks(o.pose))) {
+            o.pose = h.pose;
+            o.agreement = AgreementOfSearch(o.pose);
+            o.score = o.agreement.explained_share() -
+                      options_.contradiction_weight * o.agreement.contradicted_share();
+          }
+          return;
+        }
+      h.mass = mass;
+      h.agreement = AgreementOfSearch(h.pose);
+      h.score = h.agreement.explained_share() -
+                options_.contradiction_weight * h.agreement.contradicted_share();
+      hyp.push_back(h);
+    };
+    for (const PlanarPose& t : tracked_) add(t, false, 0.0);
     for (size_t k = 0; k < clusters.size(); ++k) {
-      if (k > 0 && clusters[k].mass < 0.02) break;
-      const ScanAgreement e = AgreementOfSearch(clusters[k].pose);
-      const double score = e.explained_share() - 3.0 * e.contradicted_share();
-      if (score > pick_score) pick_score = score, pick = int(k), pre = e;
+      if (k > 0 && clusters[k].mass < options_.min_cluster_mass) break;
+      add(clusters[k].pose, true, clusters[k].mass);
     }
-    // ICP only for a cluster that already nearly passes (ICP costs more than the rest).
+    std::stable_sort(hyp.begin(), hyp.end(),
+                     [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+    for (Hypothesis& h : hyp) h.mass = 0.0;  // the filter's weight near each refined pose
+    for (const Particle& p : particles_)
+      for (Hypothesis& h : hyp)
+        if (near(h.pose, {p.x, p.y, p.yaw})) {
+          h.mass += p.weight;
+          break;
+        }
+    const Hypothesis& top = hyp[0];
+    double runner_up = -1.0;
+    for (size_t k = 1; k < hyp.size(); ++k) {
+      const bool distinct =
+          std::hypot(hyp[k].pose.x - top.pose.x, hyp[k].pose.y - top.pose.y) >
+              options_.distinct_distance ||
+          std::abs(WrapAngle(hyp[k].pose.yaw - top.pose.yaw)) > options_.distinct_turn;
+      if (distinct) {
+        runner_up = hyp[k].score;
+        break;
+      }
+    }
+    tracked_.clear();
+    for (const Hypothesis& h : hyp)
+      if (int(tracked_.size()) < options_.hypotheses_checked) tracked_.push_back(h.pose);
+    step.hypotheses = int(hyp.size());
+    step.cluster_mass = top.mass;
+    step.best_score = top.score;
+    step.runner_up_score = runner_up;
+    step.estimate = step.refined = best_ = top.pose;
+    step.explained = top.agreement.explained_share();
+    step.contradicted = top.agreement.contradicted_share();
+    const bool unique = runner_up < top.score - options_.unique_margin &&
+                        top.mass >= options_.found_min_mass && step.view >= options_.found_min_view;
+    const bool agrees = step.explained >= options_.verify_min_explained &&
+                        step.contradicted <= options_.verify_max_contradicted;
     std::snprintf(buf, sizeof buf,
-                  "best cluster holds %.0f %%; cluster %d explains %.1f %%, contradicts %.1f %%",
-                  100 * clusters[0].mass, pick, 100 * pre.explained_share(),
-                  100 * pre.contradicted_share());
+                  "%zu hypotheses; best (%.0f %% of the weight) explains %.1f %%, contradicts "
+                  "%.1f %% of %zu frames (%.0f deg seen): score %.3f, runner-up %.3f%s",
+                  hyp.size(), 100 * top.mass, 100 * step.explained, 100 * step.contradicted,
+                  history_.size(), Rad2Deg(step.view), top.score, runner_up,
+                  unique ? "" : " (not unique)");
     step.message = buf;
-    if (pre.explained_share() >= options_.verify_min_explained - 0.1 &&
-        pre.contradicted_share() <= 2.0 * options_.verify_max_contradicted + 0.02) {
-      const PlanarPose start = clusters[size_t(pick)].pose;
+    step.hypotheses_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_hyp).count();
+    if (frames_ >= options_.min_frames && unique && agrees) {
+      // ICP of the current frame from the refined pose (ICP costs more than the rest). The
+      // directions the frame does not constrain (one wall seen) stay at the refined pose,
+      // which all the search's frames constrain.
+      const auto t_icp = Clock::now();
+      const PlanarPose start = RefineOnDensity(top.pose);
+      step.refined = start;
       Pose guess;
       guess.position = {start.x, start.y, sensor_height_};
       guess.yaw = start.yaw;
       guess.pitch = sensor_pitch_;
-      const std::vector<Eigen::Vector3d> source =
-          localization::VoxelDownsample(BackProject(m), options_.icp_voxel);
+      std::vector<Eigen::Vector3d> source;
+      for (const Eigen::Vector3d& p : BackProject(m))
+        if (p.norm() <= options_.icp_max_range) source.push_back(p);
+      source = localization::VoxelDownsample(source, options_.icp_voxel);
       localization::RegistrationOptions ro;
       ro.convergence.max_correspondence_distance = options_.icp_max_correspondence;
+      ro.planar = true;
+      ro.degeneracy_threshold = options_.icp_degeneracy_threshold;
+      ro.convergence.max_iterations = 15;
       ro.threads = options_.threads;
       step.icp = localization::Register(source, *target_, guess.ToIsometry(), ro);
+      // Then with a tight radius from there: far outliers no longer pull the pose.
+      ro.convergence.max_correspondence_distance = options_.icp_fine_correspondence;
+      step.icp = localization::Register(source, *target_, step.icp.pose, ro);
       step.icp_run = true;
       const Pose refined = Pose::FromIsometry(step.icp.pose);
       const double shift =
           std::hypot(refined.position.x() - start.x, refined.position.y() - start.y);
       const double turn = std::abs(WrapAngle(refined.yaw - start.yaw));
       const PlanarPose refined_planar{refined.position.x(), refined.position.y(), refined.yaw};
-      const ScanAgreement e = AgreementOfSearch(refined_planar);
-      step.explained = e.explained_share();
-      step.contradicted = e.contradicted_share();
+      step.icp_pose = refined_planar;
+      step.icp_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_icp).count();
+      // ICP fits the current frame only (its yaw is precise, its position may slide along a
+      // wall seen alone): the final pose is the density search of all the frames from it.
+      const PlanarPose final_pose = RefineOnDensity(refined_planar);
+      const ScanAgreement fa = AgreementOfSearch(final_pose);
+      step.explained = fa.explained_share();
+      step.contradicted = fa.contradicted_share();
       const bool ok = step.explained >= options_.verify_min_explained &&
                       step.contradicted <= options_.verify_max_contradicted &&
                       step.icp.fitness >= options_.verify_min_fitness &&
                       step.icp.inlier_rmse <= options_.verify_max_rmse &&
                       shift <= options_.verify_max_shift && turn <= options_.verify_max_turn;
       std::snprintf(buf, sizeof buf,
-                    "cluster %d (%.0f %%): explained %.1f %%, contradicted %.1f %% of %zu frames, "
-                    "ICP fitness "
-                    "%.2f, RMSE %.3f m, shift %.2f m, turn %.1f deg: %s",
-                    pick, 100 * clusters[size_t(pick)].mass, 100 * step.explained,
-                    100 * step.contradicted, history_.size(), step.icp.fitness,
-                    step.icp.inlier_rmse, shift, Rad2Deg(turn), ok ? "verified" : "refused");
+                    "%zu hypotheses, best (%.0f %% of the weight) score %.3f, runner-up %.3f; "
+                    "ICP fitness %.2f, RMSE %.3f m, shift %.2f m, turn %.1f deg; explained "
+                    "%.1f %%, contradicted %.1f %% of %zu frames: %s",
+                    hyp.size(), 100 * top.mass, top.score, runner_up, step.icp.fitness,
+                    step.icp.inlier_rmse, shift, Rad2Deg(turn), 100 * step.explained,
+                    100 * step.contradicted, history_.size(), ok ? "verified" : "refused");
       step.message = buf;
       if (ok) {
         found_ = true;
-        best_ = refined_planar;
+        best_ = final_pose;
         step.estimate = best_;
         step.status = RelocalizationStatus::kFound;
       }

@@ -24,6 +24,8 @@ Eigen::Vector2d Place(const PlanarPose& pose, const Eigen::Vector2d& b) {
 void ScanAgreementOptions::Validate() const {
   Require(explained_distance > 0 && std::isfinite(explained_distance), "explained_distance",
           explained_distance, "> 0");
+  Require(explained_slope >= 0 && std::isfinite(explained_slope), "explained_slope",
+          explained_slope, ">= 0");
   Require(lateral >= 0 && std::isfinite(lateral), "lateral", lateral, ">= 0");
   Require(free_distance > 0 && std::isfinite(free_distance), "free_distance", free_distance, "> 0");
 }
@@ -61,11 +63,12 @@ bool RayContradicted(const LikelihoodField& field, const SolidCells& solid,
 }
 
 size_t CountExplained(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& beams,
-                      const PlanarPose& pose, double explained_distance) {
+                      const PlanarPose& pose, const ScanAgreementOptions& options) {
   size_t n = 0;
   for (const Eigen::Vector2d& b : beams) {
     const Eigen::Vector2d e = Place(pose, b);
-    n += field.Distance(e.x(), e.y()) <= explained_distance;
+    n += field.Distance(e.x(), e.y()) <=
+         options.explained_distance + options.explained_slope * b.norm();
   }
   return n;
 }
@@ -75,7 +78,7 @@ ScanAgreement CheckScan(const LikelihoodField& field, const SolidCells& solid,
                         const ScanAgreementOptions& options) {
   ScanAgreement a;
   a.beams = beams.size();
-  a.explained = CountExplained(field, beams, pose, options.explained_distance);
+  a.explained = CountExplained(field, beams, pose, options);
   const Eigen::Vector2d from(pose.x, pose.y);
   for (const Eigen::Vector2d& b : beams)
     a.contradicted += RayContradicted(field, solid, from, Place(pose, b), options);

@@ -35,14 +35,19 @@ std::vector<Eigen::Vector2d> ScanBeams(const Measurement& m, double sensor_pitch
       const Eigen::Vector2d q(p.x(), p.y());
       if (seen.insert(Key2(q, options.voxel)).second) pts.push_back(q);
     }
-  if (int(pts.size()) <= options.max_beams) return pts;
+  return SpreadOverBearing(pts, options.max_beams);
+}
+
+std::vector<Eigen::Vector2d> SpreadOverBearing(const std::vector<Eigen::Vector2d>& pts,
+                                               int max_beams) {
+  if (int(pts.size()) <= max_beams) return pts;
   std::vector<std::pair<double, size_t>> by_bearing(pts.size());
   for (size_t i = 0; i < pts.size(); ++i) by_bearing[i] = {std::atan2(pts[i].y(), pts[i].x()), i};
   std::sort(by_bearing.begin(), by_bearing.end());
   std::vector<Eigen::Vector2d> out;
-  out.reserve(size_t(options.max_beams));
-  const double stride = double(pts.size()) / options.max_beams;
-  for (int k = 0; k < options.max_beams; ++k)
+  out.reserve(size_t(max_beams));
+  const double stride = double(pts.size()) / max_beams;
+  for (int k = 0; k < max_beams; ++k)
     out.push_back(pts[by_bearing[size_t((k + 0.5) * stride)].second]);
   return out;
 }

@@ -57,4 +57,14 @@ SolidCells::SolidCells(const LikelihoodField& field, const std::vector<Eigen::Ve
     if (count[i] >= uint32_t(threshold_)) solid_[i] = 1, ++solid_count_;
 }
 
+std::vector<Eigen::Vector2d> SolidCells::Centres() const {
+  std::vector<Eigen::Vector2d> out;
+  const double res = 1.0 / inv_res_;
+  for (int iy = 0; iy < rows_; ++iy)
+    for (int ix = 0; ix < cols_; ++ix)
+      if (solid_[size_t(iy) * cols_ + ix])
+        out.push_back(origin_ + res * Eigen::Vector2d(ix + 0.5, iy + 0.5));
+  return out;
+}
+
 }  // namespace ceilsim::relocalization

@@ -33,6 +33,8 @@ class LikelihoodField {
     if (!(fx >= 0 && fy >= 0 && fx < cols_ && fy < rows_)) return -1;
     return int(fy) * cols_ + int(fx);
   }
+  // The same field with another sigma_hit (the distances are kept; throws like Validate).
+  LikelihoodField WithSigma(double sigma_hit) const;
   // Distance (metres) from the cell's centre to the nearest obstacle cell's centre; outside
   // the grid: the distance at the nearest border cell is not known, so +infinity.
   double Distance(double x, double y) const;
@@ -40,6 +42,17 @@ class LikelihoodField {
   double LogLikelihood(double x, double y) const {
     const int c = Cell(x, y);
     return c < 0 ? log_outside_ : double(log_p_[size_t(c)]);
+  }
+  // The same, bilinearly interpolated between the four nearest cell centres (smooth in x, y:
+  // what a pose search finer than a cell needs).
+  double InterpolatedLogLikelihood(double x, double y) const {
+    const double fx = (x - origin_.x()) * inv_res_ - 0.5, fy = (y - origin_.y()) * inv_res_ - 0.5;
+    if (!(fx >= 0 && fy >= 0 && fx < cols_ - 1 && fy < rows_ - 1)) return LogLikelihood(x, y);
+    const int ix = int(fx), iy = int(fy);
+    const double ax = fx - ix, ay = fy - iy;
+    const float* p = &log_p_[size_t(iy) * cols_ + ix];
+    return (1 - ay) * ((1 - ax) * p[0] + ax * p[1]) +
+           ay * ((1 - ax) * p[cols_] + ax * p[cols_ + 1]);
   }
   const float* log_table() const { return log_p_.data(); }
   double log_outside() const { return log_outside_; }

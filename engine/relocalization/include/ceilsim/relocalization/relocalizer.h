@@ -18,6 +18,7 @@
 #include "ceilsim/core/io.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
+#include "ceilsim/relocalization/density_field.h"
 #include "ceilsim/relocalization/likelihood_field.h"
 #include "ceilsim/relocalization/scan_agreement.h"
 #include "ceilsim/relocalization/scan_beams.h"
@@ -30,39 +31,81 @@ namespace ceilsim::relocalization {
 struct RelocalizerOptions {
   LikelihoodFieldOptions field;
   ScanBeamOptions beams;
-  double robot_radius = 0.2;       // m: particles keep this far from the band's obstacles
+  double robot_radius = 0.2;       // m: particles keep half of it from the solid cells
   double free_cell = 0.1;          // m: cells of the floor-evidence grid
   double floor_max_z = 0.15;       // m: map points below this height are floor evidence
-  int initial_particles = 200000;  // spread over the free space at the start
+  int initial_particles = 100000;  // spread over the free space at the start
   int particles = 30000;           // kept after the first resampling
   double effective_beams = 6.0;    // log-likelihood tempering: the scan counts as this many beams
+  // Annealing: the filter's k-th frame weighs with sigma_hit = anneal_sigma[k-1] while there
+  // are such entries (a particle 0.15 m / 5 deg from the truth must survive the first frames,
+  // when particles are sparse; the refinement below finds the exact pose), then field.sigma_hit.
+  std::vector<double> anneal_sigma = {0.4, 0.3, 0.2};
+  // Negative information in the filter's weights: a free-space probe of a beam (two on every
+  // 2nd beam longer than probe_min_range) that lands in a solid cell multiplies the
+  // likelihood by probe_hit (tempered like a beam). scan_agreement.h does it thoroughly for
+  // the hypotheses; the probes keep the filter's weight off places the scans contradict.
+  double probe_hit = 0.2;
+  double probe_min_range = 0.6;        // m
   double motion_distance_sigma = 0.1;  // m per m driven (sample_motion_model, Table 5.6 style)
-  double motion_turn_sigma = 0.1;      // rad per rad turned
+  double motion_turn_sigma = 0.05;     // rad per rad turned
   double jitter_xy = 0.02;             // m: roughening after resampling
   double jitter_yaw = 0.01;            // rad
   double alpha_slow = 0.05;            // augmented MCL averaging rates, 0 < slow < fast <= 1
   double alpha_fast = 0.5;
-  double max_injection = 0.25;          // at most this share of random particles per frame
-  double cluster_radius = 0.3;          // m: a cluster around the best hypothesis
-  double cluster_yaw = 0.1745;          // rad (10 deg)
-  double converge_mass = 0.5;           // weight share in the cluster that triggers the ICP check
-  int min_frames = 3;                   // frames before "found" can be declared
-  double icp_voxel = 0.05;              // m: scan downsampling for ICP
-  double icp_max_correspondence = 0.3;  // m
-  double verify_min_fitness = 0.8;
-  double verify_max_rmse = 0.04;    // m
-  double verify_max_shift = 0.3;    // m: ICP may move the cluster's pose at most this far...
-  double verify_max_turn = 0.1745;  // rad: ...and turn it at most this much
-  // The refined pose must also agree with the planar scans of ALL frames since the search
-  // began (placed by odometry; each frame may turn by up to +-verify_frame_yaw to absorb turn
-  // noise): explained and contradicted beams as scan_agreement.h defines them.
+  double max_injection = 0.25;  // at most this share of random particles per frame
+  double cluster_radius = 0.3;  // m: a cluster around a hypothesis
+  double cluster_yaw = 0.1745;  // rad (10 deg)
+  int min_frames = 3;           // frames before "found" can be declared
+  // From min_frames on, every frame: up to `hypotheses_checked` clusters of at least
+  // `min_cluster_mass` are refined by a correlative search (Olson 2009, "Real-time correlative
+  // scan matching") of ALL the search's planar scans on the likelihood field, within
+  // +-refine_radius and +-refine_turn, and scored by their agreement with those scans:
+  // score = explained share - contradiction_weight x contradicted share (scan_agreement.h).
+  int hypotheses_checked = 8;
+  double min_cluster_mass = 0.005;
+  double refine_radius = 0.15;  // m
+  double refine_turn = 0.0524;  // rad (3 deg)
+  double contradiction_weight = 2.0;
+  // The best must be UNIQUE: every hypothesis farther than distinct_distance or distinct_turn
+  // from it scores at least unique_margin less (else the scans seen so far fit two places,
+  // e.g. rooms that are 180-degree images of each other, and the search goes on).
+  double unique_margin = 0.05;
+  // ...and hold at least this share of the filter's weight (within cluster_radius and
+  // cluster_yaw): else the weight is spread over places no hypothesis stands for, and the
+  // truth may be among them.
+  double found_min_mass = 0.1;
+  // ...and the camera must have looked over this much of the circle during the search (its
+  // field of view at each frame's odometry heading; 5 deg bins): rooms that are images of each
+  // other differ in places a part of the view may miss (measured on the default apartment:
+  // after 6 frames of 36-degree turns, 240 deg, wrong places still won). The robot must look
+  // around: turn in place.
+  double found_min_view = 5.236;   // rad (300 deg)
+  double distinct_distance = 0.5;  // m
+  double distinct_turn = 0.349;    // rad (20 deg)
+  // Agreement uses a denser planar scan than the filter: this many beams per frame.
+  int verify_beams = 180;
+  // Each frame of the search may turn by up to +-verify_frame_yaw (1 deg steps) against the
+  // odometry, to absorb turn noise; explained and contradicted as scan_agreement.h defines them.
   ScanAgreementOptions agreement;
   SolidCellOptions solid;                 // which map cells block a ray
-  double verify_min_explained = 0.96;     // share of all those beams that must be explained
-  double verify_frame_yaw = 0.0873;       // rad (5 deg), searched in 1 deg steps
-  double verify_max_contradicted = 0.05;  // share of them that may be contradicted
-  int hypotheses_checked = 4;             // clusters pre-checked per frame; the best one gets ICP
-  int threads = 2;                        // result independent of it
+  DensityFieldOptions density;            // for the final refinement of the best
+  double verify_frame_yaw = 0.0873;       // rad (5 deg)
+  double verify_min_explained = 0.9;      // share of the search's beams explained...
+  double verify_max_contradicted = 0.08;  // ...and at most this share contradicted
+  // Then ICP (planar point-to-plane, localization::Register) of the current frame against the
+  // map from the refined pose, degeneracy-aware (directions the frame does not constrain stay
+  // at the refined pose), must converge with:
+  double icp_voxel = 0.05;                 // m: scan downsampling for ICP
+  double icp_degeneracy_threshold = 20.0;  // RegistrationOptions::degeneracy_threshold
+  double icp_max_range = 4.0;              // m: farther points are noisier and left out
+  double icp_max_correspondence = 0.3;     // m, then a second ICP from its result with:
+  double icp_fine_correspondence = 0.1;    // m (fitness and RMSE are this second one's)
+  double verify_min_fitness = 0.8;
+  double verify_max_rmse = 0.07;    // m
+  double verify_max_shift = 0.3;    // m: ICP may move the refined pose at most this far...
+  double verify_max_turn = 0.1745;  // rad: ...and turn it at most this much
+  int threads = 2;                  // result independent of it
   uint64_t seed = 1;
   // Throws InputError naming the field.
   void Validate() const;
@@ -78,7 +121,9 @@ const char* ToString(RelocalizationStatus s);
 
 struct RelocalizationStep {
   RelocalizationStatus status = RelocalizationStatus::kNoData;
-  PlanarPose estimate;           // the best cluster's mean, or the ICP-refined pose when found
+  PlanarPose estimate;           // the best hypothesis, or the ICP-refined pose when found
+  PlanarPose refined;            // the best hypothesis (before ICP)
+  PlanarPose icp_pose;           // ICP's result from it (when icp_run)
   double cluster_mass = 0.0;     // weight share in the best cluster
   double mean_likelihood = 0.0;  // w_avg: mean over particles of the per-beam geometric mean
   double w_slow = 0.0, w_fast = 0.0;
@@ -88,7 +133,12 @@ struct RelocalizationStep {
   localization::RegistrationResult icp;
   double explained = 0.0;     // share of the search's beams explained at the ICP pose
   double contradicted = 0.0;  // share of the search's beams whose ray crosses the map
-  std::string message;        // why not found yet (or the ICP figures)
+  double view = 0.0;          // rad: the circle the camera has looked over
+  double filter_ms = 0.0, hypotheses_ms = 0.0, icp_ms = 0.0;  // parts of compute_ms
+  int hypotheses = 0;                                         // refined and scored this frame
+  double best_score = 0.0;                                    // the best hypothesis's score...
+  double runner_up_score = 0.0;  // ...and the best distinct other's (-1 when there is none)
+  std::string message;           // why not found yet (or the ICP figures)
   double compute_ms = 0.0;
 };
 
@@ -114,6 +164,8 @@ class Relocalizer {
   bool found() const { return found_; }
   PlanarPose best() const { return best_; }
   const std::vector<Particle>& hypotheses() const { return particles_; }
+  // The refined hypotheses kept after the last Update, best score first.
+  const std::vector<PlanarPose>& tracked() const { return tracked_; }
   const LikelihoodField& field() const { return field_; }
   const SolidCells& solid() const { return solid_; }
   // The planar scans of every frame of this search placed at `now` (the current frame's pose)
@@ -130,7 +182,8 @@ class Relocalizer {
   void SpreadUniform(size_t count, std::vector<Particle>* out);
   Particle RandomFreeParticle();
   void ApplyMotion(const OdometryReading& odo);
-  std::vector<double> ScanLogLikelihoods(const std::vector<Eigen::Vector2d>& beams) const;
+  std::vector<double> ScanLogLikelihoods(const LikelihoodField& field,
+                                         const std::vector<Eigen::Vector2d>& beams) const;
   struct Cluster {
     PlanarPose pose;
     double mass = 0.0;
@@ -142,16 +195,32 @@ class Relocalizer {
   RelocalizerOptions options_;
   double sensor_height_ = 0.0, sensor_pitch_ = 0.0;
   LikelihoodField field_;
+  std::vector<LikelihoodField> annealed_;  // one per anneal_sigma
   SolidCells solid_;
+  DensityField density_;
   std::vector<Eigen::Vector2d> free_cells_;  // south-west corners
   std::unique_ptr<localization::TargetIndex> target_;
   std::vector<Particle> particles_;
-  struct Seen {  // a frame's planar scan and its pose in the search's odometry frame
-    std::vector<Eigen::Vector2d> beams;
+  struct Seen {  // a frame's planar scans and its pose in the search's odometry frame
+    std::vector<Eigen::Vector2d> beams;  // the filter's
+    std::vector<Eigen::Vector2d> dense;  // verify_beams of them, for the agreement
+
     PlanarPose odometry;
   };
+  // Frame k of the search placed by the odometry when the current frame is at `now`.
+  PlanarPose FramePose(const Seen& f, const PlanarPose& now) const;
+  // Per frame, the yaw tweak (within verify_frame_yaw, 1 deg steps) best fitting the field.
+  std::vector<double> BestTweaks(const PlanarPose& now) const;
+  double SearchLogLikelihood(const PlanarPose& now, const std::vector<double>& tweaks) const;
+  ScanAgreement AgreementWithTweaks(const PlanarPose& now, const std::vector<double>& tweaks) const;
+  // coarse: the full +-refine_radius / refine_turn lattice first, else only the fine one.
+  PlanarPose RefineByScans(const PlanarPose& start, bool coarse) const;
+  // The best hypothesis, finally: 2 cm / 0.5 deg then 1 cm / 0.25 deg lattices on the density.
+  PlanarPose RefineOnDensity(const PlanarPose& start) const;
   std::vector<Seen> history_;
-  PlanarPose odometry_;  // integrated since Reset
+  std::vector<PlanarPose> tracked_;  // the best hypotheses of the last frame
+  std::vector<uint8_t> looked_;      // 72 bins of 5 deg: where the camera has looked
+  PlanarPose odometry_;              // integrated since Reset
   Rng rng_{1};
   int frames_ = 0;
   double w_slow_ = 0.0, w_fast_ = 0.0;

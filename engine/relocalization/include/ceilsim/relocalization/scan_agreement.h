@@ -24,7 +24,10 @@
 namespace ceilsim::relocalization {
 
 struct ScanAgreementOptions {
-  double explained_distance = 0.1;  // m: a map obstacle this near the beam's end explains it
+  // A beam of range r is explained by a map obstacle within explained_distance +
+  // explained_slope x r of its end (depth noise and a small yaw error grow with range).
+  double explained_distance = 0.1;  // m
+  double explained_slope = 0.01;    // m per m
   // m: offset of the two confirming rays, more than a cell (a cell holding a face's points
   // reaches up to one cell beyond the face); they may cross within 2 x lateral of the ray's
   // solid cell along the ray, for walls crossed obliquely.
@@ -51,7 +54,7 @@ bool RayContradicted(const LikelihoodField& field, const SolidCells& solid,
 
 // Beams in the base frame (x forward, y left) placed at `pose`: how many are explained.
 size_t CountExplained(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& beams,
-                      const PlanarPose& pose, double explained_distance);
+                      const PlanarPose& pose, const ScanAgreementOptions& options);
 
 // Both counts for the beams placed at `pose`.
 ScanAgreement CheckScan(const LikelihoodField& field, const SolidCells& solid,

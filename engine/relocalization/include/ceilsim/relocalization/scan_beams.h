@@ -27,6 +27,10 @@ struct ScanBeamOptions {
 std::vector<Eigen::Vector2d> ScanBeams(const Measurement& m, double sensor_pitch,
                                        const ScanBeamOptions& options);
 
+// At most max_beams of the points, spread evenly over bearing (all when there are fewer).
+std::vector<Eigen::Vector2d> SpreadOverBearing(const std::vector<Eigen::Vector2d>& points,
+                                               int max_beams);
+
 // The map points inside the band (world z within [height - below, height + above]) as 2-D points.
 std::vector<Eigen::Vector2d> MapFootprint(const std::vector<Eigen::Vector3d>& map_points,
                                           double sensor_height, const HeightBand& band);

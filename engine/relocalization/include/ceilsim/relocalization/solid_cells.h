@@ -34,7 +34,8 @@ class SolidCells {
     const int c = Cell(x, y);
     return c >= 0 && solid_[size_t(c)] != 0;
   }
-  int threshold() const { return threshold_; }  // counted points that make a cell solid
+  std::vector<Eigen::Vector2d> Centres() const;  // of the solid cells
+  int threshold() const { return threshold_; }   // counted points that make a cell solid
   size_t solid_cells() const { return solid_count_; }
 
  private:
