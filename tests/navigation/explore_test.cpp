@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <functional>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/explore/exploration_run.h"
@@ -62,7 +63,14 @@ TEST(ExploreTest, TwoRoomsFullyCoveredWithoutBumps) {
   const ExploreResult r = RunExploration(sim, ExploreOptions{}, 10, {}, Debug("quiet"));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.stop_reason, "no reachable frontier");
-  EXPECT_GE(r.coverage, 0.95);
+  // Full coverage: all but a few cells seen (0.0013 m^2 measured). What is marked occupied is
+  // the middle wall's share of the 0.05 m grid: the wall spans x in [2.025, 2.075) and the grid
+  // (origin start - 25 m) has borders at 2.0, 2.05, 2.1, so at most two strips of 0.025 m along
+  // the wall's 2.2 m (3 m less the door) lie in cells it touches: 0.11 m^2 (0.069 measured).
+  // The outer walls lie on grid borders.
+  EXPECT_LE(r.missed_unknown_m2, 0.01);
+  EXPECT_LE(r.missed_occupied_m2, 2 * 0.025 * 2.2 + 1e-9);
+  EXPECT_GE(r.coverage, 1.0 - (0.01 + 0.11) / r.reachable_area_m2);  // 0.990
   EXPECT_EQ(r.bumps, 0);
   EXPECT_GT(r.path_length_m, 0.5);
   EXPECT_LT(s, 30.0);
@@ -101,25 +109,46 @@ TEST(ExploreTest, MaxStepsStopsAndBadOptionsAreClearErrors) {
   }
   EXPECT_EQ(ex.steps(), 5);
   EXPECT_EQ(ex.stop_reason(), "max_steps");
-  ExploreOptions bad;
-  bad.step_distance = 0.5;
-  try {
-    Explorer e2(sim, bad);
-    FAIL() << "no throw";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("explore.step_distance = 0.5"), std::string::npos)
-        << e.what();
+  // Every bad option names its field and value.
+  struct Bad {
+    std::function<void(ExploreOptions&)> set;
+    const char* message;
+  };
+  const Bad cases[] = {
+      {[](ExploreOptions& b) { b.step_distance = 0.5; }, "explore.step_distance = 0.5"},
+      {[](ExploreOptions& b) { b.step_turn = Deg2Rad(45); }, "explore.step_turn = 0.785"},
+      {[](ExploreOptions& b) { b.grid.resolution = 0; }, "explore.grid.resolution = 0"},
+      {[](ExploreOptions& b) { b.max_lookahead = 0.1; }, "explore.max_lookahead = 0.1"},
+      {[](ExploreOptions& b) { b.turn_weight = -1; }, "explore.turn_weight = -1"},
+      {[](ExploreOptions& b) { b.recent_min_count = 0; }, "explore.recent_min_count = 0"},
+      {[](ExploreOptions& b) { b.planner.safety_margin = -0.1; },
+       "explore.planner.safety_margin = -0.1"},
+  };
+  for (const Bad& c : cases) {
+    ExploreOptions bad;
+    c.set(bad);
+    try {
+      Explorer e2(sim, bad);
+      ADD_FAILURE() << "no throw for " << c.message;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+    }
   }
-  bad = {};
-  bad.step_turn = Deg2Rad(45);
-  EXPECT_THROW(Explorer(sim, bad), InputError);
-  bad = {};
-  bad.grid.resolution = 0;
-  EXPECT_THROW(Explorer(sim, bad), InputError);
+  // A negative robot radius: the scenario and the scorer refuse it.
   Scenario s = Small(false);
   s.robot_radius = -0.2;
-  EXPECT_THROW(Simulation(s, TwoRooms()), InputError);
-  EXPECT_THROW(CoverageScorer(TwoRooms(), {1.0, 1.0, 0.0}, -0.2), InputError);
+  try {
+    Simulation bad_sim(s, TwoRooms());
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.radius"), std::string::npos) << e.what();
+  }
+  try {
+    CoverageScorer bad_scorer(TwoRooms(), {1.0, 1.0, 0.0}, -0.2);
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot radius -0.2"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
