@@ -2,6 +2,12 @@
 
 namespace ceilsim::web {
 
+void FrameHub::PublishLocked(std::shared_ptr<EncodedFrame> f) {
+  f->sequence = latest_ ? latest_->sequence + 1 : 1;
+  if (f->whole()) latest_whole_ = f;
+  latest_ = std::move(f);
+}
+
 void FrameHub::Publish(int width, int height, std::string jpeg) {
   auto f = std::make_shared<EncodedFrame>();
   f->width = width;
@@ -9,13 +15,31 @@ void FrameHub::Publish(int width, int height, std::string jpeg) {
   f->jpeg = std::move(jpeg);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    f->sequence = latest_ ? latest_->sequence + 1 : 1;
-    latest_ = std::move(f);
+    PublishLocked(std::move(f));
   }
   cv_.notify_all();
 }
 
-std::shared_ptr<const EncodedFrame> FrameHub::WaitNewer(uint64_t after, std::chrono::milliseconds timeout) {
+bool FrameHub::PublishDelta(int width, int height, std::string atlas_jpeg,
+                            std::vector<DeltaRect> rects) {
+  auto f = std::make_shared<EncodedFrame>();
+  f->width = width;
+  f->height = height;
+  f->jpeg = std::move(atlas_jpeg);
+  f->rects = std::move(rects);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!latest_whole_ || latest_whole_->width != width || latest_whole_->height != height)
+      return false;
+    f->base = latest_whole_;
+    PublishLocked(std::move(f));
+  }
+  cv_.notify_all();
+  return true;
+}
+
+std::shared_ptr<const EncodedFrame> FrameHub::WaitNewer(uint64_t after,
+                                                        std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(mutex_);
   cv_.wait_for(lock, timeout, [&] { return closed_ || (latest_ && latest_->sequence > after); });
   if (closed_ || !latest_ || latest_->sequence <= after) return nullptr;
@@ -38,6 +62,27 @@ void FrameHub::Close() {
 bool FrameHub::closed() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return closed_;
+}
+
+void FrameHub::AddWholeViewer() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++whole_viewers_;
+  if (whole_request_) whole_request_();
+}
+
+void FrameHub::RemoveWholeViewer() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  --whole_viewers_;
+}
+
+int FrameHub::whole_viewers() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return whole_viewers_;
+}
+
+void FrameHub::SetWholeRequest(std::function<void()> request) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  whole_request_ = std::move(request);
 }
 
 }  // namespace ceilsim::web

@@ -6,7 +6,8 @@
 
 namespace ceilsim::web {
 
-JpegEncoder::JpegEncoder(int quality) : handle_(tjInitCompress()), quality_(quality) {
+JpegEncoder::JpegEncoder(int quality, bool full_chroma)
+    : handle_(tjInitCompress()), quality_(quality), full_chroma_(full_chroma) {
   if (!handle_) throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr());
 }
 
@@ -15,8 +16,8 @@ JpegEncoder::~JpegEncoder() { tjDestroy(handle_); }
 std::string JpegEncoder::Encode(const gui::RgbaImage& image) {
   unsigned char* out = nullptr;
   unsigned long size = 0;
-  if (tjCompress2(handle_, image.pixels.data(), image.width, 0, image.height, TJPF_RGBA, &out, &size,
-                  TJSAMP_420, quality_, TJFLAG_FASTDCT) != 0) {
+  if (tjCompress2(handle_, image.pixels.data(), image.width, 0, image.height, TJPF_RGBA, &out,
+                  &size, full_chroma_ ? TJSAMP_444 : TJSAMP_420, quality_, TJFLAG_FASTDCT) != 0) {
     const std::string why = tjGetErrorStr2(handle_);
     tjFree(out);
     throw std::runtime_error("TurboJPEG: " + why);

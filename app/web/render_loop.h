@@ -3,7 +3,8 @@
 // ImGui context and the session. It renders only when something can have changed: input
 // waiting, a task from an HTTP thread, a few settling frames after either, or a busy session.
 // A rendered frame whose pixels equal the last published one is not sent. Idle, the thread
-// sleeps on a condition variable.
+// sleeps on a condition variable. The encoder thread sends a changed frame whole or as a delta
+// (frame_hub.h).
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -25,13 +26,15 @@ namespace ceilsim::web {
 struct RenderLoopOptions {
   int width = 1280, height = 800;
   int jpeg_quality = 80;
-  double max_fps = 60.0;     // frames/s cap while input flows or the session is busy
-  int settle_frames = 3;     // frames rendered after the last input or task
+  double max_fps = 60.0;  // frames/s cap while input flows or the session is busy
+  int settle_frames = 3;  // frames rendered after the last input or task
 };
 
 struct RenderStats {
   uint64_t frames_rendered = 0, frames_published = 0;
+  uint64_t delta_frames = 0;  // of frames_published
   double last_render_ms = 0.0, last_encode_ms = 0.0;
+  double last_area_percent = 0.0;  // of the frame, in the last publication (100: whole)
   int width = 0, height = 0;
 };
 

@@ -81,10 +81,12 @@ std::string FullPage(int limit) {
   const std::string n = std::to_string(limit);
   return "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<title>ceilsim: viewer limit reached</title>"
-         "<style>body{font:16px system-ui,sans-serif;background:#1a1a1c;color:#ddd;margin:3em}</style>"
-         "</head><body><h1 id=\"full\">This ceilsim session is full</h1><p>It already has " + n +
-         " viewer(s), the limit its server was started with (<code>--viewers " + n +
-         "</code>). Close another viewer's tab, then <a href=\"/\" style=\"color:#8cf\">try again</a>.</p>"
+         "<style>body{font:16px "
+         "system-ui,sans-serif;background:#1a1a1c;color:#ddd;margin:3em}</style>"
+         "</head><body><h1 id=\"full\">This ceilsim session is full</h1><p>It already has " +
+         n + " viewer(s), the limit its server was started with (<code>--viewers " + n +
+         "</code>). Close another viewer's tab, then <a href=\"/\" style=\"color:#8cf\">try "
+         "again</a>.</p>"
          "</body></html>\n";
 }
 
@@ -101,14 +103,21 @@ bool SameOrigin(const httplib::Request& req) {
 struct WebServer::Viewer {
   std::string id;
   std::atomic<bool> closed{false};
+  bool deltas = false;  // ?delta=1: the page draws deltas; else whole frames only
   uint64_t last_sequence = 0;
+  uint64_t last_key = 0;  // the whole frame the viewer's picture is built on
   bool started = false;
 };
 
 WebServer::WebServer(ServeOptions options, RenderLoop& loop, FrameHub& hub)
-    : options_(std::move(options)), loop_(loop), hub_(hub), server_(std::make_unique<httplib::Server>()) {
+    : options_(std::move(options)),
+      loop_(loop),
+      hub_(hub),
+      server_(std::make_unique<httplib::Server>()) {
   char tmpl[] = "/tmp/ceilsim-serve-XXXXXX";
-  if (!mkdtemp(tmpl)) throw std::runtime_error(std::string("cannot create a temporary folder: ") + std::strerror(errno));
+  if (!mkdtemp(tmpl))
+    throw std::runtime_error(std::string("cannot create a temporary folder: ") +
+                             std::strerror(errno));
   temp_dir_ = tmpl;
   // httplib's default sets SO_REUSEPORT, with which a second server would share the port
   // silently. SO_REUSEADDR alone still refuses a port somebody listens on.
@@ -144,10 +153,11 @@ int WebServer::Bind() {
   }
   if (!ok) {
     const std::string why = BindError(options_.host, options_.port);
-    throw InputError("serve: cannot listen on " + options_.host + ":" + std::to_string(options_.port) + ": " +
-                     why + (why.find("in use") != std::string::npos
-                                ? " (another ceilsim serve or program holds it; choose another --port)"
-                                : ""));
+    throw InputError("serve: cannot listen on " + options_.host + ":" +
+                     std::to_string(options_.port) + ": " + why +
+                     (why.find("in use") != std::string::npos
+                          ? " (another ceilsim serve or program holds it; choose another --port)"
+                          : ""));
   }
   return port;
 }
@@ -170,15 +180,23 @@ int WebServer::viewers() const {
 
 std::string WebServer::StateBody() {
   std::string body;
-  loop_.Run([&](WebSession& session) { body = session.StateJson(); });
-  const RenderStats st = loop_.stats();
-  char server[320];
-  std::snprintf(server, sizeof server,
-                "\"server\": {\"viewers\": %d, \"frames_rendered\": %llu, \"frames_published\": %llu, "
-                "\"frame_width\": %d, \"frame_height\": %d, \"render_ms\": %.3f, \"encode_ms\": %.3f}, ",
-                viewers(), static_cast<unsigned long long>(st.frames_rendered),
-                static_cast<unsigned long long>(st.frames_published), st.width, st.height, st.last_render_ms,
-                st.last_encode_ms);
+  RenderStats st;
+  // The figures as of this moment between two frames, not after whichever of the frames this
+  // call causes happened to render before this thread woke up.
+  loop_.Run([&](WebSession& session) {
+    body = session.StateJson();
+    st = loop_.stats();
+  });
+  char server[400];
+  std::snprintf(
+      server, sizeof server,
+      "\"server\": {\"viewers\": %d, \"frames_rendered\": %llu, \"frames_published\": %llu, "
+      "\"delta_frames\": %llu, \"frame_width\": %d, \"frame_height\": %d, \"render_ms\": %.3f, "
+      "\"encode_ms\": %.3f, \"area_percent\": %.1f}, ",
+      viewers(), static_cast<unsigned long long>(st.frames_rendered),
+      static_cast<unsigned long long>(st.frames_published),
+      static_cast<unsigned long long>(st.delta_frames), st.width, st.height, st.last_render_ms,
+      st.last_encode_ms, st.last_area_percent);
   // The session's object, with the server's figures as its first member.
   if (!body.empty() && body[0] == '{') body.insert(1, server);
   return body + "\n";
@@ -194,8 +212,8 @@ void WebServer::Routes() {
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     res.set_header("X-Content-Type-Options", "nosniff");
     res.set_header("Cache-Control", "no-store");
-    if (!TokenAccepted(options_.token, req.get_header_value("Authorization"), req.get_param_value("token"),
-                       req.get_header_value("Cookie"))) {
+    if (!TokenAccepted(options_.token, req.get_header_value("Authorization"),
+                       req.get_param_value("token"), req.get_header_value("Cookie"))) {
       res.status = 401;
       res.set_header("WWW-Authenticate", "Bearer realm=\"ceilsim\"");
       res.set_content(
@@ -211,17 +229,18 @@ void WebServer::Routes() {
     return httplib::Server::HandlerResponse::Unhandled;
   });
 
-  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-    try {
-      std::rethrow_exception(ep);
-    } catch (const InputError& e) {
-      Error(res, 400, e.what());
-    } catch (const std::exception& e) {
-      Error(res, 500, e.what());
-    } catch (...) {
-      Error(res, 500, "unknown error");
-    }
-  });
+  s.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        try {
+          std::rethrow_exception(ep);
+        } catch (const InputError& e) {
+          Error(res, 400, e.what());
+        } catch (const std::exception& e) {
+          Error(res, 500, e.what());
+        } catch (...) {
+          Error(res, 500, "unknown error");
+        }
+      });
 
   s.Get("/", [this](const httplib::Request& req, httplib::Response& res) {
     if (!options_.token.empty() && req.has_param("token")) {
@@ -243,8 +262,8 @@ void WebServer::Routes() {
   });
 
   s.Get("/viewers", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content("{\"viewers\": " + std::to_string(viewers()) + ", \"limit\": " +
-                        std::to_string(options_.viewers) + "}\n",
+    res.set_content("{\"viewers\": " + std::to_string(viewers()) +
+                        ", \"limit\": " + std::to_string(options_.viewers) + "}\n",
                     "application/json");
   });
 
@@ -253,15 +272,19 @@ void WebServer::Routes() {
     {
       std::lock_guard<std::mutex> lock(viewers_mutex_);
       if (int(viewers_.size()) >= options_.viewers) {
-        Error(res, 503, "this session already has " + std::to_string(options_.viewers) +
-                            " viewers (the --viewers limit)");
+        Error(res, 503,
+              "this session already has " + std::to_string(options_.viewers) +
+                  " viewers (the --viewers limit)");
         return;
       }
       std::string id = req.get_param_value("viewer");
-      if (id.empty() || id.size() > 64 || viewers_.count(id)) id = std::string("v").append(std::to_string(++viewer_counter_));
+      if (id.empty() || id.size() > 64 || viewers_.count(id))
+        id = std::string("v").append(std::to_string(++viewer_counter_));
       viewer->id = id;
       viewers_[id] = viewer;
     }
+    viewer->deltas = req.get_param_value("delta") == "1";
+    if (!viewer->deltas) hub_.AddWholeViewer();
     res.set_header("X-Viewer", viewer->id);
     res.set_content_provider(
         std::string("multipart/x-mixed-replace; boundary=") + kBoundary,
@@ -284,19 +307,42 @@ void WebServer::Routes() {
           // it has seen the boundary after it.
           const std::string next = std::string("\r\n--") + kBoundary + "\r\n";
           if (!frame) {  // nothing new: a tiny part that proves the viewer is still there
-            const std::string ping = "Content-Type: text/plain\r\nContent-Length: 4\r\n\r\nping" + next;
+            const std::string ping =
+                "Content-Type: text/plain\r\nContent-Length: 4\r\n\r\nping" + next;
             return sink.write(ping.data(), ping.size());
           }
+          auto send = [&](const EncodedFrame& f) {
+            std::string head =
+                "Content-Type: image/jpeg\r\nContent-Length: " + std::to_string(f.jpeg.size()) +
+                "\r\nX-Sequence: " + std::to_string(f.sequence) +
+                "\r\nX-Size: " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                "\r\nX-Key: " + std::to_string(f.key());
+            if (!f.whole()) {
+              head += "\r\nX-Rects:";
+              char one[80];
+              for (const DeltaRect& r : f.rects) {
+                std::snprintf(one, sizeof one, " %d,%d,%d,%d,%d,%d", r.x, r.y, r.w, r.h, r.ax,
+                              r.ay);
+                head += one;
+              }
+            }
+            head += "\r\n\r\n";
+            return sink.write(head.data(), head.size()) &&
+                   sink.write(f.jpeg.data(), f.jpeg.size()) && sink.write(next.data(), next.size());
+          };
           viewer->last_sequence = frame->sequence;
-          const std::string head = "Content-Type: image/jpeg\r\nContent-Length: " +
-                                   std::to_string(frame->jpeg.size()) + "\r\nX-Sequence: " +
-                                   std::to_string(frame->sequence) + "\r\nX-Size: " +
-                                   std::to_string(frame->width) + "x" + std::to_string(frame->height) +
-                                   "\r\n\r\n";
-          return sink.write(head.data(), head.size()) && sink.write(frame->jpeg.data(), frame->jpeg.size()) &&
-                 sink.write(next.data(), next.size());
+          // A delta needs its whole frame first; a whole viewer gets only that (the whole frame
+          // it asked for follows).
+          if (!frame->whole() && frame->key() != viewer->last_key) {
+            viewer->last_key = frame->key();
+            if (!send(*frame->base)) return false;
+          }
+          if (!frame->whole() && !viewer->deltas) return true;
+          viewer->last_key = frame->key();
+          return send(*frame);
         },
         [this, viewer](bool) {
+          if (!viewer->deltas) hub_.RemoveWholeViewer();
           std::lock_guard<std::mutex> lock(viewers_mutex_);
           auto it = viewers_.find(viewer->id);
           if (it != viewers_.end() && it->second == viewer) viewers_.erase(it);
@@ -366,7 +412,8 @@ void WebServer::Routes() {
     }
     // A drive runs one step a frame, as in the UI; answer once it has finished.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-    for (bool pending = true; pending && !hub_.closed() && std::chrono::steady_clock::now() < deadline;) {
+    for (bool pending = true;
+         pending && !hub_.closed() && std::chrono::steady_clock::now() < deadline;) {
       loop_.Run([&](WebSession& session) { pending = session.CommandPending(); });
       if (pending) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -381,13 +428,17 @@ void WebServer::Routes() {
       return;
     }
     const std::string path = TempPath(pfm ? ".pfm" : ".png");
-    if (pfm) WritePfm(path, image);
-    else WritePng16(path, image);
+    if (pfm)
+      WritePfm(path, image);
+    else
+      WritePng16(path, image);
     res.set_content(Slurp(path), pfm ? "application/octet-stream" : "image/png");
     std::filesystem::remove(path);
   };
-  s.Get("/api/range.pfm", [range](const httplib::Request&, httplib::Response& res) { range(res, true); });
-  s.Get("/api/range.png", [range](const httplib::Request&, httplib::Response& res) { range(res, false); });
+  s.Get("/api/range.pfm",
+        [range](const httplib::Request&, httplib::Response& res) { range(res, true); });
+  s.Get("/api/range.png",
+        [range](const httplib::Request&, httplib::Response& res) { range(res, false); });
 
   s.Get("/api/map.ply", [this](const httplib::Request&, httplib::Response& res) {
     PointCloud cloud;

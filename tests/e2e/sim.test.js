@@ -129,4 +129,40 @@ test("simulator UI in the browser", { skip: noSim && "ceilsim built without the 
     }
     assert.equal((await h.getJson(`${server.url}/api/state`)).status, 200);
   });
+
+  await t.test("a camera slider drag reaches the page as deltas; a viewer that joins sees the same picture", async () => {
+    // Settled: the page's picture unchanged for 500 ms (API calls are avoided meanwhile: each
+    // one renders a few frames, and the statistics panel then changes).
+    const settled = pages => h.until(async () => {
+      const a = await Promise.all(pages.map(p => p.evaluate(() => window.ceilsim.sequence)));
+      await new Promise(r => setTimeout(r, 500));
+      const b = await Promise.all(pages.map(p => p.evaluate(() => window.ceilsim.sequence)));
+      return a.every((v, i) => v === b[i] && v === b[0]);
+    }, { what: "the picture to settle", timeoutMs: 30000 });
+    const before = (await state()).server, drawn = await page.evaluate(() => window.ceilsim.deltas);
+    const s = await h.widgetCentre(server.url, "camera.hfov");
+    await page.mouse.move(s.rect[0] + 4, s.y);
+    await page.mouse.down();
+    for (let i = 1; i <= 20; i++) {
+      await page.mouse.move(s.rect[0] + 4 + i * (s.rect[2] - s.rect[0] - 8) / 20, s.y);
+      await new Promise(r => setTimeout(r, 40));
+    }
+    await page.mouse.up();
+    await settled([page]);
+    const after = (await state()).server;
+    assert.ok(after.delta_frames - before.delta_frames >= 5, `${after.delta_frames - before.delta_frames} deltas`);
+    assert.ok(await page.evaluate(n => window.ceilsim.deltas >= n + 5, drawn), "the page drew deltas");
+    // The newcomer gets the last whole frame and the newest delta over it: the same pixels.
+    const second = await h.openViewer(browser, server.url, { width: 1280, height: 800 });
+    await settled([page, second]);
+    // Whole canvases, hashed in the page (4 MB of pixels are slow to bring over).
+    const digest = p => p.evaluate(() => {
+      const c = document.getElementById("screen"), d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      let a = 2166136261;
+      for (let i = 0; i < d.length; i++) a = Math.imul(a ^ d[i], 16777619);
+      return `${c.width}x${c.height} ${a >>> 0}`;
+    });
+    assert.equal(await digest(second), await digest(page), "the two canvases differ");
+    await second.context().close();
+  });
 });

@@ -1,9 +1,11 @@
-// Unit tests of app/web's pieces that need no browser: the JSON reader, input batches, the token.
+// Unit tests of app/web's pieces that need no browser: the JSON reader, input batches, the token,
+// the frame hub and delta frames, the input sequencer.
 #include <gtest/gtest.h>
 
 #include "ceilsim/core/error.h"
 #include "web/access_token.h"
 #include "web/browser_input.h"
+#include "web/frame_delta.h"
 #include "web/frame_hub.h"
 #include "web/input_sequencer.h"
 #include "web/json_value.h"
@@ -27,9 +29,30 @@ TEST(JsonValue, DecodesSurrogatePairs) {
 }
 
 TEST(JsonValue, RejectsWhatRfc8259Forbids) {
-  for (const char* bad : {"", "{", "[1,]", "{\"a\":1,}", "01", "1.", ".5", "+1", "NaN", "1e999", "'a'",
-                          "{\"a\":1 \"b\":2}", "{\"a\":1,\"a\":2}", "\"\\x\"", "\"a", "\"\x01\"", "[1] 2",
-                          "\"\\ud800\"", "\"\xc3\"", "\"\xc0\xaf\"", "\"\xed\xa0\x80\"", "tru", "nul", "//1"}) {
+  for (const char* bad : {"",
+                          "{",
+                          "[1,]",
+                          "{\"a\":1,}",
+                          "01",
+                          "1.",
+                          ".5",
+                          "+1",
+                          "NaN",
+                          "1e999",
+                          "'a'",
+                          "{\"a\":1 \"b\":2}",
+                          "{\"a\":1,\"a\":2}",
+                          "\"\\x\"",
+                          "\"a",
+                          "\"\x01\"",
+                          "[1] 2",
+                          "\"\\ud800\"",
+                          "\"\xc3\"",
+                          "\"\xc0\xaf\"",
+                          "\"\xed\xa0\x80\"",
+                          "tru",
+                          "nul",
+                          "//1"}) {
     EXPECT_THROW(ParseJson(bad), InputError) << bad;
   }
 }
@@ -41,7 +64,8 @@ TEST(JsonValue, BoundsDepthAndSize) {
   EXPECT_THROW(ParseJson("[[[[1]]]]", l), InputError);
   l.max_bytes = 4;
   EXPECT_THROW(ParseJson("[1,2]", l), InputError);
-  EXPECT_THROW(ParseJson(std::string(100000, '[')), InputError);  // default depth 16: no stack overflow
+  EXPECT_THROW(ParseJson(std::string(100000, '[')),
+               InputError);  // default depth 16: no stack overflow
 }
 
 TEST(JsonValue, TypedAccessorsNameTheField) {
@@ -94,18 +118,23 @@ TEST(BrowserInput, BrowserCodes) {
 }
 
 TEST(BrowserInput, RejectsMalformedBatches) {
-  for (const char* bad : {"{}", "[1]", "[{}]", R"([{"t":"fly"}])", R"([{"t":"move","x":1}])",
-                          R"([{"t":"move","x":"1","y":2}])", R"([{"t":"move","x":1e6,"y":2}])",
-                          R"([{"t":"button","button":3,"down":true}])", R"([{"t":"button","button":0}])",
-                          R"([{"t":"key","code":"KeyW","down":1}])", R"([{"t":"key","code":"KeyW","down":true,"mods":16}])",
-                          R"([{"t":"resize","width":8,"height":100}])", R"([{"t":"resize","width":100.5,"height":100}])",
-                          R"([{"t":"wheel","dx":0,"dy":500}])", R"([[[[1]]]])"}) {
+  for (const char* bad :
+       {"{}", "[1]", "[{}]", R"([{"t":"fly"}])", R"([{"t":"move","x":1}])",
+        R"([{"t":"move","x":"1","y":2}])", R"([{"t":"move","x":1e6,"y":2}])",
+        R"([{"t":"button","button":3,"down":true}])", R"([{"t":"button","button":0}])",
+        R"([{"t":"key","code":"KeyW","down":1}])",
+        R"([{"t":"key","code":"KeyW","down":true,"mods":16}])",
+        R"([{"t":"resize","width":8,"height":100}])",
+        R"([{"t":"resize","width":100.5,"height":100}])", R"([{"t":"wheel","dx":0,"dy":500}])",
+        R"([[[[1]]]])"}) {
     EXPECT_THROW(ParseInputBatch(bad), InputError) << bad;
   }
   InputLimits l;
   l.max_events = 2;
-  EXPECT_THROW(ParseInputBatch(R"([{"t":"move","x":1,"y":1},{"t":"move","x":1,"y":1},{"t":"move","x":1,"y":1}])", l),
-               InputError);
+  EXPECT_THROW(
+      ParseInputBatch(
+          R"([{"t":"move","x":1,"y":1},{"t":"move","x":1,"y":1},{"t":"move","x":1,"y":1}])", l),
+      InputError);
   EXPECT_THROW(ParseInputBatch("[" + std::string(70000, ' ') + "]"), InputError);  // > 64 KiB
 }
 
@@ -143,6 +172,118 @@ TEST(FrameHub, LatestFrameWins) {
   EXPECT_EQ(hub.WaitNewer(0, std::chrono::milliseconds(1000)), nullptr);  // at once once closed
 }
 
+TEST(FrameHub, DeltasNeedTheirWholeFrame) {
+  FrameHub hub;
+  EXPECT_FALSE(hub.PublishDelta(4, 3, "d", {{0, 0, 4, 3, 0, 0}}));  // no whole frame yet
+  hub.Publish(4, 3, "whole");
+  ASSERT_TRUE(hub.PublishDelta(4, 3, "d1", {{0, 0, 4, 3, 0, 0}}));
+  ASSERT_TRUE(hub.PublishDelta(4, 3, "d2", {{0, 0, 2, 2, 0, 0}}));
+  auto f = hub.WaitNewer(0, std::chrono::milliseconds(1));  // a slow viewer gets the newest delta
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->sequence, 3u);
+  EXPECT_FALSE(f->whole());
+  EXPECT_EQ(f->key(), 1u);
+  ASSERT_NE(f->base, nullptr);
+  EXPECT_EQ(f->base->jpeg, "whole");
+  EXPECT_EQ(f->rects, (std::vector<DeltaRect>{{0, 0, 2, 2, 0, 0}}));
+  EXPECT_FALSE(
+      hub.PublishDelta(5, 3, "d", {{0, 0, 5, 3, 0, 0}}));  // another size needs a whole frame
+  hub.Publish(5, 3, "whole 2");
+  EXPECT_TRUE(hub.Latest()->whole());
+  EXPECT_EQ(hub.Latest()->key(), 4u);
+}
+
+TEST(FrameHub, WholeViewerAsksForAWholeFrame) {
+  FrameHub hub;
+  int requests = 0;
+  hub.SetWholeRequest([&] { ++requests; });
+  hub.AddWholeViewer();
+  EXPECT_EQ(requests, 1);
+  EXPECT_EQ(hub.whole_viewers(), 1);
+  hub.RemoveWholeViewer();
+  EXPECT_EQ(hub.whole_viewers(), 0);
+  hub.SetWholeRequest(nullptr);
+  hub.AddWholeViewer();
+  EXPECT_EQ(requests, 1);
+}
+
+gui::RgbaImage Frame(int w, int h) {
+  gui::RgbaImage f;
+  f.width = w, f.height = h;
+  f.pixels.resize(size_t(w) * h * 4);
+  for (size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = uint8_t(i * 7 % 251);
+  return f;
+}
+void Touch(gui::RgbaImage* f, int x, int y) {
+  f->pixels[(size_t(y) * f->width + x) * 4 + 1] ^= 0x55;
+}
+
+TEST(FrameDelta, ChangedTilesAndTheirArea) {
+  // 40 x 20: 3 x 2 tiles, the right column 8 px wide, the bottom row 4 px high.
+  const gui::RgbaImage a = Frame(40, 20);
+  gui::RgbaImage b = a;
+  TileMap map;
+  EXPECT_FALSE(MarkChangedTiles(a, b, &map));
+  EXPECT_EQ(map.cols, 3);
+  EXPECT_EQ(map.rows, 2);
+  EXPECT_FALSE(map.Any());
+  Touch(&b, 0, 0);
+  Touch(&b, 39, 19);
+  EXPECT_TRUE(MarkChangedTiles(a, b, &map));
+  EXPECT_EQ(map.dirty, (std::vector<uint8_t>{1, 0, 0, 0, 0, 1}));
+  EXPECT_DOUBLE_EQ(map.AreaFraction(), (16.0 * 16 + 8 * 4) / (40 * 20));  // 0.36
+  int atlas_height = 0;
+  const auto rects = PackDirtyTiles(map, &atlas_height);
+  // The edge tile is clipped to the frame but keeps a 16 px place in the atlas (48 wide).
+  EXPECT_EQ(rects, (std::vector<DeltaRect>{{0, 0, 16, 16, 0, 0}, {32, 16, 8, 4, 16, 0}}));
+  EXPECT_EQ(atlas_height, 16);
+  // Marks accumulate: a later frame that changes back adds nothing and removes nothing.
+  EXPECT_TRUE(MarkChangedTiles(b, a, &map));
+  EXPECT_EQ(map.dirty, (std::vector<uint8_t>{1, 0, 0, 0, 0, 1}));
+}
+
+TEST(FrameDelta, RunsMergeDownAndPackInShelves) {
+  // 64 x 48 (4 x 3 tiles), dirty: a 2 x 2 block at the top left, tile (3, 0) and tile (3, 2).
+  const gui::RgbaImage a = Frame(64, 48);
+  gui::RgbaImage b = a;
+  for (auto [tx, ty] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}, {3, 0}, {3, 2}})
+    Touch(&b, tx * 16 + 5, ty * 16 + 9);
+  TileMap map;
+  ASSERT_TRUE(MarkChangedTiles(a, b, &map));
+  int atlas_height = 0;
+  const auto rects = PackDirtyTiles(map, &atlas_height);
+  // Row 0: runs [0, 2) and [3, 4); row 1 continues [0, 2) only; row 2 starts [3, 4) anew.
+  // Atlas 64 wide: 32 + 16 + 16 fit on one 32 px shelf.
+  EXPECT_EQ(rects, (std::vector<DeltaRect>{
+                       {0, 0, 32, 32, 0, 0}, {48, 0, 16, 16, 32, 0}, {48, 32, 16, 16, 48, 0}}));
+  EXPECT_EQ(atlas_height, 32);
+  const gui::RgbaImage atlas = BuildAtlas(b, rects, atlas_height);
+  ASSERT_EQ(atlas.width, 64);
+  ASSERT_EQ(atlas.height, 32);
+  for (const DeltaRect& r : rects)
+    for (int y = 0; y < r.h; ++y)
+      for (int x = 0; x < r.w; ++x)
+        for (int c = 0; c < 4; ++c)
+          ASSERT_EQ(atlas.at(r.ax + x, r.ay + y)[c], b.at(r.x + x, r.y + y)[c]);
+  EXPECT_EQ(atlas.at(48, 16)[1], 0);  // below the last piece: black
+}
+
+TEST(FrameDelta, AFullShelfStartsTheNext) {
+  // 48 x 32 (3 x 2 tiles): tiles (0, 0), (2, 0) and the whole bottom row.
+  const gui::RgbaImage a = Frame(48, 32);
+  gui::RgbaImage b = a;
+  for (auto [tx, ty] : {std::pair{0, 0}, {2, 0}, {0, 1}, {1, 1}, {2, 1}})
+    Touch(&b, tx * 16, ty * 16);
+  TileMap map;
+  ASSERT_TRUE(MarkChangedTiles(a, b, &map));
+  int atlas_height = 0;
+  const auto rects = PackDirtyTiles(map, &atlas_height);
+  // 16 + 16 on the first shelf; the 48 px bottom run does not fit beside them.
+  EXPECT_EQ(rects, (std::vector<DeltaRect>{
+                       {0, 0, 16, 16, 0, 0}, {32, 0, 16, 16, 16, 0}, {0, 16, 48, 16, 0, 16}}));
+  EXPECT_EQ(atlas_height, 32);
+}
+
 }  // namespace
 }  // namespace ceilsim::web
 
@@ -167,7 +308,8 @@ TEST(InputSequencer, ReordersOvertakingBatches) {
   EXPECT_TRUE(s.Accept("p", 3, Moves({5}), t).empty());  // 2 is missing: 3 waits
   EXPECT_EQ(Xs(s.Accept("p", 2, Moves({3, 4}), t)), (std::vector<double>{3, 4, 5}));
   EXPECT_TRUE(s.Accept("p", 2, Moves({9}), t).empty());  // duplicate
-  EXPECT_EQ(Xs(s.Accept("q", 1, Moves({7}), t)), (std::vector<double>{7}));  // pages are independent
+  EXPECT_EQ(Xs(s.Accept("q", 1, Moves({7}), t)),
+            (std::vector<double>{7}));  // pages are independent
 }
 
 TEST(InputSequencer, SkipsAGapThatStaysOpen) {
@@ -175,8 +317,10 @@ TEST(InputSequencer, SkipsAGapThatStaysOpen) {
   const auto t = InputSequencer::Clock::now();
   EXPECT_TRUE(s.Accept("p", 2, Moves({2}), t).empty());
   // 1 never comes; 600 ms later the next batch releases both in order.
-  EXPECT_EQ(Xs(s.Accept("p", 3, Moves({3}), t + std::chrono::milliseconds(600))), (std::vector<double>{2, 3}));
-  EXPECT_TRUE(s.Accept("p", 1, Moves({1}), t + std::chrono::milliseconds(700)).empty());  // too late
+  EXPECT_EQ(Xs(s.Accept("p", 3, Moves({3}), t + std::chrono::milliseconds(600))),
+            (std::vector<double>{2, 3}));
+  EXPECT_TRUE(
+      s.Accept("p", 1, Moves({1}), t + std::chrono::milliseconds(700)).empty());  // too late
 }
 
 }  // namespace

@@ -28,6 +28,11 @@ test("probe UI in the browser", async t => {
     await h.postJson(`${server.url}/api/command`, { reset: "clicks" });
     const b = await h.widgetCentre(server.url, "Click me");
     for (let i = 0; i < 5; i++) await page.mouse.click(b.x, b.y);  // through the page
+    // The page's clicks first: its requests may still be on their way when page.mouse.click
+    // returns, and a script's press landing between the page's press and release would make
+    // two sources share one mouse button (two presses, one click).
+    await h.until(async () => (await h.getJson(`${server.url}/api/state`)).body.clicks === 5,
+                  { what: "5 clicks from the page", timeoutMs: 10000 });
     // Three complete clicks in one request: the feeder spreads them over frames.
     const click = [{ t: "button", button: 0, down: true }, { t: "button", button: 0, down: false }];
     const r = await h.postJson(`${server.url}/input`, [{ t: "move", x: b.x, y: b.y }, ...click, ...click, ...click]);
@@ -59,8 +64,16 @@ test("probe UI in the browser", async t => {
   });
 
   await t.test("frames are sent only when something changed", async () => {
-    await new Promise(r => setTimeout(r, 500));  // let the last input settle
-    const a = (await h.getJson(`${server.url}/api/state`)).body.server;
+    // Let the last input settle: nothing published for 500 ms (under load the settling frames
+    // and the whole frame sent on going idle can take longer than a fixed pause).
+    let a = (await h.getJson(`${server.url}/api/state`)).body.server;
+    await h.until(async () => {
+      await new Promise(r => setTimeout(r, 500));
+      const now = (await h.getJson(`${server.url}/api/state`)).body.server;
+      const still = now.frames_published === a.frames_published;
+      a = now;
+      return still;
+    }, { what: "the picture to settle", timeoutMs: 20000 });
     const seen = await page.evaluate(() => window.ceilsim.frames);
     await new Promise(r => setTimeout(r, 1500));
     const b = (await h.getJson(`${server.url}/api/state`)).body.server;
@@ -97,9 +110,14 @@ test("probe UI in the browser", async t => {
     const b = await h.widgetCentre(server.url, "Click me");
     await page.mouse.click(b.x, b.y);
     await h.until(async () => (await h.getJson(`${server.url}/api/state`)).body.clicks === 1, { what: "1 click" });
-    await new Promise(r => setTimeout(r, 500));
-    const [s1, s2] = [await page.evaluate(() => window.ceilsim.sequence), await second.evaluate(() => window.ceilsim.sequence)];
-    assert.equal(s2, s1, "both viewers show the newest frame");
+    // Both pages on the same newest frame, unchanged for 500 ms (no API calls meanwhile: each
+    // renders a few frames).
+    await h.until(async () => {
+      const a = [await page.evaluate(() => window.ceilsim.sequence), await second.evaluate(() => window.ceilsim.sequence)];
+      await new Promise(r => setTimeout(r, 500));
+      const b = [await page.evaluate(() => window.ceilsim.sequence), await second.evaluate(() => window.ceilsim.sequence)];
+      return a[0] === b[0] && a[1] === b[1] && b[0] === b[1];
+    }, { what: "both viewers to show the newest frame", timeoutMs: 20000 });
     const p1 = await h.canvasPixels(page, [10, 10, 420, 300]);
     const p2 = await h.canvasPixels(second, [10, 10, 420, 300]);
     let diff = 0;
