@@ -154,7 +154,8 @@ TEST_F(ScanAgreementTest, TheStreakAndTheNoiseAreNotSolid) {
 }
 
 TEST(SolidCellsTest, ThresholdIsAShareOfTheTypicalWallCell) {
-  // 0.1 m cells. Cells A, B, C hold 10 points seen twice, D 3 such points, E 5 points seen once.
+  // 0.1 m cells. Cells A, B, C hold 10 points seen 3 times (min_observations), D 3 such
+  // points, E 5 points seen once.
   LikelihoodFieldOptions fo;
   fo.resolution = 0.1;
   fo.padding = 0.0;
@@ -163,9 +164,9 @@ TEST(SolidCellsTest, ThresholdIsAShareOfTheTypicalWallCell) {
   auto fill = [&](double x, int n, uint32_t s) {
     for (int k = 0; k < n; ++k) pts.emplace_back(x + 0.005 * k, 0.05), seen.push_back(s);
   };
-  fill(0.01, 10, 2), fill(0.11, 10, 2), fill(0.21, 10, 2), fill(0.31, 3, 2), fill(0.41, 5, 1);
+  fill(0.01, 10, 3), fill(0.11, 10, 3), fill(0.21, 10, 3), fill(0.31, 3, 3), fill(0.41, 5, 1);
   const LikelihoodField f(pts, fo);
-  // Counted (>= 2 observations): 10, 10, 10, 3; 33 points, the 17th lies in a cell of 10:
+  // Counted (>= 3 observations): 10, 10, 10, 3; 33 points, the 17th lies in a cell of 10:
   // threshold ceil(0.4 x 10) = 4.
   const SolidCells s(f, pts, seen, SolidCellOptions{});
   EXPECT_EQ(s.threshold(), 4);
@@ -178,7 +179,7 @@ TEST(SolidCellsTest, ThresholdIsAShareOfTheTypicalWallCell) {
   const SolidCells all(f, pts, {}, SolidCellOptions{});
   EXPECT_EQ(all.threshold(), 4);
   EXPECT_TRUE(all.Solid(0.45, 0.05));
-  // No point seen twice: every point counts.
+  // No point seen min_observations times: every point counts.
   const SolidCells once(f, pts, std::vector<uint32_t>(pts.size(), 1), SolidCellOptions{});
   EXPECT_EQ(once.solid_cells(), 4u);
 }

@@ -393,36 +393,45 @@ double ScanLogLikelihood(const LikelihoodField& field, const std::vector<Eigen::
 
 }  // namespace
 
-std::vector<double> Relocalizer::BestTweaks(const PlanarPose& now) const {
+std::vector<double> Relocalizer::BestTweaks(const PlanarPose& now, bool free_current,
+                                            bool on_density) const {
   // The frames' turn errors form a chain: each turn adds Gaussian noise (the motion model's
   // motion_turn_sigma), so the most probable tweaks given the scans are a Viterbi path over
   // tweak values in 0.5 deg steps within +-verify_frame_yaw. Emission: the frame's tempered
-  // log-likelihood at its tweak; the current frame defines `now` and has tweak 0.
+  // log-likelihood (or log density on its dense scan) at its tweak. The current frame's tweak
+  // is 0 (it defines `now`) unless free_current: then it is the yaw correction of `now`.
   const size_t n = history_.size();
   const double step = Deg2Rad(0.5);
   const int half = int(std::floor(options_.verify_frame_yaw / step + 1e-9)), states = 2 * half + 1;
   std::vector<double> tweaks(n, 0.0);
-  if (n < 2) return tweaks;
+  if (n == 0 || (n == 1 && !free_current)) return tweaks;
   std::vector<double> cost(static_cast<size_t>(states)), next(static_cast<size_t>(states));
-  std::vector<int> from((n - 1) * size_t(states), 0);
+  std::vector<int> from(n * size_t(states), 0);
   auto emission = [&](size_t k, int j) {
     const Seen& f = history_[k];
     PlanarPose at = FramePose(f, now);
     at.yaw += (j - half) * step;
-    const double tau = options_.effective_beams / double(std::max<size_t>(1, f.beams.size()));
-    return -tau * ScanLogLikelihood(field_, f.beams, at);
+    const std::vector<Eigen::Vector2d>& beams = on_density ? f.dense : f.beams;
+    const double tau = options_.effective_beams / double(std::max<size_t>(1, beams.size()));
+    if (!on_density) return -tau * ScanLogLikelihood(field_, beams, at);
+    const double c = std::cos(at.yaw), s = std::sin(at.yaw);
+    double sum = 0.0;
+    for (const Eigen::Vector2d& b : beams)
+      sum += density_.LogDensity(at.x + c * b.x() - s * b.y(), at.y + s * b.x() + c * b.y());
+    return -tau * sum;
   };
   auto sigma = [&](size_t k) {  // of the turn error between frames k and k + 1
     const double turn =
         std::abs(WrapAngle(history_[k + 1].odometry.yaw - history_[k].odometry.yaw));
     return std::max(options_.motion_turn_sigma * turn, Deg2Rad(0.25));
   };
-  for (int j = 0; j < states; ++j) cost[size_t(j)] = emission(0, j);
+  auto fixed = [&](size_t k, int j) { return k + 1 == n && !free_current && j != half; };
+  for (int j = 0; j < states; ++j) cost[size_t(j)] = fixed(0, j) ? 1e300 : emission(0, j);
   for (size_t k = 1; k < n; ++k) {
     const double s = sigma(k - 1), inv2s2 = 1.0 / (2.0 * s * s);
-    const bool last = k + 1 == n;
+    const bool last_fixed = k + 1 == n && !free_current;
     for (int j = 0; j < states; ++j) {
-      if (last && j != half) {
+      if (fixed(k, j)) {
         next[size_t(j)] = 1e300;
         continue;
       }
@@ -432,14 +441,18 @@ std::vector<double> Relocalizer::BestTweaks(const PlanarPose& now) const {
         const double d = (i - j) * step, c = cost[size_t(i)] + d * d * inv2s2;
         if (c < best) best = c, arg = i;
       }
-      from[(k - 1) * size_t(states) + size_t(j)] = arg;
-      next[size_t(j)] = best + (last ? 0.0 : emission(k, j));
+      from[k * size_t(states) + size_t(j)] = arg;
+      next[size_t(j)] = best + (last_fixed ? 0.0 : emission(k, j));
     }
     std::swap(cost, next);
   }
-  int j = half;  // the current frame
+  int j = half;  // the current frame's state: the best one when free
+  if (free_current)
+    for (int i = 0; i < states; ++i)
+      if (cost[size_t(i)] < cost[size_t(j)]) j = i;
+  tweaks[n - 1] = (j - half) * step;
   for (size_t k = n - 1; k > 0; --k) {
-    j = from[(k - 1) * size_t(states) + size_t(j)];
+    j = from[k * size_t(states) + size_t(j)];
     tweaks[k - 1] = (j - half) * step;
   }
   return tweaks;
@@ -466,7 +479,9 @@ PlanarPose Relocalizer::RefineByScans(const PlanarPose& start, bool coarse) cons
                 {0.02, Deg2Rad(0.5), 0.04, Deg2Rad(1.0)}};
   for (const auto& level : levels) {
     if (!coarse && &level == &levels[0]) continue;
-    const std::vector<double> tweaks = BestTweaks(best);
+    std::vector<double> tweaks = BestTweaks(best, true, false);  // with the yaw of `best`
+    best.yaw = WrapAngle(best.yaw + tweaks.back());
+    for (double& t : tweaks) t -= tweaks.back();
     const int nxy = int(std::floor(level.radius / level.xy + 1e-9));
     const int nyaw = int(std::floor(level.turn / level.yaw + 1e-9));
     const PlanarPose centre = best;
@@ -486,7 +501,9 @@ PlanarPose Relocalizer::RefineByScans(const PlanarPose& start, bool coarse) cons
 PlanarPose Relocalizer::RefineOnDensity(const PlanarPose& start) const {
   // The same search, finer, on the point density with every frame's dense scan.
   PlanarPose best = start;
-  const std::vector<double> tweaks = BestTweaks(start);
+  std::vector<double> tweaks = BestTweaks(start, true, true);
+  best.yaw = WrapAngle(best.yaw + tweaks.back());
+  for (double& t : tweaks) t -= tweaks.back();
   auto score = [&](const PlanarPose& now) {
     double sum = 0.0;
     for (size_t k = 0; k < history_.size(); ++k) {
@@ -526,7 +543,7 @@ ScanAgreement Relocalizer::AgreementWithTweaks(const PlanarPose& now,
 }
 
 ScanAgreement Relocalizer::AgreementOfSearch(const PlanarPose& now) const {
-  return AgreementWithTweaks(now, BestTweaks(now));
+  return AgreementWithTweaks(now, BestTweaks(now, false, false));
 }
 
 void Relocalizer::Resample(size_t count, double inject_share, size_t* injected) {
@@ -642,8 +659,8 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
       h.pose = RefineByScans(start, coarse);
       for (Hypothesis& o : hyp)
         if (near(o.pose, h.pose)) {  // one hypothesis per place: the better fitting
-          if (SearchLogLikelihood(h.pose, BestTweaks(h.pose)) >
-              SearchLogLikelihood(o.pose, BestTweaks(o.pose))) {
+          if (SearchLogLikelihood(h.pose, BestTweaks(h.pose, false, false)) >
+              SearchLogLikelihood(o.pose, BestTweaks(o.pose, false, false))) {
             o.pose = h.pose;
             o.agreement = AgreementOfSearch(o.pose);
             o.score = o.agreement.explained_share() -

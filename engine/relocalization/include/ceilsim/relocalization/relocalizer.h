@@ -210,7 +210,9 @@ class Relocalizer {
   // Frame k of the search placed by the odometry when the current frame is at `now`.
   PlanarPose FramePose(const Seen& f, const PlanarPose& now) const;
   // Per frame, the yaw tweak (within verify_frame_yaw, 1 deg steps) best fitting the field.
-  std::vector<double> BestTweaks(const PlanarPose& now) const;
+  // free_current: the current frame's tweak is free too (the yaw correction of `now`);
+  // on_density: emissions from the density on the dense scans, else the likelihood field.
+  std::vector<double> BestTweaks(const PlanarPose& now, bool free_current, bool on_density) const;
   double SearchLogLikelihood(const PlanarPose& now, const std::vector<double>& tweaks) const;
   ScanAgreement AgreementWithTweaks(const PlanarPose& now, const std::vector<double>& tweaks) const;
   // coarse: the full +-refine_radius / refine_turn lattice first, else only the fine one.

@@ -13,7 +13,7 @@
 namespace ceilsim::relocalization {
 
 struct SolidCellOptions {
-  int min_observations = 2;  // a point counts when the map merged >= this many observations
+  int min_observations = 3;  // a point counts when the map merged >= this many observations
   // A cell is solid with >= share x (the evidence-weighted median points of a counted cell)
   // counted points: the typical wall cell, whatever the share of noise cells.
   double share = 0.4;
