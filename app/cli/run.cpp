@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 #include "ceilsim/mapping/point_map.h"
+#include "ceilsim/sim/relocalization_loop.h"
 #include "ceilsim/sim/simulation.h"
 #include "cli/json.h"
 #include "cli/run_report.h"
@@ -51,9 +53,93 @@ void WriteTumExport(const Simulation& sim, const std::vector<ImageF>& depths,
   WriteTum(dir + "/groundtruth.txt", truth);
 }
 
-int Run(const std::string& scenario_path, const std::string& out, const std::string& tum) {
+// A command-line kidnap or "lost": after script step `step` (0 = before the first motion).
+struct Injection {
+  size_t step = 0;
+  bool kidnap = false;  // else: tell the robot it is lost
+  PlanarPose pose;
+};
+
+size_t ParseStep(const std::string& text, const std::string& option, const std::string& value) {
+  size_t used = 0;
+  long long v = -1;
+  try {
+    v = std::stoll(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || v < 0)
+    throw InputError(option + " '" + value + "': step '" + text + "' is not an integer >= 0");
+  return size_t(v);
+}
+
+// "--kidnap STEP:X,Y,YAW_DEG", "--lost STEP".
+std::vector<Injection> ParseInjections(const std::vector<std::string>& kidnaps,
+                                       const std::vector<std::string>& losts) {
+  std::vector<Injection> out;
+  for (const std::string& k : kidnaps) {
+    const size_t colon = k.find(':');
+    if (colon == std::string::npos)
+      throw InputError("--kidnap '" + k + "': expected STEP:X,Y,YAW_DEG");
+    Injection in;
+    in.kidnap = true;
+    in.step = ParseStep(k.substr(0, colon), "--kidnap", k);
+    double v[3];
+    const std::string rest = k.substr(colon + 1);
+    size_t pos = 0;
+    for (int i = 0; i < 3; ++i) {
+      const size_t end = i < 2 ? rest.find(',', pos) : rest.size();
+      size_t used = 0;
+      const std::string part = end == std::string::npos ? "" : rest.substr(pos, end - pos);
+      try {
+        v[i] = std::stod(part, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (part.empty() || used != part.size() || !std::isfinite(v[i]))
+        throw InputError("--kidnap '" + k + "': '" + rest + "' is not three numbers X,Y,YAW_DEG");
+      pos = end + 1;
+    }
+    in.pose = {v[0], v[1], WrapAngle(Deg2Rad(v[2]))};
+    out.push_back(in);
+  }
+  for (const std::string& l : losts) {
+    Injection in;
+    in.step = ParseStep(l, "--lost", l);
+    out.push_back(in);
+  }
+  return out;
+}
+
+void Inject(Simulation& sim, const std::vector<Injection>& injections, size_t step) {
+  for (const Injection& in : injections) {
+    if (in.step != step) continue;
+    if (!in.kidnap) {
+      sim.TellLost();
+      continue;
+    }
+    try {
+      sim.Kidnap(in.pose);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--kidnap at step ") + std::to_string(step) + ": " + e.what());
+    }
+  }
+}
+
+int Run(const std::string& scenario_path, const std::string& out, const std::string& tum,
+        const std::vector<std::string>& kidnaps, const std::vector<std::string>& losts,
+        bool relocalize) {
   Scenario scenario = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
+  const std::vector<Injection> injections = ParseInjections(kidnaps, losts);
   Simulation sim(scenario);
+  RelocalizationLoopOptions lo;
+  lo.relocalizer.seed = scenario.seed;
+  RelocalizationLoop loop(lo);
+  int recovery_frames = 0;
+  for (const Injection& in : injections)
+    if (in.step >= sim.ScriptLength())
+      throw InputError(std::string(in.kidnap ? "--kidnap" : "--lost") + ": step " +
+                       std::to_string(in.step) + " is not before the script's last (" +
+                       std::to_string(sim.ScriptLength()) + " steps)");
   MakeDir(out, "--out");
   if (!tum.empty()) MakeDir(tum, "--tum");
   const bool tty = isatty(STDERR_FILENO);
@@ -64,11 +150,28 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   sim.Measure();  // the first view, before any motion
   if (!tum.empty())
     depths.push_back(RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
-  while (sim.StepScript()) {
+  // Kidnaps / "lost" from the command line act after script step `done`; the loop judges every
+  // frame and, when the robot is lost, turns it in place until it has relocalized.
+  const auto after_step = [&] {
+    if (!relocalize) return;
+    loop.Observe(sim);
+    while (loop.state() == LoopState::kLost) {
+      loop.Recover(sim);
+      ++recovery_frames;
+      if (!tum.empty())  // the recovery frames are frames of the sequence too
+        depths.push_back(
+            RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
+    }
+  };
+  Inject(sim, injections, 0);
+  for (;;) {
+    if (!sim.StepScript()) break;
     ++done;
     if (!tum.empty())
       depths.push_back(
           RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
+    after_step();
+    Inject(sim, injections, done);
     if (tty && (done % 5 == 0 || done == total)) {
       const int width = 40, filled = int(width * double(done) / double(std::max<size_t>(total, 1)));
       std::fprintf(stderr, "\r[%s%s] %zu/%zu frames", std::string(size_t(filled), '#').c_str(),
@@ -117,6 +220,18 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       .Add("localization.mode", ToString(scenario.localization.mode))
       .Add("localization.refused", refused)
       .Add("wall_time_s", wall_s);
+  int found = 0;
+  double reloc_ms = 0.0;
+  for (const RelocalizationEvent& e : loop.events()) {
+    found += e.found;
+    reloc_ms += e.compute_ms;
+  }
+  m.Add("relocalization.enabled", relocalize)
+      .Add("relocalization.lost_events", loop.events().size())
+      .Add("relocalization.found", found)
+      .Add("relocalization.recovery_frames", recovery_frames)
+      .Add("relocalization.compute_ms", reloc_ms)
+      .Add("relocalization.state", std::string(ToString(loop.state())));
   AddRunReport(sim, &m);
   std::ofstream mf(out + "/metrics.json");
   if (!mf) throw InputError(out + "/metrics.json: cannot open for writing");
@@ -133,6 +248,12 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
       Median(render), Median(backproject), Median(localize), Median(insert));
   PrintRunReport(sim);
+  for (const RelocalizationEvent& e : loop.events())
+    std::printf(
+        "  lost            at frame %d (%s): %s after %d updates, %.0f ms; pose %.3f %.3f m "
+        "%.1f deg\n",
+        e.frame, e.cause.c_str(), e.found ? "relocalized" : "NOT relocalized", e.frames,
+        e.compute_ms, e.pose.x, e.pose.y, Rad2Deg(e.pose.yaw));
   std::printf(
       "  wrote           %s/{map.ply, trajectory_true.txt, trajectory_odom.txt, "
       "trajectory_est.txt, metrics.json}\n",
@@ -153,7 +274,16 @@ const VerbRegistration kRun{
        sub.add_option("--out", *out, "Output directory")->capture_default_str();
        sub.add_option("--tum", *tum,
                       "Also export a depth sequence in the TUM RGB-D layout into this directory");
-       return [=] { return Run(*scenario, *out, *tum); };
+       auto kidnaps = std::make_shared<std::vector<std::string>>();
+       auto losts = std::make_shared<std::vector<std::string>>();
+       auto no_reloc = std::make_shared<bool>(false);
+       sub.add_option("--kidnap", *kidnaps,
+                      "STEP:X,Y,YAW_DEG: after script step STEP move the true pose there without "
+                      "telling the robot (repeatable)");
+       sub.add_option("--lost", *losts, "STEP: after script step STEP tell the robot it is lost");
+       sub.add_flag("--no-relocalize", *no_reloc,
+                    "Do not detect being lost nor relocalize (docs/relocalization.md)");
+       return [=] { return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc); };
      },
      "Run a scenario headless: map, trajectories and metrics"}};
 

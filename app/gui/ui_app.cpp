@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/pose.h"
@@ -34,6 +35,9 @@ void UploadTexture(unsigned* texture, int width, int height, const std::vector<u
 UiApp::UiApp(const Scenario& scenario)
     : sim(std::make_unique<Simulation>(scenario)), edit(scenario), world_path(scenario.world) {
   map_view = std::make_unique<MapView>();
+  RelocalizationLoopOptions lo;
+  lo.relocalizer.seed = scenario.seed;
+  reloc_loop = std::make_unique<RelocalizationLoop>(lo);
   Measure();  // the window opens with a range image and the first frame in the map
   status = "Ready: " + std::string(sim->world().source);
 }
@@ -65,6 +69,49 @@ void UiApp::AfterSimChange() {
   const size_t keep = 600;
   if (drift_history.size() > keep) drift_history.erase(drift_history.begin());
   if (total_ms_history.size() > keep) total_ms_history.erase(total_ms_history.begin());
+  if (relocalize && reloc_loop && !reloc_loop->searching() &&
+      reloc_loop->state() != LoopState::kGaveUp) {
+    const size_t events = reloc_loop->events().size();
+    if (reloc_loop->Observe(*sim) == LoopState::kLost || reloc_loop->events().size() > events) {
+      status = "Lost (" + reloc_loop->events().back().cause + "): relocalizing";
+      status_is_error = false;
+    }
+  }
+}
+
+void UiApp::TellLost() {
+  if (reloc_loop->state() == LoopState::kGaveUp) reloc_loop->Reset();
+  sim->TellLost();
+  Measure();
+}
+
+void UiApp::StepRelocalization() {
+  if (!reloc_loop || !reloc_loop->searching()) return;
+  try {
+    reloc_loop->Recover(*sim);
+  } catch (const std::exception& e) {
+    status = std::string("Relocalization failed: ") + e.what();
+    status_is_error = true;
+    reloc_loop->Reset();
+    return;
+  }
+  AfterSimChange();
+  const RelocalizationEvent& e = reloc_loop->events().back();
+  char text[256];
+  if (reloc_loop->searching()) {
+    std::snprintf(text, sizeof text, "Lost: relocalizing, frame %d, %zu hypotheses (%s)", e.frames,
+                  reloc_loop->tracked().size(), reloc_loop->last_step().message.c_str());
+    status_is_error = false;
+  } else if (e.found) {
+    std::snprintf(text, sizeof text, "Relocalized at %.2f %.2f m %.1f deg after %d frames",
+                  e.pose.x, e.pose.y, Rad2Deg(e.pose.yaw), e.frames);
+    status_is_error = false;
+  } else {
+    std::snprintf(text, sizeof text, "Relocalization gave up after %d frames: %s", e.frames,
+                  e.cause.c_str());
+    status_is_error = true;
+  }
+  status = text;
 }
 
 void UiApp::QueueMotion(Motion::Kind kind, double value) {
@@ -110,6 +157,7 @@ void UiApp::StepTour() {
 void UiApp::ResetMap() {
   DropExplorer();
   sim->ResetMap();
+  reloc_loop->Reset();  // a search holds the old map
   score.reset();
   ++map_version;
   status = "Map cleared";
@@ -119,6 +167,8 @@ void UiApp::ResetMap() {
 void UiApp::ResetRobot() {
   DropExplorer();
   sim->ResetRobot();
+  sim->ClearLost();
+  reloc_loop->Reset();
   motions.clear();
   goal.reset();
   drift_history.clear();
@@ -136,6 +186,7 @@ bool UiApp::LoadWorld(const std::string& path) {
     return false;
   }
   DropExplorer();
+  reloc_loop->Reset();
   ++world_version;
   plan.pixels_per_metre = 0;
   orbit_fitted = false;
@@ -154,6 +205,9 @@ bool UiApp::LoadScenarioFile(const std::string& path) {
     DropExplorer();  // it holds the old simulation
     sim = std::move(next);
     edit = s;
+    RelocalizationLoopOptions lo;
+    lo.relocalizer.seed = s.seed;
+    reloc_loop = std::make_unique<RelocalizationLoop>(lo);
   } catch (const std::exception& e) {
     status = e.what();
     status_is_error = true;
@@ -292,6 +346,10 @@ void UiApp::HandleKeys() {
 }
 
 void UiApp::RunQueued() {
+  if (reloc_loop && reloc_loop->searching()) {  // a lost robot first finds itself
+    StepRelocalization();
+    return;
+  }
   if (!motions.empty()) {
     const Motion m = motions.front();
     motions.pop_front();

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ceilsim/explore/explorer.h"
+#include "ceilsim/sim/relocalization_loop.h"
 #include "ceilsim/sim/scenario.h"
 #include "ceilsim/sim/simulation.h"
 #include "gui/map_view.h"
@@ -92,7 +93,13 @@ class UiApp {
   // Sets a parameter (shown unit) and applies it as the panel would; false if unknown/invalid.
   bool SetParameter(const std::string& name, double value);
   void ApplyParameter(const ParamDef& p);  // pushes `edit` into the simulation
-  bool Busy() const { return !motions.empty() || explore_queue > 0; }
+  bool Busy() const {
+    return !motions.empty() || explore_queue > 0 || (reloc_loop && reloc_loop->searching());
+  }
+  // Being lost (docs/relocalization.md): each frame is judged; while lost, one recovery frame
+  // (turn in place, relocalize against the map) per tick before anything else moves.
+  void TellLost();            // tells the robot it is lost and measures: the search starts
+  void StepRelocalization();  // one recovery frame
   // Exploration (Controls > Explore, docs/navigation.md): one explorer step per play tick.
   void SetExploring(bool on);     // on: resumes the explorer, or starts one on the current state
   void StepExplorer();            // one step; exploring ends when the explorer has finished
@@ -125,6 +132,10 @@ class UiApp {
   size_t explorer_frames = 0;  // sim frames when the explorer last stepped (others moved: resync)
   unsigned grid_texture = 0;
   int explore_version = 0, grid_texture_version = -1;
+
+  // Relocalization: the loop, and its hypotheses drawn in the environment panel.
+  std::unique_ptr<RelocalizationLoop> reloc_loop;
+  bool relocalize = true, show_hypotheses = true;
 
   // Environment panel.
   PlanView plan;
@@ -173,6 +184,8 @@ class UiApp {
 // Panels.
 void DrawExploreControls(UiApp& app);                        // in the Controls panel
 void DrawExploreOverlay(UiApp& app, ImDrawList* draw_list);  // in the environment panel
+// The relocalization search's particles and hypotheses, in the environment panel.
+void DrawRelocalizationOverlay(UiApp& app, ImDrawList* draw_list);
 void DrawControlsPanel(UiApp& app);
 void DrawParametersPanel(UiApp& app);
 void DrawEnvironmentPanel(UiApp& app);
@@ -189,6 +202,9 @@ constexpr ImU32 kGridFreeColor = IM_COL32(255, 240, 120, 80);
 constexpr ImU32 kGridOccupiedColor = IM_COL32(230, 40, 230, 255);
 constexpr ImU32 kFrontierColor = IM_COL32(40, 110, 255, 255);
 constexpr ImU32 kPlanColor = IM_COL32(255, 40, 40, 255);
+// The relocalization search: particles, and its refined hypotheses (the best filled).
+constexpr ImU32 kParticleColor = IM_COL32(0, 230, 230, 160);
+constexpr ImU32 kHypothesisColor = IM_COL32(0, 255, 255, 255);
 
 // Re-uploads an RGBA8 image into `*texture` (created on first use).
 void UploadTexture(unsigned* texture, int width, int height, const std::vector<uint8_t>& rgba);

@@ -59,6 +59,14 @@ void DrawControlsPanel(UiApp& app) {
   ImGui::RadioButton("kidnap", &mode, 1);
   app.Track("Click kidnap");
   app.click_mode = UiApp::ClickMode(mode);
+  if (TrackedButton(app, "Tell lost")) app.TellLost();
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Tell the robot it is lost: it turns in place and relocalizes");
+  ImGui::SameLine();
+  ImGui::Checkbox("Relocalize", &app.relocalize);
+  app.Track("Relocalize");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Detect being lost (the scan contradicts the map) and relocalize");
 
   ImGui::Separator();
   if (app.world_field_source != app.world_path) {  // follows loads done elsewhere

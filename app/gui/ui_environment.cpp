@@ -143,6 +143,8 @@ void DrawEnvironmentPanel(UiApp& app) {
   }
 
   DrawExploreOverlay(app, dl);  // the explorer's grid, frontiers and plan (ui_explore.cpp)
+  // A lost robot's particles and hypotheses.
+  DrawRelocalizationOverlay(app, dl);
 
   const PlanarPose& truth = app.sim->true_pose();
   if (app.show_fov) {
@@ -188,8 +190,27 @@ void DrawEnvironmentPanel(UiApp& app) {
   ImGui::Checkbox("Grid", &app.show_grid);
   app.Track("Grid");
   ImGui::SameLine();
+  ImGui::Checkbox("Hypotheses", &app.show_hypotheses);
+  app.Track("Hypotheses");
+  ImGui::SameLine();
   if (ImGui::SmallButton("Fit")) v.pixels_per_metre = 0;
   app.Track("Fit");
+}
+
+// While the robot is lost: the relocalization filter's particles (at most 3000 drawn, every
+// k-th) as dots and its refined hypotheses as discs with a heading tick, the best filled.
+void DrawRelocalizationOverlay(UiApp& app, ImDrawList* dl) {
+  if (!app.show_hypotheses || !app.reloc_loop || !app.reloc_loop->searching()) return;
+  const PlanView& v = app.plan;
+  const std::vector<relocalization::Particle>& particles = app.reloc_loop->hypotheses();
+  const size_t stride = std::max<size_t>(1, particles.size() / 3000);
+  for (size_t i = 0; i < particles.size(); i += stride) {
+    const ImVec2 c = v.ToScreen(particles[i].x, particles[i].y);
+    dl->AddRectFilled(ImVec2(c.x - 1, c.y - 1), ImVec2(c.x + 1, c.y + 1), kParticleColor);
+  }
+  const std::vector<PlanarPose>& tracked = app.reloc_loop->tracked();
+  for (size_t i = 0; i < tracked.size(); ++i)
+    DrawRobot(dl, v, tracked[i], 0.6 * app.edit.robot_radius, kHypothesisColor, i == 0);
 }
 
 }  // namespace ceilsim::gui

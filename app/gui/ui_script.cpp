@@ -59,7 +59,7 @@ const std::map<std::string, std::pair<int, int>>& Verbs() {
       {"type", {1, -1}},  {"set", {2, 2}},         {"load_world", {1, 1}}, {"mouse", {2, 2}},
       {"press", {0, 1}},  {"release", {0, 1}},     {"wheel", {1, 1}},    {"view3d", {3, 6}},
       {"kidnap", {2, 3}}, {"goal", {2, 2}},        {"reset", {1, 1}},    {"quit", {0, 0}},
-      {"color3d", {1, 1}}, {"inject", {3, 3}}, {"explore", {1, 1}}};
+      {"color3d", {1, 1}}, {"inject", {3, 3}}, {"explore", {1, 1}}, {"lost", {0, 0}}};
   return v;
 }
 
@@ -250,6 +250,8 @@ void ScriptRunner::Start(const ScriptAction& a, UiApp& app, InputFeeder& feeder)
     ++app.view_version;
   } else if (v == "kidnap") {
     app.Kidnap(num(0), num(1), a.args.size() > 2 ? Deg2Rad(num(2)) : app.sim->true_pose().yaw);
+  } else if (v == "lost") {
+    app.TellLost();
   } else if (v == "goal") {
     app.QueueGoal(num(0), num(1));
   } else if (v == "inject") {

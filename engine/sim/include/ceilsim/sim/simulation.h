@@ -113,6 +113,8 @@ class Simulation {
   void set_landmark_score_every(int n) { landmark_score_every_ = n; }
   // Tells the robot it is lost (it must relocalize before trusting its estimate).
   void TellLost() { lost_ = true; }
+  // The robot has relocalized (RelocalizationLoop), or the flag is dropped.
+  void ClearLost() { lost_ = false; }
   bool lost() const { return lost_; }
   double distance_travelled() const { return distance_; }
 

@@ -1,0 +1,98 @@
+// `ceilsim run --kidnap / --lost / --no-relocalize`: a kidnap from the command line the robot is
+// told about gives one lost episode in metrics.json; bad values exit with 2 naming the option.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Dir() {
+  const fs::path d =
+      fs::temp_directory_path() / ("ceilsim_reloc_cli_test." + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+int Ceilsim(const std::string& args, std::string* err = nullptr) {
+  const std::string errfile = (Dir() / "stderr.txt").string();
+  const int rc =
+      std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
+  if (err) {
+    std::ifstream in(errfile);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *err = ss.str();
+  }
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Three motions at 64 x 48 in the default world (start 1.5, 2.8), split into 7 script steps
+// (0.1 m, 10 deg each).
+const char* kScenario =
+    "seed: 4\ncamera: {width: 64, height: 48}\n"
+    "trajectory:\n  - {drive: 0.3}\n  - {turn: 20}\n  - {drive: 0.2}\n";
+
+std::string Scenario() {
+  const fs::path p = Dir() / "s.yaml";
+  std::ofstream(p) << kScenario;
+  return p.string();
+}
+
+TEST(RunRelocalizationCliTest, ToldLostFromTheCommandLine) {
+  // Kidnapped after step 1 (0.3 m away, the robot not told), told lost after step 2: one
+  // episode, with recovery frames (turns in place) after step 3's frame.
+  ASSERT_EQ(Ceilsim("run --scenario " + Scenario() + " --out " + (Dir() / "a").string() +
+                    " --kidnap 1:1.8,3.0,10 --lost 2"),
+            0);
+  const std::string m = Slurp(Dir() / "a" / "metrics.json");
+  EXPECT_NE(m.find("\"relocalization.enabled\": true"), std::string::npos) << m;
+  EXPECT_NE(m.find("\"relocalization.lost_events\": 1"), std::string::npos) << m;
+  EXPECT_NE(m.find("\"relocalization.recovery_frames\""), std::string::npos);
+  EXPECT_NE(m.find("\"relocalization.state\""), std::string::npos);
+  // Off: the same kidnap, no episode, 1 + 7 frames.
+  ASSERT_EQ(Ceilsim("run --scenario " + Scenario() + " --out " + (Dir() / "b").string() +
+                    " --kidnap 1:1.8,3.0,10 --lost 2 --no-relocalize"),
+            0);
+  const std::string off = Slurp(Dir() / "b" / "metrics.json");
+  EXPECT_NE(off.find("\"relocalization.lost_events\": 0"), std::string::npos) << off;
+  EXPECT_NE(off.find("\"frames\": 8"), std::string::npos) << off;
+}
+
+TEST(RunRelocalizationCliTest, BadValuesExitWith2NamingTheOption) {
+  const std::string base = "run --scenario " + Scenario() + " --out " + (Dir() / "c").string();
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  for (const Case& c : {
+           Case{" --kidnap 1.8,3.0,10", "--kidnap '1.8,3.0,10': expected STEP:X,Y,YAW_DEG"},
+           Case{" --kidnap x:1,2,3", "--kidnap 'x:1,2,3': step 'x' is not an integer >= 0"},
+           Case{" --kidnap -1:1,2,3", "step '-1' is not an integer >= 0"},
+           Case{" --kidnap 1:1,2", "'1,2' is not three numbers X,Y,YAW_DEG"},
+           Case{" --kidnap 1:1,2,zz", "'1,2,zz' is not three numbers X,Y,YAW_DEG"},
+           Case{" --kidnap 9:1.8,3.0,0", "--kidnap: step 9 is not before the script's last"},
+           Case{" --lost 7", "--lost: step 7 is not before the script's last (7 steps)"},
+           Case{" --lost two", "--lost 'two': step 'two' is not an integer >= 0"},
+           Case{" --kidnap 1:-50,3,0", "--kidnap at step 1: kidnap: -50.000000,3.000000"},
+       }) {
+    std::string err;
+    EXPECT_EQ(Ceilsim(base + c.args, &err), 2) << c.args;
+    EXPECT_NE(err.find(c.message), std::string::npos) << c.args << ": " << err;
+  }
+}
+
+}  // namespace
