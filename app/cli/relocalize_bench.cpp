@@ -63,6 +63,12 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
   if (trials < 1) throw InputError("--trials = " + std::to_string(trials) + ": must be >= 1");
   if (frames_max < 1)
     throw InputError("--frames = " + std::to_string(frames_max) + ": must be >= 1");
+  if (!(std::isfinite(turn_deg) && std::abs(turn_deg) <= 360.0))
+    throw InputError("--turn = " + std::to_string(turn_deg) +
+                     ": must be a number of degrees in [-360, 360]");
+  if (min_frames < 0)
+    throw InputError("--min-frames = " + std::to_string(min_frames) +
+                     ": must be >= 0 (0: the relocalizer's default)");
   Scenario s = DefaultScenario();
   s.seed = seed;
   s.odometry = OdometryNoise{};  // the map is built with noise-free odometry (see the docs)

@@ -1,5 +1,6 @@
 // `ceilsim run --kidnap / --lost / --no-relocalize`: a kidnap from the command line the robot is
 // told about gives one lost episode in metrics.json; bad values exit with 2 naming the option.
+// `ceilsim relocalize-bench`: bad values exit with 2 before the (long) mapping.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -91,6 +92,25 @@ TEST(RunRelocalizationCliTest, BadValuesExitWith2NamingTheOption) {
        }) {
     std::string err;
     EXPECT_EQ(Ceilsim(base + c.args, &err), 2) << c.args;
+    EXPECT_NE(err.find(c.message), std::string::npos) << c.args << ": " << err;
+  }
+}
+
+TEST(RelocalizeBenchCliTest, BadValuesExitWith2BeforeMapping) {
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  for (const Case& c : {
+           Case{" --trials 0", "--trials = 0: must be >= 1"},
+           Case{" --frames 0", "--frames = 0: must be >= 1"},
+           Case{" --turn 400", "--turn = 400.000000: must be a number of degrees in [-360, 360]"},
+           Case{" --turn nan", "must be a number of degrees in [-360, 360]"},
+           Case{" --min-frames -1", "--min-frames = -1: must be >= 0"},
+           Case{" --world /nonexistent/world.yaml", "/nonexistent/world.yaml"},
+       }) {
+    std::string err;
+    EXPECT_EQ(Ceilsim(std::string("relocalize-bench") + c.args, &err), 2) << c.args;
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << ": " << err;
   }
 }
