@@ -14,6 +14,7 @@ struct Scores {
   eval::AteResult ate_odom, ate_est, ate_est_unaligned;
   eval::RpeResult rpe_odom, rpe_est;
   int attempted = 0, accepted = 0, degenerate = 0;
+  double last_position_sigma = 0.0, last_yaw_drift_deg = 0.0;  // of the last registered frame
   double fitness_mean = 0, rmse_mean = 0, iterations_mean = 0;
 };
 
@@ -37,6 +38,8 @@ Scores Compute(const Simulation& sim) {
     if (!f.localization.attempted) continue;
     ++s.attempted;
     s.degenerate += f.localization.degenerate > 0;
+    s.last_position_sigma = f.localization.position_sigma;
+    s.last_yaw_drift_deg = Rad2Deg(f.localization.yaw_drift);
     if (!f.localization.accepted) continue;
     ++s.accepted;
     s.fitness_mean += f.localization.fitness;
@@ -72,7 +75,9 @@ void AddRunReport(const Simulation& sim, JsonObject* m) {
       .Add("registration.fitness_mean", s.fitness_mean)
       .Add("registration.rmse_mean_m", s.rmse_mean)
       .Add("registration.iterations_mean", s.iterations_mean)
-      .Add("registration.degenerate_frames", s.degenerate);
+      .Add("registration.degenerate_frames", s.degenerate)
+      .Add("registration.position_sigma_m", s.last_position_sigma)
+      .Add("registration.yaw_drift_deg_per_m", s.last_yaw_drift_deg);
 }
 
 void PrintRunReport(const Simulation& sim) {
@@ -85,8 +90,9 @@ void PrintRunReport(const Simulation& sim) {
               s.rpe_odom.translation_per_metre, s.rpe_est.translation_per_metre,
               s.rpe_est.rotation_per_metre);
   const LandmarkTotals& lm = sim.landmark_totals();
-  std::printf("  landmarks       precision %.3f, recall %.3f (%zu detections in %zu scored frames)\n",
-              lm.precision(), lm.recall(), lm.detections, lm.frames);
+  std::printf(
+      "  landmarks       precision %.3f, recall %.3f (%zu detections in %zu scored frames)\n",
+      lm.precision(), lm.recall(), lm.detections, lm.frames);
   std::printf("  registration    %d of %d accepted (fitness %.3f, rmse %.4f m, %.1f iterations)\n",
               s.accepted, s.attempted, s.fitness_mean, s.rmse_mean, s.iterations_mean);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ceilsim/core/error.h"
 #include "ceilsim/core/pose.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
@@ -163,6 +164,49 @@ TEST(SurfaceProjection, TwoGridSheetsCollapseOntoTheirMidPlane) {
   const int64_t j = t.Nearest(Eigen::Vector3d(2.0, 0.5, 0.5), 0.05, &d2);
   ASSERT_GE(j, 0);
   EXPECT_NEAR(t.points()[size_t(j)].x(), 2.0, 2e-3);
+}
+
+}  // namespace
+}  // namespace ceilsim::localization
+
+namespace ceilsim::localization {
+namespace {
+
+TEST(MotionPriorRegistration, AFullPriorMatrixWeighsLikeItsDiagonalAndHoldsWhatTheScanCannot) {
+  // One wall (x observable, y not): a prior matrix equal to diag(prior_weight) gives the same
+  // pose bit for bit; a prior that ties y to the guess (large y-y information) keeps y there
+  // while x still goes to the wall (the scan's x information dwarfs the prior's).
+  const TargetIndex target(WallAndFloor(0.02), {});
+  const auto source = WallAndFloor(0.05);  // true pose: identity
+  RegistrationOptions o;
+  o.planar = true;
+  o.convergence.max_iterations = 60;
+  o.prior_weight << 1, 2, 0, 0, 0, 3;
+  const Eigen::Isometry3d init = Planar(0.05, 0.03, 0.5);
+  const RegistrationResult diag = Register(source, target, init, o);
+  RegistrationOptions m = o;
+  m.prior_weight.setZero();
+  m.prior_information = o.prior_weight.asDiagonal();
+  const RegistrationResult full = Register(source, target, init, m);
+  EXPECT_TRUE(full.pose.isApprox(diag.pose, 1e-15));
+  m.prior_information.setZero();
+  m.prior_information(1, 1) = 1e9;
+  m.prior_information(5, 5) = 1.0;
+  const RegistrationResult held = Register(source, target, init, m);
+  EXPECT_NEAR(held.pose.translation().x(), 0.0, 1e-3);
+  // Held in the prior's coordinates, where the translation is dR (t - t0) (rotations about the
+  // sensor): undoing the 0.5 deg turns the 5 cm x correction by 0.5 deg, so in the world y
+  // moves by -sin(0.5 deg) x 0.05 m = -0.436 mm.
+  EXPECT_NEAR(held.pose.translation().y(), 0.03 - std::sin(Deg2Rad(0.5)) * 0.05, 2e-5);
+  // The data information is returned: the wall informs x (normal +x), not y.
+  EXPECT_GT(held.information(0, 0), 100.0);
+  EXPECT_NEAR(held.information(1, 1), 0.0, 1e-6);
+  // Asymmetric or negative priors are refused.
+  m.prior_information(0, 1) = 5.0;
+  EXPECT_THROW(Register(source, target, init, m), InputError);
+  m.prior_information.setZero();
+  m.prior_information(0, 0) = -1.0;
+  EXPECT_THROW(Register(source, target, init, m), InputError);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "ceilsim/sim/simulation.h"
 
@@ -71,6 +72,7 @@ TEST(LocalizationLoop, IcpHoldsThePoseWhereOdometryDrifts) {
   const double drift = WorstError(&odometry);
   Simulation icp(Loop(LocalizationMode::kIcp), BoxWithPillar());
   const double held = WorstError(&icp);
+  std::printf("odometry worst %.4f m, ICP worst %.4f m\n", drift, held);
   // Odometry noise (5 % of distance, 2 deg/rad, 0.5 deg/m bias) over 6 m and 360 deg of turns
   // drifts 7.3 cm (seed 7). ICP against its own map: measured 1.7 cm with the defaults
   // (4.6 mm with max_surface_variation 0.05, which loses too many planes under Kinect noise).
@@ -86,12 +88,50 @@ TEST(LocalizationLoop, IcpHoldsThePoseWhereOdometryDrifts) {
   EXPECT_GT(degenerate, 10u);
 }
 
-TEST(LocalizationLoop, WithoutTheDegeneracyUpdateTheAlongWallDirectionSlides) {
+TEST(LocalizationLoop, WithoutMotionPriorOrDegeneracyUpdateTheAlongWallDirectionSlides) {
+  // The fixed one-point prior, no degeneracy update, no crease test: facing one wall, weak and
+  // biased constraints slide the pose along it.
   Scenario s = Loop(LocalizationMode::kIcp);
+  s.localization.motion_prior = false;
+  s.localization.calibrate_yaw_drift = false;
   s.localization.degeneracy_threshold = 0.0;
   s.localization.max_surface_variation = 0.0;
   Simulation icp(s, BoxWithPillar());
-  EXPECT_GT(WorstError(&icp), 0.05);  // measured 0.22 m
+  const double worst = WorstError(&icp);
+  std::printf("fixed prior, no degeneracy update: worst %.4f m\n", worst);
+  EXPECT_GT(worst, 0.05);  // measured 0.22 m
+}
+
+TEST(LocalizationLoop, TheMotionPriorAloneHoldsTheAlongWallDirection) {
+  // The propagated covariance gives the along-wall direction the odometry's weight and the
+  // wall's normal the scan's, with no degeneracy threshold, crease test or drift calibration.
+  Scenario s = Loop(LocalizationMode::kIcp);
+  s.localization.calibrate_yaw_drift = false;
+  s.localization.degeneracy_threshold = 0.0;
+  s.localization.max_surface_variation = 0.0;
+  Simulation icp(s, BoxWithPillar());
+  const double worst = WorstError(&icp);
+  std::printf("motion prior alone: worst %.4f m\n", worst);
+  EXPECT_LT(worst, 0.02);  // measured 1.0 cm
+}
+
+TEST(LocalizationLoop, TheRobotLearnsItsOdometrysYawDrift) {
+  // The odometry turns 0.5 deg per metre driven too far (a fixed bias). The robot learns it
+  // from ICP's yaw corrections on its 6 m of straight drives, shrunk by 2 m of prior
+  // evidence: 0.5 x 6 / (6 + 2) = 0.375 deg/m if every correction were exact.
+  Simulation icp(Loop(LocalizationMode::kIcp), BoxWithPillar());
+  WorstError(&icp);
+  const double learned = Rad2Deg(icp.frames().back().localization.yaw_drift);
+  std::printf("learned yaw drift %.4f deg/m\n", learned);
+  EXPECT_NEAR(learned, 0.375, 0.05);
+  // Without the bias there is nothing to learn.
+  Scenario s = Loop(LocalizationMode::kIcp);
+  s.odometry.yaw_bias_per_m = 0.0;
+  Simulation unbiased(s, BoxWithPillar());
+  WorstError(&unbiased);
+  const double none = Rad2Deg(unbiased.frames().back().localization.yaw_drift);
+  std::printf("learned yaw drift without bias %.4f deg/m\n", none);
+  EXPECT_NEAR(none, 0.0, 0.05);
 }
 
 }  // namespace

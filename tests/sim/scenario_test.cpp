@@ -32,6 +32,11 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.seed = 9;
   s.camera.intrinsics.width = 160;
   s.map.threshold = 0.03;
+  s.localization.motion_prior = false;
+  s.localization.motion_turn_sigma = Deg2Rad(3.0);
+  s.localization.motion_yaw_per_m = Deg2Rad(0.25);
+  s.localization.scan_information_share = 0.2;
+  s.localization.crease_noise_factor = 0.5;
   s.tour = false;
   s.motions = {{Motion::Kind::kDrive, 1.5, {}},
                {Motion::Kind::kTurn, kPi / 2, {}},
@@ -46,6 +51,11 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   EXPECT_DOUBLE_EQ(b.motions[0].value, 1.5);
   EXPECT_NEAR(b.motions[1].value, kPi / 2, 1e-12);
   EXPECT_NEAR(b.motions[2].target.yaw, kPi, 1e-12);
+  EXPECT_FALSE(b.localization.motion_prior);
+  EXPECT_NEAR(b.localization.motion_turn_sigma, Deg2Rad(3.0), 1e-12);
+  EXPECT_NEAR(b.localization.motion_yaw_per_m, Deg2Rad(0.25), 1e-12);
+  EXPECT_DOUBLE_EQ(b.localization.scan_information_share, 0.2);
+  EXPECT_DOUBLE_EQ(b.localization.crease_noise_factor, 0.5);
   EXPECT_EQ(ScenarioToYaml(b), ScenarioToYaml(s));
 }
 
@@ -72,6 +82,17 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(ErrorOf("localization: {depth_sigma_a: 0}\n").find("depth_sigma_a = 0"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {source_centroids: maybe}\n").find("source_centroids"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {scan_information_share: 0}\n").find("scan_information_share"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {motion_distance_sigma: -0.1}\n").find("motion_distance_sigma"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {motion_turn_sigma_deg_per_rad: -1}\n")
+                .find("motion_turn_sigma_deg_per_rad"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {crease_noise_factor: -1}\n").find("crease_noise_factor"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {motion_prior: sometimes}\n").find("motion_prior"),
             std::string::npos);
 }
 

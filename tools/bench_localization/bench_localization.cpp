@@ -72,7 +72,8 @@ void RunOne(const Scenario& base, const std::string& mode, bool noise, long fram
   if (f)
     std::fprintf(
         f,
-        "frame x y yaw_deg dx dy dyaw_deg attempted accepted fitness rmse info_min degenerate\n");
+        "frame x y yaw_deg dx dy dyaw_deg attempted accepted fitness rmse info_min degenerate "
+        "sigma_m sigma_yaw_deg yaw_drift_deg_per_m\n");
   for (const FrameRecord& r : sim.frames()) {
     render.push_back(r.timings.render);
     localize.push_back(r.timings.localize);
@@ -83,11 +84,13 @@ void RunOne(const Scenario& base, const std::string& mode, bool noise, long fram
     const Eigen::Vector3d d = r.estimate.position - r.truth.position;
     if (d.head<2>().norm() > worst) worst = d.head<2>().norm(), worst_frame = r.index;
     if (f)
-      std::fprintf(f, "%d %.4f %.4f %.3f %.5f %.5f %.4f %d %d %.4f %.5f %.1f %d\n", r.index,
-                   r.truth.position.x(), r.truth.position.y(), Rad2Deg(r.truth.yaw), d.x(), d.y(),
-                   Rad2Deg(WrapAngle(r.estimate.yaw - r.truth.yaw)), r.localization.attempted,
-                   r.localization.accepted, r.localization.fitness, r.localization.rmse,
-                   r.localization.information_min, r.localization.degenerate);
+      std::fprintf(f, "%d %.4f %.4f %.3f %.5f %.5f %.4f %d %d %.4f %.5f %.1f %d %.5f %.3f %.4f\n",
+                   r.index, r.truth.position.x(), r.truth.position.y(), Rad2Deg(r.truth.yaw), d.x(),
+                   d.y(), Rad2Deg(WrapAngle(r.estimate.yaw - r.truth.yaw)),
+                   r.localization.attempted, r.localization.accepted, r.localization.fitness,
+                   r.localization.rmse, r.localization.information_min, r.localization.degenerate,
+                   r.localization.position_sigma, Rad2Deg(r.localization.yaw_sigma),
+                   Rad2Deg(r.localization.yaw_drift));
   }
   if (f) std::fclose(f);
   std::printf(

@@ -121,6 +121,11 @@ void RegistrationOptions::Validate() const {
     throw InputError("kernel_scale: " + std::to_string(kernel_scale) + " is not a length >= 0");
   if (!prior_weight.allFinite() || (prior_weight.array() < 0.0).any())
     throw InputError("prior_weight: every weight must be finite and >= 0");
+  if (!prior_information.allFinite() ||
+      (prior_information - prior_information.transpose()).cwiseAbs().maxCoeff() >
+          1e-9 * std::max(1.0, prior_information.cwiseAbs().maxCoeff()) ||
+      (prior_information.diagonal().array() < 0.0).any())
+    throw InputError("prior_information: must be finite, symmetric, with a diagonal >= 0");
   if (!(degeneracy_threshold >= 0.0) || !std::isfinite(degeneracy_threshold))
     throw InputError("degeneracy_threshold: " + std::to_string(degeneracy_threshold) +
                      " is not >= 0");
@@ -166,13 +171,17 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
     e0.head<3>() = dR * (out.pose.translation() - T_init.translation());
     const Eigen::AngleAxisd aa(dR);
     e0.tail<3>() = aa.angle() * aa.axis();
-    if (!options.prior_weight.isZero()) {
+    out.information = s.JTJ;
+    if (!options.prior_information.isZero()) {
+      H += options.prior_information;
+      g += options.prior_information * e0;
+    } else if (!options.prior_weight.isZero()) {
       H.diagonal() += options.prior_weight;
       g += options.prior_weight.cwiseProduct(e0);
     }
     // The free degrees of freedom: all six, or x, y, yaw for planar registration.
-    const std::vector<int> free = options.planar ? std::vector<int>{0, 1, 5}
-                                                 : std::vector<int>{0, 1, 2, 3, 4, 5};
+    const std::vector<int> free =
+        options.planar ? std::vector<int>{0, 1, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
     const int nf = int(free.size());
     Eigen::MatrixXd Hd(nf, nf);
     for (int a = 0; a < nf; ++a)
@@ -219,8 +228,8 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
       break;
     }
   }
-  const ChunkSum final_pass =
-      Linearize(source, target, out.pose, tau, k, options.method, false, options.threads, &hint, W, options.planar);
+  const ChunkSum final_pass = Linearize(source, target, out.pose, tau, k, options.method, false,
+                                        options.threads, &hint, W, options.planar);
   Summarize(final_pass, source.size(), &out);
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <chrono>
+#include <cmath>
 #include <nanoflann.hpp>
 #include <string>
 
@@ -55,12 +56,14 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 struct TargetIndex::Tree {
-  using Index = nanoflann::KDTreeSingleIndexAdaptor<
-      nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>, PointsAdaptor, 3, size_t>;
+  using Index =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
+                                          PointsAdaptor, 3, size_t>;
   PointsAdaptor adaptor;
   Index index;
   Tree(const std::vector<Eigen::Vector3d>* points, int leaf)
-      : adaptor{points}, index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(size_t(leaf))) {}
+      : adaptor{points},
+        index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(size_t(leaf))) {}
 };
 
 void TargetIndexOptions::Validate() const {
@@ -91,35 +94,58 @@ TargetIndex::TargetIndex(std::vector<Eigen::Vector3d> points, std::vector<Eigen:
   Build(std::move(points), std::move(normals));
 }
 
-void TargetIndex::Build(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals) {
+namespace {
+void CheckVariances(const std::vector<double>& v, size_t points, const char* what) {
+  if (!v.empty() && v.size() != points)
+    throw InputError("target: " + std::to_string(v.size()) + " noise variances for " +
+                     std::to_string(points) + " " + what);
+  for (double x : v)
+    if (!(x >= 0.0) || !std::isfinite(x))
+      throw InputError("target: noise variance " + std::to_string(x) + " is not finite and >= 0");
+}
+}  // namespace
+
+void TargetIndex::Build(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
+                        std::vector<double> noise_variances) {
   if (!normals.empty() && normals.size() != points.size())
     throw InputError("target: " + std::to_string(normals.size()) + " normals for " +
                      std::to_string(points.size()) + " points");
+  CheckVariances(noise_variances, points.size(), "points");
   points_.clear();
   normals_.clear();
+  variances_.clear();
   timing_ = {};
   points_.reserve(points.size());
   if (!normals.empty()) normals_.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) continue;
     points_.push_back(points[i]);
-    if (!normals.empty()) normals_.push_back(normals[i].allFinite() ? normals[i] : Eigen::Vector3d::Zero());
+    if (!normals.empty())
+      normals_.push_back(normals[i].allFinite() ? normals[i] : Eigen::Vector3d::Zero());
+    if (!noise_variances.empty()) variances_.push_back(noise_variances[i]);
   }
   RebuildTree();
   if (normals_.empty() && options_.compute_normals) EstimateNormalsFrom(0);
 }
 
 void TargetIndex::Add(const std::vector<Eigen::Vector3d>& points,
-                      const std::vector<Eigen::Vector3d>& normals) {
+                      const std::vector<Eigen::Vector3d>& normals,
+                      const std::vector<double>& noise_variances) {
   if (!normals.empty() && normals.size() != points.size())
     throw InputError("target: " + std::to_string(normals.size()) + " normals for " +
                      std::to_string(points.size()) + " added points");
+  CheckVariances(noise_variances, points.size(), "added points");
   const size_t first = points_.size();
+  if (first > 0 && variances_.size() != (noise_variances.empty() ? 0 : first) && !points.empty())
+    throw InputError(variances_.empty()
+                         ? "target: noise variances added to a target built without them"
+                         : "target: points added without noise variances to a target with them");
   const bool had = first == 0 || has_normals();
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) continue;
     points_.push_back(points[i]);
     if (had && !normals.empty()) normals_.push_back(normals[i]);
+    if (!noise_variances.empty()) variances_.push_back(noise_variances[i]);
   }
   timing_ = {};
   RebuildTree();
@@ -142,27 +168,30 @@ void TargetIndex::EstimateNormalsFrom(size_t first) {
   normals_.resize(points_.size(), Eigen::Vector3d::Zero());
   const int k = options_.normal_neighbours;
   std::vector<Eigen::Vector3d> moved(options_.project_to_surface ? points_.size() - first : 0);
-  detail::ForEachChunk(points_.size() - first, 4096, options_.threads,
-                       [&](size_t, size_t begin, size_t end) {
-                         for (size_t i = first + begin; i < first + end; ++i) {
-                           const std::vector<size_t> nb = KNearest(points_[i], k);
-                           double variation = 0.0;
-                           normals_[i] = PcaNormal(points_, nb, &variation);
-                           if (options_.max_surface_variation > 0.0 &&
-                               variation > options_.max_surface_variation)
-                             normals_[i].setZero();  // a crease or corner: no plane
-                           if (!options_.project_to_surface) continue;
-                           if (normals_[i].isZero()) {
-                             moved[i - first] = points_[i];
-                             continue;
-                           }
-                           Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-                           for (size_t j : nb) mean += points_[j];
-                           mean /= double(std::max<size_t>(nb.size(), 1));
-                           const Eigen::Vector3d& n = normals_[i];
-                           moved[i - first] = points_[i] - n * n.dot(points_[i] - mean);
-                         }
-                       });
+  detail::ForEachChunk(
+      points_.size() - first, 4096, options_.threads, [&](size_t, size_t begin, size_t end) {
+        for (size_t i = first + begin; i < first + end; ++i) {
+          const std::vector<size_t> nb = KNearest(points_[i], k);
+          double variation = 0.0, noise = 0.0;
+          if (!variances_.empty()) {
+            for (size_t j : nb) noise += variances_[j];
+            noise /= double(std::max<size_t>(nb.size(), 1));
+          }
+          normals_[i] = PcaNormal(points_, nb, &variation, noise);
+          if (options_.max_surface_variation > 0.0 && variation > options_.max_surface_variation)
+            normals_[i].setZero();  // a crease or corner: no plane
+          if (!options_.project_to_surface) continue;
+          if (normals_[i].isZero()) {
+            moved[i - first] = points_[i];
+            continue;
+          }
+          Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+          for (size_t j : nb) mean += points_[j];
+          mean /= double(std::max<size_t>(nb.size(), 1));
+          const Eigen::Vector3d& n = normals_[i];
+          moved[i - first] = points_[i] - n * n.dot(points_[i] - mean);
+        }
+      });
   if (options_.project_to_surface) {
     for (size_t i = first; i < points_.size(); ++i) points_[i] = moved[i - first];
     timing_.normals_ms = MsSince(t0);
@@ -195,7 +224,8 @@ std::vector<size_t> TargetIndex::KNearest(const Eigen::Vector3d& query, int k) c
 }
 
 Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
-                          const std::vector<size_t>& neighbours, double* surface_variation) {
+                          const std::vector<size_t>& neighbours, double* surface_variation,
+                          double noise_variance) {
   if (surface_variation) *surface_variation = 1.0;
   if (neighbours.size() < 3) return Eigen::Vector3d::Zero();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -208,8 +238,12 @@ Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   if (surface_variation) {
-    const double sum = es.eigenvalues().sum();
-    *surface_variation = sum > 0.0 ? std::max(0.0, es.eigenvalues()(0)) / sum : 1.0;
+    // Per point (the covariance above is a sum over the neighbours); the noise adds its
+    // variance to every eigenvalue, so it is taken from the smallest only where it is known.
+    const Eigen::Vector3d l = es.eigenvalues() / double(neighbours.size());
+    const double l0 = std::max(0.0, l(0) - noise_variance);
+    const double sum = l0 + std::max(0.0, l(1)) + std::max(0.0, l(2));
+    *surface_variation = sum > 0.0 ? l0 / sum : 1.0;
   }
   return es.eigenvectors().col(0).normalized();  // eigenvalues ascend
 }

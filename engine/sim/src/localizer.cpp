@@ -1,10 +1,12 @@
 #include "localizer.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 
 #include "ceilsim/landmarks/landmark_association.h"
 #include "ceilsim/landmarks/landmark_pose.h"
+#include "ceilsim/localization/motion_prior.h"
 #include "ceilsim/localization/registration_guard.h"
 
 namespace ceilsim {
@@ -20,11 +22,14 @@ uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel) {
 
 }  // namespace
 
+double Localizer::DepthSigma(double depth) const {
+  const double dz = std::max(depth, 0.0) - settings_.depth_sigma_c;
+  return settings_.depth_sigma_a + settings_.depth_sigma_b * dz * dz;
+}
+
 double Localizer::DepthWeight(double depth) const {
   if (!settings_.depth_weighting) return 1.0;
-  const double dz = std::max(depth, 0.0) - settings_.depth_sigma_c;
-  const double sigma = settings_.depth_sigma_a + settings_.depth_sigma_b * dz * dz;
-  return std::pow(settings_.residual_sigma / sigma, 2);
+  return std::pow(settings_.residual_sigma / DepthSigma(depth), 2);
 }
 
 void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
@@ -113,6 +118,20 @@ Localizer::Localizer(const LocalizationSettings& settings)
   }
 }
 
+double Localizer::YawDrift() const {
+  // Minus the mean correction per metre, shrunk towards 0 by yaw_drift_prior_m of evidence.
+  return -drift_correction_ / (drift_distance_ + settings_.yaw_drift_prior_m);
+}
+
+Eigen::Matrix3d Localizer::PredictCovariance(const Eigen::Isometry3d& to) const {
+  if (!has_cov_) return Eigen::Matrix3d::Zero();  // the start is known
+  localization::MotionNoiseBelief n;
+  n.distance_sigma = settings_.motion_distance_sigma;
+  n.turn_sigma = settings_.motion_turn_sigma;
+  n.yaw_per_m = settings_.motion_yaw_per_m;
+  return localization::PropagateCovariance(cov_, cov_pose_, to, n);
+}
+
 LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_points,
                                       Eigen::Isometry3d* pose) {
   LocalizationReport rep;
@@ -141,6 +160,19 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   }
   if (target_.size() < 50) return rep;  // nothing to register against yet
   rep.attempted = true;
+  // Yaw drift calibration: the prediction turned by the learned drift over this step's
+  // distance (about the sensor), before anything else sees it.
+  const Eigen::Isometry3d raw_prediction = *pose;
+  double step_distance = 0.0, step_turn = 0.0;
+  if (has_cov_) {
+    step_distance = (pose->translation() - cov_pose_.translation()).head<2>().norm();
+    const Eigen::Matrix3d rel = cov_pose_.linear().transpose() * pose->linear();
+    step_turn = std::abs(std::atan2(rel(1, 0), rel(0, 0)));
+  }
+  if (settings_.calibrate_yaw_drift && step_distance > 0.0)
+    pose->linear() = Eigen::AngleAxisd(-YawDrift() * step_distance, Eigen::Vector3d::UnitZ())
+                         .toRotationMatrix() *
+                     pose->linear();
   std::vector<Eigen::Vector3d> source;
   std::vector<double> weights;
   PrepareSource(body_points, &source, &weights);
@@ -163,6 +195,19 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   o.planar = settings_.planar;  // z, roll, pitch held at the mount's values
   o.prior_weight << wt, wt, wt, wr, wr, wr;
   o.degeneracy_threshold = settings_.degeneracy_threshold;
+  // Motion prior: in the objective's units (a weight-1 point's squared residual, whose
+  // information is share / residual_sigma^2) the prior's information is
+  // residual_sigma^2 / share * P^-1 over x, y, yaw (indices 0, 1, 5).
+  const Eigen::Matrix3d P = PredictCovariance(*pose) + 1e-10 * Eigen::Matrix3d::Identity();
+  const double unit = std::pow(settings_.residual_sigma, 2) / settings_.scan_information_share;
+  const int idx[3] = {0, 1, 5};
+  if (settings_.motion_prior) {
+    const Eigen::Matrix3d L = unit * P.inverse();
+    o.prior_information.setZero();
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) o.prior_information(idx[a], idx[b]) = 0.5 * (L(a, b) + L(b, a));
+    o.prior_information(2, 2) = wt, o.prior_information(3, 3) = wr, o.prior_information(4, 4) = wr;
+  }
   const localization::RegistrationResult r =
       localization::Register(source, weights, target_, *pose, o);
   localization::RegistrationGuardOptions g;
@@ -177,6 +222,29 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   rep.accepted = v.accepted;
   rep.message = v.accepted ? "" : "registration refused: " + v.reason + "; keeping odometry";
   if (v.accepted) *pose = r.pose;
+  // Drive steps (no turn) whose yaw the scan fixed teach the drift: the whole correction of
+  // the raw odometry's yaw per metre driven. Turns add their own random error: left out.
+  if (settings_.calibrate_yaw_drift && v.accepted && step_distance > 0.02 &&
+      step_turn < Deg2Rad(0.5)) {
+    const Eigen::Matrix3d c = raw_prediction.linear().transpose() * pose->linear();
+    drift_correction_ += std::atan2(c(1, 0), c(0, 0));
+    drift_distance_ += step_distance;
+  }
+  rep.yaw_drift = YawDrift();
+  // The estimate's covariance after the step: the prediction's, less what the scan told.
+  Eigen::Matrix3d post = P;
+  if (v.accepted) {
+    Eigen::Matrix3d I;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) I(a, b) = r.information(idx[a], idx[b]) / unit;
+    post = localization::FuseInformation(P, I);
+  }
+  cov_ = post;
+  cov_pose_ = *pose;
+  has_cov_ = cov_updated_ = true;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(post.topLeftCorner<2, 2>());
+  rep.position_sigma = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+  rep.yaw_sigma = std::sqrt(std::max(0.0, post(2, 2)));
   return rep;
 }
 
@@ -242,6 +310,12 @@ LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::
 }
 
 void Localizer::EndFrame(const Eigen::Isometry3d& final_pose) {
+  // Frames that did not register (no target yet, too few points, another mode) carry the
+  // covariance through their motion.
+  if (!cov_updated_ && has_cov_) cov_ = PredictCovariance(final_pose);
+  cov_pose_ = final_pose;
+  has_cov_ = true;
+  cov_updated_ = false;
   previous_landmarks_ = current_landmarks_;
   landmark_reference_ = final_pose;
   has_landmark_reference_ = true;
@@ -277,20 +351,36 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
     const double w = DepthWeight(c.x()) * double(frame_sum[i].second);
     v.sum += w * (T * c);
     v.weight += w;
+    v.count += double(frame_sum[i].second);
+    v.inverse_variance += double(frame_sum[i].second) / std::pow(DepthSigma(c.x()), 2);
   }
   auto centroid = [](const VoxelSum& v) { return Eigen::Vector3d(v.sum / v.weight); };
+  // The crease test's noise: a noisy surface's voxel centroids scatter about as far as its
+  // single points do (a voxel averages only the points that fell into it), so each target
+  // point carries the sensor model's variance at the depths it was seen from (harmonic mean),
+  // times crease_noise_factor.
+  const double f = settings_.crease_noise_factor;
+  auto variance = [f](const VoxelSum& v) { return f * v.count / v.inverse_variance; };
   // Rebuild from the refined centroids every few frames; in between append new voxels only.
   if (++frames_since_rebuild_ >= settings_.rebuild_every || target_.empty()) {
     std::vector<Eigen::Vector3d> all;
+    std::vector<double> var;
     all.reserve(voxels_.size());
-    for (const VoxelSum& v : voxels_) all.push_back(centroid(v));
-    if (!all.empty()) target_.Build(std::move(all));
+    for (const VoxelSum& v : voxels_) {
+      all.push_back(centroid(v));
+      if (f > 0.0) var.push_back(variance(v));
+    }
+    if (!all.empty()) target_.Build(std::move(all), {}, std::move(var));
     indexed_ = voxels_.size();
     frames_since_rebuild_ = 0;
   } else if (indexed_ < voxels_.size()) {
     std::vector<Eigen::Vector3d> fresh;
-    for (size_t i = indexed_; i < voxels_.size(); ++i) fresh.push_back(centroid(voxels_[i]));
-    target_.Add(fresh);
+    std::vector<double> var;
+    for (size_t i = indexed_; i < voxels_.size(); ++i) {
+      fresh.push_back(centroid(voxels_[i]));
+      if (f > 0.0) var.push_back(variance(voxels_[i]));
+    }
+    target_.Add(fresh, {}, var);
     indexed_ = voxels_.size();
   }
 }

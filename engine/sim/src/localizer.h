@@ -48,9 +48,12 @@ class Localizer {
   struct VoxelSum {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // of weight * point
     double weight = 0.0;
+    double count = 0.0;             // points merged
+    double inverse_variance = 0.0;  // sum over points of 1 / sigma(depth)^2
   };
   // Inverse depth variance of a point at `depth` (body x) against residual_sigma (1 when
   // depth_weighting is off).
+  double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
   double DepthWeight(double depth) const;
   // The scan within max_range, downsampled to one point per voxel, with its weights.
   void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
@@ -66,6 +69,15 @@ class Localizer {
   bool has_landmark_reference_ = false;
   uint64_t landmark_frame_ = 0;
   bool has_previous_ = false;
+  // Motion prior: covariance of (x, y, yaw) of the sensor, valid at cov_pose_.
+  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();
+  Eigen::Isometry3d cov_pose_ = Eigen::Isometry3d::Identity();
+  bool has_cov_ = false, cov_updated_ = false;
+  // Yaw drift calibration: the yaw corrections of drive steps and the distance behind them.
+  double drift_correction_ = 0.0, drift_distance_ = 0.0;
+  double YawDrift() const;  // rad per metre, the learned odometry yaw drift
+  // cov_ carried from cov_pose_ to `to` through the step between them (odometry belief).
+  Eigen::Matrix3d PredictCovariance(const Eigen::Isometry3d& to) const;
 };
 
 }  // namespace ceilsim

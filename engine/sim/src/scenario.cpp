@@ -243,10 +243,26 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("prior_sigma_rotation", &s.localization.prior_sigma_rotation, 1e-6, 10);
     l.Number("residual_sigma", &s.localization.residual_sigma, 1e-5, 1);
     l.Number("prior_effective_points", &s.localization.prior_effective_points, 0, 1e9);
+    l.Get("motion_prior", &s.localization.motion_prior);
+    l.Number("motion_distance_sigma", &s.localization.motion_distance_sigma, 0, 1);
+    if (l.Has("motion_turn_sigma_deg_per_rad")) {
+      double deg = 0.0;
+      l.Number("motion_turn_sigma_deg_per_rad", &deg, 0, 57.3);
+      s.localization.motion_turn_sigma = Deg2Rad(deg);
+    }
+    if (l.Has("motion_yaw_deg_per_m")) {
+      double deg = 0.0;
+      l.Number("motion_yaw_deg_per_m", &deg, 0, 28.6);
+      s.localization.motion_yaw_per_m = Deg2Rad(deg);
+    }
+    l.Number("scan_information_share", &s.localization.scan_information_share, 1e-6, 1);
+    l.Get("calibrate_yaw_drift", &s.localization.calibrate_yaw_drift);
+    l.Number("yaw_drift_prior_m", &s.localization.yaw_drift_prior_m, 0.01, 1e6);
     l.Get("planar", &s.localization.planar);
     l.Get("source_centroids", &s.localization.source_centroids);
     l.Get("project_to_surface", &s.localization.project_to_surface);
     l.Number("max_surface_variation", &s.localization.max_surface_variation, 0, 1);
+    l.Number("crease_noise_factor", &s.localization.crease_noise_factor, 0, 100);
     if (l.Has("normal_neighbours")) {
       l.Get("normal_neighbours", &s.localization.normal_neighbours);
       if (s.localization.normal_neighbours < 3 || s.localization.normal_neighbours > 200)
@@ -422,11 +438,20 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.prior_sigma_translation << YAML::Key << "prior_sigma_rotation" << YAML::Value
     << s.localization.prior_sigma_rotation << YAML::Key << "residual_sigma" << YAML::Value
     << s.localization.residual_sigma << YAML::Key << "prior_effective_points" << YAML::Value
-    << s.localization.prior_effective_points << YAML::Key << "planar" << YAML::Value
+    << s.localization.prior_effective_points << YAML::Key << "motion_prior" << YAML::Value
+    << s.localization.motion_prior << YAML::Key << "motion_distance_sigma" << YAML::Value
+    << s.localization.motion_distance_sigma << YAML::Key << "motion_turn_sigma_deg_per_rad"
+    << YAML::Value << Rad2Deg(s.localization.motion_turn_sigma) << YAML::Key
+    << "motion_yaw_deg_per_m" << YAML::Value << Rad2Deg(s.localization.motion_yaw_per_m)
+    << YAML::Key << "scan_information_share" << YAML::Value
+    << s.localization.scan_information_share << YAML::Key << "calibrate_yaw_drift" << YAML::Value
+    << s.localization.calibrate_yaw_drift << YAML::Key << "yaw_drift_prior_m" << YAML::Value
+    << s.localization.yaw_drift_prior_m << YAML::Key << "planar" << YAML::Value
     << s.localization.planar << YAML::Key << "source_centroids" << YAML::Value
     << s.localization.source_centroids << YAML::Key << "project_to_surface" << YAML::Value
     << s.localization.project_to_surface << YAML::Key << "max_surface_variation" << YAML::Value
-    << s.localization.max_surface_variation << YAML::Key << "normal_neighbours" << YAML::Value
+    << s.localization.max_surface_variation << YAML::Key << "crease_noise_factor" << YAML::Value
+    << s.localization.crease_noise_factor << YAML::Key << "normal_neighbours" << YAML::Value
     << s.localization.normal_neighbours << YAML::Key << "edge_margin_px" << YAML::Value
     << s.localization.edge_margin_px << YAML::Key << "degeneracy_threshold" << YAML::Value
     << s.localization.degeneracy_threshold << YAML::Key << "depth_weighting" << YAML::Value

@@ -316,6 +316,9 @@ LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body
       rep.iterations = icp.iterations;
       rep.information_min = icp.information_min;
       rep.degenerate = icp.degenerate;
+      rep.position_sigma = icp.position_sigma;
+      rep.yaw_sigma = icp.yaw_sigma;
+      rep.yaw_drift = icp.yaw_drift;
     }
     if (icp.accepted) robot_.SetEstimateFromCamera(T);
   }

@@ -41,6 +41,10 @@ struct RegistrationOptions {
   // weights on z, rx, ry it turns ICP into planar (x, y, yaw) registration for a ground robot
   // whose sensor height and tilt are known (Zhang, Kaess & Singh 2016 discuss degeneracy).
   Vector6d prior_weight = Vector6d::Zero();
+  // A full motion prior: the same residual e, units and order, weighed by this symmetric
+  // positive semi-definite matrix (sum e^T prior_information e), e.g. the inverse covariance
+  // a filter propagated from the odometry. When non-zero it replaces prior_weight.
+  Matrix6d prior_information = Matrix6d::Zero();
   // Planar registration: only x, y and yaw move (left perturbation in the target frame); z,
   // roll and pitch stay at T_init's. For a ground robot whose sensor height and tilt are known.
   // Point-to-plane pairs whose target normal is within 45 deg of vertical (floor, ceiling)
@@ -69,6 +73,10 @@ struct RegistrationResult {
   // last Gauss-Newton step (3 when planar, else 6), and how many were held as degenerate.
   Eigen::VectorXd information_eigenvalues;
   int degenerate_directions = 0;
+  // The data's information J^T W J (all six degrees of freedom, rotations about the sensor,
+  // units as prior_weight) at the last Gauss-Newton step: with the prior's, the inverse of the
+  // estimate's covariance in units of a weight-1 point's variance.
+  Matrix6d information = Matrix6d::Zero();
 };
 
 // Aligns `source` (points in the source frame) to the target: finds T(target <- source)

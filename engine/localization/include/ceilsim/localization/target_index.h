@@ -50,12 +50,18 @@ class TargetIndex {
   TargetIndex& operator=(TargetIndex&&) noexcept;
 
   // Replaces the target. `normals` is empty or one per point; empty -> PCA normals when
-  // options.compute_normals. Non-finite points are dropped.
-  void Build(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals = {});
+  // options.compute_normals. Non-finite points are dropped. `noise_variances` (m^2, empty or
+  // one per point) is each point's expected positional noise variance: the crease test
+  // (max_surface_variation) subtracts the neighbourhood's mean from the PCA's smallest
+  // eigenvalue, so a noisy plane is not taken for a crease.
+  void Build(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals = {},
+             std::vector<double> noise_variances = {});
   // Appends points (e.g. a registered scan moved into the map frame) and rebuilds the tree.
   // Points added without normals get PCA normals computed over the whole grown map.
+  // `noise_variances` as in Build(); when the target has them, added points need them too.
   void Add(const std::vector<Eigen::Vector3d>& points,
-           const std::vector<Eigen::Vector3d>& normals = {});
+           const std::vector<Eigen::Vector3d>& normals = {},
+           const std::vector<double>& noise_variances = {});
 
   const std::vector<Eigen::Vector3d>& points() const { return points_; }
   const std::vector<Eigen::Vector3d>& normals() const { return normals_; }  // empty or one each
@@ -80,6 +86,7 @@ class TargetIndex {
   TargetIndexOptions options_;
   std::vector<Eigen::Vector3d> points_;
   std::vector<Eigen::Vector3d> normals_;
+  std::vector<double> variances_;  // empty or one per point
   std::unique_ptr<Tree> tree_;
   TargetIndexTiming timing_;
 };
@@ -88,9 +95,12 @@ class TargetIndex {
 // covariance (Hoppe et al. 1992, "Surface reconstruction from unorganized points").
 // Zero vector when fewer than 3 points. The sign is arbitrary (point-to-plane ignores it).
 // When `surface_variation` is given it receives lambda0 / (lambda0 + lambda1 + lambda2) of the
-// covariance (Pauly, Gross & Kobbelt 2002): 0 on a plane, about 1/3 at a corner.
+// covariance (Pauly, Gross & Kobbelt 2002): 0 on a plane, about 1/3 at a corner. With a
+// `noise_variance` (m^2, the points' expected noise along any direction) the eigenvalues are
+// taken per point and lambda0 less that variance (clamped at 0) enters the ratio: a plane
+// sampled with that noise scores about 0, whatever the noise.
 Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
                           const std::vector<size_t>& neighbours,
-                          double* surface_variation = nullptr);
+                          double* surface_variation = nullptr, double noise_variance = 0.0);
 
 }  // namespace ceilsim::localization

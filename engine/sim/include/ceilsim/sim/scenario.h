@@ -50,6 +50,25 @@ struct LocalizationSettings {
   // The scan's weight against the prior, in points; 0 = the prior weighs as one point (best
   // measured on the default tour: ATE 0.18 m against 0.43 m with 50 and 0.49 m with 10).
   double prior_effective_points = 0;
+  // Motion prior from a propagated covariance (docs/localization.md "Motion prior"): the
+  // estimate's uncertainty in x, y, yaw grows each step by the robot's belief of its odometry
+  // noise (below) and shrinks by the scan's information; ICP weighs the odometry prediction by
+  // its inverse. A well-registered robot then resists a sudden slide, a robot whose scans left
+  // a direction unconstrained accepts the correction when structure comes into view.
+  // false: the fixed per-step prior above (prior_sigma_*, prior_effective_points).
+  bool motion_prior = true;
+  double motion_distance_sigma = 0.05;              // per metre driven
+  double motion_turn_sigma = 0.03490658503988659;   // rad per rad turned (2 deg/rad)
+  double motion_yaw_per_m = 0.008726646259971648;   // rad per metre driven (0.5 deg/m)
+  // The share of the scan's points counted as independent measurements (map and scan share
+  // systematic errors, so their residuals are not independent).
+  double scan_information_share = 0.3;
+  // The robot learns its odometry's yaw drift per metre from the yaw corrections ICP makes on
+  // straight drives (their mean per metre, shrunk towards 0 by yaw_drift_prior_m metres of
+  // evidence) and removes it from each prediction: a systematic bias the registration only
+  // partly corrects frame by frame would otherwise leak into the map.
+  bool calibrate_yaw_drift = true;
+  double yaw_drift_prior_m = 2.0;
   bool planar = true;  // sensor height and tilt are known: register x, y, yaw only
   // The scan is downsampled to voxel centroids (true) or to the first point of each voxel.
   bool source_centroids = true;
@@ -58,6 +77,9 @@ struct LocalizationSettings {
   bool project_to_surface = true;
   // Target points on creases and corners get no plane (TargetIndexOptions); 0 = off.
   double max_surface_variation = 0.1;
+  // The crease test's allowance for noise: each target point's expected variance is this
+  // times the sensor model's sigma(z)^2 at the depths it was seen from (below); 0 = none.
+  double crease_noise_factor = 1.0;
   // Pixels within this many pixels of a depth discontinuity are left out of registration and
   // of its target (edge artefacts); -1 = keep every pixel.
   int edge_margin_px = 2;

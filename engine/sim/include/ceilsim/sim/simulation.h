@@ -32,6 +32,10 @@ struct LocalizationReport {
   int iterations = 0;
   double information_min = 0.0;  // smallest eigenvalue of the scan's information (ICP)
   int degenerate = 0;            // directions the scan left to odometry (ICP)
+  // The robot's belief of its own uncertainty after the step (motion prior, ICP): 1-sigma of
+  // the position along its worst direction (m) and of the yaw (rad); 0 when not tracked.
+  double position_sigma = 0.0, yaw_sigma = 0.0;
+  double yaw_drift = 0.0;  // rad per metre: the odometry yaw drift the robot has learned (ICP)
   std::string message;
 };
 
