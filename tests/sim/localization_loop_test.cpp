@@ -74,8 +74,8 @@ TEST(LocalizationLoop, IcpHoldsThePoseWhereOdometryDrifts) {
   const double held = WorstError(&icp);
   std::printf("odometry worst %.4f m, ICP worst %.4f m\n", drift, held);
   // Odometry noise (5 % of distance, 2 deg/rad, 0.5 deg/m bias) over 6 m and 360 deg of turns
-  // drifts 7.3 cm (seed 7). ICP against its own map: measured 1.7 cm with the defaults
-  // (4.6 mm with max_surface_variation 0.05, which loses too many planes under Kinect noise).
+  // drifts 7.3 cm (seed 7). ICP against its own map: measured 1.1 cm with the defaults
+  // (motion prior, share 0.3, yaw drift calibration; 1.7 cm with the fixed prior).
   EXPECT_GT(drift, 0.05);
   EXPECT_LT(held, 0.025);
   size_t refused = 0, degenerate = 0;
@@ -112,13 +112,13 @@ TEST(LocalizationLoop, TheMotionPriorAloneHoldsTheAlongWallDirection) {
   Simulation icp(s, BoxWithPillar());
   const double worst = WorstError(&icp);
   std::printf("motion prior alone: worst %.4f m\n", worst);
-  EXPECT_LT(worst, 0.02);  // measured 1.0 cm
+  EXPECT_LT(worst, 0.02);  // measured 1.2 cm
 }
 
 TEST(LocalizationLoop, TheRobotLearnsItsOdometrysYawDrift) {
   // The odometry turns 0.5 deg per metre driven too far (a fixed bias). The robot learns it
   // from ICP's yaw corrections on its 6 m of straight drives, shrunk by 2 m of prior
-  // evidence: 0.5 x 6 / (6 + 2) = 0.375 deg/m if every correction were exact.
+  // evidence: 0.5 x 6 / (6 + 2) = 0.375 deg/m if every correction were exact (0.365 measured).
   Simulation icp(Loop(LocalizationMode::kIcp), BoxWithPillar());
   WorstError(&icp);
   const double learned = Rad2Deg(icp.frames().back().localization.yaw_drift);
