@@ -132,8 +132,13 @@ TEST_F(RelocalizationLoopTest, ToldLostItSearchesAtOnce) {
   EXPECT_EQ(loop.Observe(*sim_), LoopState::kLost);
   ASSERT_EQ(loop.events().size(), 1u);
   EXPECT_EQ(loop.events()[0].cause, "told lost");
+  // The search pauses mapping: its frames (poses not yet trusted) add nothing to the map.
+  EXPECT_TRUE(sim_->mapping_paused());
+  const size_t points_before = sim_->map().NumPoints();
   const int frames = loop.AfterStep(*sim_);
   EXPECT_GT(frames, 0);
+  EXPECT_EQ(sim_->map().NumPoints(), points_before);
+  EXPECT_FALSE(sim_->mapping_paused());  // found: the next frame maps again
   EXPECT_EQ(loop.state(), LoopState::kTracking);
   EXPECT_FALSE(sim_->lost());
   EXPECT_LT(PositionError(*sim_), 0.1);

@@ -147,6 +147,7 @@ void RelocalizationLoop::StartSearch(Simulation& sim, const std::string& cause) 
   e.cause = cause;
   events_.push_back(e);
   state_ = LoopState::kLost;
+  sim.PauseMapping(true);  // the search's frames stay out of the map until the pose is found
   searches_ = 1;
   search_frames_ = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -158,6 +159,7 @@ void RelocalizationLoop::StartSearch(Simulation& sim, const std::string& cause) 
   } catch (const InputError& err) {  // e.g. a map without points in the scan band
     reloc_.reset();
     state_ = LoopState::kGaveUp;
+    sim.PauseMapping(false);  // given up: the robot maps again (it stays lost)
     events_.back().cause += std::string("; cannot relocalize: ") + err.what();
     return;
   }
@@ -186,6 +188,7 @@ void RelocalizationLoop::UpdateSearch(Simulation& sim) {
     const PlanarPose p = reloc_->best(), now = sim.robot().Estimate();
     sim.InjectOdometryError(p.x - now.x, p.y - now.y, WrapAngle(p.yaw - now.yaw));
     sim.ClearLost();
+    sim.PauseMapping(false);
     detector_.Reset();
     verdict_ = {};
     e.found = true;
@@ -194,7 +197,8 @@ void RelocalizationLoop::UpdateSearch(Simulation& sim) {
   } else if (search_frames_ >= options_.max_frames) {
     if (++searches_ > options_.max_searches) {
       state_ = LoopState::kGaveUp;
-    } else {  // start over: new particles, the current frame first
+      sim.PauseMapping(false);  // given up: the robot maps again (it stays lost)
+    } else {                    // start over: new particles, the current frame first
       reloc_->Reset(options_.relocalizer.seed * 1000003u + uint64_t(f.index));
       search_frames_ = 0;
       UpdateSearch(sim);

@@ -200,8 +200,10 @@ const FrameRecord& Simulation::Measure() {
   rec.localization = Localize(registration_points);
   const auto t3 = Clock::now();
   const Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
-  map_->InsertFrame(body, T, last_.intrinsics);
-  localizer_->AddToMap(registration_points, T);
+  if (!mapping_paused_) {
+    map_->InsertFrame(body, T, last_.intrinsics);
+    localizer_->AddToMap(registration_points, T);
+  }
   localizer_->EndFrame(T);
   last_points_world_.resize(body.size());
   for (size_t i = 0; i < body.size(); ++i) last_points_world_[i] = T * body[i];
@@ -331,6 +333,7 @@ void Simulation::ResetLocalizer() {
 
 void Simulation::ResetMap() {
   map_ = std::make_unique<PointMap>(scenario_.map);
+  mapping_paused_ = false;
   impl_->seen_surface.clear();
   impl_->seen_order.clear();
   ResetLocalizer();

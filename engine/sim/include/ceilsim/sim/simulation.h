@@ -120,6 +120,10 @@ class Simulation {
   // The robot has relocalized (RelocalizationLoop), or the flag is dropped.
   void ClearLost() { lost_ = false; }
   bool lost() const { return lost_; }
+  // While paused, Measure() registers nothing into the robot's map (point map and ICP target):
+  // a relocalization search pauses it, since its frames' estimates are not yet trusted.
+  void PauseMapping(bool paused) { mapping_paused_ = paused; }
+  bool mapping_paused() const { return mapping_paused_; }
   double distance_travelled() const { return distance_; }
 
   // Ground-truth scoring of the current map (simulator only).
@@ -149,6 +153,7 @@ class Simulation {
   std::unique_ptr<Impl> impl_;
   std::unique_ptr<Localizer> localizer_;
   bool lost_ = false;
+  bool mapping_paused_ = false;
   int landmark_score_every_ = 5;
   PlanarPose truth_;
   PlanarPose odometry_only_;  // pure dead reckoning, for comparison
