@@ -124,12 +124,12 @@ double Localizer::YawDrift() const {
 }
 
 Eigen::Matrix3d Localizer::PredictCovariance(const Eigen::Isometry3d& to) const {
-  if (!has_cov_) return Eigen::Matrix3d::Zero();  // the start is known
+  if (!has_previous_final_) return Eigen::Matrix3d::Zero();  // the start is known
   localization::MotionNoiseBelief n;
   n.distance_sigma = settings_.motion_distance_sigma;
   n.turn_sigma = settings_.motion_turn_sigma;
   n.yaw_per_m = settings_.motion_yaw_per_m;
-  return localization::PropagateCovariance(cov_, cov_pose_, to, n);
+  return localization::PropagateCovariance(cov_, previous_final_, to, n);
 }
 
 LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_points,
@@ -164,9 +164,9 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   // distance (about the sensor), before anything else sees it.
   const Eigen::Isometry3d raw_prediction = *pose;
   double step_distance = 0.0, step_turn = 0.0;
-  if (has_cov_) {
-    step_distance = (pose->translation() - cov_pose_.translation()).head<2>().norm();
-    const Eigen::Matrix3d rel = cov_pose_.linear().transpose() * pose->linear();
+  if (has_previous_final_) {
+    step_distance = (pose->translation() - previous_final_.translation()).head<2>().norm();
+    const Eigen::Matrix3d rel = previous_final_.linear().transpose() * pose->linear();
     step_turn = std::abs(std::atan2(rel(1, 0), rel(0, 0)));
   }
   if (settings_.calibrate_yaw_drift && step_distance > 0.0)
@@ -240,8 +240,7 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     post = localization::FuseInformation(P, I);
   }
   cov_ = post;
-  cov_pose_ = *pose;
-  has_cov_ = cov_updated_ = true;
+  cov_updated_ = true;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(post.topLeftCorner<2, 2>());
   rep.position_sigma = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
   rep.yaw_sigma = std::sqrt(std::max(0.0, post(2, 2)));
@@ -264,11 +263,10 @@ void Localizer::DetectOnly(const Measurement& m, const Eigen::Isometry3d& pose) 
 LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::Isometry3d* pose) {
   LocalizationReport rep;
   current_landmarks_ = DetectLandmarks(m, DetectorFor(*pose));
-  if (!has_landmark_reference_ || previous_landmarks_.empty() || current_landmarks_.empty())
-    return rep;
+  if (!has_previous_final_ || previous_landmarks_.empty() || current_landmarks_.empty()) return rep;
   rep.attempted = true;
   // Predicted motion T(current <- previous) from odometry.
-  const Eigen::Isometry3d predicted = pose->inverse() * landmark_reference_;
+  const Eigen::Isometry3d predicted = pose->inverse() * previous_final_;
   AssociationOptions ao;
   const std::vector<LandmarkMatch> matches =
       AssociateLandmarks(previous_landmarks_, current_landmarks_, predicted, ao);
@@ -291,7 +289,7 @@ LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::
     rep.message = "landmarks: inliers on one edge only; keeping odometry";
     return rep;
   }
-  Eigen::Isometry3d corrected = landmark_reference_ * r.transform.inverse();
+  Eigen::Isometry3d corrected = previous_final_ * r.transform.inverse();
   // Keep the mount's known height and tilt: take x, y, yaw only.
   const Pose p = Pose::FromIsometry(corrected), q = Pose::FromIsometry(*pose);
   Pose out = q;
@@ -312,13 +310,11 @@ LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::
 void Localizer::EndFrame(const Eigen::Isometry3d& final_pose) {
   // Frames that did not register (no target yet, too few points, another mode) carry the
   // covariance through their motion.
-  if (!cov_updated_ && has_cov_) cov_ = PredictCovariance(final_pose);
-  cov_pose_ = final_pose;
-  has_cov_ = true;
+  if (!cov_updated_ && has_previous_final_) cov_ = PredictCovariance(final_pose);
   cov_updated_ = false;
   previous_landmarks_ = current_landmarks_;
-  landmark_reference_ = final_pose;
-  has_landmark_reference_ = true;
+  previous_final_ = final_pose;
+  has_previous_final_ = true;
   ++landmark_frame_;
 }
 

@@ -65,18 +65,20 @@ class Localizer {
   std::unique_ptr<localization::FrameToFrame> f2f_;
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
   std::vector<Landmark> previous_landmarks_, current_landmarks_;
-  Eigen::Isometry3d landmark_reference_ = Eigen::Isometry3d::Identity();
-  bool has_landmark_reference_ = false;
+  // The previous frame's final pose (EndFrame): the landmark step's reference and the pose
+  // the motion prior's covariance cov_ belongs to.
+  Eigen::Isometry3d previous_final_ = Eigen::Isometry3d::Identity();
+  bool has_previous_final_ = false;
   uint64_t landmark_frame_ = 0;
   bool has_previous_ = false;
-  // Motion prior: covariance of (x, y, yaw) of the sensor, valid at cov_pose_.
+  // Motion prior: covariance of (x, y, yaw) of the sensor at previous_final_; cov_updated_:
+  // this frame's registration already set it.
   Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();
-  Eigen::Isometry3d cov_pose_ = Eigen::Isometry3d::Identity();
-  bool has_cov_ = false, cov_updated_ = false;
+  bool cov_updated_ = false;
   // Yaw drift calibration: the yaw corrections of drive steps and the distance behind them.
   double drift_correction_ = 0.0, drift_distance_ = 0.0;
   double YawDrift() const;  // rad per metre, the learned odometry yaw drift
-  // cov_ carried from cov_pose_ to `to` through the step between them (odometry belief).
+  // cov_ carried from previous_final_ to `to` through the step between them (odometry belief).
   Eigen::Matrix3d PredictCovariance(const Eigen::Isometry3d& to) const;
 };
 
