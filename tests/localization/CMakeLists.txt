@@ -4,7 +4,7 @@ ceilsim_test(NAME test_localization_basics
   DEPS ceilsim_localization)
 ceilsim_test(NAME test_localization_registration
   SOURCES synthetic_scene.cpp registration_test.cpp frame_to_frame_test.cpp degeneracy_test.cpp
-          motion_prior_test.cpp
+          motion_prior_test.cpp pose_graph_test.cpp
   DEPS ceilsim_localization)
 ceilsim_test(NAME test_localization_shared
   SOURCES shared_problem_test.cpp
