@@ -192,6 +192,20 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
             step.runner_up_score,
             at.explained_share() - ro.contradiction_weight * at.contradicted_share(),
             relocalization::ToString(step.status));
+        {  // this frame alone at the truth (the dense scan the agreement uses)
+          relocalization::ScanBeamOptions bo = ro.beams;
+          bo.max_beams = ro.verify_beams;
+          const std::vector<Eigen::Vector2d> b = relocalization::SpreadOverBearing(
+              relocalization::ScanBeams(sim.last_measurement(), sim.robot().SensorPitch(), bo),
+              ro.verify_beams);
+          const relocalization::ScanAgreement one = relocalization::CheckScan(
+              reloc.field(), reloc.solid(), b, tp, ro.agreement);
+          std::printf(
+              "    this frame at the truth: %zu beams, explained %.1f %%, contradicted %.1f %%; "
+              "runner-up %6.2f %6.2f %7.1f\n",
+              one.beams, 100 * one.explained_share(), 100 * one.contradicted_share(),
+              step.runner_up.x, step.runner_up.y, Rad2Deg(step.runner_up.yaw));
+        }
         std::printf("    %.0f deg seen; ms: filter %.0f, hypotheses %.0f, ICP %.0f, total %.0f\n",
                     Rad2Deg(step.view), step.filter_ms, step.hypotheses_ms, step.icp_ms,
                     step.compute_ms);
@@ -213,6 +227,23 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
       pre_icp_turns.push_back(Rad2Deg(std::abs(WrapAngle(step.refined.yaw - truth.yaw))));
       post_icp_errors.push_back(e);
       post_icp_turns.push_back(ey);
+    }
+    if (verbose) {
+      std::printf("    truth in free space: %s; per frame at the truth / at the estimate:",
+                  reloc.InFreeSpace(truth.x, truth.y) ? "yes" : "no");
+      const auto a = reloc.AgreementPerFrame(truth), b = reloc.AgreementPerFrame(est);
+      if (step.runner_up_score > -1) {
+        const auto r = reloc.AgreementPerFrame(step.runner_up);
+        std::printf("    runner-up %.2f %.2f %.1f per frame:", step.runner_up.x, step.runner_up.y,
+                    Rad2Deg(step.runner_up.yaw));
+        for (size_t k = 0; k < r.size(); ++k)
+          std::printf(" [%zu: %zu %zu %zu]", k + 1, r[k].beams, r[k].explained, r[k].contradicted);
+        std::printf("\n");
+      }
+      for (size_t k = 0; k < a.size(); ++k)
+        std::printf(" [%zu: %zu %zu %zu / %zu %zu %zu]", k + 1, a[k].beams, a[k].explained,
+                    a[k].contradicted, b[k].beams, b[k].explained, b[k].contradicted);
+      std::printf("\n");
     }
     const relocalization::ScanAgreement at_truth = reloc.AgreementOfSearch(truth);
     truth_beams += at_truth;

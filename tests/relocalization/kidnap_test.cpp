@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/relocalization/relocalizer.h"
@@ -123,6 +124,43 @@ TEST_F(KidnapTest, RelocalizesAfterAKnownKidnap) {
     EXPECT_LT(std::abs(WrapAngle(o.best.yaw - truth.yaw)), Deg2Rad(3.0))
         << where.x << "," << where.y;
   }
+}
+
+// The frames' yaw tweaks are relative to the current frame, so they must hold the turn error
+// accumulated over the search: odometry that reports 35 deg for each true 36 deg turn is 9 deg
+// off between the first and the tenth frame. Within +-10 deg (the default) every frame of the
+// search lies on the map at the true pose; within +-5 deg the first frames cannot.
+TEST_F(KidnapTest, TweaksHoldTheTurnErrorAccumulatedOverTheSearch) {
+  auto explained_at_truth = [&](double frame_yaw_deg) {
+    RelocalizerOptions o = Small(5);
+    o.verify_frame_yaw = Deg2Rad(frame_yaw_deg);
+    Relocalizer reloc(*map_, 0.6, 0.0, o);
+    sim_->Kidnap({1.4, 2.2, Deg2Rad(20.0)});
+    std::vector<ScanAgreement> per_frame;
+    for (int f = 0; f < 10; ++f) {
+      OdometryReading odo;
+      if (f > 0) {
+        sim_->Turn(Deg2Rad(36.0));
+        odo.turn = Deg2Rad(35.0);
+      }
+      sim_->Measure();
+      reloc.Update(sim_->last_measurement(), odo);
+    }
+    per_frame = reloc.AgreementPerFrame(sim_->true_pose());
+    EXPECT_EQ(per_frame.size(), 10u);
+    ScanAgreement first_three;  // the frames 7-9 deg off
+    for (size_t k = 0; k < 3 && k < per_frame.size(); ++k) first_three += per_frame[k];
+    std::printf("    +-%.0f deg: first three frames explained %.1f %%, contradicted %.1f %%\n",
+                frame_yaw_deg, 100 * first_three.explained_share(),
+                100 * first_three.contradicted_share());
+    return first_three;
+  };
+  // Measured: 100 % explained, 0 contradicted; clamped at 5 deg (2-4 deg left over): 92.3 %, 6.0 %.
+  const ScanAgreement wide = explained_at_truth(10.0), narrow = explained_at_truth(5.0);
+  EXPECT_GT(wide.explained_share(), 0.99);
+  EXPECT_EQ(wide.contradicted, 0u);
+  EXPECT_LT(narrow.explained_share(), 0.95);
+  EXPECT_GT(narrow.contradicted_share(), 0.03);
 }
 
 TEST_F(KidnapTest, SameSeedSameResultWhateverTheThreads) {

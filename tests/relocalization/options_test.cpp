@@ -38,6 +38,7 @@ TEST(RelocalizerOptionsTest, EachBadValueNamesItsField) {
       {[](RelocalizerOptions& o) { o.verify_max_rmse = 0; }, "relocalization.verify_max_rmse"},
       {[](RelocalizerOptions& o) { o.field.z_rand = 0; }, "relocalization.likelihood_field.z_rand"},
       {[](RelocalizerOptions& o) { o.threads = 0; }, "relocalization.threads"},
+      {[](RelocalizerOptions& o) { o.free_reach = -0.1; }, "relocalization.free_reach = -0.1"},
   };
   for (const auto& c : cases) {
     const std::string msg = ErrorOf(c.change);

@@ -55,6 +55,7 @@ void RelocalizerOptions::Validate() const {
   Require(beams.pixel_step >= 1, "beams.pixel_step", beams.pixel_step, ">= 1");
   Require(robot_radius >= 0 && finite(robot_radius), "robot_radius", robot_radius, ">= 0");
   Require(free_cell > 0 && finite(free_cell), "free_cell", free_cell, "> 0");
+  Require(free_reach >= 0 && finite(free_reach), "free_reach", free_reach, ">= 0");
   Require(finite(floor_max_z), "floor_max_z", floor_max_z, "finite");
   Require(initial_particles >= 1, "initial_particles", initial_particles, ">= 1");
   Require(particles >= 1, "particles", particles, ">= 1");
@@ -159,10 +160,14 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
   }
   for (double sigma : options_.anneal_sigma) annealed_.push_back(field_.WithSigma(sigma));
 
-  // Free space: floor-evidence cells (dilated by one) whose centre keeps half the robot's
-  // radius from the SOLID cells (noise in free space must not forbid the true pose; a noisy
-  // map holds its walls thick, so the full radius would forbid poses near them); without floor
-  // points, every such cell of the field.
+  // Free space: cells whose centre keeps half the robot's radius from the SOLID cells (noise in
+  // free space must not forbid the true pose; a noisy map holds its walls thick, so the full
+  // radius would forbid poses near them) and that are reached from a floor-evidence cell
+  // (dilated by one) within free_reach over such clear cells that also keep that distance from
+  // every band point and are enclosed by solid cells (4-neighbour breadth-first search; the
+  // sparse points of a wall that are not solid still stop it): the camera sees the floor only from a metre or so on, so a corner the mapping
+  // passed by holds no floor point although the robot can stand there. Without floor points,
+  // every clear cell of the field.
   const std::vector<Eigen::Vector2d> solid_centres = solid_.Centres();
   if (solid_centres.empty()) throw InputError("relocalization: the map has no solid cell");
   const LikelihoodField clearance(solid_centres, options_.field);
@@ -177,16 +182,65 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
       lo + field_.resolution() * Eigen::Vector2d(field_.cols(), field_.rows());
   const int64_t x0 = int64_t(std::floor(lo.x() / s)), x1 = int64_t(std::ceil(hi.x() / s));
   const int64_t y0 = int64_t(std::floor(lo.y() / s)), y1 = int64_t(std::ceil(hi.y() / s));
+  const int64_t nx = x1 - x0, ny = y1 - y0;
+  std::vector<int> steps(size_t(nx * ny), -1);  // cells from the floor evidence, -1: not reached
+  std::vector<uint8_t> clear(size_t(nx * ny), 0);
+  std::vector<size_t> queue;
   for (int64_t iy = y0; iy < y1; ++iy)
     for (int64_t ix = x0; ix < x1; ++ix) {
+      const size_t c = size_t((iy - y0) * nx + (ix - x0));
       const Eigen::Vector2d centre((double(ix) + 0.5) * s, (double(iy) + 0.5) * s);
       if (!(clearance.Distance(centre.x(), centre.y()) >= 0.5 * options_.robot_radius)) continue;
+      clear[c] = 1;
       bool floor_near = floor.empty();
       for (int dy = -1; dy <= 1 && !floor_near; ++dy)
         for (int dx = -1; dx <= 1 && !floor_near; ++dx)
           floor_near = floor.count(CellKey(ix + dx, iy + dy)) > 0;
-      if (floor_near) free_cells_.emplace_back(double(ix) * s, double(iy) * s);
+      if (floor_near) steps[c] = 0, queue.push_back(c);
     }
+  const int reach = int(std::floor(options_.free_reach / s + 1e-9));
+  // Inside the map: a ray in each of 8 directions meets a solid cell before the grid's edge
+  // (wall-foot points behind an outer wall look like floor; outside, nothing encloses them).
+  auto enclosed = [&](double x, double y) {
+    const double step = 0.5 * field_.resolution();
+    for (int k = 0; k < 8; ++k) {
+      const double c = std::cos(k * kPi / 4), sn = std::sin(k * kPi / 4);
+      bool hit = false;
+      for (double t = step; !hit; t += step) {
+        const double px = x + t * c, py = y + t * sn;
+        if (field_.Cell(px, py) < 0) return false;
+        hit = solid_.Solid(px, py);
+      }
+    }
+    return true;
+  };
+  std::vector<size_t> blocked;
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const size_t c = queue[head];
+    if (steps[c] >= reach) continue;
+    const int64_t cx = int64_t(c) % nx, cy = int64_t(c) / nx;
+    const int64_t d[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (const auto& k : d) {
+      const int64_t x = cx + k[0], y = cy + k[1];
+      if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
+      const size_t n = size_t(y * nx + x);
+      if (!clear[n] || steps[n] >= 0) continue;
+      const double cx_m = (double(x + x0) + 0.5) * s, cy_m = (double(y + y0) + 0.5) * s;
+      if (!(field_.Distance(cx_m, cy_m) >= 0.5 * options_.robot_radius) ||
+          !enclosed(cx_m, cy_m)) {
+        steps[n] = reach;  // visited, not free, not expanded
+        blocked.push_back(n);
+        continue;
+      }
+      steps[n] = steps[c] + 1;
+      queue.push_back(n);
+    }
+  }
+  for (size_t c : blocked) steps[c] = -1;
+  for (int64_t iy = y0; iy < y1; ++iy)
+    for (int64_t ix = x0; ix < x1; ++ix)
+      if (steps[size_t((iy - y0) * nx + (ix - x0))] >= 0)
+        free_cells_.emplace_back(double(ix) * s, double(iy) * s);
   if (free_cells_.empty())
     throw InputError("relocalization: the map has no free cell at least robot_radius = " +
                      std::to_string(options_.robot_radius) + " / 2 m from its solid cells");
@@ -546,6 +600,24 @@ ScanAgreement Relocalizer::AgreementOfSearch(const PlanarPose& now) const {
   return AgreementWithTweaks(now, BestTweaks(now, false, false));
 }
 
+std::vector<ScanAgreement> Relocalizer::AgreementPerFrame(const PlanarPose& now) const {
+  const std::vector<double> tweaks = BestTweaks(now, false, false);
+  std::vector<ScanAgreement> out;
+  for (size_t k = 0; k < history_.size(); ++k) {
+    PlanarPose at = FramePose(history_[k], now);
+    at.yaw += tweaks[k];
+    out.push_back(CheckScan(field_, solid_, history_[k].dense, at, options_.agreement));
+  }
+  return out;
+}
+
+bool Relocalizer::InFreeSpace(double x, double y) const {
+  const double s = options_.free_cell;
+  for (const Eigen::Vector2d& c : free_cells_)
+    if (x >= c.x() && x < c.x() + s && y >= c.y() && y < c.y() + s) return true;
+  return false;
+}
+
 void Relocalizer::Resample(size_t count, double inject_share, size_t* injected) {
   std::vector<double> w(particles_.size());
   for (size_t i = 0; i < w.size(); ++i) w[i] = particles_[i].weight;
@@ -697,6 +769,7 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
           std::abs(WrapAngle(hyp[k].pose.yaw - top.pose.yaw)) > options_.distinct_turn;
       if (distinct) {
         runner_up = hyp[k].score;
+        step.runner_up = hyp[k].pose;
         break;
       }
     }

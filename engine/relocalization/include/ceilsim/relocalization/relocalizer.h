@@ -33,6 +33,9 @@ struct RelocalizerOptions {
   ScanBeamOptions beams;
   double robot_radius = 0.2;       // m: particles keep half of it from the solid cells
   double free_cell = 0.1;          // m: cells of the floor-evidence grid
+  // m: free space reaches this far (4-neighbour path over cells clear of the solid cells) from
+  // the floor evidence: the floor of a corner the mapping passed by was never in view.
+  double free_reach = 1.0;
   double floor_max_z = 0.15;       // m: map points below this height are floor evidence
   int initial_particles = 100000;  // spread over the free space at the start
   int particles = 30000;           // kept after the first resampling
@@ -85,12 +88,15 @@ struct RelocalizerOptions {
   double distinct_turn = 0.349;    // rad (20 deg)
   // Agreement uses a denser planar scan than the filter: this many beams per frame.
   int verify_beams = 180;
-  // Each frame of the search may turn by up to +-verify_frame_yaw (1 deg steps) against the
+  // Each frame of the search may turn by up to +-verify_frame_yaw (0.5 deg steps) against the
   // odometry, to absorb turn noise; explained and contradicted as scan_agreement.h defines them.
+  // The tweaks are relative to the current frame, so the range must hold the turn error
+  // accumulated over the whole search: 9 turns of 36 deg under the default odometry noise
+  // (2 deg per rad) drift by 3.8 deg (1 sigma); +-5 deg cut 1 in 5 searches' first frames off.
   ScanAgreementOptions agreement;
   SolidCellOptions solid;                 // which map cells block a ray
   DensityFieldOptions density;            // for the final refinement of the best
-  double verify_frame_yaw = 0.0873;       // rad (5 deg)
+  double verify_frame_yaw = 0.1745;       // rad (10 deg)
   double verify_min_explained = 0.9;      // share of the search's beams explained...
   double verify_max_contradicted = 0.08;  // ...and at most this share contradicted
   // Then ICP (planar point-to-plane, localization::Register) of the current frame against the
@@ -138,6 +144,7 @@ struct RelocalizationStep {
   int hypotheses = 0;                                         // refined and scored this frame
   double best_score = 0.0;                                    // the best hypothesis's score...
   double runner_up_score = 0.0;  // ...and the best distinct other's (-1 when there is none)
+  PlanarPose runner_up;          // that distinct other (when there is one)
   std::string message;           // why not found yet (or the ICP figures)
   double compute_ms = 0.0;
 };
@@ -172,6 +179,9 @@ class Relocalizer {
   // by the odometry, each frame turned by its best yaw tweak: how many beams are explained and
   // contradicted. For diagnostics (a simulator can ask it at the true pose).
   ScanAgreement AgreementOfSearch(const PlanarPose& now) const;
+  // The same, frame by frame (oldest first).
+  std::vector<ScanAgreement> AgreementPerFrame(const PlanarPose& now) const;
+  bool InFreeSpace(double x, double y) const;  // in a free cell of the map
   size_t free_cells() const { return free_cells_.size(); }
   double free_area() const;  // m^2
   double build_ms() const { return build_ms_; }
