@@ -232,6 +232,10 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
       std::printf("    truth in free space: %s; per frame at the truth / at the estimate:",
                   reloc.InFreeSpace(truth.x, truth.y) ? "yes" : "no");
       const auto a = reloc.AgreementPerFrame(truth), b = reloc.AgreementPerFrame(est);
+      for (size_t k = 0; k < a.size(); ++k)
+        std::printf(" [%zu: %zu %zu %zu / %zu %zu %zu]", k + 1, a[k].beams, a[k].explained,
+                    a[k].contradicted, b[k].beams, b[k].explained, b[k].contradicted);
+      std::printf("\n");
       if (step.runner_up_score > -1) {
         const auto r = reloc.AgreementPerFrame(step.runner_up);
         std::printf("    runner-up %.2f %.2f %.1f per frame:", step.runner_up.x, step.runner_up.y,
@@ -240,10 +244,6 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
           std::printf(" [%zu: %zu %zu %zu]", k + 1, r[k].beams, r[k].explained, r[k].contradicted);
         std::printf("\n");
       }
-      for (size_t k = 0; k < a.size(); ++k)
-        std::printf(" [%zu: %zu %zu %zu / %zu %zu %zu]", k + 1, a[k].beams, a[k].explained,
-                    a[k].contradicted, b[k].beams, b[k].explained, b[k].contradicted);
-      std::printf("\n");
     }
     const relocalization::ScanAgreement at_truth = reloc.AgreementOfSearch(truth);
     truth_beams += at_truth;

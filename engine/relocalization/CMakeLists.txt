@@ -3,6 +3,7 @@
 ceilsim_engine_module(NAME relocalization
   SOURCES src/likelihood_field.cpp src/scan_beams.cpp src/low_variance_resampling.cpp
           src/lost_detector.cpp src/relocalizer.cpp src/solid_cells.cpp src/scan_agreement.cpp src/density_field.cpp
+          src/sustained_lead.cpp
   DEPS ceilsim_core ceilsim_robot ceilsim_localization Eigen3::Eigen Threads::Threads)
 # app/CMakeLists.txt's module list (lead's file) predates this module: link it into the
 # executable at the end of configuration, so the relocalize-bench verb is built.

@@ -1,7 +1,7 @@
 ceilsim_test(NAME test_relocalization_units
   SOURCES likelihood_field_test.cpp low_variance_resampling_test.cpp lost_detector_test.cpp
           options_test.cpp scan_agreement_test.cpp density_field_test.cpp
-          free_space_test.cpp
+          free_space_test.cpp sustained_lead_test.cpp
   DEPS ceilsim_relocalization)
 # The scenario tests (a known kidnap; being lost in the simulation loop) build a world and map
 # it through the simulation (tests may see the world; the relocalization library cannot).

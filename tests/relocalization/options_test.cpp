@@ -39,6 +39,8 @@ TEST(RelocalizerOptionsTest, EachBadValueNamesItsField) {
       {[](RelocalizerOptions& o) { o.field.z_rand = 0; }, "relocalization.likelihood_field.z_rand"},
       {[](RelocalizerOptions& o) { o.threads = 0; }, "relocalization.threads"},
       {[](RelocalizerOptions& o) { o.free_reach = -0.1; }, "relocalization.free_reach = -0.1"},
+      {[](RelocalizerOptions& o) { o.sustained_margin = -0.01; },
+       "relocalization.sustained_margin"},
   };
   for (const auto& c : cases) {
     const std::string msg = ErrorOf(c.change);

@@ -89,6 +89,8 @@ void RelocalizerOptions::Validate() const {
   Require(found_min_mass >= 0 && found_min_mass <= 1, "found_min_mass", found_min_mass,
           "in [0, 1]");
   Require(unique_margin >= 0 && finite(unique_margin), "unique_margin", unique_margin, ">= 0");
+  Require(sustained_margin >= 0 && finite(sustained_margin), "sustained_margin", sustained_margin,
+          ">= 0");
   Require(distinct_distance > 0 && finite(distinct_distance), "distinct_distance",
           distinct_distance, "> 0");
   Require(distinct_turn > 0 && distinct_turn <= kPi, "distinct_turn", distinct_turn, "in (0, pi]");
@@ -300,6 +302,8 @@ void Relocalizer::Reset(uint64_t seed) {
   best_ = {};
   history_.clear();
   tracked_.clear();
+  lead_ = SustainedLead({options_.unique_margin, options_.sustained_margin,
+                         options_.distinct_distance, options_.distinct_turn});
   looked_.assign(72, 0);
   odometry_ = {};
   SpreadUniform(size_t(options_.initial_particles), &particles_);
@@ -645,6 +649,7 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     ApplyMotion(since_last);
     odometry_ = Compose(odometry_, since_last.distance, since_last.turn);
     for (PlanarPose& t : tracked_) t = Compose(t, since_last.distance, since_last.turn);
+    lead_.Move(since_last.distance, since_last.turn);
   }
   ScanBeamOptions dense_options = options_.beams;  // the agreement's scan, and the filter's
   dense_options.max_beams = std::max(options_.verify_beams, options_.beams.max_beams);
@@ -751,8 +756,8 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
       if (k > 0 && clusters[k].mass < options_.min_cluster_mass) break;
       add(clusters[k].pose, true, clusters[k].mass);
     }
-    std::stable_sort(hyp.begin(), hyp.end(),
-                     [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+    auto by_score = [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; };
+    std::stable_sort(hyp.begin(), hyp.end(), by_score);
     for (Hypothesis& h : hyp) h.mass = 0.0;  // the filter's weight near each refined pose
     for (const Particle& p : particles_)
       for (Hypothesis& h : hyp)
@@ -783,7 +788,11 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     step.estimate = step.refined = best_ = top.pose;
     step.explained = top.agreement.explained_share();
     step.contradicted = top.agreement.contradicted_share();
-    const bool unique = runner_up < top.score - options_.unique_margin &&
+    // The lead over the best distinct other, settled at once or over consecutive frames.
+    const double lead = top.score - runner_up;
+    const bool settled = lead_.Observe(top.pose, lead);
+    step.lead_held = lead_.held();
+    const bool unique = settled &&
                         top.mass >= options_.found_min_mass && step.view >= options_.found_min_view;
     const bool agrees = step.explained >= options_.verify_min_explained &&
                         step.contradicted <= options_.verify_max_contradicted;
@@ -792,7 +801,7 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
                   "%.1f %% of %zu frames (%.0f deg seen): score %.3f, runner-up %.3f%s",
                   hyp.size(), 100 * top.mass, 100 * step.explained, 100 * step.contradicted,
                   history_.size(), Rad2Deg(step.view), top.score, runner_up,
-                  unique ? "" : " (not unique)");
+                  unique ? (lead_.held() ? " (lead held)" : "") : " (not unique)");
     step.message = buf;
     step.hypotheses_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_hyp).count();
     if (frames_ >= options_.min_frames && unique && agrees) {

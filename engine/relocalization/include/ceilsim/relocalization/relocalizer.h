@@ -23,6 +23,7 @@
 #include "ceilsim/relocalization/scan_agreement.h"
 #include "ceilsim/relocalization/scan_beams.h"
 #include "ceilsim/relocalization/solid_cells.h"
+#include "ceilsim/relocalization/sustained_lead.h"
 #include "ceilsim/robot/odometry.h"
 #include "ceilsim/robot/robot.h"
 
@@ -74,6 +75,11 @@ struct RelocalizerOptions {
   // from it scores at least unique_margin less (else the scans seen so far fit two places,
   // e.g. rooms that are 180-degree images of each other, and the search goes on).
   double unique_margin = 0.05;
+  // ...or the same place (within distinct_distance and distinct_turn of the previous frame's
+  // best, moved by the odometry) led by at least sustained_margin in the previous frame and
+  // leads by it again: two consecutive frames' scores, each over all the scans so far, agree
+  // (sustained_lead.h).
+  double sustained_margin = 0.03;
   // ...and hold at least this share of the filter's weight (within cluster_radius and
   // cluster_yaw): else the weight is spread over places no hypothesis stands for, and the
   // truth may be among them.
@@ -145,6 +151,7 @@ struct RelocalizationStep {
   double best_score = 0.0;                                    // the best hypothesis's score...
   double runner_up_score = 0.0;  // ...and the best distinct other's (-1 when there is none)
   PlanarPose runner_up;          // that distinct other (when there is one)
+  bool lead_held = false;        // the best's place led by sustained_margin this and last frame
   std::string message;           // why not found yet (or the ICP figures)
   double compute_ms = 0.0;
 };
@@ -231,6 +238,7 @@ class Relocalizer {
   PlanarPose RefineOnDensity(const PlanarPose& start) const;
   std::vector<Seen> history_;
   std::vector<PlanarPose> tracked_;  // the best hypotheses of the last frame
+  SustainedLead lead_;               // the best's lead over consecutive frames
   std::vector<uint8_t> looked_;      // 72 bins of 5 deg: where the camera has looked
   PlanarPose odometry_;              // integrated since Reset
   Rng rng_{1};
