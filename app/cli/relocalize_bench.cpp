@@ -199,7 +199,7 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
               relocalization::ScanBeams(sim.last_measurement(), sim.robot().SensorPitch(), bo),
               ro.verify_beams);
           const relocalization::ScanAgreement one = relocalization::CheckScan(
-              reloc.field(), reloc.solid(), b, tp, ro.agreement);
+              reloc.explain_field(), reloc.solid(), b, tp, ro.agreement);
           std::printf(
               "    this frame at the truth: %zu beams, explained %.1f %%, contradicted %.1f %%; "
               "runner-up %6.2f %6.2f %7.1f\n",

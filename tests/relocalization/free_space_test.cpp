@@ -6,7 +6,9 @@
 
 #include <vector>
 
+#include "ceilsim/core/io.h"
 #include "ceilsim/relocalization/relocalizer.h"
+#include "ceilsim/relocalization/scan_agreement.h"
 
 namespace ceilsim::relocalization {
 namespace {
@@ -64,6 +66,28 @@ TEST(FreeSpaceTest, ReachesAMetreFromTheFloorEvidenceInsideTheWalls) {
   EXPECT_TRUE(r.InFreeSpace(4.25, 1.55));  // the wall-foot cell
   EXPECT_FALSE(r.InFreeSpace(4.45, 1.55));  // its neighbour: not enclosed
   EXPECT_NEAR(Relocalizer(Box(), 0.5, 0.0, Options(0.5)).free_area(), 5.97, 1e-9);  // 21 x 28 + 9
+}
+
+// A beam is explained by a map point seen repeatedly: one noise point seen once in the middle
+// of the box (2.0, 1.5) is an obstacle of the filter's likelihood field but not of the
+// agreement's, where the nearest obstacle is the wall 1.48 m away (y = 0.02 and 3.02).
+TEST(FreeSpaceTest, TheAgreementIgnoresPointsSeenOnce) {
+  PointCloud map;
+  map.points = Box();
+  map.counts.assign(map.points.size(), 5);
+  map.points.emplace_back(2.0, 1.5, 0.5);
+  map.counts.push_back(1);
+  const Relocalizer r(map, 0.5, 0.0, Options(1.0));
+  EXPECT_LT(r.field().Distance(2.0, 1.5), 1e-9);
+  EXPECT_NEAR(r.explain_field().Distance(2.0, 1.5), 1.48, 0.041);  // one 0.04 m cell
+  RelocalizerOptions all = Options(1.0);
+  all.explain_by_repeated = false;
+  EXPECT_LT(Relocalizer(map, 0.5, 0.0, all).explain_field().Distance(2.0, 1.5), 1e-9);
+  // The beam 0.5 m ahead of (1.5, 1.5, 0) ends on the noise point: explained only by it.
+  const std::vector<Eigen::Vector2d> beam = {{0.5, 0.0}};
+  const PlanarPose at{1.5, 1.5, 0.0};
+  EXPECT_EQ(CountExplained(r.explain_field(), beam, at, {}), 0u);
+  EXPECT_EQ(CountExplained(r.field(), beam, at, {}), 1u);
 }
 
 }  // namespace

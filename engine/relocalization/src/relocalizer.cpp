@@ -160,6 +160,20 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
         repeated.push_back(band[i]);
     density_ = DensityField(repeated.empty() ? band : repeated, options_.density);
   }
+  {
+    // The agreement's obstacles: the band points seen repeatedly. Points seen once are mostly
+    // depth noise and mixed pixels, and they are everywhere: on the default map, 2431 of the
+    // 2563 band points inside the south-west room's free space were seen once, in 1105 of its
+    // ~6300 cells of 0.05 m, so a beam ending anywhere in free space found one within 0.1 m
+    // about 9 times in 10 and counted as explained, at a wrong place as at the truth.
+    std::vector<Eigen::Vector2d> repeated;
+    for (size_t i = 0; i < band.size(); ++i)
+      if (counted && band_counts[i] >= uint32_t(options_.solid.min_observations))
+        repeated.push_back(band[i]);
+    explain_field_ =
+        repeated.empty() || !options_.explain_by_repeated ? field_
+                                                          : LikelihoodField(repeated, options_.field);
+  }
   for (double sigma : options_.anneal_sigma) annealed_.push_back(field_.WithSigma(sigma));
 
   // Free space: cells whose centre keeps half the robot's radius from the SOLID cells (noise in
@@ -595,7 +609,7 @@ ScanAgreement Relocalizer::AgreementWithTweaks(const PlanarPose& now,
   for (size_t k = 0; k < history_.size(); ++k) {
     PlanarPose at = FramePose(history_[k], now);
     at.yaw += tweaks[k];
-    total += CheckScan(field_, solid_, history_[k].dense, at, options_.agreement);
+    total += CheckScan(explain_field_, solid_, history_[k].dense, at, options_.agreement);
   }
   return total;
 }
@@ -610,7 +624,7 @@ std::vector<ScanAgreement> Relocalizer::AgreementPerFrame(const PlanarPose& now)
   for (size_t k = 0; k < history_.size(); ++k) {
     PlanarPose at = FramePose(history_[k], now);
     at.yaw += tweaks[k];
-    out.push_back(CheckScan(field_, solid_, history_[k].dense, at, options_.agreement));
+    out.push_back(CheckScan(explain_field_, solid_, history_[k].dense, at, options_.agreement));
   }
   return out;
 }

@@ -98,8 +98,12 @@ struct RelocalizerOptions {
   // odometry, to absorb turn noise; explained and contradicted as scan_agreement.h defines them.
   // The tweaks are relative to the current frame, so the range must hold the turn error
   // accumulated over the whole search: 9 turns of 36 deg under the default odometry noise
-  // (2 deg per rad) drift by 3.8 deg (1 sigma); +-5 deg cut 1 in 5 searches' first frames off.
+  // (2 deg per rad) drift by 3.8 deg (1 sigma): +-5 deg would cut the first frame off in about
+  // 1 of 5 ten-frame searches (19 %, the Gaussian tail).
   ScanAgreementOptions agreement;
+  // A beam is explained by a map point seen >= solid.min_observations times (when the map has
+  // observation counts), not by any point: see Relocalizer's constructor for why.
+  bool explain_by_repeated = true;
   SolidCellOptions solid;                 // which map cells block a ray
   DensityFieldOptions density;            // for the final refinement of the best
   double verify_frame_yaw = 0.1745;       // rad (10 deg)
@@ -181,6 +185,7 @@ class Relocalizer {
   // The refined hypotheses kept after the last Update, best score first.
   const std::vector<PlanarPose>& tracked() const { return tracked_; }
   const LikelihoodField& field() const { return field_; }
+  const LikelihoodField& explain_field() const { return explain_field_; }  // the agreement's
   const SolidCells& solid() const { return solid_; }
   // The planar scans of every frame of this search placed at `now` (the current frame's pose)
   // by the odometry, each frame turned by its best yaw tweak: how many beams are explained and
@@ -212,6 +217,7 @@ class Relocalizer {
   RelocalizerOptions options_;
   double sensor_height_ = 0.0, sensor_pitch_ = 0.0;
   LikelihoodField field_;
+  LikelihoodField explain_field_;          // of the band points seen repeatedly (agreement)
   std::vector<LikelihoodField> annealed_;  // one per anneal_sigma
   SolidCells solid_;
   DensityField density_;
