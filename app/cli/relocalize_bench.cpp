@@ -198,8 +198,8 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
           const std::vector<Eigen::Vector2d> b = relocalization::SpreadOverBearing(
               relocalization::ScanBeams(sim.last_measurement(), sim.robot().SensorPitch(), bo),
               ro.verify_beams);
-          const relocalization::ScanAgreement one = relocalization::CheckScan(
-              reloc.explain_field(), reloc.solid(), b, tp, ro.agreement);
+          const relocalization::ScanAgreement one =
+              relocalization::CheckScan(reloc.explain_field(), reloc.solid(), b, tp, ro.agreement);
           std::printf(
               "    this frame at the truth: %zu beams, explained %.1f %%, contradicted %.1f %%; "
               "runner-up %6.2f %6.2f %7.1f\n",

@@ -59,11 +59,11 @@ TEST(FreeSpaceTest, ReachesAMetreFromTheFloorEvidenceInsideTheWalls) {
   const Relocalizer r(Box(), 0.5, 0.0, Options(1.0));
   EXPECT_EQ(r.free_cells(), 737u);
   EXPECT_NEAR(r.free_area(), 7.37, 1e-9);
-  EXPECT_TRUE(r.InFreeSpace(0.15, 1.5));   // cell 1
-  EXPECT_TRUE(r.InFreeSpace(2.65, 0.15));  // cell 26, row 1
-  EXPECT_FALSE(r.InFreeSpace(2.75, 1.5));  // cell 27: 11 cells from the evidence
-  EXPECT_FALSE(r.InFreeSpace(3.85, 1.5));  // clear, too far
-  EXPECT_TRUE(r.InFreeSpace(4.25, 1.55));  // the wall-foot cell
+  EXPECT_TRUE(r.InFreeSpace(0.15, 1.5));    // cell 1
+  EXPECT_TRUE(r.InFreeSpace(2.65, 0.15));   // cell 26, row 1
+  EXPECT_FALSE(r.InFreeSpace(2.75, 1.5));   // cell 27: 11 cells from the evidence
+  EXPECT_FALSE(r.InFreeSpace(3.85, 1.5));   // clear, too far
+  EXPECT_TRUE(r.InFreeSpace(4.25, 1.55));   // the wall-foot cell
   EXPECT_FALSE(r.InFreeSpace(4.45, 1.55));  // its neighbour: not enclosed
   EXPECT_NEAR(Relocalizer(Box(), 0.5, 0.0, Options(0.5)).free_area(), 5.97, 1e-9);  // 21 x 28 + 9
 }

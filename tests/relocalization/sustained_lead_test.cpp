@@ -1,7 +1,8 @@
+#include "ceilsim/relocalization/sustained_lead.h"
+
 #include <gtest/gtest.h>
 
 #include "ceilsim/core/pose.h"
-#include "ceilsim/relocalization/sustained_lead.h"
 
 namespace ceilsim::relocalization {
 namespace {
@@ -16,8 +17,8 @@ TEST(SustainedLeadTest, ALeadOfTheUniqueMarginSettlesAtOnce) {
 
 TEST(SustainedLeadTest, TheSamePlaceLeadingTwiceBySustainedMarginSettles) {
   SustainedLead s;
-  EXPECT_FALSE(s.Observe({1.0, 2.0, 0.0}, 0.035));  // one frame: not yet
-  s.Move(0.0, Deg2Rad(36.0));                        // the robot turns in place
+  EXPECT_FALSE(s.Observe({1.0, 2.0, 0.0}, 0.035));             // one frame: not yet
+  s.Move(0.0, Deg2Rad(36.0));                                  // the robot turns in place
   EXPECT_TRUE(s.Observe({1.02, 2.01, Deg2Rad(37.0)}, 0.031));  // same place: 0.022 m, 1 deg
   EXPECT_TRUE(s.held());
   EXPECT_EQ(s.frames(), 2);

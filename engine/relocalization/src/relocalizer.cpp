@@ -170,9 +170,9 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
     for (size_t i = 0; i < band.size(); ++i)
       if (counted && band_counts[i] >= uint32_t(options_.solid.min_observations))
         repeated.push_back(band[i]);
-    explain_field_ =
-        repeated.empty() || !options_.explain_by_repeated ? field_
-                                                          : LikelihoodField(repeated, options_.field);
+    explain_field_ = repeated.empty() || !options_.explain_by_repeated
+                         ? field_
+                         : LikelihoodField(repeated, options_.field);
   }
   for (double sigma : options_.anneal_sigma) annealed_.push_back(field_.WithSigma(sigma));
 
@@ -181,9 +181,9 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
   // radius would forbid poses near them) and that are reached from a floor-evidence cell
   // (dilated by one) within free_reach over such clear cells that also keep that distance from
   // every band point and are enclosed by solid cells (4-neighbour breadth-first search; the
-  // sparse points of a wall that are not solid still stop it): the camera sees the floor only from a metre or so on, so a corner the mapping
-  // passed by holds no floor point although the robot can stand there. Without floor points,
-  // every clear cell of the field.
+  // sparse points of a wall that are not solid still stop it): the camera sees the floor only
+  // from a metre or so on, so a corner the mapping passed by holds no floor point although the
+  // robot can stand there. Without floor points, every clear cell of the field.
   const std::vector<Eigen::Vector2d> solid_centres = solid_.Centres();
   if (solid_centres.empty()) throw InputError("relocalization: the map has no solid cell");
   const LikelihoodField clearance(solid_centres, options_.field);
@@ -242,8 +242,7 @@ Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sen
       const size_t n = size_t(y * nx + x);
       if (!clear[n] || steps[n] >= 0) continue;
       const double cx_m = (double(x + x0) + 0.5) * s, cy_m = (double(y + y0) + 0.5) * s;
-      if (!(field_.Distance(cx_m, cy_m) >= 0.5 * options_.robot_radius) ||
-          !enclosed(cx_m, cy_m)) {
+      if (!(field_.Distance(cx_m, cy_m) >= 0.5 * options_.robot_radius) || !enclosed(cx_m, cy_m)) {
         steps[n] = reach;  // visited, not free, not expanded
         blocked.push_back(n);
         continue;
@@ -806,8 +805,8 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     const double lead = top.score - runner_up;
     const bool settled = lead_.Observe(top.pose, lead);
     step.lead_held = lead_.held();
-    const bool unique = settled &&
-                        top.mass >= options_.found_min_mass && step.view >= options_.found_min_view;
+    const bool unique =
+        settled && top.mass >= options_.found_min_mass && step.view >= options_.found_min_view;
     const bool agrees = step.explained >= options_.verify_min_explained &&
                         step.contradicted <= options_.verify_max_contradicted;
     std::snprintf(buf, sizeof buf,

@@ -32,8 +32,8 @@ namespace ceilsim::relocalization {
 struct RelocalizerOptions {
   LikelihoodFieldOptions field;
   ScanBeamOptions beams;
-  double robot_radius = 0.2;       // m: particles keep half of it from the solid cells
-  double free_cell = 0.1;          // m: cells of the floor-evidence grid
+  double robot_radius = 0.2;  // m: particles keep half of it from the solid cells
+  double free_cell = 0.1;     // m: cells of the floor-evidence grid
   // m: free space reaches this far (4-neighbour path over cells clear of the solid cells) from
   // the floor evidence: the floor of a corner the mapping passed by was never in view.
   double free_reach = 1.0;
