@@ -11,7 +11,7 @@ namespace ceilsim::cli {
 namespace {
 
 struct Scores {
-  eval::AteResult ate_odom, ate_est, ate_est_unaligned;
+  eval::AteResult ate_odom, ate_est, ate_est_unaligned, ate_online;
   eval::RpeResult rpe_odom, rpe_est;
   int attempted = 0, accepted = 0, degenerate = 0;
   double last_position_sigma = 0.0, last_yaw_drift_deg = 0.0;  // of the last registered frame
@@ -24,6 +24,7 @@ Scores Compute(const Simulation& sim) {
   s.ate_odom = eval::ComputeAte(truth, sim.OdometryTrajectory(), eval::Alignment::kSe3);
   s.ate_est = eval::ComputeAte(truth, sim.EstimatedTrajectory(), eval::Alignment::kSe3);
   s.ate_est_unaligned = eval::ComputeAte(truth, sim.EstimatedTrajectory(), eval::Alignment::kNone);
+  s.ate_online = eval::ComputeAte(truth, sim.OnlineTrajectory(), eval::Alignment::kSe3);
   // RPE needs a path of at least delta (1 m); shorter runs report it as null.
   s.rpe_odom.translation_per_metre = s.rpe_est.translation_per_metre = NAN;
   s.rpe_est.rotation_per_metre = NAN;
@@ -63,6 +64,7 @@ void AddRunReport(const Simulation& sim, JsonObject* m) {
       .Add("ate.estimate_m", s.ate_est.translation.rmse)
       .Add("ate.estimate_unaligned_m", s.ate_est_unaligned.translation.rmse)
       .Add("ate.estimate_max_m", s.ate_est.translation.max)
+      .Add("ate.online_m", s.ate_online.translation.rmse)
       .Add("rpe.translation_per_m", s.rpe_est.translation_per_metre)
       .Add("rpe.rotation_deg_per_m", s.rpe_est.rotation_per_metre)
       .Add("rpe.odometry_translation_per_m", s.rpe_odom.translation_per_metre)
@@ -77,7 +79,9 @@ void AddRunReport(const Simulation& sim, JsonObject* m) {
       .Add("registration.iterations_mean", s.iterations_mean)
       .Add("registration.degenerate_frames", s.degenerate)
       .Add("registration.position_sigma_m", s.last_position_sigma)
-      .Add("registration.yaw_drift_deg_per_m", s.last_yaw_drift_deg);
+      .Add("registration.yaw_drift_deg_per_m", s.last_yaw_drift_deg)
+      .Add("pose_graph.keyframes", sim.keyframes())
+      .Add("pose_graph.loop_closures", sim.loop_closures());
 }
 
 void PrintRunReport(const Simulation& sim) {

@@ -35,6 +35,10 @@ Scenario Loop(LocalizationMode mode) {
   s.camera.intrinsics.width = 160;
   s.camera.intrinsics.height = 120;
   s.camera.noise = SensorNoise{};
+  // The sensor does not quantise, so the robot does not smooth its range images (smoothing
+  // noise-free 160 x 120 images rounds the pillar's corners: the ICP loop's worst error goes
+  // from 1.1 cm to 3.1 cm with smooth_radius_px 3).
+  s.localization.smooth_radius_px = 0;
   s.odometry = OdometryNoise::Default(7);
   s.localization.mode = mode;
   s.start = {1.5, 1.5, 0.0};
@@ -132,6 +136,65 @@ TEST(LocalizationLoop, TheRobotLearnsItsOdometrysYawDrift) {
   const double none = Rad2Deg(unbiased.frames().back().localization.yaw_drift);
   std::printf("learned yaw drift without bias %.4f deg/m\n", none);
   EXPECT_NEAR(none, 0.0, 0.05);
+}
+
+TEST(LocalizationLoop, RangeSmoothingOnAQuantisedSensor) {
+  // The same loop (at 320 x 240) with Kinect-style disparity quantisation as the only sensor
+  // noise: 1/z in steps, so walls seen at a slant come as terraces of constant depth that move
+  // with the camera. Registration with and without the edge-aware smoothing (radius 3 px).
+  // Measured 1.59 cm without and 2.06 cm with: in this box, with walls 1-3.5 m away, the
+  // smoothing costs a little (it also rounds the pillar's corners), where on the default tour
+  // it gains (docs/localization.md "Range smoothing"). Both stay within 2.5 cm.
+  double worst[2];
+  for (const int radius : {0, 3}) {
+    Scenario s = Loop(LocalizationMode::kIcp);
+    s.camera.noise.quantize = true;
+    s.camera.intrinsics.width = 320;
+    s.camera.intrinsics.height = 240;
+    s.localization.smooth_radius_px = radius;
+    Simulation sim(s, BoxWithPillar());
+    worst[radius ? 1 : 0] = WorstError(&sim);
+  }
+  std::printf("quantised sensor: worst %.4f m unsmoothed, %.4f m smoothed\n", worst[0], worst[1]);
+  EXPECT_LT(worst[0], 0.025);
+  EXPECT_LT(worst[1], 0.025);
+}
+
+TEST(LocalizationLoop, PoseGraphClosesTheLoopAndMovesEarlierFrames) {
+  // The same loop with the pose graph back end: keyframes every 0.3 m or 10 deg, loop
+  // closures against the keyframes left more than 4 m of path ago (the square is 6 m round).
+  Scenario s = Loop(LocalizationMode::kIcp);
+  s.localization.pose_graph = true;
+  Simulation sim(s, BoxWithPillar());
+  const double worst_online = WorstError(&sim);
+  std::printf("pose graph: %zu keyframes, %d loop closures, worst online %.4f m\n",
+              sim.keyframes(), sim.loop_closures(), worst_online);
+  EXPECT_GT(sim.keyframes(), 20u);
+  EXPECT_LT(sim.keyframes(), sim.frames().size());
+  EXPECT_GE(sim.loop_closures(), 1);
+  // An optimization moved earlier frames: their latest estimate differs from what the robot
+  // believed then, and the trajectory written out is the latest one.
+  double moved = 0.0, worst_final = 0.0;
+  for (const FrameRecord& r : sim.frames()) {
+    moved = std::max(moved, (r.estimate.position - r.online.position).head<2>().norm());
+    worst_final = std::max(worst_final, (r.estimate.position - r.truth.position).head<2>().norm());
+  }
+  std::printf("pose graph: largest move of a past frame %.4f m, worst final %.4f m\n", moved,
+              worst_final);
+  EXPECT_GT(moved, 1e-4);
+  // Measured: past frames moved up to 1.4 cm, and the final trajectory's worst error is 2.3 cm
+  // against the online 1.1 cm: the back end does not improve on scan-to-map ICP here (nor on
+  // the default tour, docs/localization.md "Pose graph and loop closure"), which is why it is
+  // off by default. These bounds record that, so a change that makes it better or worse shows.
+  EXPECT_LT(worst_final, 0.025);
+  EXPECT_LT(worst_online, 0.025);
+  const std::vector<StampedPose> est = sim.EstimatedTrajectory(), online = sim.OnlineTrajectory();
+  ASSERT_EQ(est.size(), online.size());
+  // The pose graph is off by default: without it both trajectories are the same.
+  Simulation plain(Loop(LocalizationMode::kIcp), BoxWithPillar());
+  WorstError(&plain);
+  EXPECT_EQ(plain.keyframes(), 0u);
+  for (const FrameRecord& r : plain.frames()) EXPECT_EQ(r.estimate.position, r.online.position);
 }
 
 }  // namespace

@@ -37,6 +37,12 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.localization.motion_yaw_per_m = Deg2Rad(0.25);
   s.localization.scan_information_share = 0.2;
   s.localization.crease_noise_factor = 0.5;
+  s.localization.pose_graph = true;
+  s.localization.keyframe_distance = 0.5;
+  s.localization.keyframe_turn = Deg2Rad(15.0);
+  s.localization.loop_min_travel = 3.0;
+  s.localization.loop_radius = 2.0;
+  s.localization.rebuild_shift = 0.01;
   s.tour = false;
   s.motions = {{Motion::Kind::kDrive, 1.5, {}},
                {Motion::Kind::kTurn, kPi / 2, {}},
@@ -56,6 +62,12 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   EXPECT_NEAR(b.localization.motion_yaw_per_m, Deg2Rad(0.25), 1e-12);
   EXPECT_DOUBLE_EQ(b.localization.scan_information_share, 0.2);
   EXPECT_DOUBLE_EQ(b.localization.crease_noise_factor, 0.5);
+  EXPECT_TRUE(b.localization.pose_graph);
+  EXPECT_DOUBLE_EQ(b.localization.keyframe_distance, 0.5);
+  EXPECT_NEAR(b.localization.keyframe_turn, Deg2Rad(15.0), 1e-12);
+  EXPECT_DOUBLE_EQ(b.localization.loop_min_travel, 3.0);
+  EXPECT_DOUBLE_EQ(b.localization.loop_radius, 2.0);
+  EXPECT_DOUBLE_EQ(b.localization.rebuild_shift, 0.01);
   EXPECT_EQ(ScenarioToYaml(b), ScenarioToYaml(s));
 }
 
@@ -93,6 +105,16 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(ErrorOf("localization: {crease_noise_factor: -1}\n").find("crease_noise_factor"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {motion_prior: sometimes}\n").find("motion_prior"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {pose_graph: yes please}\n").find("pose_graph"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {keyframe_distance: 0}\n").find("keyframe_distance = 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {keyframe_turn_deg: 200}\n").find("keyframe_turn_deg = 200"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {loop_radius: -2}\n").find("loop_radius = -2"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {rebuild_shift: -1}\n").find("rebuild_shift"),
             std::string::npos);
 }
 

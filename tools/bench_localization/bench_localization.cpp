@@ -61,6 +61,8 @@ void RunOne(const Scenario& base, const std::string& mode, bool noise, long fram
       eval::ComputeAte(truth, sim.EstimatedTrajectory(), eval::Alignment::kSe3).translation.rmse;
   const double ate_raw =
       eval::ComputeAte(truth, sim.EstimatedTrajectory(), eval::Alignment::kNone).translation.rmse;
+  const double ate_online =
+      eval::ComputeAte(truth, sim.OnlineTrajectory(), eval::Alignment::kSe3).translation.rmse;
   const double ate_odo =
       eval::ComputeAte(truth, sim.OdometryTrajectory(), eval::Alignment::kSe3).translation.rmse;
   std::vector<double> render, localize, insert, total;
@@ -94,11 +96,11 @@ void RunOne(const Scenario& base, const std::string& mode, bool noise, long fram
   }
   if (f) std::fclose(f);
   std::printf(
-      "| %-9s | %-3s | %5zu | %8.4f | %8.4f | %8.4f | %6.3f (%d) | %4zu/%zu | %6.2f | %6.2f | "
-      "%6.2f | %6.2f |\n",
-      mode.c_str(), noise ? "on" : "off", sim.frames().size(), ate_odo, ate, ate_raw, worst,
-      worst_frame, refused, attempted, Median(render), Median(localize), Median(insert),
-      Median(total));
+      "| %-9s | %-3s | %5zu | %8.4f | %8.4f | %8.4f | %8.4f | %6.3f (%d) | %4zu/%zu | %zu / %d | "
+      "%6.2f | %6.2f | %6.2f | %6.2f |\n",
+      mode.c_str(), noise ? "on" : "off", sim.frames().size(), ate_odo, ate, ate_online, ate_raw,
+      worst, worst_frame, refused, attempted, sim.keyframes(), sim.loop_closures(), Median(render),
+      Median(localize), Median(insert), Median(total));
   std::fflush(stdout);
 }
 
@@ -130,9 +132,10 @@ int main(int argc, char** argv) {
     }
     const Scenario base = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
     std::printf(
-        "| mode | noise | frames | ATE odometry m | ATE estimate m | unaligned m | worst m (frame) "
-        "| refused | render ms | localize ms | insert ms | step ms |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "| mode | noise | frames | ATE odometry m | ATE estimate m | ATE online m | unaligned m | "
+        "worst m (frame) | refused | keyframes / loops | render ms | localize ms | insert ms | "
+        "step ms |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const std::string& n : Split(noise)) {
       if (n != "on" && n != "off") throw InputError("--noise: '" + n + "' is not on or off");
       for (const std::string& m : Split(modes)) RunOne(base, m, n == "on", frames, trace);

@@ -7,6 +7,7 @@
 #include "ceilsim/landmarks/landmark_association.h"
 #include "ceilsim/landmarks/landmark_pose.h"
 #include "ceilsim/localization/motion_prior.h"
+#include "ceilsim/localization/range_smoothing.h"
 #include "ceilsim/localization/registration_guard.h"
 
 namespace ceilsim {
@@ -60,7 +61,22 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
 
 std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m) const {
   std::vector<int> pixel;
-  std::vector<Eigen::Vector3d> body = BackProject(m, &pixel);
+  std::vector<Eigen::Vector3d> body;
+  if (settings_.smooth_radius_px > 0) {
+    Measurement smoothed;
+    smoothed.intrinsics = m.intrinsics;
+    localization::RangeSmoothingOptions o;
+    o.radius_px = settings_.smooth_radius_px;
+    o.tolerance_steps = settings_.smooth_tolerance_steps;
+    o.quant_coefficient = settings_.depth_quant_coefficient;
+    o.sigma_a = settings_.depth_sigma_a;
+    o.sigma_b = settings_.depth_sigma_b;
+    o.sigma_c = settings_.depth_sigma_c;
+    smoothed.range = localization::SmoothRange(m.range, o);
+    body = BackProject(smoothed, &pixel);
+  } else {
+    body = BackProject(m, &pixel);
+  }
   const int margin = settings_.edge_margin_px;
   if (margin < 0) return body;
   // Depth discontinuities: neighbouring valid pixels whose ranges differ by more than
@@ -116,6 +132,28 @@ Localizer::Localizer(const LocalizationSettings& settings)
     o.guard.max_inlier_rmse = settings_.max_rmse;
     f2f_ = std::make_unique<localization::FrameToFrame>(o);
   }
+  const bool icp = settings_.mode == LocalizationMode::kIcp || settings_.mode == LocalizationMode::kBoth;
+  if (settings_.pose_graph && icp && !settings_.frame_to_frame) {
+    localization::KeyframeGraphOptions o;
+    o.keyframe_distance = settings_.keyframe_distance;
+    o.keyframe_turn = settings_.keyframe_turn;
+    o.loop_min_travel = settings_.loop_min_travel;
+    o.loop_radius = settings_.loop_radius;
+    o.information_share = settings_.scan_information_share;
+    o.residual_sigma = settings_.residual_sigma;
+    o.registration.method = settings_.point_to_plane ? localization::IcpMethod::kPointToPlane
+                                                     : localization::IcpMethod::kPointToPoint;
+    o.registration.planar = settings_.planar;
+    o.registration.degeneracy_threshold = settings_.degeneracy_threshold;
+    o.registration.convergence.max_correspondence_distance = settings_.max_correspondence;
+    o.target.normal_neighbours = settings_.normal_neighbours;
+    o.target.project_to_surface = settings_.project_to_surface;
+    o.target.max_surface_variation = settings_.max_surface_variation;
+    o.odometry.distance_sigma = settings_.motion_distance_sigma;
+    o.odometry.turn_sigma = settings_.motion_turn_sigma;
+    o.odometry.yaw_per_m = settings_.motion_yaw_per_m;
+    graph_ = std::make_unique<localization::KeyframeGraph>(o);
+  }
 }
 
 double Localizer::YawDrift() const {
@@ -160,6 +198,8 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   }
   if (target_.size() < 50) return rep;  // nothing to register against yet
   rep.attempted = true;
+  last_prediction_ = *pose;
+  has_prediction_ = true;
   // Yaw drift calibration: the prediction turned by the learned drift over this step's
   // distance (about the sensor), before anything else sees it.
   const Eigen::Isometry3d raw_prediction = *pose;
@@ -173,6 +213,7 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     pose->linear() = Eigen::AngleAxisd(-YawDrift() * step_distance, Eigen::Vector3d::UnitZ())
                          .toRotationMatrix() *
                      pose->linear();
+  last_prediction_ = *pose;
   std::vector<Eigen::Vector3d> source;
   std::vector<double> weights;
   PrepareSource(body_points, &source, &weights);
@@ -318,38 +359,75 @@ void Localizer::EndFrame(const Eigen::Isometry3d& final_pose) {
   ++landmark_frame_;
 }
 
+localization::KeyframeStep Localizer::BackEnd(const std::vector<Eigen::Vector3d>& body_points,
+                                              const Eigen::Isometry3d& pose) {
+  const Eigen::Isometry3d prediction = has_prediction_ ? last_prediction_ : pose;
+  has_prediction_ = false;
+  if (!graph_) return {};
+  std::vector<Eigen::Vector3d> source;
+  std::vector<double> weights;
+  PrepareSource(body_points, &source, &weights);
+  localization::KeyframeStep step = graph_->AddFrame(source, weights, pose, prediction);
+  if (step.optimized && step.max_shift > settings_.rebuild_shift) rebuild_pending_ = true;
+  return step;
+}
+
+void Localizer::Accumulate(const FrameCells& cells, const Eigen::Isometry3d& T,
+                           const std::vector<uint64_t>* keys) {
+  for (size_t i = 0; i < cells.centroids.size(); ++i) {
+    const Eigen::Vector3d& c = cells.centroids[i];
+    const uint64_t key = keys ? (*keys)[i] : VoxelKey(T * c, settings_.map_voxel);
+    const auto [it, fresh] = voxel_slot_.emplace(key, voxels_.size());
+    if (fresh) voxels_.emplace_back();
+    VoxelSum& v = voxels_[it->second];
+    const double n = double(cells.counts[i]);
+    const double w = DepthWeight(c.x()) * n;
+    v.sum += w * (T * c);
+    v.weight += w;
+    v.count += n;
+    v.inverse_variance += n / std::pow(DepthSigma(c.x()), 2);
+  }
+}
+
+void Localizer::RebuildTarget() {
+  // Every stored frame again, at the pose the graph gives it now (one centroid per frame and
+  // voxel goes where the centroid falls: a point near a voxel face may change voxel).
+  voxel_slot_.clear();
+  voxels_.clear();
+  for (size_t f = 0; f < stored_frames_.size(); ++f)
+    Accumulate(stored_frames_[f], graph_->FramePose(f));
+  frames_since_rebuild_ = settings_.rebuild_every;  // the next AddToMap rebuilds the index
+}
+
 void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
                          const Eigen::Isometry3d& T) {
   if (f2f_) return;
   if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth) return;
+  if (rebuild_pending_) {
+    RebuildTarget();
+    rebuild_pending_ = false;
+  }
   // The frame's points per map voxel, averaged first: each voxel's observation weighs by the
   // inverse depth variance at the frame centroid's depth times its point count (a weight from
   // each noisy point's own depth would favour points measured too near).
   std::unordered_map<uint64_t, size_t> frame_slot;
-  std::vector<std::pair<Eigen::Vector3d, int>> frame_sum;  // body-frame sum, count
-  std::vector<uint64_t> frame_key;
+  FrameCells cells;
+  std::vector<uint64_t> keys;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range)) continue;
     const uint64_t key = VoxelKey(T * b, settings_.map_voxel);
-    const auto [it, fresh] = frame_slot.emplace(key, frame_sum.size());
+    const auto [it, fresh] = frame_slot.emplace(key, cells.centroids.size());
     if (fresh) {
-      frame_sum.emplace_back(Eigen::Vector3d::Zero(), 0);
-      frame_key.push_back(key);
+      cells.centroids.emplace_back(Eigen::Vector3d::Zero());
+      cells.counts.push_back(0);
+      keys.push_back(key);
     }
-    frame_sum[it->second].first += b;
-    ++frame_sum[it->second].second;
+    cells.centroids[it->second] += b;
+    ++cells.counts[it->second];
   }
-  for (size_t i = 0; i < frame_sum.size(); ++i) {
-    const Eigen::Vector3d c = frame_sum[i].first / double(frame_sum[i].second);
-    const auto [it, fresh] = voxel_slot_.emplace(frame_key[i], voxels_.size());
-    if (fresh) voxels_.emplace_back();
-    VoxelSum& v = voxels_[it->second];
-    const double w = DepthWeight(c.x()) * double(frame_sum[i].second);
-    v.sum += w * (T * c);
-    v.weight += w;
-    v.count += double(frame_sum[i].second);
-    v.inverse_variance += double(frame_sum[i].second) / std::pow(DepthSigma(c.x()), 2);
-  }
+  for (size_t i = 0; i < cells.centroids.size(); ++i) cells.centroids[i] /= double(cells.counts[i]);
+  Accumulate(cells, T, &keys);
+  if (graph_) stored_frames_.push_back(std::move(cells));
   auto centroid = [](const VoxelSum& v) { return Eigen::Vector3d(v.sum / v.weight); };
   // The crease test's noise: a noisy surface's voxel centroids scatter about as far as its
   // single points do (a voxel averages only the points that fell into it), so each target

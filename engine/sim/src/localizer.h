@@ -10,6 +10,7 @@
 #include "ceilsim/landmarks/landmark.h"
 #include "ceilsim/landmarks/landmark_detector.h"
 #include "ceilsim/localization/frame_to_frame.h"
+#include "ceilsim/localization/keyframe_graph.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
 #include "ceilsim/sim/scenario.h"
@@ -36,6 +37,19 @@ class Localizer {
   // Adds a frame inserted into the map with pose T to the registration target.
   void AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T);
   size_t target_size() const { return target_.size(); }
+  // The pose graph back end (settings.pose_graph, ICP modes): offers the frame whose
+  // registration points these are, at the front end's final pose. When the graph was
+  // optimized the caller moves its estimate to the step's pose; when a keyframe moved more
+  // than rebuild_shift the ICP target is rebuilt from every stored frame at its new pose.
+  // Call before AddToMap of the same frame, for every frame that AddToMap gets.
+  localization::KeyframeStep BackEnd(const std::vector<Eigen::Vector3d>& body_points,
+                                     const Eigen::Isometry3d& pose);
+  bool has_pose_graph() const { return graph_ != nullptr; }
+  const localization::KeyframeGraph* pose_graph() const { return graph_.get(); }
+  // The next keyframe starts a new chain (the estimate jumped: relocalized, reset).
+  void BreakChain() {
+    if (graph_) graph_->BreakChain();
+  }
   // The measurement's body-frame points that ICP and its target use: every valid pixel but
   // those within edge_margin_px of a depth discontinuity.
   std::vector<Eigen::Vector3d> RegistrationPoints(const Measurement& m) const;
@@ -63,6 +77,22 @@ class Localizer {
   size_t indexed_ = 0;            // voxels_[0, indexed_) are in target_
   int frames_since_rebuild_ = 0;
   std::unique_ptr<localization::FrameToFrame> f2f_;
+  std::unique_ptr<localization::KeyframeGraph> graph_;
+  // The odometry prediction of the current frame (yaw drift removed), for the graph.
+  Eigen::Isometry3d last_prediction_ = Eigen::Isometry3d::Identity();
+  bool has_prediction_ = false;
+  // Each mapped frame's map-voxel averages (body frame, point count), for rebuilding the
+  // target at corrected poses; frame i here is frame i of the graph.
+  struct FrameCells {
+    std::vector<Eigen::Vector3d> centroids;
+    std::vector<int> counts;
+  };
+  std::vector<FrameCells> stored_frames_;
+  bool rebuild_pending_ = false;
+  // Adds a frame's cells at pose T (voxel keys given, or where each centroid falls).
+  void Accumulate(const FrameCells& cells, const Eigen::Isometry3d& T,
+                  const std::vector<uint64_t>* keys = nullptr);
+  void RebuildTarget();
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
   std::vector<Landmark> previous_landmarks_, current_landmarks_;
   // The previous frame's final pose (EndFrame): the landmark step's reference and the pose

@@ -258,6 +258,24 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("scan_information_share", &s.localization.scan_information_share, 1e-6, 1);
     l.Get("calibrate_yaw_drift", &s.localization.calibrate_yaw_drift);
     l.Number("yaw_drift_prior_m", &s.localization.yaw_drift_prior_m, 0.01, 1e6);
+    if (l.Has("smooth_radius_px")) {
+      l.Get("smooth_radius_px", &s.localization.smooth_radius_px);
+      if (s.localization.smooth_radius_px < 0 || s.localization.smooth_radius_px > 50)
+        throw InputError(l.Sub("smooth_radius_px") + " = " +
+                         std::to_string(s.localization.smooth_radius_px) + " not in 0..50");
+    }
+    l.Number("smooth_tolerance_steps", &s.localization.smooth_tolerance_steps, 0, 100);
+    l.Number("depth_quant_coefficient", &s.localization.depth_quant_coefficient, 0, 1);
+    l.Get("pose_graph", &s.localization.pose_graph);
+    l.Number("keyframe_distance", &s.localization.keyframe_distance, 0.01, 100);
+    if (l.Has("keyframe_turn_deg")) {
+      double deg = 0.0;
+      l.Number("keyframe_turn_deg", &deg, 0.1, 180);
+      s.localization.keyframe_turn = Deg2Rad(deg);
+    }
+    l.Number("loop_min_travel", &s.localization.loop_min_travel, 0.01, 1e6);
+    l.Number("loop_radius", &s.localization.loop_radius, 0.01, 100);
+    l.Number("rebuild_shift", &s.localization.rebuild_shift, 0, 100);
     l.Get("planar", &s.localization.planar);
     l.Get("source_centroids", &s.localization.source_centroids);
     l.Get("project_to_surface", &s.localization.project_to_surface);
@@ -446,7 +464,16 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Key << "scan_information_share" << YAML::Value
     << s.localization.scan_information_share << YAML::Key << "calibrate_yaw_drift" << YAML::Value
     << s.localization.calibrate_yaw_drift << YAML::Key << "yaw_drift_prior_m" << YAML::Value
-    << s.localization.yaw_drift_prior_m << YAML::Key << "planar" << YAML::Value
+    << s.localization.yaw_drift_prior_m << YAML::Key << "smooth_radius_px" << YAML::Value
+    << s.localization.smooth_radius_px << YAML::Key << "smooth_tolerance_steps" << YAML::Value
+    << s.localization.smooth_tolerance_steps << YAML::Key << "depth_quant_coefficient"
+    << YAML::Value << s.localization.depth_quant_coefficient << YAML::Key << "pose_graph" << YAML::Value
+    << s.localization.pose_graph << YAML::Key << "keyframe_distance" << YAML::Value
+    << s.localization.keyframe_distance << YAML::Key << "keyframe_turn_deg" << YAML::Value
+    << Rad2Deg(s.localization.keyframe_turn) << YAML::Key << "loop_min_travel" << YAML::Value
+    << s.localization.loop_min_travel << YAML::Key << "loop_radius" << YAML::Value
+    << s.localization.loop_radius << YAML::Key << "rebuild_shift" << YAML::Value
+    << s.localization.rebuild_shift << YAML::Key << "planar" << YAML::Value
     << s.localization.planar << YAML::Key << "source_centroids" << YAML::Value
     << s.localization.source_centroids << YAML::Key << "project_to_surface" << YAML::Value
     << s.localization.project_to_surface << YAML::Key << "max_surface_variation" << YAML::Value

@@ -83,6 +83,7 @@ void Simulation::Init() {
   bumps_ = 0;
   distance_ = 0.0;
   frame_counter_ = 0;
+  graph_records_.clear();
 }
 
 bool Simulation::DiscFree(double x, double y) const {
@@ -199,7 +200,22 @@ const FrameRecord& Simulation::Measure() {
   const std::vector<Eigen::Vector3d> registration_points = localizer_->RegistrationPoints(last_);
   rec.localization = Localize(registration_points);
   const auto t3 = Clock::now();
-  const Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
+  Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
+  if (!mapping_paused_ && localizer_->has_pose_graph()) {
+    const localization::KeyframeStep step = localizer_->BackEnd(registration_points, T);
+    graph_records_.push_back(frames_.size());
+    if (step.optimized) {
+      robot_.SetEstimateFromCamera(step.pose);
+      T = robot_.EstimatedCameraPose().ToIsometry();
+      // Every earlier frame's estimate follows its keyframe.
+      for (size_t g = 0; g + 1 < graph_records_.size(); ++g)
+        frames_[graph_records_[g]].estimate = Pose::FromIsometry(localizer_->pose_graph()->FramePose(g));
+    }
+    if (!step.message.empty()) {
+      if (!rec.localization.message.empty()) rec.localization.message += "; ";
+      rec.localization.message += step.message;
+    }
+  }
   if (!mapping_paused_) {
     map_->InsertFrame(body, T, last_.intrinsics);
     localizer_->AddToMap(registration_points, T);
@@ -219,6 +235,7 @@ const FrameRecord& Simulation::Measure() {
   rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t0, t4)};
   rec.truth = true_pose;
   rec.estimate = robot_.EstimatedCameraPose();
+  rec.online = rec.estimate;
   rec.odometry = rec.estimate;
   rec.odometry.position.x() = odometry_only_.x;
   rec.odometry.position.y() = odometry_only_.y;
@@ -329,6 +346,19 @@ LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body
 
 void Simulation::ResetLocalizer() {
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
+  graph_records_.clear();
+}
+
+void Simulation::PauseMapping(bool paused) {
+  if (mapping_paused_ && !paused) localizer_->BreakChain();
+  mapping_paused_ = paused;
+}
+
+size_t Simulation::keyframes() const {
+  return localizer_->pose_graph() ? localizer_->pose_graph()->keyframes() : 0;
+}
+int Simulation::loop_closures() const {
+  return localizer_->pose_graph() ? localizer_->pose_graph()->loop_closures() : 0;
 }
 
 void Simulation::ResetMap() {
@@ -345,6 +375,7 @@ void Simulation::ResetRobot() {
   true_trail_ = {truth_};
   estimate_trail_ = {robot_.Estimate()};
   script_pos_ = 0;
+  localizer_->BreakChain();  // the estimate jumped back to the start
 }
 
 void Simulation::LoadWorld(const std::string& path_or_default) {
@@ -435,6 +466,9 @@ std::vector<StampedPose> Simulation::OdometryTrajectory() const {
 }
 std::vector<StampedPose> Simulation::EstimatedTrajectory() const {
   return ToTum(frames_, &FrameRecord::estimate);
+}
+std::vector<StampedPose> Simulation::OnlineTrajectory() const {
+  return ToTum(frames_, &FrameRecord::online);
 }
 
 }  // namespace ceilsim

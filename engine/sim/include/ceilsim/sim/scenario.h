@@ -69,6 +69,17 @@ struct LocalizationSettings {
   // partly corrects frame by frame would otherwise leak into the map.
   bool calibrate_yaw_drift = true;
   double yaw_drift_prior_m = 2.0;
+  // Pose graph back end (localization::KeyframeGraph, docs/localization.md "Pose graph and
+  // loop closure"): keyframes every keyframe_distance m or keyframe_turn rad, loop closures
+  // against the keyframes left more than loop_min_travel m of path ago within loop_radius m;
+  // after an optimization that moves a keyframe more than rebuild_shift m, the ICP target is
+  // rebuilt from every frame at its corrected pose.
+  bool pose_graph = false;  // measured worse on the default tour (docs/benchmarks.md)
+  double keyframe_distance = 0.3;                 // m
+  double keyframe_turn = 0.1745329251994330;      // rad (10 deg)
+  double loop_min_travel = 4.0;                   // m
+  double loop_radius = 2.5;                       // m
+  double rebuild_shift = 0.005;                   // m
   bool planar = true;  // sensor height and tilt are known: register x, y, yaw only
   // The scan is downsampled to voxel centroids (true) or to the first point of each voxel.
   bool source_centroids = true;
@@ -80,6 +91,14 @@ struct LocalizationSettings {
   // The crease test's allowance for noise: each target point's expected variance is this
   // times the sensor model's sigma(z)^2 at the depths it was seen from (below); 0 = none.
   double crease_noise_factor = 1.0;
+  // Range smoothing before registration and its target (an edge-aware box filter of this
+  // radius, rows then columns; 0 = off): the sensor's disparity quantisation lays sloping
+  // surfaces out as terraces of constant depth that move with the camera, and ICP locks onto
+  // them. Neighbours count when within smooth_tolerance_steps quantisation steps
+  // depth_quant_coefficient * r^2 (the robot's belief of its sensor) plus 3 sigma(z).
+  int smooth_radius_px = 3;
+  double smooth_tolerance_steps = 1.5;
+  double depth_quant_coefficient = 0.00285;  // 1/m (Kinect v1: 1/8 px of disparity)
   // Pixels within this many pixels of a depth discontinuity are left out of registration and
   // of its target (edge artefacts); -1 = keep every pixel.
   int edge_margin_px = 2;

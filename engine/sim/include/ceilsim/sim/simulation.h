@@ -42,7 +42,9 @@ struct LocalizationReport {
 struct FrameRecord {
   int index = 0;
   double timestamp = 0.0;
-  Pose truth, odometry, estimate;  // camera poses
+  // Camera poses. `estimate` is the robot's latest belief of where it was at this frame (the
+  // pose graph moves it when it closes a loop); `online` what it believed at the time.
+  Pose truth, odometry, estimate, online;
   StepTimings timings;
   LocalizationReport localization;
   size_t map_points = 0;
@@ -122,7 +124,8 @@ class Simulation {
   bool lost() const { return lost_; }
   // While paused, Measure() registers nothing into the robot's map (point map and ICP target):
   // a relocalization search pauses it, since its frames' estimates are not yet trusted.
-  void PauseMapping(bool paused) { mapping_paused_ = paused; }
+  // Resuming starts a new chain in the pose graph (the estimate may have jumped meanwhile).
+  void PauseMapping(bool paused);
   bool mapping_paused() const { return mapping_paused_; }
   double distance_travelled() const { return distance_; }
 
@@ -134,7 +137,11 @@ class Simulation {
   // Trajectories in TUM form (camera optical frame).
   std::vector<StampedPose> TrueTrajectory() const;
   std::vector<StampedPose> OdometryTrajectory() const;
-  std::vector<StampedPose> EstimatedTrajectory() const;
+  std::vector<StampedPose> EstimatedTrajectory() const;  // the latest belief (pose graph)
+  std::vector<StampedPose> OnlineTrajectory() const;     // as believed at each frame
+  // Pose graph statistics (0 without one): keyframes and loop closures so far.
+  size_t keyframes() const;
+  int loop_closures() const;
 
  private:
   struct Impl;
@@ -168,6 +175,7 @@ class Simulation {
   int bumps_ = 0;
   double distance_ = 0.0;
   uint64_t frame_counter_ = 0;
+  std::vector<size_t> graph_records_;  // frames_ index of each frame the pose graph holds
 };
 
 }  // namespace ceilsim
