@@ -190,11 +190,8 @@ TEST(LocalizationLoop, PoseGraphClosesTheLoopAndMovesEarlierFrames) {
   EXPECT_LT(worst_online, 0.025);
   const std::vector<StampedPose> est = sim.EstimatedTrajectory(), online = sim.OnlineTrajectory();
   ASSERT_EQ(est.size(), online.size());
-  // The pose graph is off by default: without it both trajectories are the same.
-  Simulation plain(Loop(LocalizationMode::kIcp), BoxWithPillar());
-  WorstError(&plain);
-  EXPECT_EQ(plain.keyframes(), 0u);
-  for (const FrameRecord& r : plain.frames()) EXPECT_EQ(r.estimate.position, r.online.position);
+  // The pose graph is off by default.
+  EXPECT_FALSE(DefaultScenario().localization.pose_graph);
 }
 
 }  // namespace

@@ -43,6 +43,9 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.localization.loop_min_travel = 3.0;
   s.localization.loop_radius = 2.0;
   s.localization.rebuild_shift = 0.01;
+  s.localization.smooth_radius_px = 5;
+  s.localization.smooth_tolerance_steps = 2.5;
+  s.localization.depth_quant_coefficient = 0.002;
   s.tour = false;
   s.motions = {{Motion::Kind::kDrive, 1.5, {}},
                {Motion::Kind::kTurn, kPi / 2, {}},
@@ -68,6 +71,9 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   EXPECT_DOUBLE_EQ(b.localization.loop_min_travel, 3.0);
   EXPECT_DOUBLE_EQ(b.localization.loop_radius, 2.0);
   EXPECT_DOUBLE_EQ(b.localization.rebuild_shift, 0.01);
+  EXPECT_EQ(b.localization.smooth_radius_px, 5);
+  EXPECT_DOUBLE_EQ(b.localization.smooth_tolerance_steps, 2.5);
+  EXPECT_DOUBLE_EQ(b.localization.depth_quant_coefficient, 0.002);
   EXPECT_EQ(ScenarioToYaml(b), ScenarioToYaml(s));
 }
 
@@ -115,6 +121,12 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(ErrorOf("localization: {loop_radius: -2}\n").find("loop_radius = -2"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {rebuild_shift: -1}\n").find("rebuild_shift"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {smooth_radius_px: -1}\n").find("smooth_radius_px = -1"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {smooth_tolerance_steps: -1}\n").find("smooth_tolerance_steps"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {depth_quant_coefficient: 2}\n").find("depth_quant_coefficient"),
             std::string::npos);
 }
 

@@ -293,9 +293,12 @@ KeyframeStep KeyframeGraph::AddFrame(const std::vector<Eigen::Vector3d>& scan,
       step.message += (step.message.empty() ? "" : "; ") + std::string("pose graph not solvable");
     } else {
       step.optimized = true;
-      for (size_t i = 0; i < before.size(); ++i)
+      for (size_t i = 0; i < before.size(); ++i) {
         step.max_shift = std::max(step.max_shift, std::hypot(graph_.nodes()[i].x - before[i].x,
                                                              graph_.nodes()[i].y - before[i].y));
+        step.max_turn =
+            std::max(step.max_turn, std::abs(Wrap(graph_.nodes()[i].yaw - before[i].yaw)));
+      }
     }
   }
   step.pose = ToIsometry(graph_.nodes()[size_t(k)], pose);

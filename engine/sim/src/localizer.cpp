@@ -59,20 +59,24 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   }
 }
 
+localization::RangeSmoothingOptions Localizer::SmoothingOptions() const {
+  localization::RangeSmoothingOptions o;
+  o.radius_px = settings_.smooth_radius_px;
+  o.tolerance_steps = settings_.smooth_tolerance_steps;
+  o.quant_coefficient = settings_.depth_quant_coefficient;
+  o.sigma_a = settings_.depth_sigma_a;
+  o.sigma_b = settings_.depth_sigma_b;
+  o.sigma_c = settings_.depth_sigma_c;
+  return o;
+}
+
 std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m) const {
   std::vector<int> pixel;
   std::vector<Eigen::Vector3d> body;
   if (settings_.smooth_radius_px > 0) {
     Measurement smoothed;
     smoothed.intrinsics = m.intrinsics;
-    localization::RangeSmoothingOptions o;
-    o.radius_px = settings_.smooth_radius_px;
-    o.tolerance_steps = settings_.smooth_tolerance_steps;
-    o.quant_coefficient = settings_.depth_quant_coefficient;
-    o.sigma_a = settings_.depth_sigma_a;
-    o.sigma_b = settings_.depth_sigma_b;
-    o.sigma_c = settings_.depth_sigma_c;
-    smoothed.range = localization::SmoothRange(m.range, o);
+    smoothed.range = localization::SmoothRange(m.range, SmoothingOptions());
     body = BackProject(smoothed, &pixel);
   } else {
     body = BackProject(m, &pixel);
@@ -132,6 +136,7 @@ Localizer::Localizer(const LocalizationSettings& settings)
     o.guard.max_inlier_rmse = settings_.max_rmse;
     f2f_ = std::make_unique<localization::FrameToFrame>(o);
   }
+  SmoothingOptions().Validate("localization");
   const bool icp = settings_.mode == LocalizationMode::kIcp || settings_.mode == LocalizationMode::kBoth;
   if (settings_.pose_graph && icp && !settings_.frame_to_frame) {
     localization::KeyframeGraphOptions o;
@@ -198,8 +203,10 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   }
   if (target_.size() < 50) return rep;  // nothing to register against yet
   rep.attempted = true;
-  last_prediction_ = *pose;
-  has_prediction_ = true;
+  if (!has_prediction_) {  // in mode "both" the landmark step recorded it
+    last_prediction_ = *pose;
+    has_prediction_ = true;
+  }
   // Yaw drift calibration: the prediction turned by the learned drift over this step's
   // distance (about the sensor), before anything else sees it.
   const Eigen::Isometry3d raw_prediction = *pose;
@@ -213,7 +220,10 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     pose->linear() = Eigen::AngleAxisd(-YawDrift() * step_distance, Eigen::Vector3d::UnitZ())
                          .toRotationMatrix() *
                      pose->linear();
-  last_prediction_ = *pose;
+  if (settings_.calibrate_yaw_drift && step_distance > 0.0)  // the graph's odometry too
+    last_prediction_.linear() =
+        Eigen::AngleAxisd(-YawDrift() * step_distance, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        last_prediction_.linear();
   std::vector<Eigen::Vector3d> source;
   std::vector<double> weights;
   PrepareSource(body_points, &source, &weights);
@@ -303,6 +313,8 @@ void Localizer::DetectOnly(const Measurement& m, const Eigen::Isometry3d& pose) 
 
 LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::Isometry3d* pose) {
   LocalizationReport rep;
+  last_prediction_ = *pose;  // the odometry's, before the landmark fit moves it
+  has_prediction_ = true;
   current_landmarks_ = DetectLandmarks(m, DetectorFor(*pose));
   if (!has_previous_final_ || previous_landmarks_.empty() || current_landmarks_.empty()) return rep;
   rep.attempted = true;
@@ -353,6 +365,7 @@ void Localizer::EndFrame(const Eigen::Isometry3d& final_pose) {
   // covariance through their motion.
   if (!cov_updated_ && has_previous_final_) cov_ = PredictCovariance(final_pose);
   cov_updated_ = false;
+  has_prediction_ = false;  // BackEnd (when called) came before
   previous_landmarks_ = current_landmarks_;
   previous_final_ = final_pose;
   has_previous_final_ = true;
@@ -368,7 +381,10 @@ localization::KeyframeStep Localizer::BackEnd(const std::vector<Eigen::Vector3d>
   std::vector<double> weights;
   PrepareSource(body_points, &source, &weights);
   localization::KeyframeStep step = graph_->AddFrame(source, weights, pose, prediction);
-  if (step.optimized && step.max_shift > settings_.rebuild_shift) rebuild_pending_ = true;
+  // A keyframe's turn moves its far points by the turn times the registration range.
+  if (step.optimized &&
+      step.max_shift + step.max_turn * settings_.max_range > settings_.rebuild_shift)
+    rebuild_pending_ = true;
   return step;
 }
 

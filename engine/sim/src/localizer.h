@@ -11,6 +11,7 @@
 #include "ceilsim/landmarks/landmark_detector.h"
 #include "ceilsim/localization/frame_to_frame.h"
 #include "ceilsim/localization/keyframe_graph.h"
+#include "ceilsim/localization/range_smoothing.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
 #include "ceilsim/sim/scenario.h"
@@ -68,6 +69,7 @@ class Localizer {
   // Inverse depth variance of a point at `depth` (body x) against residual_sigma (1 when
   // depth_weighting is off).
   double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
+  localization::RangeSmoothingOptions SmoothingOptions() const;
   double DepthWeight(double depth) const;
   // The scan within max_range, downsampled to one point per voxel, with its weights.
   void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,

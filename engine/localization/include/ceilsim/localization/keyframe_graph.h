@@ -58,6 +58,7 @@ struct KeyframeStep {
   int loop_edges = 0;         // loop closures added for it
   bool optimized = false;     // the graph was optimized: every pose may have moved
   double max_shift = 0.0;     // m: the largest keyframe move of that optimization
+  double max_turn = 0.0;      // rad: the largest keyframe turn of that optimization
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // this frame's pose after the step
   std::string message;        // why a registration was refused, if one was
 };

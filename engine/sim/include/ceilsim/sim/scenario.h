@@ -74,7 +74,7 @@ struct LocalizationSettings {
   // against the keyframes left more than loop_min_travel m of path ago within loop_radius m;
   // after an optimization that moves a keyframe more than rebuild_shift m, the ICP target is
   // rebuilt from every frame at its corrected pose.
-  bool pose_graph = false;  // measured worse on the default tour (docs/benchmarks.md)
+  bool pose_graph = false;  // measured worse on the default tour (docs/localization.md)
   double keyframe_distance = 0.3;                 // m
   double keyframe_turn = 0.1745329251994330;      // rad (10 deg)
   double loop_min_travel = 4.0;                   // m
