@@ -37,8 +37,8 @@ Scenario Loop(LocalizationMode mode) {
   s.camera.noise = SensorNoise{};
   // The sensor does not quantise, so the robot does not smooth its range images (smoothing
   // noise-free 160 x 120 images rounds the pillar's corners: the ICP loop's worst error goes
-  // from 1.1 cm to 3.1 cm with smooth_radius_px 3).
-  s.localization.smooth_radius_px = 0;
+  // from 1.1 cm to 3.1 cm with a 3 px radius).
+  s.localization.smooth_radius_deg = 0.0;
   s.odometry = OdometryNoise::Default(7);
   s.localization.mode = mode;
   s.start = {1.5, 1.5, 0.0};
@@ -151,7 +151,7 @@ TEST(LocalizationLoop, RangeSmoothingOnAQuantisedSensor) {
     s.camera.noise.quantize = true;
     s.camera.intrinsics.width = 320;
     s.camera.intrinsics.height = 240;
-    s.localization.smooth_radius_px = radius;
+    s.localization.smooth_radius_deg = radius ? 0.65 : 0.0;  // 3 px at 320 px
     Simulation sim(s, BoxWithPillar());
     worst[radius ? 1 : 0] = WorstError(&sim);
   }

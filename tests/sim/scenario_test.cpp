@@ -43,7 +43,7 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.localization.loop_min_travel = 3.0;
   s.localization.loop_radius = 2.0;
   s.localization.rebuild_shift = 0.01;
-  s.localization.smooth_radius_px = 5;
+  s.localization.smooth_radius_deg = 1.25;
   s.localization.smooth_tolerance_steps = 2.5;
   s.localization.depth_quant_coefficient = 0.002;
   s.tour = false;
@@ -71,7 +71,7 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   EXPECT_DOUBLE_EQ(b.localization.loop_min_travel, 3.0);
   EXPECT_DOUBLE_EQ(b.localization.loop_radius, 2.0);
   EXPECT_DOUBLE_EQ(b.localization.rebuild_shift, 0.01);
-  EXPECT_EQ(b.localization.smooth_radius_px, 5);
+  EXPECT_DOUBLE_EQ(b.localization.smooth_radius_deg, 1.25);
   EXPECT_DOUBLE_EQ(b.localization.smooth_tolerance_steps, 2.5);
   EXPECT_DOUBLE_EQ(b.localization.depth_quant_coefficient, 0.002);
   EXPECT_EQ(ScenarioToYaml(b), ScenarioToYaml(s));
@@ -122,7 +122,7 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {rebuild_shift: -1}\n").find("rebuild_shift"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("localization: {smooth_radius_px: -1}\n").find("smooth_radius_px = -1"),
+  EXPECT_NE(ErrorOf("localization: {smooth_radius_deg: -1}\n").find("smooth_radius_deg = -1"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {smooth_tolerance_steps: -1}\n").find("smooth_tolerance_steps"),
             std::string::npos);

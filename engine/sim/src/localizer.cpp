@@ -59,9 +59,10 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   }
 }
 
-localization::RangeSmoothingOptions Localizer::SmoothingOptions() const {
+localization::RangeSmoothingOptions Localizer::SmoothingOptions(double focal_px) const {
   localization::RangeSmoothingOptions o;
-  o.radius_px = settings_.smooth_radius_px;
+  // The radius is an angle: the same patch of the scene at any resolution.
+  o.radius_px = int(std::min(50L, std::lround(Deg2Rad(settings_.smooth_radius_deg) * focal_px)));
   o.tolerance_steps = settings_.smooth_tolerance_steps;
   o.quant_coefficient = settings_.depth_quant_coefficient;
   o.sigma_a = settings_.depth_sigma_a;
@@ -73,10 +74,11 @@ localization::RangeSmoothingOptions Localizer::SmoothingOptions() const {
 std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m) const {
   std::vector<int> pixel;
   std::vector<Eigen::Vector3d> body;
-  if (settings_.smooth_radius_px > 0) {
+  const localization::RangeSmoothingOptions smoothing = SmoothingOptions(m.intrinsics.Focal());
+  if (smoothing.radius_px > 0) {
     Measurement smoothed;
     smoothed.intrinsics = m.intrinsics;
-    smoothed.range = localization::SmoothRange(m.range, SmoothingOptions());
+    smoothed.range = localization::SmoothRange(m.range, smoothing);
     body = BackProject(smoothed, &pixel);
   } else {
     body = BackProject(m, &pixel);
@@ -136,7 +138,7 @@ Localizer::Localizer(const LocalizationSettings& settings)
     o.guard.max_inlier_rmse = settings_.max_rmse;
     f2f_ = std::make_unique<localization::FrameToFrame>(o);
   }
-  SmoothingOptions().Validate("localization");
+  SmoothingOptions(0.0).Validate("localization");
   const bool icp = settings_.mode == LocalizationMode::kIcp || settings_.mode == LocalizationMode::kBoth;
   if (settings_.pose_graph && icp && !settings_.frame_to_frame) {
     localization::KeyframeGraphOptions o;

@@ -69,7 +69,7 @@ class Localizer {
   // Inverse depth variance of a point at `depth` (body x) against residual_sigma (1 when
   // depth_weighting is off).
   double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
-  localization::RangeSmoothingOptions SmoothingOptions() const;
+  localization::RangeSmoothingOptions SmoothingOptions(double focal_px) const;
   double DepthWeight(double depth) const;
   // The scan within max_range, downsampled to one point per voxel, with its weights.
   void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,

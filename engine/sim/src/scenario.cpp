@@ -258,12 +258,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("scan_information_share", &s.localization.scan_information_share, 1e-6, 1);
     l.Get("calibrate_yaw_drift", &s.localization.calibrate_yaw_drift);
     l.Number("yaw_drift_prior_m", &s.localization.yaw_drift_prior_m, 0.01, 1e6);
-    if (l.Has("smooth_radius_px")) {
-      l.Get("smooth_radius_px", &s.localization.smooth_radius_px);
-      if (s.localization.smooth_radius_px < 0 || s.localization.smooth_radius_px > 50)
-        throw InputError(l.Sub("smooth_radius_px") + " = " +
-                         std::to_string(s.localization.smooth_radius_px) + " not in 0..50");
-    }
+    l.Number("smooth_radius_deg", &s.localization.smooth_radius_deg, 0, 10);
     l.Number("smooth_tolerance_steps", &s.localization.smooth_tolerance_steps, 0, 100);
     l.Number("depth_quant_coefficient", &s.localization.depth_quant_coefficient, 0, 1);
     l.Get("pose_graph", &s.localization.pose_graph);
@@ -464,8 +459,8 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Key << "scan_information_share" << YAML::Value
     << s.localization.scan_information_share << YAML::Key << "calibrate_yaw_drift" << YAML::Value
     << s.localization.calibrate_yaw_drift << YAML::Key << "yaw_drift_prior_m" << YAML::Value
-    << s.localization.yaw_drift_prior_m << YAML::Key << "smooth_radius_px" << YAML::Value
-    << s.localization.smooth_radius_px << YAML::Key << "smooth_tolerance_steps" << YAML::Value
+    << s.localization.yaw_drift_prior_m << YAML::Key << "smooth_radius_deg" << YAML::Value
+    << s.localization.smooth_radius_deg << YAML::Key << "smooth_tolerance_steps" << YAML::Value
     << s.localization.smooth_tolerance_steps << YAML::Key << "depth_quant_coefficient"
     << YAML::Value << s.localization.depth_quant_coefficient << YAML::Key << "pose_graph" << YAML::Value
     << s.localization.pose_graph << YAML::Key << "keyframe_distance" << YAML::Value

@@ -91,12 +91,13 @@ struct LocalizationSettings {
   // The crease test's allowance for noise: each target point's expected variance is this
   // times the sensor model's sigma(z)^2 at the depths it was seen from (below); 0 = none.
   double crease_noise_factor = 1.0;
-  // Range smoothing before registration and its target (an edge-aware box filter of this
-  // radius, rows then columns; 0 = off): the sensor's disparity quantisation lays sloping
+  // Range smoothing before registration and its target (an edge-aware box filter of radius
+  // smooth_radius_deg in pixels of the camera, rows then columns): the sensor's disparity quantisation lays sloping
   // surfaces out as terraces of constant depth that move with the camera, and ICP locks onto
   // them. Neighbours count when within smooth_tolerance_steps quantisation steps
   // depth_quant_coefficient * r^2 (the robot's belief of its sensor) plus 3 sigma(z).
-  int smooth_radius_px = 3;
+  double smooth_radius_deg = 0.65;  // the box half-width as an angle: 3 px at 320 px / 60 deg,
+                                    // 2 px at 160 px (rounded); 0 = off
   double smooth_tolerance_steps = 1.5;
   double depth_quant_coefficient = 0.00285;  // 1/m (Kinect v1: 1/8 px of disparity)
   // Pixels within this many pixels of a depth discontinuity are left out of registration and
