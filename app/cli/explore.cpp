@@ -40,6 +40,10 @@ Scenario ExploreScenario() {
   Scenario s = DefaultScenario();
   s.localization.prior_effective_points = 10;
   s.localization.max_correspondence = 0.15;
+  // No range smoothing: at the explorer's 160 x 120 it was measured mixed (2026-12-17, seed 1:
+  // ring 94.1 % unsmoothed, 94.3 % at 2 px, 91.4 % at 3 px; corridor 78.7 % at 2 px, 94.7 % at
+  // 3 px), and the exploration targets were met without it.
+  s.localization.smooth_radius_deg = 0.0;
   return s;
 }
 
