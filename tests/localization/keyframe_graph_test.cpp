@@ -42,7 +42,8 @@ struct GraphRun {
 
 // Feeds the path: each frame's scan is the whole scene seen from the true pose; the front end
 // (and odometry) believe every drive step went 4 mm further ahead than it did (4 %, within the
-// robot's belief of 5 % per metre) and every step turned 0.1 deg more anticlockwise. The robot's belief follows what the graph returns.
+// robot's belief of 5 % per metre) and every step turned 0.1 deg more anticlockwise. The robot's
+// belief follows what the graph returns.
 GraphRun Drive(const KeyframeGraphOptions& options) {
   GraphRun run{KeyframeGraph(options), {}, OutAndBack()};
   const test::SyntheticScene scene = test::MakeCornerScene(0.03);
@@ -55,7 +56,8 @@ GraphRun Drive(const KeyframeGraphOptions& options) {
       error.translation() = Eigen::Vector3d(step.translation().norm() > 0 ? 0.004 : 0.0, 0, 0);
       belief = belief * step * error;
     }
-    const KeyframeStep s = run.graph.AddFrame(test::InFrame(scene.points, run.truth[i]), {}, belief, belief);
+    const KeyframeStep s =
+        run.graph.AddFrame(test::InFrame(scene.points, run.truth[i]), {}, belief, belief);
     belief = s.pose;
     run.steps.push_back(s);
   }
@@ -68,7 +70,7 @@ double PlanarError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 
 KeyframeGraphOptions TestOptions() {
   KeyframeGraphOptions o;
-  o.keyframe_distance = 0.25;  // every third 0.1 m step...
+  o.keyframe_distance = 0.25;   // every third 0.1 m step...
   o.keyframe_turn = 15 * kDeg;  // ...and every 18 deg turn step
   o.local_keyframes = 1;
   o.loop_min_travel = 1.5;
@@ -158,8 +160,9 @@ TEST(KeyframeGraph, BadInputIsNamed) {
     EXPECT_NE(std::string(e.what()).find("pose_graph.local_keyframes = 0"), std::string::npos);
   }
   KeyframeGraph g;
-  EXPECT_THROW(g.AddFrame({Eigen::Vector3d(1, 0, 0)}, {1.0, 2.0}, SensorAt(0, 0, 0), SensorAt(0, 0, 0)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      g.AddFrame({Eigen::Vector3d(1, 0, 0)}, {1.0, 2.0}, SensorAt(0, 0, 0), SensorAt(0, 0, 0)),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -74,8 +74,8 @@ TEST(PoseGraph, SquareLoopFromPerturbedStartIsExact) {
   // A 2 m square driven counter-clockwise: each edge 2 m ahead then 90 deg left; the loop
   // closes at node 4 = node 0's place. Nodes start off by up to 0.3 m and 10 deg.
   PoseGraph g;
-  const Pose2 truth[5] = {{0, 0, 0}, {2, 0, 90 * kDeg}, {2, 2, 180 * kDeg},
-                          {0, 2, -90 * kDeg}, {0, 0, 0}};
+  const Pose2 truth[5] = {
+      {0, 0, 0}, {2, 0, 90 * kDeg}, {2, 2, 180 * kDeg}, {0, 2, -90 * kDeg}, {0, 0, 0}};
   g.AddNode(truth[0]);
   for (int i = 1; i < 5; ++i)
     g.AddNode({truth[i].x + 0.3 * (i % 2), truth[i].y - 0.2, truth[i].yaw + 10 * kDeg});
@@ -101,7 +101,8 @@ TEST(PoseGraph, YawErrorOfTheLoopIsSharedByTheTurns) {
   for (int i = 0; i < 4; ++i) g.AddEdge(Edge(i, i + 1, {0, 0, 91 * kDeg}, 1.0));
   g.AddEdge(Edge(4, 0, {0, 0, 0}, 1.0));
   EXPECT_NEAR(g.Optimize().initial_chi2, std::pow(4 * kDeg, 2), 1e-12);
-  for (const PoseGraphEdge& e : g.edges()) EXPECT_NEAR(std::abs(g.EdgeError(e)(2)), 0.8 * kDeg, 1e-9);
+  for (const PoseGraphEdge& e : g.edges())
+    EXPECT_NEAR(std::abs(g.EdgeError(e)(2)), 0.8 * kDeg, 1e-9);
   for (const Pose2& p : g.nodes()) EXPECT_NEAR(std::hypot(p.x, p.y), 0.0, 1e-12);
 }
 

@@ -167,8 +167,8 @@ TEST(LocalizationLoop, PoseGraphClosesTheLoopAndMovesEarlierFrames) {
   s.localization.pose_graph = true;
   Simulation sim(s, BoxWithPillar());
   const double worst_online = WorstError(&sim);
-  std::printf("pose graph: %zu keyframes, %d loop closures, worst online %.4f m\n",
-              sim.keyframes(), sim.loop_closures(), worst_online);
+  std::printf("pose graph: %zu keyframes, %d loop closures, worst online %.4f m\n", sim.keyframes(),
+              sim.loop_closures(), worst_online);
   EXPECT_GT(sim.keyframes(), 20u);
   EXPECT_LT(sim.keyframes(), sim.frames().size());
   EXPECT_GE(sim.loop_closures(), 1);

@@ -39,8 +39,8 @@ void PoseGraph::AddEdge(const PoseGraphEdge& e) {
     throw std::invalid_argument("pose graph edge " + std::to_string(e.from) + " -> " +
                                 std::to_string(e.to) + " does not join two of the " +
                                 std::to_string(n) + " nodes");
-  if (!e.information.allFinite() || (e.information - e.information.transpose()).norm() >
-                                        1e-9 * (1.0 + e.information.norm()))
+  if (!e.information.allFinite() ||
+      (e.information - e.information.transpose()).norm() > 1e-9 * (1.0 + e.information.norm()))
     throw std::invalid_argument("pose graph edge information is not finite and symmetric");
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(e.information);
   if (es.eigenvalues()(0) < -1e-9 * (1.0 + e.information.norm()))
@@ -64,9 +64,9 @@ double PoseGraph::Chi2(const PoseGraphOptions& o, bool weighted) const {
     const Eigen::Vector3d r = EdgeError(e);
     const double chi2 = r.dot(e.information * r);
     // The Cauchy cost c^2 log(1 + chi2 / c^2) of a robust edge.
-    sum += (weighted && e.robust)
-               ? o.cauchy_scale * o.cauchy_scale * std::log1p(chi2 / (o.cauchy_scale * o.cauchy_scale))
-               : chi2;
+    sum += (weighted && e.robust) ? o.cauchy_scale * o.cauchy_scale *
+                                        std::log1p(chi2 / (o.cauchy_scale * o.cauchy_scale))
+                                  : chi2;
   }
   return sum;
 }

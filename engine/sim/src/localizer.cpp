@@ -139,7 +139,8 @@ Localizer::Localizer(const LocalizationSettings& settings)
     f2f_ = std::make_unique<localization::FrameToFrame>(o);
   }
   SmoothingOptions(0.0).Validate("localization");
-  const bool icp = settings_.mode == LocalizationMode::kIcp || settings_.mode == LocalizationMode::kBoth;
+  const bool icp =
+      settings_.mode == LocalizationMode::kIcp || settings_.mode == LocalizationMode::kBoth;
   if (settings_.pose_graph && icp && !settings_.frame_to_frame) {
     localization::KeyframeGraphOptions o;
     o.keyframe_distance = settings_.keyframe_distance;
@@ -224,7 +225,8 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
                      pose->linear();
   if (settings_.calibrate_yaw_drift && step_distance > 0.0)  // the graph's odometry too
     last_prediction_.linear() =
-        Eigen::AngleAxisd(-YawDrift() * step_distance, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        Eigen::AngleAxisd(-YawDrift() * step_distance, Eigen::Vector3d::UnitZ())
+            .toRotationMatrix() *
         last_prediction_.linear();
   std::vector<Eigen::Vector3d> source;
   std::vector<double> weights;

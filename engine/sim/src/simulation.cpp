@@ -209,7 +209,8 @@ const FrameRecord& Simulation::Measure() {
       T = robot_.EstimatedCameraPose().ToIsometry();
       // Every earlier frame's estimate follows its keyframe.
       for (size_t g = 0; g + 1 < graph_records_.size(); ++g)
-        frames_[graph_records_[g]].estimate = Pose::FromIsometry(localizer_->pose_graph()->FramePose(g));
+        frames_[graph_records_[g]].estimate =
+            Pose::FromIsometry(localizer_->pose_graph()->FramePose(g));
     }
     if (!step.message.empty()) {
       if (!rec.localization.message.empty()) rec.localization.message += "; ";

@@ -36,13 +36,13 @@ struct KeyframeGraphOptions {
   int loop_keyframes = 12;                 // at most this many, the nearest
   double submap_voxel = 0.05;              // m: submap points are voxel centroids of this side
   double min_fitness = 0.6;
-  double max_rmse = 0.03;                    // m
-  double loop_max_translation = 0.3;         // m
-  double loop_max_rotation = 0.0872664626;   // rad (5 deg)
+  double max_rmse = 0.03;                   // m
+  double loop_max_translation = 0.3;        // m
+  double loop_max_rotation = 0.0872664626;  // rad (5 deg)
   // A scan's information (J^T W J of its registration, weight-1 point units) counts as
   // information_share / residual_sigma^2 per unit, as in the front end.
   double information_share = 0.3;
-  double residual_sigma = 0.01;  // m
+  double residual_sigma = 0.01;      // m
   RegistrationOptions registration;  // planar point-to-plane by default (constructor)
   TargetIndexOptions target;
   MotionNoiseBelief odometry;
@@ -53,14 +53,14 @@ struct KeyframeGraphOptions {
 };
 
 struct KeyframeStep {
-  bool keyframe = false;      // this frame became a keyframe
-  bool local_edge = false;    // its local registration was accepted
-  int loop_edges = 0;         // loop closures added for it
-  bool optimized = false;     // the graph was optimized: every pose may have moved
-  double max_shift = 0.0;     // m: the largest keyframe move of that optimization
-  double max_turn = 0.0;      // rad: the largest keyframe turn of that optimization
+  bool keyframe = false;    // this frame became a keyframe
+  bool local_edge = false;  // its local registration was accepted
+  int loop_edges = 0;       // loop closures added for it
+  bool optimized = false;   // the graph was optimized: every pose may have moved
+  double max_shift = 0.0;   // m: the largest keyframe move of that optimization
+  double max_turn = 0.0;    // rad: the largest keyframe turn of that optimization
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // this frame's pose after the step
-  std::string message;        // why a registration was refused, if one was
+  std::string message;  // why a registration was refused, if one was
 };
 
 class KeyframeGraph {
@@ -72,8 +72,9 @@ class KeyframeGraph {
   // `odometry_prediction` is the pose odometry alone predicted for it from the previous
   // frame's pose (the previous step's returned pose); for the first frame, `pose`.
   // The caller moves its estimate to the returned pose (it differs only when optimized).
-  KeyframeStep AddFrame(const std::vector<Eigen::Vector3d>& scan, const std::vector<double>& weights,
-                        const Eigen::Isometry3d& pose, const Eigen::Isometry3d& odometry_prediction);
+  KeyframeStep AddFrame(const std::vector<Eigen::Vector3d>& scan,
+                        const std::vector<double>& weights, const Eigen::Isometry3d& pose,
+                        const Eigen::Isometry3d& odometry_prediction);
   // The next keyframe gets no local edge and an odometry edge of negligible information (the
   // robot was kidnapped, relocalized or its estimate was reset): only loop closures tie it.
   void BreakChain() { chain_broken_ = true; }
@@ -101,8 +102,8 @@ class KeyframeGraph {
   KeyframeGraphOptions options_;
   PoseGraph graph_;
   std::vector<Keyframe> keyframes_;
-  std::vector<int> frame_parent_;        // keyframe each frame follows
-  std::vector<Pose2> frame_relative_;    // its pose in that keyframe's frame
+  std::vector<int> frame_parent_;      // keyframe each frame follows
+  std::vector<Pose2> frame_relative_;  // its pose in that keyframe's frame
   std::vector<Eigen::Isometry3d> frame_mount_;
   Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();  // previous frame's output pose
   Pose2 odometry_since_;  // odometry since the last keyframe, in its frame

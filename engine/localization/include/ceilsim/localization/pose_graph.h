@@ -18,15 +18,15 @@ Pose2 Compose(const Pose2& a, const Pose2& relative);
 
 struct PoseGraphEdge {
   int from = 0, to = 0;
-  Pose2 measurement;             // pose of `to` in the frame of `from`
-  Eigen::Matrix3d information;   // inverse covariance of (x, y, yaw) of the measurement
-  bool robust = false;           // Cauchy kernel (loop closures that may be wrong)
+  Pose2 measurement;            // pose of `to` in the frame of `from`
+  Eigen::Matrix3d information;  // inverse covariance of (x, y, yaw) of the measurement
+  bool robust = false;          // Cauchy kernel (loop closures that may be wrong)
 };
 
 struct PoseGraphOptions {
   int max_iterations = 20;
-  double epsilon = 1e-9;       // stop when the step's largest entry (m or rad) is below this
-  double cauchy_scale = 3.0;   // robust edges: weight 1 / (1 + chi2 / c^2), chi2 Mahalanobis
+  double epsilon = 1e-9;      // stop when the step's largest entry (m or rad) is below this
+  double cauchy_scale = 3.0;  // robust edges: weight 1 / (1 + chi2 / c^2), chi2 Mahalanobis
 };
 
 struct PoseGraphResult {

@@ -13,8 +13,8 @@
 namespace ceilsim::localization {
 
 struct RangeSmoothingOptions {
-  int radius_px = 3;               // box half-width, rows then columns; 0 = copy
-  double tolerance_steps = 1.5;    // neighbours within this many quantisation steps...
+  int radius_px = 3;                   // box half-width, rows then columns; 0 = copy
+  double tolerance_steps = 1.5;        // neighbours within this many quantisation steps...
   double quant_coefficient = 0.00285;  // 1/m: a step is c r^2 (the sensor's, as the robot knows it)
   // ...plus 3 sigma of the axial noise sigma(r) = a + b (r - c)^2 (m, 1/m, m)
   double sigma_a = 0.0012, sigma_b = 0.0019, sigma_c = 0.4;
