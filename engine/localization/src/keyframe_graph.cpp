@@ -6,17 +6,10 @@
 #include <unordered_map>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/localization/voxel_downsample.h"
 
 namespace ceilsim::localization {
 namespace {
-
-uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel) {
-  const Eigen::Vector3i v = (p / voxel).array().floor().cast<int>();
-  const uint64_t b = uint64_t(1) << 20, m = (uint64_t(1) << 21) - 1;
-  return ((uint64_t(int64_t(v.x()) + int64_t(b)) & m) << 42) |
-         ((uint64_t(int64_t(v.y()) + int64_t(b)) & m) << 21) |
-         (uint64_t(int64_t(v.z()) + int64_t(b)) & m);
-}
 
 Eigen::Isometry3d Planar(const Pose2& p) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -114,7 +107,7 @@ TargetIndex KeyframeGraph::Submap(const std::vector<int>& ids) const {
       const Eigen::Vector3d q = T * kf.scan[i];
       const double w = kf.weights.empty() ? 1.0 : kf.weights[i];
       if (!(w > 0.0)) continue;
-      const auto [it, fresh] = slot.emplace(VoxelKey(q, options_.submap_voxel), sum.size());
+      const auto [it, fresh] = slot.emplace(PackedVoxelKey(q, options_.submap_voxel), sum.size());
       if (fresh) {
         sum.emplace_back(Eigen::Vector3d::Zero());
         wsum.push_back(0.0);

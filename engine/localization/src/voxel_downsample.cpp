@@ -75,4 +75,12 @@ PointCloud VoxelDownsampleCentroids(const PointCloud& cloud, double voxel_size) 
   return out;
 }
 
+uint64_t PackedVoxelKey(const Eigen::Vector3d& p, double voxel) {
+  const Eigen::Vector3i v = (p / voxel).array().floor().cast<int>();
+  const uint64_t b = uint64_t(1) << 20, m = (uint64_t(1) << 21) - 1;
+  return ((uint64_t(int64_t(v.x()) + int64_t(b)) & m) << 42) |
+         ((uint64_t(int64_t(v.y()) + int64_t(b)) & m) << 21) |
+         (uint64_t(int64_t(v.z()) + int64_t(b)) & m);
+}
+
 }  // namespace ceilsim::localization

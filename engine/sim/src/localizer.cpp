@@ -9,19 +9,9 @@
 #include "ceilsim/localization/motion_prior.h"
 #include "ceilsim/localization/range_smoothing.h"
 #include "ceilsim/localization/registration_guard.h"
+#include "ceilsim/localization/voxel_downsample.h"
 
 namespace ceilsim {
-namespace {
-
-uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel) {
-  const Eigen::Vector3i v = (p / voxel).array().floor().cast<int>();
-  const uint64_t b = uint64_t(1) << 20, m = (uint64_t(1) << 21) - 1;
-  return ((uint64_t(int64_t(v.x()) + int64_t(b)) & m) << 42) |
-         ((uint64_t(int64_t(v.y()) + int64_t(b)) & m) << 21) |
-         (uint64_t(int64_t(v.z()) + int64_t(b)) & m);
-}
-
-}  // namespace
 
 double Localizer::DepthSigma(double depth) const {
   const double dz = std::max(depth, 0.0) - settings_.depth_sigma_c;
@@ -43,7 +33,7 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   std::vector<int> count;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range) || !b.allFinite()) continue;
-    const auto [it, fresh] = slot.emplace(VoxelKey(b, voxel), source->size());
+    const auto [it, fresh] = slot.emplace(localization::PackedVoxelKey(b, voxel), source->size());
     if (fresh) {
       source->push_back(b);
       weights->push_back(DepthWeight(b.x()));
@@ -72,6 +62,10 @@ localization::RangeSmoothingOptions Localizer::SmoothingOptions(double focal_px)
 }
 
 std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m) const {
+  // Only ICP (and the pose graph, which runs with it) uses them: spare the other modes the
+  // smoothing and edge filtering of every frame.
+  if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth)
+    return {};
   std::vector<int> pixel;
   std::vector<Eigen::Vector3d> body;
   const localization::RangeSmoothingOptions smoothing = SmoothingOptions(m.intrinsics.Focal());
@@ -157,9 +151,7 @@ Localizer::Localizer(const LocalizationSettings& settings)
     o.target.normal_neighbours = settings_.normal_neighbours;
     o.target.project_to_surface = settings_.project_to_surface;
     o.target.max_surface_variation = settings_.max_surface_variation;
-    o.odometry.distance_sigma = settings_.motion_distance_sigma;
-    o.odometry.turn_sigma = settings_.motion_turn_sigma;
-    o.odometry.yaw_per_m = settings_.motion_yaw_per_m;
+    o.odometry = MotionBelief();
     graph_ = std::make_unique<localization::KeyframeGraph>(o);
   }
 }
@@ -169,13 +161,17 @@ double Localizer::YawDrift() const {
   return -drift_correction_ / (drift_distance_ + settings_.yaw_drift_prior_m);
 }
 
-Eigen::Matrix3d Localizer::PredictCovariance(const Eigen::Isometry3d& to) const {
-  if (!has_previous_final_) return Eigen::Matrix3d::Zero();  // the start is known
+localization::MotionNoiseBelief Localizer::MotionBelief() const {
   localization::MotionNoiseBelief n;
   n.distance_sigma = settings_.motion_distance_sigma;
   n.turn_sigma = settings_.motion_turn_sigma;
   n.yaw_per_m = settings_.motion_yaw_per_m;
-  return localization::PropagateCovariance(cov_, previous_final_, to, n);
+  return n;
+}
+
+Eigen::Matrix3d Localizer::PredictCovariance(const Eigen::Isometry3d& to) const {
+  if (!has_previous_final_) return Eigen::Matrix3d::Zero();  // the start is known
+  return localization::PropagateCovariance(cov_, previous_final_, to, MotionBelief());
 }
 
 LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_points,
@@ -396,7 +392,8 @@ void Localizer::Accumulate(const FrameCells& cells, const Eigen::Isometry3d& T,
                            const std::vector<uint64_t>* keys) {
   for (size_t i = 0; i < cells.centroids.size(); ++i) {
     const Eigen::Vector3d& c = cells.centroids[i];
-    const uint64_t key = keys ? (*keys)[i] : VoxelKey(T * c, settings_.map_voxel);
+    const uint64_t key =
+        keys ? (*keys)[i] : localization::PackedVoxelKey(T * c, settings_.map_voxel);
     const auto [it, fresh] = voxel_slot_.emplace(key, voxels_.size());
     if (fresh) voxels_.emplace_back();
     VoxelSum& v = voxels_[it->second];
@@ -435,7 +432,7 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
   std::vector<uint64_t> keys;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range)) continue;
-    const uint64_t key = VoxelKey(T * b, settings_.map_voxel);
+    const uint64_t key = localization::PackedVoxelKey(T * b, settings_.map_voxel);
     const auto [it, fresh] = frame_slot.emplace(key, cells.centroids.size());
     if (fresh) {
       cells.centroids.emplace_back(Eigen::Vector3d::Zero());

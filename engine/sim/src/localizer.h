@@ -11,6 +11,7 @@
 #include "ceilsim/landmarks/landmark_detector.h"
 #include "ceilsim/localization/frame_to_frame.h"
 #include "ceilsim/localization/keyframe_graph.h"
+#include "ceilsim/localization/motion_prior.h"
 #include "ceilsim/localization/range_smoothing.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
@@ -52,7 +53,7 @@ class Localizer {
     if (graph_) graph_->BreakChain();
   }
   // The measurement's body-frame points that ICP and its target use: every valid pixel but
-  // those within edge_margin_px of a depth discontinuity.
+  // those within edge_margin_px of a depth discontinuity (none in modes without ICP).
   std::vector<Eigen::Vector3d> RegistrationPoints(const Measurement& m) const;
 
  private:
@@ -70,6 +71,7 @@ class Localizer {
   // depth_weighting is off).
   double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
   localization::RangeSmoothingOptions SmoothingOptions(double focal_px) const;
+  localization::MotionNoiseBelief MotionBelief() const;  // the robot's belief of its odometry
   double DepthWeight(double depth) const;
   // The scan within max_range, downsampled to one point per voxel, with its weights.
   void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
