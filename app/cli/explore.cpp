@@ -44,6 +44,11 @@ Scenario ExploreScenario() {
   // ring 94.1 % unsmoothed, 94.3 % at 2 px, 91.4 % at 3 px; corridor 78.7 % at 2 px, 94.7 % at
   // 3 px), and the exploration targets were met without it.
   s.localization.smooth_radius_deg = 0.0;
+  // The registration settings the exploration figures were measured with (docs/navigation.md,
+  // 2026-12-17), not the tour's of 2026-12-21 (5 m range, normal check, noise-aware guard).
+  s.localization.max_range = 4.0;
+  s.localization.max_normal_angle = 0.0;
+  s.localization.rmse_noise_sigmas = 0.0;
   return s;
 }
 

@@ -38,6 +38,10 @@ std::vector<Eigen::Vector3d> Moved(const std::vector<Eigen::Vector3d>& p,
   return out;
 }
 
+double PlanarYaw(const Eigen::Isometry3d& T) {
+  return std::atan2(T.linear()(1, 0), T.linear()(0, 0));
+}
+
 Eigen::Isometry3d Planar(double x, double y, double yaw_deg) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(Deg2Rad(yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -164,6 +168,55 @@ TEST(SurfaceProjection, TwoGridSheetsCollapseOntoTheirMidPlane) {
   const int64_t j = t.Nearest(Eigen::Vector3d(2.0, 0.5, 0.5), 0.05, &d2);
   ASSERT_GE(j, 0);
   EXPECT_NEAR(t.points()[size_t(j)].x(), 2.0, 2e-3);
+}
+
+TEST(NormalCompatibility, SideWallPointsPairedAcrossTheCornerNoLongerPull) {
+  // Two walls meeting at a concave corner (2, 1): x = 2 densely sampled (2 cm) and y = 1
+  // sparsely (every 10 cm in x, up to x = 1.9). The source is the true scene (identity) plus
+  // side-wall points at x = 1.91 .. 1.99 by the corner: their nearest target points lie on the
+  // x = 2 wall, up to 9 cm away along its normal, and pull the pose along +x... unless the
+  // pair's normals (y against x) are compared. With the check every pair left is exact.
+  std::vector<Eigen::Vector3d> target_points;
+  for (double y = -1.0; y <= 1.0 + 1e-9; y += 0.02)
+    for (double z = 0.0; z <= 2.0 + 1e-9; z += 0.02) target_points.emplace_back(2.0, y, z);
+  for (double x = 0.5; x <= 1.9 + 1e-9; x += 0.1)
+    for (double z = 0.0; z <= 2.0 + 1e-9; z += 0.02) target_points.emplace_back(x, 1.0, z);
+  const TargetIndex target(target_points, {});
+  std::vector<Eigen::Vector3d> source, normals;
+  for (double y = -1.0; y <= 0.95 + 1e-9; y += 0.05)
+    for (double z = 0.1; z <= 1.9 + 1e-9; z += 0.05) {
+      source.emplace_back(2.0, y, z);
+      normals.emplace_back(-1.0, 0.0, 0.0);  // the sign does not matter
+    }
+  for (double x = 0.5; x <= 1.99 + 1e-9; x += (x < 1.9 - 1e-9 ? 0.1 : 0.02))
+    for (double z = 0.1; z <= 1.9 + 1e-9; z += 0.05) {
+      source.emplace_back(x, 1.0, z);
+      normals.emplace_back(0.0, 1.0, 0.0);
+    }
+  const std::vector<double> weights(source.size(), 1.0);
+  RegistrationOptions o;
+  o.planar = true;
+  o.kernel_scale = 1.0;  // no robust kernel: every pair counts fully
+  o.convergence.max_correspondence_distance = 0.1;
+  o.convergence.max_iterations = 60;
+  const Eigen::Isometry3d init = Eigen::Isometry3d::Identity();
+  const RegistrationResult plain = Register(source, weights, normals, target, init, o);
+  // Pulled along +x (1.2 mm here), towards putting the corner points on the x = 2 wall.
+  EXPECT_GT(plain.pose.translation().x(), 0.001);
+  o.max_normal_angle = Deg2Rad(30.0);
+  const RegistrationResult checked = Register(source, weights, normals, target, init, o);
+  EXPECT_NEAR(checked.pose.translation().x(), 0.0, 1e-9);
+  EXPECT_NEAR(checked.pose.translation().y(), 0.0, 1e-9);
+  EXPECT_NEAR(PlanarYaw(checked.pose), 0.0, 1e-9);
+  // A zero normal is unknown: no check for that point (here: all, so as without the check).
+  const std::vector<Eigen::Vector3d> unknown(source.size(), Eigen::Vector3d::Zero());
+  const RegistrationResult none = Register(source, weights, unknown, target, init, o);
+  EXPECT_TRUE(none.pose.isApprox(plain.pose, 1e-12));
+  // Without normals, or with the wrong count, or an angle out of range.
+  EXPECT_THROW(Register(source, weights, std::vector<Eigen::Vector3d>(3), target, init, o),
+               std::invalid_argument);
+  o.max_normal_angle = Deg2Rad(91.0);
+  EXPECT_THROW(o.Validate(), InputError);
 }
 
 }  // namespace

@@ -72,6 +72,7 @@ KeyframeGraphOptions TestOptions() {
   KeyframeGraphOptions o;
   o.keyframe_distance = 0.25;   // every third 0.1 m step...
   o.keyframe_turn = 15 * kDeg;  // ...and every 18 deg turn step
+  o.front_end_edges = false;    // chain edges by local registration (the front end's: below)
   o.local_keyframes = 1;
   o.loop_min_travel = 1.5;
   o.loop_radius = 1.0;
@@ -134,6 +135,49 @@ TEST(KeyframeGraph, LoopClosurePullsEveryKeyframeOntoTheTruth) {
     EXPECT_NEAR(p.translation().z(), 1.0, 1e-12);  // the mount's height is kept
   }
   std::printf("worst keyframe error after the loop closures: %.4f m\n", worst);
+}
+
+TEST(KeyframeGraph, FrontEndChainReproducesTheFrontEndUntilALoopCloses) {
+  KeyframeGraphOptions o = TestOptions();
+  o.front_end_edges = true;
+  o.loop_min_travel = 100.0;  // no loop closure
+  GraphRun open = Drive(o);
+  // Without a loop the chain edges are the front end's own motion: every keyframe stays
+  // exactly where the front end put it (here: the drifting belief).
+  Eigen::Isometry3d belief = open.truth[0];
+  for (size_t i = 0; i < open.truth.size(); ++i) {
+    if (i > 0) {
+      Eigen::Isometry3d step = open.truth[i - 1].inverse() * open.truth[i];
+      Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+      error.linear() = Eigen::AngleAxisd(0.1 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      error.translation() = Eigen::Vector3d(step.translation().norm() > 0 ? 0.004 : 0.0, 0, 0);
+      belief = belief * step * error;
+    }
+    EXPECT_LT(PlanarError(open.graph.FramePose(i), belief), 1e-9) << i;
+    EXPECT_FALSE(open.steps[i].optimized);
+  }
+  // With loops the chain bends back onto the old keyframes. This front end drifts 1 deg per
+  // metre, five times the chain's belief (chain_yaw_sigma_per_m 0.002 rad/m), so the graph
+  // trusts the chain too much and spreads only part of the loop's correction: the worst
+  // keyframe ends 39 mm / 1.1 deg off (measured), against the front end's 61 mm / 3.8 deg.
+  o.loop_min_travel = 1.5;
+  GraphRun closed = Drive(o);
+  EXPECT_GE(closed.graph.loop_closures(), 1);
+  size_t last_keyframe = 0;
+  for (size_t i = 0; i < closed.truth.size(); ++i)
+    if (closed.steps[i].keyframe) last_keyframe = i;
+  double worst = 0.0, worst_yaw = 0.0;
+  for (size_t i = 0; i <= last_keyframe; ++i) {
+    if (!closed.steps[i].keyframe) continue;
+    const Eigen::Isometry3d p = closed.graph.FramePose(i);
+    worst = std::max(worst, PlanarError(p, closed.truth[i]));
+    const Eigen::Matrix3d R = closed.truth[i].linear().transpose() * p.linear();
+    worst_yaw = std::max(worst_yaw, std::abs(std::atan2(R(1, 0), R(0, 0))));
+  }
+  std::printf("front-end chain: worst keyframe %.4f m, %.3f deg after the loop closures\n", worst,
+              worst_yaw / kDeg);
+  EXPECT_LT(worst, 0.045);
+  EXPECT_LT(worst_yaw, 1.5 * kDeg);
 }
 
 TEST(KeyframeGraph, LoopClosureRefusedWhenItMovesThePoseTooFar) {

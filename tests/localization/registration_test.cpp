@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/pose.h"
@@ -109,6 +111,16 @@ TEST(RegistrationGuardTest, ThresholdsAreTheBoundaries) {
   EXPECT_THROW(CheckRegistration(r, o), InputError);
 }
 
+TEST(RegistrationGuardTest, NoiseAwareLimitWidensByTheScansSigma) {
+  // sigmas 1 and 2 cm: RMS sqrt((1 + 4) / 2) cm = 1.5811 cm; 3 of them 4.7434 cm; with 5 cm:
+  // sqrt(25 + 22.5) cm = 6.8920 cm.
+  EXPECT_NEAR(NoiseAwareRmseLimit(0.05, 3.0, {0.01, 0.02}), std::sqrt(0.00475), 1e-12);
+  EXPECT_DOUBLE_EQ(NoiseAwareRmseLimit(0.05, 0.0, {0.01, 0.02}), 0.05);
+  EXPECT_DOUBLE_EQ(NoiseAwareRmseLimit(0.05, 3.0, {}), 0.05);
+  EXPECT_THROW(NoiseAwareRmseLimit(0.05, 3.0, {0.01, -0.01}), std::invalid_argument);
+  EXPECT_THROW(NoiseAwareRmseLimit(0.05, -1.0, {0.01}), std::invalid_argument);
+}
+
 TEST(RegistrationTest, EvaluateCountsInliersWithinTheRadius) {
   // Target: points (0,0,0) and (1,0,0). Source: 0.1 m and 0.3 m from them, and one 2 m away.
   const TargetIndex index({{0, 0, 0}, {1, 0, 0}}, {}, [] {
@@ -116,8 +128,8 @@ TEST(RegistrationTest, EvaluateCountsInliersWithinTheRadius) {
     o.compute_normals = false;
     return o;
   }());
-  const RegistrationResult r = EvaluateRegistration(
-      {{0, 0.1, 0}, {1, 0, 0.3}, {0, 0, 2}}, index, Eigen::Isometry3d::Identity(), 0.5, 1);
+  const RegistrationResult r = EvaluateRegistration({{0, 0.1, 0}, {1, 0, 0.3}, {0, 0, 2}}, index,
+                                                    Eigen::Isometry3d::Identity(), 0.5, 1);
   EXPECT_EQ(r.inliers, 2u);
   EXPECT_NEAR(r.fitness, 2.0 / 3.0, 1e-15);
   EXPECT_NEAR(r.inlier_rmse, std::sqrt((0.01 + 0.09) / 2), 1e-15);

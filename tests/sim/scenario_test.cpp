@@ -46,6 +46,10 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.localization.smooth_radius_deg = 1.25;
   s.localization.smooth_tolerance_steps = 2.5;
   s.localization.depth_quant_coefficient = 0.002;
+  s.localization.max_normal_angle = Deg2Rad(45.0);
+  s.localization.max_source_variation = 0.2;
+  s.localization.rmse_noise_sigmas = 2.0;
+  s.localization.front_end_edges = false;
   s.tour = false;
   s.motions = {{Motion::Kind::kDrive, 1.5, {}},
                {Motion::Kind::kTurn, kPi / 2, {}},
@@ -74,6 +78,10 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   EXPECT_DOUBLE_EQ(b.localization.smooth_radius_deg, 1.25);
   EXPECT_DOUBLE_EQ(b.localization.smooth_tolerance_steps, 2.5);
   EXPECT_DOUBLE_EQ(b.localization.depth_quant_coefficient, 0.002);
+  EXPECT_NEAR(b.localization.max_normal_angle, Deg2Rad(45.0), 1e-12);
+  EXPECT_DOUBLE_EQ(b.localization.max_source_variation, 0.2);
+  EXPECT_DOUBLE_EQ(b.localization.rmse_noise_sigmas, 2.0);
+  EXPECT_FALSE(b.localization.front_end_edges);
   EXPECT_EQ(ScenarioToYaml(b), ScenarioToYaml(s));
 }
 
@@ -127,6 +135,14 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(ErrorOf("localization: {smooth_tolerance_steps: -1}\n").find("smooth_tolerance_steps"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {depth_quant_coefficient: 2}\n").find("depth_quant_coefficient"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {max_normal_angle_deg: 95}\n").find("max_normal_angle_deg = 95"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {max_source_variation: -0.1}\n").find("max_source_variation"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {rmse_noise_sigmas: -1}\n").find("rmse_noise_sigmas = -1"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {front_end_edges: often}\n").find("front_end_edges"),
             std::string::npos);
 }
 

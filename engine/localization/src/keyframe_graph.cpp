@@ -213,7 +213,22 @@ KeyframeStep KeyframeGraph::AddFrame(const std::vector<Eigen::Vector3d>& scan,
     odo.information = Turned(cov.inverse(), odometry_since_.yaw);
     if (chain_broken_) odo.information *= 1e-9;
     graph_.AddEdge(odo);
-    if (!chain_broken_) {
+    if (!chain_broken_ && options_.front_end_edges) {
+      // The front end's motion from the previous keyframe (at its current graph pose: after an
+      // optimization the front end continues from the corrected map).
+      PoseGraphEdge e;
+      e.from = prev;
+      e.to = k;
+      e.measurement = Between(graph_.nodes()[size_t(prev)], p);
+      const double d = std::hypot(e.measurement.x, e.measurement.y);
+      const double st = options_.chain_sigma_floor + options_.chain_sigma_per_m * d;
+      const double sy = options_.chain_sigma_floor * 0.1 + options_.chain_yaw_sigma_per_m * d +
+                        options_.chain_yaw_sigma_per_rad * std::abs(e.measurement.yaw);
+      e.information =
+          Eigen::Vector3d(1.0 / (st * st), 1.0 / (st * st), 1.0 / (sy * sy)).asDiagonal();
+      graph_.AddEdge(e);
+      step.local_edge = true;
+    } else if (!chain_broken_) {
       std::vector<int> local;
       for (int j = std::max(0, k - options_.local_keyframes); j < k; ++j) local.push_back(j);
       const TargetIndex submap = Submap(local);

@@ -41,7 +41,9 @@ struct ChunkSum {
 ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
                    const Eigen::Isometry3d& T, double max_distance, double kernel_scale,
                    IcpMethod method, bool linearize, int threads, std::vector<int64_t>* hint,
-                   const std::vector<double>* weights, bool planar) {
+                   const std::vector<double>* weights, bool planar,
+                   const std::vector<Eigen::Vector3d>* normals = nullptr,
+                   double min_normal_dot = 0.0) {
   const double mu = kernel_scale * kernel_scale;
   // Rotations act about the sensor's position c (not the target's origin): the perturbation
   // Exp_c(xi) = Trans(c) Exp(xi) Trans(-c). Yaw then means turning in place, so the
@@ -71,6 +73,13 @@ ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex
         // Planar: a floor or ceiling pair informs only z, roll and pitch, which are held; its
         // normal's small horizontal part would only add noise to x, y and yaw.
         if (planar && std::abs(n.z()) > kPlanarMaxNormalZ) continue;
+        // Normal compatibility: a pair whose surfaces face different ways (a floor point
+        // nearest a wall's foot) says nothing true about the pose.
+        if (normals && min_normal_dot > 0.0) {
+          const Eigen::Vector3d& ns = (*normals)[i];
+          if (ns.squaredNorm() > 0.0 && std::abs((T.linear() * ns).dot(n)) < min_normal_dot)
+            continue;
+        }
         const double r = n.dot(p - tp[size_t(j)]);
         Vector6d J;
         J.head<3>() = n;
@@ -106,6 +115,9 @@ void Summarize(const ChunkSum& s, size_t n, RegistrationResult* out) {
 
 void RegistrationOptions::Validate() const {
   const auto& c = convergence;
+  if (!(max_normal_angle >= 0.0 && max_normal_angle <= 1.5707963267948966))
+    throw InputError("max_normal_angle: " + std::to_string(max_normal_angle) +
+                     " rad is not in [0, pi/2]");
   if (c.max_iterations < 1 || c.max_iterations > 10000)
     throw InputError("max_iterations: " + std::to_string(c.max_iterations) + " not in 1..10000");
   if (!(c.translation_epsilon >= 0.0) || !std::isfinite(c.translation_epsilon))
@@ -141,7 +153,20 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const Ta
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
                             const std::vector<double>& weights, const TargetIndex& target,
                             const Eigen::Isometry3d& T_init, const RegistrationOptions& options) {
+  return Register(source, weights, {}, target, T_init, options);
+}
+
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
+                            const std::vector<double>& weights,
+                            const std::vector<Eigen::Vector3d>& source_normals,
+                            const TargetIndex& target, const Eigen::Isometry3d& T_init,
+                            const RegistrationOptions& options) {
   options.Validate();
+  if (!source_normals.empty() && source_normals.size() != source.size())
+    throw std::invalid_argument("Register: " + std::to_string(source_normals.size()) +
+                                " normals for " + std::to_string(source.size()) + " source points");
+  const std::vector<Eigen::Vector3d>* N = source_normals.empty() ? nullptr : &source_normals;
+  const double min_dot = options.max_normal_angle > 0.0 ? std::cos(options.max_normal_angle) : 0.0;
   if (!weights.empty() && weights.size() != source.size())
     throw std::invalid_argument("Register: " + std::to_string(weights.size()) + " weights for " +
                                 std::to_string(source.size()) + " source points");
@@ -159,7 +184,7 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
   std::vector<int64_t> hint(source.size(), -1);
   for (int it = 0; it < c.max_iterations; ++it) {
     const ChunkSum s = Linearize(source, target, out.pose, tau, k, options.method, true,
-                                 options.threads, &hint, W, options.planar);
+                                 options.threads, &hint, W, options.planar, N, min_dot);
     if (s.inliers < 6) break;  // too few pairs to fix 6 degrees of freedom
     // Gauss-Newton step (docs Eq. 7): (J^T W J) xi = -J^T W r, then T <- Exp(xi) T.
     Matrix6d H = s.JTJ;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "ceilsim/core/error.h"
 
@@ -13,6 +14,20 @@ void RegistrationGuardOptions::Validate() const {
   if (!(max_inlier_rmse > 0.0) || !std::isfinite(max_inlier_rmse))
     throw InputError("max_inlier_rmse: " + std::to_string(max_inlier_rmse) +
                      " is not a length > 0");
+}
+
+double NoiseAwareRmseLimit(double max_rmse, double k, const std::vector<double>& sigmas) {
+  if (!(max_rmse >= 0.0) || !std::isfinite(max_rmse) || !(k >= 0.0) || !std::isfinite(k))
+    throw std::invalid_argument("NoiseAwareRmseLimit: max_rmse and k must be finite and >= 0");
+  if (k == 0.0 || sigmas.empty()) return max_rmse;
+  double sum = 0.0;
+  for (const double s : sigmas) {
+    if (!(s >= 0.0) || !std::isfinite(s))
+      throw std::invalid_argument("NoiseAwareRmseLimit: a sigma is negative or not finite");
+    sum += s * s;
+  }
+  const double ks = k * std::sqrt(sum / double(sigmas.size()));
+  return std::sqrt(max_rmse * max_rmse + ks * ks);
 }
 
 GuardVerdict CheckRegistration(const RegistrationResult& result,

@@ -24,28 +24,54 @@ double Localizer::DepthWeight(double depth) const {
 }
 
 void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
-                              std::vector<Eigen::Vector3d>* source,
-                              std::vector<double>* weights) const {
+                              std::vector<Eigen::Vector3d>* source, std::vector<double>* weights,
+                              std::vector<Eigen::Vector3d>* normals) const {
   source->clear();
   weights->clear();
-  const double voxel = settings_.downsample;
+  if (normals) normals->clear();
+  const bool shape = normals || settings_.max_source_variation > 0.0;
   std::unordered_map<uint64_t, size_t> slot;
+  std::vector<Eigen::Vector3d> first, sum;
   std::vector<int> count;
+  std::vector<Eigen::Matrix3d> scatter;  // sum of b b^T per voxel, when the shape is needed
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range) || !b.allFinite()) continue;
-    const auto [it, fresh] = slot.emplace(localization::PackedVoxelKey(b, voxel), source->size());
+    const auto [it, fresh] =
+        slot.emplace(localization::PackedVoxelKey(b, settings_.downsample), first.size());
     if (fresh) {
-      source->push_back(b);
-      weights->push_back(DepthWeight(b.x()));
+      first.push_back(b);
+      sum.push_back(b);
       count.push_back(1);
-    } else if (settings_.source_centroids) {
-      (*source)[it->second] += b;
+      if (shape) scatter.push_back(b * b.transpose());
+    } else {
+      sum[it->second] += b;
       ++count[it->second];
+      if (shape) scatter[it->second] += b * b.transpose();
     }
   }
-  for (size_t i = 0; i < source->size(); ++i) {
-    (*source)[i] /= double(count[i]);
-    (*weights)[i] = DepthWeight((*source)[i].x());
+  for (size_t i = 0; i < first.size(); ++i) {
+    const double n = double(count[i]);
+    const Eigen::Vector3d mean = sum[i] / n;
+    const Eigen::Vector3d p = settings_.source_centroids ? mean : first[i];
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    if (shape && count[i] >= 5) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter[i] / n -
+                                                              mean * mean.transpose());
+      const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);
+      const double total = l.sum();
+      if (total > 0.0) {
+        // Surface variation less what the sensor's noise alone spreads along the normal.
+        const double sigma = DepthSigma(mean.x());
+        const double variation = std::max(0.0, l(0) - sigma * sigma) / total;
+        if (settings_.max_source_variation > 0.0 && variation > settings_.max_source_variation)
+          continue;  // a crease or a corner: its centroid lies on no surface
+        // A normal only where the points clearly form a sheet.
+        if (l(0) < 0.25 * l(1)) normal = es.eigenvectors().col(0);
+      }
+    }
+    source->push_back(p);
+    weights->push_back(DepthWeight(p.x()));
+    if (normals) normals->push_back(normal);
   }
 }
 
@@ -138,6 +164,7 @@ Localizer::Localizer(const LocalizationSettings& settings)
   if (settings_.pose_graph && icp && !settings_.frame_to_frame) {
     localization::KeyframeGraphOptions o;
     o.keyframe_distance = settings_.keyframe_distance;
+    o.front_end_edges = settings_.front_end_edges;
     o.keyframe_turn = settings_.keyframe_turn;
     o.loop_min_travel = settings_.loop_min_travel;
     o.loop_radius = settings_.loop_radius;
@@ -159,6 +186,13 @@ Localizer::Localizer(const LocalizationSettings& settings)
 double Localizer::YawDrift() const {
   // Minus the mean correction per metre, shrunk towards 0 by yaw_drift_prior_m of evidence.
   return -drift_correction_ / (drift_distance_ + settings_.yaw_drift_prior_m);
+}
+
+double Localizer::RmseLimit(const std::vector<Eigen::Vector3d>& source) const {
+  std::vector<double> sigmas;
+  sigmas.reserve(source.size());
+  for (const Eigen::Vector3d& p : source) sigmas.push_back(DepthSigma(p.x()));
+  return localization::NoiseAwareRmseLimit(settings_.max_rmse, settings_.rmse_noise_sigmas, sigmas);
 }
 
 localization::MotionNoiseBelief Localizer::MotionBelief() const {
@@ -224,9 +258,10 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
         Eigen::AngleAxisd(-YawDrift() * step_distance, Eigen::Vector3d::UnitZ())
             .toRotationMatrix() *
         last_prediction_.linear();
-  std::vector<Eigen::Vector3d> source;
+  std::vector<Eigen::Vector3d> source, normals;
   std::vector<double> weights;
-  PrepareSource(body_points, &source, &weights);
+  PrepareSource(body_points, &source, &weights,
+                settings_.max_normal_angle > 0.0 ? &normals : nullptr);
   if (source.size() < 10) {
     rep.message = "too few points within " + std::to_string(settings_.max_range) + " m to register";
     return rep;
@@ -246,6 +281,7 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   o.planar = settings_.planar;  // z, roll, pitch held at the mount's values
   o.prior_weight << wt, wt, wt, wr, wr, wr;
   o.degeneracy_threshold = settings_.degeneracy_threshold;
+  o.max_normal_angle = settings_.max_normal_angle;
   // Motion prior: in the objective's units (a weight-1 point's squared residual, whose
   // information is share / residual_sigma^2) the prior's information is
   // residual_sigma^2 / share * P^-1 over x, y, yaw (indices 0, 1, 5).
@@ -260,10 +296,10 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     o.prior_information(2, 2) = wt, o.prior_information(3, 3) = wr, o.prior_information(4, 4) = wr;
   }
   const localization::RegistrationResult r =
-      localization::Register(source, weights, target_, *pose, o);
+      localization::Register(source, weights, normals, target_, *pose, o);
   localization::RegistrationGuardOptions g;
   g.min_fitness = settings_.min_fitness;
-  g.max_inlier_rmse = settings_.max_rmse;
+  g.max_inlier_rmse = RmseLimit(source);
   const localization::GuardVerdict v = localization::CheckRegistration(r, g);
   rep.fitness = r.fitness;
   rep.rmse = r.inlier_rmse;

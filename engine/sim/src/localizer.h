@@ -71,11 +71,17 @@ class Localizer {
   // depth_weighting is off).
   double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
   localization::RangeSmoothingOptions SmoothingOptions(double focal_px) const;
-  localization::MotionNoiseBelief MotionBelief() const;  // the robot's belief of its odometry
+  localization::MotionNoiseBelief MotionBelief() const;
+  // The guard's inlier RMSE limit for this scan: max_rmse widened by its points' noise.
+  double RmseLimit(
+      const std::vector<Eigen::Vector3d>& source) const;  // the robot's belief of its odometry
   double DepthWeight(double depth) const;
   // The scan within max_range, downsampled to one point per voxel, with its weights.
+  // With `normals`, also each voxel's PCA normal (zero when its points do not fix one) for the
+  // normal compatibility check; voxels failing max_source_variation are left out.
   void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
-                     std::vector<Eigen::Vector3d>* source, std::vector<double>* weights) const;
+                     std::vector<Eigen::Vector3d>* source, std::vector<double>* weights,
+                     std::vector<Eigen::Vector3d>* normals = nullptr) const;
   std::unordered_map<uint64_t, size_t> voxel_slot_;
   std::vector<VoxelSum> voxels_;  // in creation order (deterministic)
   size_t indexed_ = 0;            // voxels_[0, indexed_) are in target_

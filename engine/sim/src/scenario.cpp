@@ -239,6 +239,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     }
     l.Number("min_fitness", &s.localization.min_fitness, 0, 1);
     l.Number("max_rmse", &s.localization.max_rmse, 0.001, 10);
+    l.Number("rmse_noise_sigmas", &s.localization.rmse_noise_sigmas, 0, 100);
     l.Number("prior_sigma_translation", &s.localization.prior_sigma_translation, 1e-5, 100);
     l.Number("prior_sigma_rotation", &s.localization.prior_sigma_rotation, 1e-6, 10);
     l.Number("residual_sigma", &s.localization.residual_sigma, 1e-5, 1);
@@ -271,6 +272,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("loop_min_travel", &s.localization.loop_min_travel, 0.01, 1e6);
     l.Number("loop_radius", &s.localization.loop_radius, 0.01, 100);
     l.Number("rebuild_shift", &s.localization.rebuild_shift, 0, 100);
+    l.Get("front_end_edges", &s.localization.front_end_edges);
     l.Get("planar", &s.localization.planar);
     l.Get("source_centroids", &s.localization.source_centroids);
     l.Get("project_to_surface", &s.localization.project_to_surface);
@@ -288,6 +290,12 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
         throw InputError(l.Sub("edge_margin_px") + " = " +
                          std::to_string(s.localization.edge_margin_px) + " not in -1..50");
     }
+    if (l.Has("max_normal_angle_deg")) {
+      double deg = 0.0;
+      l.Number("max_normal_angle_deg", &deg, 0, 90);
+      s.localization.max_normal_angle = Deg2Rad(deg);
+    }
+    l.Number("max_source_variation", &s.localization.max_source_variation, 0, 1);
     l.Number("degeneracy_threshold", &s.localization.degeneracy_threshold, 0, 1e12);
     l.Get("depth_weighting", &s.localization.depth_weighting);
     l.Number("depth_sigma_a", &s.localization.depth_sigma_a, 0, 1);
@@ -362,8 +370,8 @@ void Scenario::Validate() const {
   map.Validate(source + ".map");
   if (!(robot_radius > 0)) throw InputError(source + ".robot.radius must be > 0");
   if (localization.depth_weighting && !(localization.depth_sigma_a > 0))
-    throw InputError(source + ".localization.depth_sigma_a = " +
-                     std::to_string(localization.depth_sigma_a) +
+    throw InputError(source +
+                     ".localization.depth_sigma_a = " + std::to_string(localization.depth_sigma_a) +
                      " must be > 0 when depth_weighting is on");
 }
 
@@ -447,7 +455,8 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.max_range << YAML::Key << "rebuild_every" << YAML::Value
     << s.localization.rebuild_every << YAML::Key << "min_fitness" << YAML::Value
     << s.localization.min_fitness << YAML::Key << "max_rmse" << YAML::Value
-    << s.localization.max_rmse << YAML::Key << "prior_sigma_translation" << YAML::Value
+    << s.localization.max_rmse << YAML::Key << "rmse_noise_sigmas" << YAML::Value
+    << s.localization.rmse_noise_sigmas << YAML::Key << "prior_sigma_translation" << YAML::Value
     << s.localization.prior_sigma_translation << YAML::Key << "prior_sigma_rotation" << YAML::Value
     << s.localization.prior_sigma_rotation << YAML::Key << "residual_sigma" << YAML::Value
     << s.localization.residual_sigma << YAML::Key << "prior_effective_points" << YAML::Value
@@ -456,28 +465,31 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.motion_distance_sigma << YAML::Key << "motion_turn_sigma_deg_per_rad"
     << YAML::Value << Rad2Deg(s.localization.motion_turn_sigma) << YAML::Key
     << "motion_yaw_deg_per_m" << YAML::Value << Rad2Deg(s.localization.motion_yaw_per_m)
-    << YAML::Key << "scan_information_share" << YAML::Value
-    << s.localization.scan_information_share << YAML::Key << "calibrate_yaw_drift" << YAML::Value
-    << s.localization.calibrate_yaw_drift << YAML::Key << "yaw_drift_prior_m" << YAML::Value
-    << s.localization.yaw_drift_prior_m << YAML::Key << "smooth_radius_deg" << YAML::Value
-    << s.localization.smooth_radius_deg << YAML::Key << "smooth_tolerance_steps" << YAML::Value
-    << s.localization.smooth_tolerance_steps << YAML::Key << "depth_quant_coefficient"
-    << YAML::Value << s.localization.depth_quant_coefficient << YAML::Key << "pose_graph" << YAML::Value
+    << YAML::Key << "scan_information_share" << YAML::Value << s.localization.scan_information_share
+    << YAML::Key << "calibrate_yaw_drift" << YAML::Value << s.localization.calibrate_yaw_drift
+    << YAML::Key << "yaw_drift_prior_m" << YAML::Value << s.localization.yaw_drift_prior_m
+    << YAML::Key << "smooth_radius_deg" << YAML::Value << s.localization.smooth_radius_deg
+    << YAML::Key << "smooth_tolerance_steps" << YAML::Value << s.localization.smooth_tolerance_steps
+    << YAML::Key << "depth_quant_coefficient" << YAML::Value
+    << s.localization.depth_quant_coefficient << YAML::Key << "pose_graph" << YAML::Value
     << s.localization.pose_graph << YAML::Key << "keyframe_distance" << YAML::Value
     << s.localization.keyframe_distance << YAML::Key << "keyframe_turn_deg" << YAML::Value
     << Rad2Deg(s.localization.keyframe_turn) << YAML::Key << "loop_min_travel" << YAML::Value
     << s.localization.loop_min_travel << YAML::Key << "loop_radius" << YAML::Value
     << s.localization.loop_radius << YAML::Key << "rebuild_shift" << YAML::Value
-    << s.localization.rebuild_shift << YAML::Key << "planar" << YAML::Value
+    << s.localization.rebuild_shift << YAML::Key << "front_end_edges" << YAML::Value
+    << s.localization.front_end_edges << YAML::Key << "planar" << YAML::Value
     << s.localization.planar << YAML::Key << "source_centroids" << YAML::Value
     << s.localization.source_centroids << YAML::Key << "project_to_surface" << YAML::Value
     << s.localization.project_to_surface << YAML::Key << "max_surface_variation" << YAML::Value
     << s.localization.max_surface_variation << YAML::Key << "crease_noise_factor" << YAML::Value
     << s.localization.crease_noise_factor << YAML::Key << "normal_neighbours" << YAML::Value
     << s.localization.normal_neighbours << YAML::Key << "edge_margin_px" << YAML::Value
-    << s.localization.edge_margin_px << YAML::Key << "degeneracy_threshold" << YAML::Value
-    << s.localization.degeneracy_threshold << YAML::Key << "depth_weighting" << YAML::Value
-    << s.localization.depth_weighting << YAML::Key << "depth_sigma_a" << YAML::Value
+    << s.localization.edge_margin_px << YAML::Key << "max_normal_angle_deg" << YAML::Value
+    << Rad2Deg(s.localization.max_normal_angle) << YAML::Key << "max_source_variation"
+    << YAML::Value << s.localization.max_source_variation << YAML::Key << "degeneracy_threshold"
+    << YAML::Value << s.localization.degeneracy_threshold << YAML::Key << "depth_weighting"
+    << YAML::Value << s.localization.depth_weighting << YAML::Key << "depth_sigma_a" << YAML::Value
     << s.localization.depth_sigma_a << YAML::Key << "depth_sigma_b" << YAML::Value
     << s.localization.depth_sigma_b << YAML::Key << "depth_sigma_c" << YAML::Value
     << s.localization.depth_sigma_c << YAML::EndMap;

@@ -7,9 +7,9 @@
 // becomes one: a node of the graph, joined to the previous keyframe by
 //   - an odometry edge: the robot's own odometry between the two, with the covariance its
 //     belief of its odometry noise gives (MotionNoiseBelief), and
-//   - a local edge: its scan registered against a submap of the last local_keyframes
-//     keyframes (not against the whole map: an edge must not already contain what a loop
-//     closure would tell).
+//   - a chain edge: the front end's own motion between the two (front_end_edges, default),
+//     or its scan registered against a submap of the last local_keyframes keyframes (not
+//     against the whole map: an edge must not already contain what a loop closure would tell).
 // It then tries to close loops: against a submap of the keyframes it left more than
 // loop_min_travel metres of path ago and that lie within loop_radius. A registration that
 // converges, fits (min_fitness, max_rmse), constrains x, y and yaw (no degenerate direction)
@@ -31,10 +31,20 @@ struct KeyframeGraphOptions {
   double keyframe_distance = 0.3;          // m travelled since the last keyframe
   double keyframe_turn = 0.1745329251994;  // rad turned since the last keyframe (10 deg)
   int local_keyframes = 6;                 // keyframes in the local edge's submap
-  double loop_min_travel = 4.0;            // m of path between a keyframe and those it closes on
-  double loop_radius = 2.5;                // m: keyframes this near (graph poses) form the submap
-  int loop_keyframes = 12;                 // at most this many, the nearest
-  double submap_voxel = 0.05;              // m: submap points are voxel centroids of this side
+  // Chain edges from the front end instead of local registrations: the front end's own motion
+  // between consecutive keyframes (scan-to-map ICP, locally consistent), with the covariance
+  // chain_sigma_floor + chain_sigma_per_m * d (translation) and chain_yaw_sigma_per_m * d +
+  // chain_yaw_sigma_per_rad * |turn| (yaw) over d metres driven. Without loops the graph then
+  // reproduces the front end; a loop closure bends the chain back onto the old map.
+  bool front_end_edges = true;
+  double chain_sigma_floor = 0.002;       // m
+  double chain_sigma_per_m = 0.02;        // m per m
+  double chain_yaw_sigma_per_m = 0.002;   // rad per m
+  double chain_yaw_sigma_per_rad = 0.01;  // rad per rad
+  double loop_min_travel = 4.0;           // m of path between a keyframe and those it closes on
+  double loop_radius = 2.5;               // m: keyframes this near (graph poses) form the submap
+  int loop_keyframes = 12;                // at most this many, the nearest
+  double submap_voxel = 0.05;             // m: submap points are voxel centroids of this side
   double min_fitness = 0.6;
   double max_rmse = 0.03;                   // m
   double loop_max_translation = 0.3;        // m

@@ -50,6 +50,10 @@ struct RegistrationOptions {
   // Point-to-plane pairs whose target normal is within 45 deg of vertical (floor, ceiling)
   // then stay out of the normal equations: they inform only the held z, roll and pitch.
   bool planar = false;
+  // Point-to-plane pairs whose source normal (given to Register) and target normal differ by
+  // more than this angle (radians) stay out of the normal equations: a floor point nearest a
+  // wall's foot, a wall point nearest the next wall at a corner. 0 = no check.
+  double max_normal_angle = 0.0;
   // Degeneracy-aware update (Zhang, Kaess & Singh 2016, "On degeneracy of optimization-based
   // state estimation problems"): eigen-directions of the data's information J^T W J over the
   // free degrees of freedom whose eigenvalue is below this (units: weight-1 points per m^2, or
@@ -84,7 +88,8 @@ struct RegistrationResult {
 // told not to) and throws std::logic_error without them. Never throws on a bad alignment:
 // a failed registration comes back with converged = false / low fitness (see RegistrationGuard).
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
-                            const Eigen::Isometry3d& T_init, const RegistrationOptions& options = {});
+                            const Eigen::Isometry3d& T_init,
+                            const RegistrationOptions& options = {});
 // The same with one weight per source point (its inverse residual variance, e.g. from the
 // sensor's depth noise model; relative values matter against prior_weight, which is in units
 // of a weight-1 point). Empty = every weight 1. Throws std::invalid_argument when the count
@@ -92,6 +97,14 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const Ta
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
                             const std::vector<double>& weights, const TargetIndex& target,
                             const Eigen::Isometry3d& T_init, const RegistrationOptions& options);
+
+// The same with a normal per source point (source frame; a zero vector: unknown, no check),
+// used by max_normal_angle. Empty = no check. Throws std::invalid_argument on a count mismatch.
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
+                            const std::vector<double>& weights,
+                            const std::vector<Eigen::Vector3d>& source_normals,
+                            const TargetIndex& target, const Eigen::Isometry3d& T_init,
+                            const RegistrationOptions& options);
 
 // Fitness and inlier RMSE of `pose` without moving it (the evaluation Register ends with).
 RegistrationResult EvaluateRegistration(const std::vector<Eigen::Vector3d>& source,

@@ -33,14 +33,19 @@ struct LocalizationSettings {
   LocalizationMode mode = LocalizationMode::kIcp;
   bool point_to_plane = true;
   bool frame_to_frame = false;
-  double downsample = 0.05;          // m, voxel size of the scan (source)
-  double map_voxel = 0.03;           // m, voxel size of the map points used as the ICP target
+  double downsample = 0.05;         // m, voxel size of the scan (source)
+  double map_voxel = 0.03;          // m, voxel size of the map points used as the ICP target
   double max_correspondence = 0.1;  // m
-  double max_range = 4.0;            // m: only points this near register and build the target
-                                     // (the Kinect model's axial sigma is < 2.5 cm there)
-  int rebuild_every = 10;            // frames between rebuilds of the target from its centroids
-  double min_fitness = 0.3;          // below it a registration is refused
-  double max_rmse = 0.05;            // m, above it a registration is refused
+  double max_range = 5.0;           // m: only points this near register and build the target
+                                    // (the Kinect model's axial sigma is < 4.2 cm there; 4 m
+                                    // measured worse on the tour: far walls fix the pose)
+  int rebuild_every = 10;           // frames between rebuilds of the target from its centroids
+  double min_fitness = 0.3;         // below it a registration is refused
+  double max_rmse = 0.05;           // m, above it a registration is refused...
+  // ...widened by the scan's own noise: the limit is sqrt(max_rmse^2 + (k sigma)^2) with sigma
+  // the RMS of the sensor model's sigma(z) over the scan's points (far points scatter more);
+  // 0 = max_rmse alone.
+  double rmse_noise_sigmas = 3.0;
   // Odometry prior in the ICP objective (docs/localization.md): how far one step's prediction
   // may be off, against the point residuals' sigma. It keeps ICP from sliding along directions
   // a scan does not constrain (a flat wall seen alone).
@@ -57,9 +62,9 @@ struct LocalizationSettings {
   // a direction unconstrained accepts the correction when structure comes into view.
   // false: the fixed per-step prior above (prior_sigma_*, prior_effective_points).
   bool motion_prior = true;
-  double motion_distance_sigma = 0.05;              // per metre driven
-  double motion_turn_sigma = 0.03490658503988659;   // rad per rad turned (2 deg/rad)
-  double motion_yaw_per_m = 0.008726646259971648;   // rad per metre driven (0.5 deg/m)
+  double motion_distance_sigma = 0.05;             // per metre driven
+  double motion_turn_sigma = 0.03490658503988659;  // rad per rad turned (2 deg/rad)
+  double motion_yaw_per_m = 0.008726646259971648;  // rad per metre driven (0.5 deg/m)
   // The share of the scan's points counted as independent measurements (map and scan share
   // systematic errors, so their residuals are not independent).
   double scan_information_share = 0.3;
@@ -74,12 +79,15 @@ struct LocalizationSettings {
   // against the keyframes left more than loop_min_travel m of path ago within loop_radius m;
   // after an optimization that moves a keyframe more than rebuild_shift m, the ICP target is
   // rebuilt from every frame at its corrected pose.
-  bool pose_graph = false;  // measured worse on the default tour (docs/localization.md)
-  double keyframe_distance = 0.3;                 // m
-  double keyframe_turn = 0.1745329251994330;      // rad (10 deg)
-  double loop_min_travel = 4.0;                   // m
-  double loop_radius = 2.5;                       // m
-  double rebuild_shift = 0.005;                   // m
+  bool pose_graph = false;         // measured worse on the default tour (docs/localization.md)
+  double keyframe_distance = 0.3;  // m
+  double keyframe_turn = 0.1745329251994330;  // rad (10 deg)
+  double loop_min_travel = 4.0;               // m
+  double loop_radius = 2.5;                   // m
+  double rebuild_shift = 0.005;               // m
+  // Chain edges between keyframes from the front end's own motion (true) or from local
+  // submap registrations (false); localization::KeyframeGraphOptions::front_end_edges.
+  bool front_end_edges = true;
   bool planar = true;  // sensor height and tilt are known: register x, y, yaw only
   // The scan is downsampled to voxel centroids (true) or to the first point of each voxel.
   bool source_centroids = true;
@@ -92,9 +100,9 @@ struct LocalizationSettings {
   // times the sensor model's sigma(z)^2 at the depths it was seen from (below); 0 = none.
   double crease_noise_factor = 1.0;
   // Range smoothing before registration and its target (an edge-aware box filter of radius
-  // smooth_radius_deg in pixels of the camera, rows then columns): the sensor's disparity quantisation lays sloping
-  // surfaces out as terraces of constant depth that move with the camera, and ICP locks onto
-  // them. Neighbours count when within smooth_tolerance_steps quantisation steps
+  // smooth_radius_deg in pixels of the camera, rows then columns): the sensor's disparity
+  // quantisation lays sloping surfaces out as terraces of constant depth that move with the camera,
+  // and ICP locks onto them. Neighbours count when within smooth_tolerance_steps quantisation steps
   // depth_quant_coefficient * r^2 (the robot's belief of its sensor) plus 3 sigma(z).
   double smooth_radius_deg = 0.65;  // the box half-width as an angle: 3 px at 320 px / 60 deg,
                                     // 2 px at 160 px (rounded); 0 = off
@@ -103,6 +111,13 @@ struct LocalizationSettings {
   // Pixels within this many pixels of a depth discontinuity are left out of registration and
   // of its target (edge artefacts); -1 = keep every pixel.
   int edge_margin_px = 2;
+  // Normal compatibility (localization::RegistrationOptions::max_normal_angle): a scan voxel's
+  // normal (PCA of its points) and its partner's may differ by at most this; 0 = no check.
+  double max_normal_angle = 0.5235987755982988;  // rad (30 deg)
+  // Scan voxels that are not a plane (a crease, a corner: their centroid lies off every
+  // surface) are left out when their surface variation, less the sensor model's noise
+  // allowance, exceeds this; 0 = keep all.
+  double max_source_variation = 0.0;
   // Directions whose information from the scan is below this stay at the odometry prediction
   // (localization::RegistrationOptions::degeneracy_threshold); 0 = off.
   double degeneracy_threshold = 5.0;
