@@ -172,48 +172,53 @@ TEST(SurfaceProjection, TwoGridSheetsCollapseOntoTheirMidPlane) {
 
 TEST(NormalCompatibility, SideWallPointsPairedAcrossTheCornerNoLongerPull) {
   // Two walls meeting at a concave corner (2, 1): x = 2 densely sampled (2 cm) and y = 1
-  // sparsely (every 10 cm in x, up to x = 1.9). The source is the true scene (identity) plus
-  // side-wall points at x = 1.91 .. 1.99 by the corner: their nearest target points lie on the
-  // x = 2 wall, up to 9 cm away along its normal, and pull the pose along +x... unless the
-  // pair's normals (y against x) are compared. With the check every pair left is exact.
+  // sparsely (every 10 cm in x, up to x = 1.9). The source is the true scene plus side-wall
+  // points at x = 1.91 .. 1.99 by the corner: their nearest target points lie on the x = 2
+  // wall, up to 9 cm away along its normal, and pull the pose along +x... unless the pair's
+  // normals (y against x) are compared. With the check every pair left is exact. The sensor
+  // is turned 90 deg, so source points and normals are in a frame that differs from the map's.
   std::vector<Eigen::Vector3d> target_points;
   for (double y = -1.0; y <= 1.0 + 1e-9; y += 0.02)
     for (double z = 0.0; z <= 2.0 + 1e-9; z += 0.02) target_points.emplace_back(2.0, y, z);
   for (double x = 0.5; x <= 1.9 + 1e-9; x += 0.1)
     for (double z = 0.0; z <= 2.0 + 1e-9; z += 0.02) target_points.emplace_back(x, 1.0, z);
   const TargetIndex target(target_points, {});
-  std::vector<Eigen::Vector3d> source, normals;
+  const Eigen::Isometry3d T_true = Planar(0.0, 0.0, 90.0);
+  std::vector<Eigen::Vector3d> world, world_normals;
   for (double y = -1.0; y <= 0.95 + 1e-9; y += 0.05)
     for (double z = 0.1; z <= 1.9 + 1e-9; z += 0.05) {
-      source.emplace_back(2.0, y, z);
-      normals.emplace_back(-1.0, 0.0, 0.0);  // the sign does not matter
+      world.emplace_back(2.0, y, z);
+      world_normals.emplace_back(-1.0, 0.0, 0.0);  // the sign does not matter
     }
   for (double x = 0.5; x <= 1.99 + 1e-9; x += (x < 1.9 - 1e-9 ? 0.1 : 0.02))
     for (double z = 0.1; z <= 1.9 + 1e-9; z += 0.05) {
-      source.emplace_back(x, 1.0, z);
-      normals.emplace_back(0.0, 1.0, 0.0);
+      world.emplace_back(x, 1.0, z);
+      world_normals.emplace_back(0.0, 1.0, 0.0);
     }
+  const std::vector<Eigen::Vector3d> source = Moved(world, T_true.inverse());
+  std::vector<Eigen::Vector3d> normals;
+  for (const auto& n : world_normals) normals.push_back(T_true.linear().transpose() * n);
   const std::vector<double> weights(source.size(), 1.0);
   RegistrationOptions o;
   o.planar = true;
   o.kernel_scale = 1.0;  // no robust kernel: every pair counts fully
   o.convergence.max_correspondence_distance = 0.1;
   o.convergence.max_iterations = 60;
-  const Eigen::Isometry3d init = Eigen::Isometry3d::Identity();
-  const RegistrationResult plain = Register(source, weights, normals, target, init, o);
+  const RegistrationResult plain = Register(source, weights, normals, target, T_true, o);
   // Pulled along +x (1.2 mm here), towards putting the corner points on the x = 2 wall.
   EXPECT_GT(plain.pose.translation().x(), 0.001);
   o.max_normal_angle = Deg2Rad(30.0);
-  const RegistrationResult checked = Register(source, weights, normals, target, init, o);
+  const RegistrationResult checked = Register(source, weights, normals, target, T_true, o);
   EXPECT_NEAR(checked.pose.translation().x(), 0.0, 1e-9);
   EXPECT_NEAR(checked.pose.translation().y(), 0.0, 1e-9);
-  EXPECT_NEAR(PlanarYaw(checked.pose), 0.0, 1e-9);
-  // A zero normal is unknown: no check for that point (here: all, so as without the check).
+  EXPECT_NEAR(PlanarYaw(checked.pose), Deg2Rad(90.0), 1e-9);
+  // Zero normals are unknown, and no normals at all mean no check: as without the check.
   const std::vector<Eigen::Vector3d> unknown(source.size(), Eigen::Vector3d::Zero());
-  const RegistrationResult none = Register(source, weights, unknown, target, init, o);
-  EXPECT_TRUE(none.pose.isApprox(plain.pose, 1e-12));
-  // Without normals, or with the wrong count, or an angle out of range.
-  EXPECT_THROW(Register(source, weights, std::vector<Eigen::Vector3d>(3), target, init, o),
+  EXPECT_TRUE(
+      Register(source, weights, unknown, target, T_true, o).pose.isApprox(plain.pose, 1e-12));
+  EXPECT_TRUE(Register(source, weights, {}, target, T_true, o).pose.isApprox(plain.pose, 1e-12));
+  // The wrong count of normals, or an angle out of range.
+  EXPECT_THROW(Register(source, weights, std::vector<Eigen::Vector3d>(3), target, T_true, o),
                std::invalid_argument);
   o.max_normal_angle = Deg2Rad(91.0);
   EXPECT_THROW(o.Validate(), InputError);

@@ -196,6 +196,12 @@ TEST(KeyframeGraph, BadInputIsNamed) {
   o.keyframe_distance = -1;
   EXPECT_THROW({ KeyframeGraph g(o); }, InputError);
   o = KeyframeGraphOptions();
+  o.chain_sigma_floor = 0.0;  // a turn in place would get an infinitely stiff chain edge
+  EXPECT_THROW({ KeyframeGraph g(o); }, InputError);
+  o = KeyframeGraphOptions();
+  o.chain_yaw_sigma_per_m = -1.0;
+  EXPECT_THROW({ KeyframeGraph g(o); }, InputError);
+  o = KeyframeGraphOptions();
   o.local_keyframes = 0;
   try {
     KeyframeGraph g(o);

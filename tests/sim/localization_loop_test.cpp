@@ -78,8 +78,8 @@ TEST(LocalizationLoop, IcpHoldsThePoseWhereOdometryDrifts) {
   const double held = WorstError(&icp);
   std::printf("odometry worst %.4f m, ICP worst %.4f m\n", drift, held);
   // Odometry noise (5 % of distance, 2 deg/rad, 0.5 deg/m bias) over 6 m and 360 deg of turns
-  // drifts 7.3 cm (seed 7). ICP against its own map: measured 1.1 cm with the defaults
-  // (motion prior, share 0.3, yaw drift calibration; 1.7 cm with the fixed prior).
+  // drifts 7.3 cm (seed 7). ICP against its own map: measured 0.83 cm with the defaults of
+  // 2026-12-21 (5 m range, normal check; 1.1 cm before them, 1.7 cm with the fixed prior).
   EXPECT_GT(drift, 0.05);
   EXPECT_LT(held, 0.025);
   size_t refused = 0, degenerate = 0;
@@ -103,7 +103,7 @@ TEST(LocalizationLoop, WithoutMotionPriorOrDegeneracyUpdateTheAlongWallDirection
   Simulation icp(s, BoxWithPillar());
   const double worst = WorstError(&icp);
   std::printf("fixed prior, no degeneracy update: worst %.4f m\n", worst);
-  EXPECT_GT(worst, 0.05);  // measured 0.22 m
+  EXPECT_GT(worst, 0.05);  // measured 0.068 m (0.22 m at 4 m range without the normal check)
 }
 
 TEST(LocalizationLoop, TheMotionPriorAloneHoldsTheAlongWallDirection) {
@@ -116,7 +116,7 @@ TEST(LocalizationLoop, TheMotionPriorAloneHoldsTheAlongWallDirection) {
   Simulation icp(s, BoxWithPillar());
   const double worst = WorstError(&icp);
   std::printf("motion prior alone: worst %.4f m\n", worst);
-  EXPECT_LT(worst, 0.02);  // measured 1.2 cm
+  EXPECT_LT(worst, 0.02);  // measured 0.93 cm (1.2 cm at 4 m range without the normal check)
 }
 
 TEST(LocalizationLoop, TheRobotLearnsItsOdometrysYawDrift) {
@@ -182,8 +182,9 @@ TEST(LocalizationLoop, PoseGraphClosesTheLoopAndMovesEarlierFrames) {
   std::printf("pose graph: largest move of a past frame %.4f m, worst final %.4f m\n", moved,
               worst_final);
   EXPECT_GT(moved, 1e-4);
-  // Measured: past frames moved up to 1.4 cm, and the final trajectory's worst error is 2.3 cm
-  // against the online 1.1 cm: the back end does not improve on scan-to-map ICP here (nor on
+  // Measured (chain edges from the front end, 2026-12-21): past frames moved up to 1.2 cm,
+  // and the final trajectory's worst error is 1.5 cm against the online 0.83 cm (with local
+  // edges: 2.3 / 1.1 cm): the back end does not improve on scan-to-map ICP here (nor on
   // the default tour, docs/localization.md "Pose graph and loop closure"), which is why it is
   // off by default. These bounds record that, so a change that makes it better or worse shows.
   EXPECT_LT(worst_final, 0.025);

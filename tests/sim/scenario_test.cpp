@@ -144,6 +144,23 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {front_end_edges: often}\n").find("front_end_edges"),
             std::string::npos);
+  // Set in code, the same checks run in Validate and name the key.
+  Scenario s = DefaultScenario();
+  s.localization.rmse_noise_sigmas = -1.0;
+  try {
+    s.Validate();
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("localization.rmse_noise_sigmas = -1"),
+              std::string::npos)
+        << err.what();
+  }
+  s = DefaultScenario();
+  s.localization.max_source_variation = -0.5;
+  EXPECT_THROW(s.Validate(), InputError);
+  s = DefaultScenario();
+  s.localization.max_normal_angle = 2.0;
+  EXPECT_THROW(s.Validate(), InputError);
 }
 
 TEST(ScenarioTest, SplitMotionsKeepsTotals) {

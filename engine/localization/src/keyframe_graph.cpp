@@ -60,6 +60,16 @@ void KeyframeGraphOptions::Validate() const {
   positive("loop_max_rotation", loop_max_rotation);
   positive("information_share", information_share);
   positive("residual_sigma", residual_sigma);
+  positive("chain_sigma_floor", chain_sigma_floor);
+  positive("chain_yaw_sigma_floor", chain_yaw_sigma_floor);
+  auto non_negative = [](const char* field, double v) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw InputError(std::string("pose_graph.") + field + " = " + std::to_string(v) +
+                       " must be >= 0");
+  };
+  non_negative("chain_sigma_per_m", chain_sigma_per_m);
+  non_negative("chain_yaw_sigma_per_m", chain_yaw_sigma_per_m);
+  non_negative("chain_yaw_sigma_per_rad", chain_yaw_sigma_per_rad);
   if (local_keyframes < 1)
     throw InputError("pose_graph.local_keyframes = " + std::to_string(local_keyframes) +
                      " must be >= 1");
@@ -222,7 +232,7 @@ KeyframeStep KeyframeGraph::AddFrame(const std::vector<Eigen::Vector3d>& scan,
       e.measurement = Between(graph_.nodes()[size_t(prev)], p);
       const double d = std::hypot(e.measurement.x, e.measurement.y);
       const double st = options_.chain_sigma_floor + options_.chain_sigma_per_m * d;
-      const double sy = options_.chain_sigma_floor * 0.1 + options_.chain_yaw_sigma_per_m * d +
+      const double sy = options_.chain_yaw_sigma_floor + options_.chain_yaw_sigma_per_m * d +
                         options_.chain_yaw_sigma_per_rad * std::abs(e.measurement.yaw);
       e.information =
           Eigen::Vector3d(1.0 / (st * st), 1.0 / (st * st), 1.0 / (sy * sy)).asDiagonal();

@@ -33,7 +33,9 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   std::unordered_map<uint64_t, size_t> slot;
   std::vector<Eigen::Vector3d> first, sum;
   std::vector<int> count;
-  std::vector<Eigen::Matrix3d> scatter;  // sum of b b^T per voxel, when the shape is needed
+  // Per voxel, the sum of (b - first)(b - first)^T: about the voxel's first point, which keeps
+  // the covariance's few mm^2 clear of rounding at 5 m.
+  std::vector<Eigen::Matrix3d> scatter;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range) || !b.allFinite()) continue;
     const auto [it, fresh] =
@@ -42,11 +44,14 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
       first.push_back(b);
       sum.push_back(b);
       count.push_back(1);
-      if (shape) scatter.push_back(b * b.transpose());
+      if (shape) scatter.push_back(Eigen::Matrix3d::Zero());
     } else {
       sum[it->second] += b;
       ++count[it->second];
-      if (shape) scatter[it->second] += b * b.transpose();
+      if (shape) {
+        const Eigen::Vector3d d = b - first[it->second];
+        scatter[it->second] += d * d.transpose();
+      }
     }
   }
   for (size_t i = 0; i < first.size(); ++i) {
@@ -55,9 +60,9 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
     const Eigen::Vector3d p = settings_.source_centroids ? mean : first[i];
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     if (shape && count[i] >= 5) {
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter[i] / n -
-                                                              mean * mean.transpose());
-      const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);
+      const Eigen::Vector3d m = mean - first[i];
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter[i] / n - m * m.transpose());
+      const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);  // ascending
       const double total = l.sum();
       if (total > 0.0) {
         // Surface variation less what the sensor's noise alone spreads along the normal.
@@ -65,7 +70,9 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
         const double variation = std::max(0.0, l(0) - sigma * sigma) / total;
         if (settings_.max_source_variation > 0.0 && variation > settings_.max_source_variation)
           continue;  // a crease or a corner: its centroid lies on no surface
-        // A normal only where the points clearly form a sheet.
+        // A normal only where the points clearly form a sheet. (Also asking for a spread in
+        // two directions, l1 > 0.05 l2, against lines of points: ATE 0.0107 m against
+        // 0.0102 m over six tour seeds, dropped.)
         if (l(0) < 0.25 * l(1)) normal = es.eigenvectors().col(0);
       }
     }
@@ -260,8 +267,9 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
         last_prediction_.linear();
   std::vector<Eigen::Vector3d> source, normals;
   std::vector<double> weights;
+  // Normals only for the check, which only point-to-plane pairs make.
   PrepareSource(body_points, &source, &weights,
-                settings_.max_normal_angle > 0.0 ? &normals : nullptr);
+                settings_.max_normal_angle > 0.0 && settings_.point_to_plane ? &normals : nullptr);
   if (source.size() < 10) {
     rep.message = "too few points within " + std::to_string(settings_.max_range) + " m to register";
     return rep;

@@ -67,14 +67,13 @@ class Localizer {
     double count = 0.0;             // points merged
     double inverse_variance = 0.0;  // sum over points of 1 / sigma(depth)^2
   };
-  // Inverse depth variance of a point at `depth` (body x) against residual_sigma (1 when
-  // depth_weighting is off).
   double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
   localization::RangeSmoothingOptions SmoothingOptions(double focal_px) const;
-  localization::MotionNoiseBelief MotionBelief() const;
+  localization::MotionNoiseBelief MotionBelief() const;  // the robot's belief of its odometry
   // The guard's inlier RMSE limit for this scan: max_rmse widened by its points' noise.
-  double RmseLimit(
-      const std::vector<Eigen::Vector3d>& source) const;  // the robot's belief of its odometry
+  double RmseLimit(const std::vector<Eigen::Vector3d>& source) const;
+  // Inverse depth variance of a point at `depth` (body x) against residual_sigma (1 when
+  // depth_weighting is off).
   double DepthWeight(double depth) const;
   // The scan within max_range, downsampled to one point per voxel, with its weights.
   // With `normals`, also each voxel's PCA normal (zero when its points do not fix one) for the

@@ -369,6 +369,16 @@ void Scenario::Validate() const {
   odometry.Validate(source + ".odometry");
   map.Validate(source + ".map");
   if (!(robot_radius > 0)) throw InputError(source + ".robot.radius must be > 0");
+  const std::string l = source + ".localization.";
+  if (!(localization.rmse_noise_sigmas >= 0.0 && localization.rmse_noise_sigmas <= 100.0))
+    throw InputError(l + "rmse_noise_sigmas = " + std::to_string(localization.rmse_noise_sigmas) +
+                     " not in [0, 100]");
+  if (!(localization.max_normal_angle >= 0.0 && localization.max_normal_angle <= kPi / 2 + 1e-12))
+    throw InputError(l + "max_normal_angle_deg = " +
+                     std::to_string(Rad2Deg(localization.max_normal_angle)) + " not in [0, 90]");
+  if (!(localization.max_source_variation >= 0.0 && localization.max_source_variation <= 1.0))
+    throw InputError(l + "max_source_variation = " +
+                     std::to_string(localization.max_source_variation) + " not in [0, 1]");
   if (localization.depth_weighting && !(localization.depth_sigma_a > 0))
     throw InputError(source +
                      ".localization.depth_sigma_a = " + std::to_string(localization.depth_sigma_a) +

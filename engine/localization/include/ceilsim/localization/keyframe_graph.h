@@ -33,12 +33,14 @@ struct KeyframeGraphOptions {
   int local_keyframes = 6;                 // keyframes in the local edge's submap
   // Chain edges from the front end instead of local registrations: the front end's own motion
   // between consecutive keyframes (scan-to-map ICP, locally consistent), with the covariance
-  // chain_sigma_floor + chain_sigma_per_m * d (translation) and chain_yaw_sigma_per_m * d +
-  // chain_yaw_sigma_per_rad * |turn| (yaw) over d metres driven. Without loops the graph then
-  // reproduces the front end; a loop closure bends the chain back onto the old map.
+  // chain_sigma_floor + chain_sigma_per_m * d (translation) and chain_yaw_sigma_floor +
+  // chain_yaw_sigma_per_m * d + chain_yaw_sigma_per_rad * |turn| (yaw) over d metres driven.
+  // Without loops the graph then reproduces the front end; a loop closure bends the chain
+  // back onto the old map.
   bool front_end_edges = true;
   double chain_sigma_floor = 0.002;       // m
   double chain_sigma_per_m = 0.02;        // m per m
+  double chain_yaw_sigma_floor = 0.0002;  // rad
   double chain_yaw_sigma_per_m = 0.002;   // rad per m
   double chain_yaw_sigma_per_rad = 0.01;  // rad per rad
   double loop_min_travel = 4.0;           // m of path between a keyframe and those it closes on
@@ -64,7 +66,8 @@ struct KeyframeGraphOptions {
 
 struct KeyframeStep {
   bool keyframe = false;    // this frame became a keyframe
-  bool local_edge = false;  // its local registration was accepted
+  bool local_edge = false;  // its chain edge was added (front end) or its local registration
+                            // accepted
   int loop_edges = 0;       // loop closures added for it
   bool optimized = false;   // the graph was optimized: every pose may have moved
   double max_shift = 0.0;   // m: the largest keyframe move of that optimization
