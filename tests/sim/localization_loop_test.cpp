@@ -103,7 +103,7 @@ TEST(LocalizationLoop, WithoutMotionPriorOrDegeneracyUpdateTheAlongWallDirection
   Simulation icp(s, BoxWithPillar());
   const double worst = WorstError(&icp);
   std::printf("fixed prior, no degeneracy update: worst %.4f m\n", worst);
-  EXPECT_GT(worst, 0.05);  // measured 0.068 m (0.22 m at 4 m range without the normal check)
+  EXPECT_GT(worst, 0.05);  // measured 0.064 m (0.22 m at 4 m range without the normal check)
 }
 
 TEST(LocalizationLoop, TheMotionPriorAloneHoldsTheAlongWallDirection) {
