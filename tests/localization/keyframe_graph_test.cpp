@@ -44,18 +44,22 @@ struct GraphRun {
 // (and odometry) believe every drive step went 4 mm further ahead than it did (4 %, within the
 // robot's belief of 5 % per metre) and every step turned 0.1 deg more anticlockwise. The robot's
 // belief follows what the graph returns.
+// The front end's belief of the step from `from` to `to`: 4 mm too far when it drove, and
+// 0.1 deg too far anticlockwise.
+Eigen::Isometry3d DriftedStep(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
+  const Eigen::Isometry3d step = from.inverse() * to;
+  Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+  error.linear() = Eigen::AngleAxisd(0.1 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  error.translation() = Eigen::Vector3d(step.translation().norm() > 0 ? 0.004 : 0.0, 0, 0);
+  return step * error;
+}
+
 GraphRun Drive(const KeyframeGraphOptions& options) {
   GraphRun run{KeyframeGraph(options), {}, OutAndBack()};
   const test::SyntheticScene scene = test::MakeCornerScene(0.03);
   Eigen::Isometry3d belief = run.truth[0];
   for (size_t i = 0; i < run.truth.size(); ++i) {
-    if (i > 0) {
-      Eigen::Isometry3d step = run.truth[i - 1].inverse() * run.truth[i];
-      Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
-      error.linear() = Eigen::AngleAxisd(0.1 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      error.translation() = Eigen::Vector3d(step.translation().norm() > 0 ? 0.004 : 0.0, 0, 0);
-      belief = belief * step * error;
-    }
+    if (i > 0) belief = belief * DriftedStep(run.truth[i - 1], run.truth[i]);
     const KeyframeStep s =
         run.graph.AddFrame(test::InFrame(scene.points, run.truth[i]), {}, belief, belief);
     belief = s.pose;
@@ -146,13 +150,7 @@ TEST(KeyframeGraph, FrontEndChainReproducesTheFrontEndUntilALoopCloses) {
   // exactly where the front end put it (here: the drifting belief).
   Eigen::Isometry3d belief = open.truth[0];
   for (size_t i = 0; i < open.truth.size(); ++i) {
-    if (i > 0) {
-      Eigen::Isometry3d step = open.truth[i - 1].inverse() * open.truth[i];
-      Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
-      error.linear() = Eigen::AngleAxisd(0.1 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      error.translation() = Eigen::Vector3d(step.translation().norm() > 0 ? 0.004 : 0.0, 0, 0);
-      belief = belief * step * error;
-    }
+    if (i > 0) belief = belief * DriftedStep(open.truth[i - 1], open.truth[i]);
     EXPECT_LT(PlanarError(open.graph.FramePose(i), belief), 1e-9) << i;
     EXPECT_FALSE(open.steps[i].optimized);
   }
