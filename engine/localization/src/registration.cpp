@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/pose.h"
 #include "ceilsim/localization/se3.h"
 #include "parallel_chunks.h"
 
@@ -115,7 +116,7 @@ void Summarize(const ChunkSum& s, size_t n, RegistrationResult* out) {
 
 void RegistrationOptions::Validate() const {
   const auto& c = convergence;
-  if (!(max_normal_angle >= 0.0 && max_normal_angle <= 1.5707963267948966))
+  if (!(max_normal_angle >= 0.0 && max_normal_angle <= kPi / 2))
     throw InputError("max_normal_angle: " + std::to_string(max_normal_angle) +
                      " rad is not in [0, pi/2]");
   if (c.max_iterations < 1 || c.max_iterations > 10000)
