@@ -179,5 +179,23 @@ TEST(ScenarioTest, RelativeWorldPathIsRelativeToTheFile) {
   EXPECT_NE(s.world.find("ceilsim_scenario_test/worlds/w.yaml"), std::string::npos);
 }
 
+TEST(ScenarioTest, ParseScenarioFromText) {
+  const Scenario s = ParseScenario(
+      "seed: 7\nworld: plans/box.yaml\nlocalization:\n  max_range: 3.5\n", "/sweeps/a/s.yaml");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.world, "/sweeps/a/plans/box.yaml");
+  EXPECT_DOUBLE_EQ(s.localization.max_range, 3.5);
+  EXPECT_EQ(s.source, "/sweeps/a/s.yaml");
+  EXPECT_EQ(ParseScenario("", "<text>").seed, DefaultScenario().seed);
+  try {
+    ParseScenario("localization:\n  max_rang: 3\n", "<python>");
+    FAIL() << "unknown key accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("<python>"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("max_rang"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ParseScenario("seed: [1\n", "<text>"), InputError);
+}
+
 }  // namespace
 }  // namespace ceilsim

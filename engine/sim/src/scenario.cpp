@@ -401,6 +401,17 @@ Scenario DefaultScenario() {
   return s;
 }
 
+namespace {
+Scenario FromRoot(const YAML::Node& root, const std::string& source) {
+  if (root.IsNull()) {
+    Scenario s = DefaultScenario();
+    s.source = source;
+    return s;
+  }
+  return FromYaml(root, source);
+}
+}  // namespace
+
 Scenario LoadScenario(const std::string& path) {
   YAML::Node root;
   try {
@@ -410,13 +421,17 @@ Scenario LoadScenario(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML error: " + e.msg);
   }
-  if (root.IsNull())
-    return [&] {
-      Scenario s = DefaultScenario();
-      s.source = path;
-      return s;
-    }();
-  return FromYaml(root, path);
+  return FromRoot(root, path);
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML error: " + e.msg);
+  }
+  return FromRoot(root, source);
 }
 
 std::string ScenarioToYaml(const Scenario& s) {

@@ -160,6 +160,9 @@ std::vector<Motion> DefaultTour(const Scenario& s);
 PlanarPose DefaultTourStart();
 
 Scenario LoadScenario(const std::string& path);
+// Scenario YAML given as text (a sweep's generated scenario, Python's dict). `source` names it
+// in every error and is the path that relative world paths resolve against (its folder).
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source);
 void SaveScenario(const Scenario& s, const std::string& path);
 std::string ScenarioToYaml(const Scenario& s);
 
