@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/explore/coverage_plot.h"
 #include "ceilsim/explore/exploration_run.h"
@@ -14,6 +15,7 @@
 #include "ceilsim/sim/simulation.h"
 #include "ceilsim/world/world_loader.h"
 #include "cli/json.h"
+#include "cli/stop_signal.h"
 #include "cli/verb.h"
 
 namespace ceilsim::cli {
@@ -89,6 +91,7 @@ int Explore(const ExploreArgs& a) {
   ExploreOptions o;
   o.max_steps = a.max_steps;
   const bool tty = isatty(STDERR_FILENO);
+  CatchStopSignals();
   const ExploreResult r = RunExploration(
       sim, o, 10,
       [&](const CoverageSample& c) {
@@ -102,11 +105,16 @@ int Explore(const ExploreArgs& a) {
       [&](const Explorer& ex, const CoverageScorer& scorer) {
         WriteExplorerGrid(a.out + "/grid.png", ex, 3);
         WriteCoverageMisses(a.out + "/coverage_miss.png", sim.world(), scorer, ex.grid());
-      });
+      },
+      [] { return StopRequested(); });
   if (tty) std::fprintf(stderr, "\n");
+  const bool interrupted = StopRequested();
+  if (interrupted)
+    std::fprintf(stderr, "ceilsim explore: stopped by %s after %d steps; writing what is done\n",
+                 StopSignal() == SIGINT ? "SIGINT" : "SIGTERM", r.steps);
 
-  std::ofstream csv(a.out + "/coverage.csv");
-  if (!csv) throw InputError(a.out + "/coverage.csv: cannot open for writing");
+  AtomicFile csv_file(a.out + "/coverage.csv", false);
+  std::ostream& csv = csv_file.stream();
   csv << "step,path_length_m,coverage,time_s,position_error_m,yaw_error_deg\n";
   for (const CoverageSample& c : r.samples) {
     char line[160];
@@ -114,6 +122,7 @@ int Explore(const ExploreArgs& a) {
                   c.coverage, c.time_s, c.position_error_m, c.yaw_error_deg);
     csv << line;
   }
+  csv_file.Commit();
   WriteCoveragePlot(a.out + "/coverage.png", r.samples,
                     "coverage of the reachable free floor: " + world_name);
   JsonObject m;
@@ -137,10 +146,9 @@ int Explore(const ExploreArgs& a) {
       .Add("time", r.time_s)
       .Add("time_s", r.time_s)
       .Add("stop_reason", r.stop_reason)
-      .Add("final_position_error_m", r.final_position_error_m);
-  std::ofstream mf(a.out + "/metrics.json");
-  if (!mf) throw InputError(a.out + "/metrics.json: cannot open for writing");
-  mf << m.Dump() << "\n";
+      .Add("final_position_error_m", r.final_position_error_m)
+      .Add("interrupted", interrupted);
+  WriteFileAtomically(a.out + "/metrics.json", m.Dump() + "\n");  // last: the proof it finished
   std::printf("ceilsim explore: %s (seed %llu, camera %dx%d, %s localization)\n",
               world_name.c_str(), (unsigned long long)s.seed, s.camera.intrinsics.width,
               s.camera.intrinsics.height, ToString(s.localization.mode));
@@ -166,7 +174,7 @@ int Explore(const ExploreArgs& a) {
       "  wrote           %s/{metrics.json, coverage.csv, coverage.png, grid.png, "
       "coverage_miss.png}\n",
       a.out.c_str());
-  return 0;
+  return interrupted ? 128 + StopSignal() : 0;
 }
 
 const VerbRegistration kExplore{

@@ -8,13 +8,16 @@
 #include <fstream>
 #include <iostream>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/sim/relocalization_loop.h"
 #include "ceilsim/sim/simulation.h"
 #include "cli/json.h"
+#include "cli/progress.h"
 #include "cli/run_report.h"
+#include "cli/stop_signal.h"
 #include "cli/verb.h"
 
 namespace ceilsim::cli {
@@ -37,8 +40,8 @@ void MakeDir(const std::string& dir, const std::string& option) {
 void WriteTumExport(const Simulation& sim, const std::vector<ImageF>& depths,
                     const std::string& dir) {
   MakeDir(dir + "/depth", "--tum");
-  std::ofstream list(dir + "/depth.txt");
-  if (!list) throw InputError(dir + "/depth.txt: cannot open for writing");
+  AtomicFile list_file(dir + "/depth.txt", false);
+  std::ostream& list = list_file.stream();
   list
       << "# depth maps\n# ceilsim export, 16-bit PNG, 5000 units per metre\n# timestamp filename\n";
   const auto truth = sim.TrueTrajectory();
@@ -50,6 +53,7 @@ void WriteTumExport(const Simulation& sim, const std::vector<ImageF>& depths,
     std::snprintf(line, sizeof line, "%.6f %s\n", truth[i].timestamp, name);
     list << line;
   }
+  list_file.Commit();
   WriteTum(dir + "/groundtruth.txt", truth);
 }
 
@@ -128,6 +132,7 @@ void Inject(Simulation& sim, const std::vector<Injection>& injections, size_t st
 int Run(const std::string& scenario_path, const std::string& out, const std::string& tum,
         const std::vector<std::string>& kidnaps, const std::vector<std::string>& losts,
         bool relocalize) {
+  CatchStopSignals();  // Ctrl-C / SIGTERM from here on: stop after the frame, write what is done
   Scenario scenario = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
   const std::vector<Injection> injections = ParseInjections(kidnaps, losts);
   Simulation sim(scenario);
@@ -142,7 +147,6 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
                        std::to_string(sim.ScriptLength()) + " steps)");
   MakeDir(out, "--out");
   if (!tum.empty()) MakeDir(tum, "--tum");
-  const bool tty = isatty(STDERR_FILENO);
   std::vector<ImageF> depths;
   const size_t total = sim.ScriptLength();
   size_t done = 0;
@@ -164,7 +168,9 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     }
   };
   Inject(sim, injections, 0);
+  Progress progress("frames", total);
   for (;;) {
+    if (StopRequested()) break;  // Ctrl-C / SIGTERM: write what is done
     if (!sim.StepScript()) break;
     ++done;
     if (!tum.empty())
@@ -172,13 +178,14 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
           RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
     after_step();
     Inject(sim, injections, done);
-    if (tty && (done % 5 == 0 || done == total)) {
-      const int width = 40, filled = int(width * double(done) / double(std::max<size_t>(total, 1)));
-      std::fprintf(stderr, "\r[%s%s] %zu/%zu frames", std::string(size_t(filled), '#').c_str(),
-                   std::string(size_t(width - filled), '.').c_str(), done, total);
-    }
+    progress.Update(done);
   }
-  if (tty) std::fprintf(stderr, "\n");
+  progress.Finish();
+  const bool interrupted = StopRequested();
+  if (interrupted)
+    std::fprintf(stderr,
+                 "ceilsim run: stopped by %s after %zu of %zu steps; writing what is done\n",
+                 StopSignal() == SIGINT ? "SIGINT" : "SIGTERM", done, total);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -219,7 +226,8 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       .Add("timing_ms.step", Median(total_ms))
       .Add("localization.mode", ToString(scenario.localization.mode))
       .Add("localization.refused", refused)
-      .Add("wall_time_s", wall_s);
+      .Add("wall_time_s", wall_s)
+      .Add("interrupted", interrupted);
   int found = 0;
   double reloc_ms = 0.0;
   for (const RelocalizationEvent& e : loop.events()) {
@@ -233,9 +241,8 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       .Add("relocalization.compute_ms", reloc_ms)
       .Add("relocalization.state", std::string(ToString(loop.state())));
   AddRunReport(sim, &m);
-  std::ofstream mf(out + "/metrics.json");
-  if (!mf) throw InputError(out + "/metrics.json: cannot open for writing");
-  mf << m.Dump() << "\n";
+  // Last, and whole or not at all: a metrics.json is the proof that a run finished writing.
+  WriteFileAtomically(out + "/metrics.json", m.Dump() + "\n");
 
   std::printf("ceilsim run: %s\n", scenario.source.c_str());
   std::printf("  frames          %zu (%.1f m travelled, %d bumps) in %.1f s\n", sim.frames().size(),
@@ -260,7 +267,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       out.c_str());
   if (!tum.empty())
     std::printf("  TUM export      %s (%zu depth images)\n", tum.c_str(), depths.size());
-  return 0;
+  return interrupted ? 128 + StopSignal() : 0;
 }
 
 const VerbRegistration kRun{

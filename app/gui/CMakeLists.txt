@@ -32,7 +32,7 @@ ceilsim_warnings(ceilsim_gui_platform)
 if(TARGET ceilsim_sim AND TARGET ceilsim_mapping AND TARGET ceilsim_explore)
   file(GLOB CEILSIM_GUI_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui_*.cpp)
   add_library(ceilsim_gui STATIC ${CEILSIM_GUI_UI_SOURCES}
-    map_view.cpp map_points.cpp ui_script.cpp gui_run.cpp)
+    map_view.cpp map_points.cpp ui_script.cpp gui_run.cpp file_access.cpp)
   target_link_libraries(ceilsim_gui PUBLIC ceilsim_gui_platform ceilsim_sim ceilsim_mapping
     ceilsim_world ceilsim_sensor ceilsim_explore)
   target_include_directories(ceilsim_gui PUBLIC ${CEILSIM_ROOT}/app)

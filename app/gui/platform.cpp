@@ -8,6 +8,7 @@
 #include <map>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/io.h"
 #include "gui/gl_loader.h"
 
 namespace ceilsim::gui {
@@ -101,8 +102,7 @@ void WritePng(const std::string& path, const RgbaImage& image) {
   for (size_t i = 0, n = size_t(image.width) * image.height; i < n; ++i)
     std::memcpy(&rgb[i * 3], &image.pixels[i * 4], 3);
   stbi_write_png_compression_level = 9;
-  if (!stbi_write_png(path.c_str(), image.width, image.height, 3, rgb.data(), image.width * 3))
-    throw InputError(path + ": cannot write PNG");
+  WritePng8(path, image.width, image.height, 3, rgb.data(), image.width * 3);
 }
 
 }  // namespace ceilsim::gui

@@ -177,8 +177,10 @@ void UiApp::ResetRobot() {
   status_is_error = false;
 }
 
-bool UiApp::LoadWorld(const std::string& path) {
+bool UiApp::LoadWorld(const std::string& given) {
+  std::string path;
   try {
+    path = files.World(given);
     sim->LoadWorld(path);
   } catch (const std::exception& e) {
     status = e.what();
@@ -191,16 +193,17 @@ bool UiApp::LoadWorld(const std::string& path) {
   plan.pixels_per_metre = 0;
   orbit_fitted = false;
   edit.world = path;
+  world_path = given;
   AfterSimChange();
-  status = "Loaded world " + path;
+  status = "Loaded world " + given;
   status_is_error = false;
   for (const std::string& w : sim->world().warnings) status += "\nwarning: " + w;
   return true;
 }
 
-bool UiApp::LoadScenarioFile(const std::string& path) {
+bool UiApp::LoadScenarioFile(const std::string& given) {
   try {
-    Scenario s = LoadScenario(path);
+    Scenario s = LoadScenario(files.Scenario(given, false));
     auto next = std::make_unique<Simulation>(s);
     DropExplorer();  // it holds the old simulation
     sim = std::move(next);
@@ -224,13 +227,14 @@ bool UiApp::LoadScenarioFile(const std::string& path) {
   orbit_fitted = false;
   world_path = edit.world;
   AfterSimChange();
-  status = "Loaded scenario " + path;
+  status = "Loaded scenario " + given;
   status_is_error = false;
   return true;
 }
 
-bool UiApp::SaveScenarioFile(const std::string& path) {
+bool UiApp::SaveScenarioFile(const std::string& given) {
   try {
+    const std::string path = files.Scenario(given, true);
     edit.start = sim->scenario().start;
     SaveScenario(edit, path);
   } catch (const std::exception& e) {
@@ -238,7 +242,7 @@ bool UiApp::SaveScenarioFile(const std::string& path) {
     status_is_error = true;
     return false;
   }
-  status = "Saved " + path;
+  status = "Saved " + given;
   status_is_error = false;
   return true;
 }

@@ -17,6 +17,7 @@
 #include "ceilsim/sim/relocalization_loop.h"
 #include "ceilsim/sim/scenario.h"
 #include "ceilsim/sim/simulation.h"
+#include "gui/file_access.h"
 #include "gui/map_view.h"
 
 namespace ceilsim::gui {
@@ -85,9 +86,10 @@ class UiApp {
   void StepTour();
   void ResetMap();
   void ResetRobot();
-  bool LoadWorld(const std::string& path);  // false (old world kept) and a message on failure
-  bool LoadScenarioFile(const std::string& path);
-  bool SaveScenarioFile(const std::string& path);
+  // Files are named as `files` allows (any path on the desktop, names in a served UI).
+  bool LoadWorld(const std::string& given);  // false (old world kept) and a message on failure
+  bool LoadScenarioFile(const std::string& given);
+  bool SaveScenarioFile(const std::string& given);
   bool Kidnap(double x, double y, double yaw);
   void InjectOdometryError(double dx, double dy, double dyaw);
   // Sets a parameter (shown unit) and applies it as the panel would; false if unknown/invalid.
@@ -118,6 +120,7 @@ class UiApp {
   double play_accumulator = 0.0;
   std::string status;  // last message shown under the controls
   bool status_is_error = false;
+  FileAccess files;  // which files the user may name (file_access.h)
   std::string world_path, scenario_path = "scenario.yaml";
   char world_field[512] = {}, scenario_field[512] = {};  // text fields' buffers
   std::string world_field_source;                         // world_path the field last showed

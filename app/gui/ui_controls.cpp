@@ -77,6 +77,11 @@ void DrawControlsPanel(UiApp& app) {
   if (ImGui::InputText("##world", app.world_field, sizeof(app.world_field)))
     app.world_path = app.world_field_source = app.world_field;
   app.Track("World file");
+  if (app.files.names_only && ImGui::IsItemHovered()) {
+    std::string names;
+    for (const std::string& n : app.files.WorldNames()) names += (names.empty() ? "" : ", ") + n;
+    ImGui::SetTooltip("A world name (this server offers: %s)", names.c_str());
+  }
   ImGui::SameLine();
   if (TrackedButton(app, "Load world")) app.LoadWorld(app.world_path);
 

@@ -752,6 +752,11 @@ void DrawParametersPanel(UiApp& app) {
   ImGui::SetNextItemWidth(-110);
   if (ImGui::InputText("##scenario", path, sizeof(app.scenario_field))) app.scenario_path = path;
   app.Track("Scenario file");
+  if (app.files.names_only && ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        app.files.scenarios_dir.empty()
+            ? "Scenario files are off in this served UI (ceilsim serve --scenarios DIR)"
+            : "A scenario name, saved in and loaded from the server's scenarios folder");
   ImGui::SameLine();
   if (ImGui::Button("Save")) app.SaveScenarioFile(app.scenario_path);
   app.Track("Save scenario");

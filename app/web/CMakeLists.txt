@@ -14,7 +14,7 @@ find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 set(d ${CMAKE_CURRENT_LIST_DIR})
 add_library(ceilsim_web STATIC
   ${d}/json_value.cpp ${d}/browser_input.cpp ${d}/access_token.cpp ${d}/jpeg_encoder.cpp
-  ${d}/frame_delta.cpp ${d}/frame_hub.cpp ${d}/input_sequencer.cpp ${d}/render_loop.cpp ${d}/web_server.cpp ${d}/probe_session.cpp)
+  ${d}/frame_delta.cpp ${d}/frame_hub.cpp ${d}/input_sequencer.cpp ${d}/render_loop.cpp ${d}/web_server.cpp ${d}/connection_guard.cpp ${d}/probe_session.cpp)
 target_include_directories(ceilsim_web PUBLIC ${CEILSIM_ROOT}/app ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(ceilsim_web PUBLIC ceilsim_gui_platform ceilsim_core PkgConfig::TURBOJPEG
   ${HTTPLIB_LIBRARY} Threads::Threads)

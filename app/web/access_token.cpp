@@ -1,5 +1,11 @@
 #include "web/access_token.h"
 
+#include <sys/random.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
 #include "ceilsim/core/error.h"
 
 namespace ceilsim::web {
@@ -42,6 +48,24 @@ bool TokenAccepted(std::string_view token, std::string_view authorization, std::
   const std::string cookie = CookieValue(cookie_header, "ceilsim_token");
   if (!cookie.empty()) ok |= ConstantTimeEquals(cookie, token);
   return ok;
+}
+
+std::string RandomToken() {
+  unsigned char bytes[16];
+  size_t got = 0;
+  while (got < sizeof bytes) {
+    const ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(std::string("getrandom failed: ") + std::strerror(errno));
+    got += size_t(n);
+  }
+  static const char kHex[] = "0123456789abcdef";
+  std::string token;
+  for (unsigned char b : bytes) {
+    token += kHex[b >> 4];
+    token += kHex[b & 15];
+  }
+  return token;
 }
 
 void ValidateToken(const std::string& token) {

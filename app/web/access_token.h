@@ -20,4 +20,9 @@ bool TokenAccepted(std::string_view token, std::string_view authorization_header
 // survives a header, a query and a cookie unchanged; throws InputError otherwise.
 void ValidateToken(const std::string& token);
 
+// A fresh token of 32 hex digits (128 bits) from the kernel's random source (getrandom), for a
+// server that listens beyond loopback without --token. Throws std::runtime_error if the kernel
+// gives no randomness.
+std::string RandomToken();
+
 }  // namespace ceilsim::web

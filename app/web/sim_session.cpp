@@ -25,7 +25,9 @@ std::string PoseJson(const PlanarPose& p) {
 
 class SimSession : public WebSession {
  public:
-  explicit SimSession(const Scenario& scenario) : app_(scenario) {}
+  SimSession(const Scenario& scenario, const gui::FileAccess& files) : app_(scenario) {
+    app_.files = files;
+  }
 
   void Widgets() override { app_.Draw(); }
   bool Busy() const override { return app_.Busy() || app_.playing || app_.continuous; }
@@ -83,10 +85,11 @@ class SimSession : public WebSession {
       else if (what == "robot") app_.ResetRobot();
       else throw InputError("reset: '" + what + "' is not map or robot");
     } else if (name == "load_world") {
-      const std::string& path = value.AsString("load_world");
-      if (path.empty() || path.size() > 4096) throw InputError("load_world: expected a path (1..4096 characters)");
-      if (!app_.LoadWorld(path)) throw InputError("load_world: " + app_.status);
-      app_.world_path = path;
+      const std::string& given = value.AsString("load_world");
+      if (given.empty() || given.size() > 4096)
+        throw InputError("load_world: expected a world name (1..4096 characters)");
+      app_.files.World(given);  // a path or an unknown name: AccessDenied (403), nothing read
+      if (!app_.LoadWorld(given)) throw InputError("load_world: " + app_.status);
     } else {
       throw InputError("command: unknown command \"" + name + "\" (drive, turn, measure, reset, load_world)");
     }
@@ -112,8 +115,8 @@ class SimSession : public WebSession {
 
 }  // namespace
 
-std::unique_ptr<WebSession> MakeSimSession(const Scenario& scenario) {
-  return std::make_unique<SimSession>(scenario);
+std::unique_ptr<WebSession> MakeSimSession(const Scenario& scenario, const gui::FileAccess& files) {
+  return std::make_unique<SimSession>(scenario, files);
 }
 
 }  // namespace ceilsim::web

@@ -6,12 +6,13 @@
 #include <string>
 
 #include "ceilsim/sim/scenario.h"
+#include "gui/file_access.h"
 #include "web/web_session.h"
 
 namespace ceilsim::web {
 
 // Builds the session on the render thread (the UI creates GL objects). Throws InputError when
-// the scenario's world cannot be loaded.
-std::unique_ptr<WebSession> MakeSimSession(const Scenario& scenario);
+// the scenario's world cannot be loaded. `files`: what a browser may name (names only).
+std::unique_ptr<WebSession> MakeSimSession(const Scenario& scenario, const gui::FileAccess& files);
 
 }  // namespace ceilsim::web

@@ -3,8 +3,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -25,8 +27,10 @@ namespace ceilsim::cli {
 namespace {
 
 struct ServeArgs {
-  std::string scenario, host = "127.0.0.1", token, ui = "sim", size = "1280x800";
-  int port = 8080, viewers = 4;
+  std::string scenario, host = "127.0.0.1", token, ui = "sim", size = "1280x800", worlds, scenarios;
+  bool no_token = false;
+  int port = 8080, viewers = 4, client_connections = 64;
+  double header_timeout = 4.0;  // s
 };
 
 bool IsLoopback(const std::string& host) {
@@ -38,6 +42,14 @@ int RunServe(const ServeArgs& a) {
   if (a.port < 0 || a.port > 65535) throw InputError("--port: " + std::to_string(a.port) + " is not a port (0..65535)");
   if (a.viewers < 1 || a.viewers > 64) throw InputError("--viewers: " + std::to_string(a.viewers) + " is not in 1..64");
   if (!a.token.empty()) ValidateToken(a.token);
+  if (!a.token.empty() && a.no_token)
+    throw InputError("--token and --no-token: give one of them, not both");
+  if (!(a.header_timeout >= 0.1 && a.header_timeout <= 600.0))
+    throw InputError("--header-timeout: " + std::to_string(a.header_timeout) +
+                     " s is not in 0.1..600 s");
+  if (a.client_connections < 2 || a.client_connections > 512)
+    throw InputError("--client-connections: " + std::to_string(a.client_connections) +
+                     " is not in 2..512");
   if (a.ui != "sim" && a.ui != "probe") throw InputError("--ui: '" + a.ui + "' is not sim or probe");
   if (a.ui == "probe" && !a.scenario.empty()) throw InputError("--scenario: the probe UI has no simulation");
   RenderLoopOptions lo;
@@ -50,7 +62,13 @@ int RunServe(const ServeArgs& a) {
 #if CEILSIM_WEB_HAS_SIM_UI
     // Read the scenario here, so that a bad file fails (exit 2) before anything starts.
     const Scenario scenario = a.scenario.empty() ? DefaultScenario() : LoadScenario(a.scenario);
-    factory = [scenario] { return MakeSimSession(scenario); };
+    // A browser names worlds and scenarios, never paths (gui/file_access.h).
+    gui::FileAccess files;
+    files.names_only = true;
+    if (!a.worlds.empty()) files.worlds_dir = gui::CanonicalFolder(a.worlds, "--worlds");
+    if (!a.scenarios.empty())
+      files.scenarios_dir = gui::CanonicalFolder(a.scenarios, "--scenarios");
+    factory = [scenario, files] { return MakeSimSession(scenario, files); };
 #else
     throw InputError(
         "serve: this ceilsim was built without the simulator's UI (engine/sim and app/gui); "
@@ -58,12 +76,18 @@ int RunServe(const ServeArgs& a) {
 #endif
   }
 
+  // Beyond loopback a server is never open by accident: without --token it makes one (as
+  // Jupyter does) and prints the address that carries it; open takes an explicit --no-token.
+  std::string token = a.token;
+  const bool generated = !IsLoopback(a.host) && token.empty() && !a.no_token;
+  if (generated) token = RandomToken();
   if (!IsLoopback(a.host)) {
     std::cerr << "ceilsim serve: warning: listening on " << a.host
               << ", not 127.0.0.1: other machines can reach this server\n";
-    if (a.token.empty())
-      std::cerr << "ceilsim serve: warning: no --token: anyone on the network can watch and drive the "
-                   "simulator\n";
+    if (a.no_token)
+      std::cerr
+          << "ceilsim serve: warning: --no-token: anyone on the network can watch and drive the "
+             "simulator\n";
   }
 
   // Signals go to this thread only (sigwait below); every thread started from here inherits the mask.
@@ -76,8 +100,11 @@ int RunServe(const ServeArgs& a) {
   ServeOptions so;
   so.host = a.host;
   so.port = a.port;
-  so.token = a.token;
+  so.token = token;
   so.viewers = a.viewers;
+  so.guard.header_timeout = std::chrono::milliseconds(std::lround(a.header_timeout * 1000));
+  so.guard.max_per_client = a.client_connections;
+  so.guard.max_waiting_per_client = std::max(1, a.client_connections / 4);
   FrameHub hub;
   RenderLoop loop(lo, hub);
   WebServer server(so, loop, hub);
@@ -91,8 +118,11 @@ int RunServe(const ServeArgs& a) {
   });
   const std::string shown_host = a.host.find(':') != std::string::npos ? "[" + a.host + "]" : a.host;
   std::cout << "ceilsim serve: http://" << shown_host << ":" << port << "/"
-            << (a.token.empty() ? "" : "?token=<your token>") << "  (" << a.ui << " UI, up to " << a.viewers
-            << " viewers; Ctrl-C stops)" << std::endl;
+            << (generated       ? "?token=" + token
+                : token.empty() ? ""
+                                : "?token=<your token>")
+            << "  (" << a.ui << " UI, up to " << a.viewers << " viewers; Ctrl-C stops)"
+            << std::endl;
 
   int sig = 0;
   sigwait(&signals, &sig);
@@ -118,7 +148,20 @@ const VerbRegistration kServe{{
       sub.add_option("--port", args->port, "TCP port (default 8080; 0 picks a free one)");
       sub.add_option("--token", args->token,
                      "Require this token on every request (Authorization: Bearer T, or /?token=T once)");
+      sub.add_flag("--no-token", args->no_token,
+                   "Beyond loopback, run without a token (default there: a random one, printed in "
+                   "the address)");
+      sub.add_option("--worlds", args->worlds,
+                     "Folder whose NAME.yaml worlds a browser may load by name (default: the "
+                     "built-in world only)");
+      sub.add_option("--scenarios", args->scenarios,
+                     "Folder where a browser may save and load scenarios by name (default: none)");
       sub.add_option("--viewers", args->viewers, "Most browsers watching at once (default 4)");
+      sub.add_option("--header-timeout", args->header_timeout,
+                     "Seconds a client has to send a whole request header (default 4)");
+      sub.add_option("--client-connections", args->client_connections,
+                     "Connections one client address may hold; a quarter of them waiting for a "
+                     "header (default 64)");
       sub.add_option("--ui", args->ui, "sim (the simulator, default) or probe (input diagnostics, no simulation)");
       sub.add_option("--size", args->size, "Frame size until a browser reports its own (default 1280x800)");
       return [args] { return RunServe(*args); };

@@ -19,6 +19,7 @@
 #include "web/access_token.h"
 #include "web/assets.h"
 #include "web/browser_input.h"
+#include "web/connection_guard.h"
 #include "web/json_value.h"
 
 namespace ceilsim::web {
@@ -113,7 +114,7 @@ WebServer::WebServer(ServeOptions options, RenderLoop& loop, FrameHub& hub)
     : options_(std::move(options)),
       loop_(loop),
       hub_(hub),
-      server_(std::make_unique<httplib::Server>()) {
+      server_(std::make_unique<GuardedServer>(options_.guard)) {
   char tmpl[] = "/tmp/ceilsim-serve-XXXXXX";
   if (!mkdtemp(tmpl))
     throw std::runtime_error(std::string("cannot create a temporary folder: ") +
@@ -125,9 +126,7 @@ WebServer::WebServer(ServeOptions options, RenderLoop& loop, FrameHub& hub)
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
-  // One thread per open stream plus room for the page's requests and the API.
-  const size_t threads = size_t(3 * options_.viewers + 8);
-  server_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // Threads: one a connection, up to the guard's cap (connection_guard.h).
   server_->set_payload_max_length(options_.max_body);
   server_->set_keep_alive_max_count(1000);
   server_->set_keep_alive_timeout(5);
@@ -159,6 +158,7 @@ int WebServer::Bind() {
                           ? " (another ceilsim serve or program holds it; choose another --port)"
                           : ""));
   }
+  static_cast<GuardedServer&>(*server_).WidenBacklog();
   return port;
 }
 
@@ -233,6 +233,8 @@ void WebServer::Routes() {
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
         try {
           std::rethrow_exception(ep);
+        } catch (const AccessDenied& e) {
+          Error(res, 403, e.what());
         } catch (const InputError& e) {
           Error(res, 400, e.what());
         } catch (const std::exception& e) {
@@ -406,6 +408,9 @@ void WebServer::Routes() {
       const JsonValue command = ParseJson(req.body, limits);
       command.AsObject("command");
       loop_.Run([&](WebSession& session) { session.Command(command); });
+    } catch (const AccessDenied& e) {
+      Error(res, 403, e.what());
+      return;
     } catch (const InputError& e) {
       Error(res, 400, e.what());
       return;

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "web/frame_hub.h"
+#include "web/guard_options.h"
 #include "web/input_sequencer.h"
 #include "web/render_loop.h"
 
@@ -32,6 +33,7 @@ struct ServeOptions {
   std::string token;     // empty: no token
   int viewers = 4;       // simultaneous streams
   size_t max_body = 256 * 1024;  // request bodies (input batches are capped lower)
+  GuardOptions guard;            // header/body deadlines, connection caps (connection_guard.h)
 };
 
 class WebServer {

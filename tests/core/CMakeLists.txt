@@ -1,2 +1,3 @@
 ceilsim_test(NAME core_tests SOURCES pose_test.cpp intrinsics_test.cpp io_test.cpp random_test.cpp
+  atomic_file_test.cpp
   DEPS ceilsim_core)

@@ -22,4 +22,5 @@ endforeach()
 # The web pieces that need no browser (JSON reader, input batches, token, frame hub).
 if(TARGET ceilsim_web)
   ceilsim_test(NAME test_web SOURCES test_web_units.cpp DEPS ceilsim_web)
+  ceilsim_test(NAME test_connection_guard SOURCES test_connection_guard.cpp DEPS ceilsim_web)
 endif()

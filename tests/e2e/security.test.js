@@ -81,10 +81,13 @@ test("bad options exit with 2 and name the option", () => {
   }
 });
 
-test("another host warns, twice without a token", async () => {
+test('another host warns; without a token it makes one, and open needs --no-token', async () => {
   const r = await h.startServer(["--ui", "probe", "--host", "0.0.0.0"]);
   const code = await r.stop();
   assert.equal(code.code, 0);
   assert.match(r.stderr, /warning: listening on 0\.0\.0\.0/);
-  assert.match(r.stderr, /warning: no --token/);
+  assert.match(r.stdout, /\?token=[0-9a-f]{32}/);
+  const open = await h.startServer(['--ui', 'probe', '--host', '0.0.0.0', '--no-token']);
+  await open.stop();
+  assert.match(open.stderr, /warning: --no-token: anyone on the network/);
 });

@@ -79,7 +79,8 @@ test("simulator UI in the browser", { skip: noSim && "ceilsim built without the 
     await page.mouse.click(l.x, l.y);
     const s = await h.until(async () => { const s = await state(); return s.status_is_error && s; },
                             { what: "an error status" });
-    assert.match(s.status, /nonexistent\/world\.yaml/);
+    // A served UI takes world names only (docs/reliability.md): the path is refused unread.
+    assert.match(s.status, /takes a world name, not a path/);
     assert.equal(s.world, before.world);
   });
 
@@ -113,8 +114,8 @@ test("simulator UI in the browser", { skip: noSim && "ceilsim built without the 
     const home = await h.postJson(`${server.url}/api/command`, { reset: "robot" });
     assert.equal(home.status, 200);
     const bad = await h.postJson(`${server.url}/api/command`, { load_world: "/nonexistent.yaml" });
-    assert.equal(bad.status, 400);
-    assert.match(bad.body.error, /nonexistent\.yaml/);
+    assert.equal(bad.status, 403);
+    assert.match(bad.body.error, /takes a world name, not a path/);
     const good = await h.postJson(`${server.url}/api/command`, { load_world: "default" });
     assert.equal(good.status, 200, JSON.stringify(good.body));
   });

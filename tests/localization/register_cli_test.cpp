@@ -19,7 +19,7 @@
 namespace ceilsim::localization {
 namespace {
 
-const std::string kData = CEILSIM_SOURCE_DIR "/../shared/data/icp/";
+const std::string kData = CEILSIM_SOURCE_DIR "/tests/data/icp/";
 
 using ceilsim::testing::CliRun;
 CliRun Ceilsim(const std::string& args) { return ceilsim::testing::RunCeilsim(args); }

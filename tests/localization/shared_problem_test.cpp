@@ -1,4 +1,4 @@
-// The shared registration problem (/work/shared/data/icp, see its README): a 327k-point map
+// The shared registration problem (tests/data/icp, see its README): a 327k-point map
 // with normals, one 320x240 scan in the camera body frame, T_true and T_init (0.10 m, 3 deg).
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 namespace ceilsim::localization {
 namespace {
 
-const std::string kData = CEILSIM_SOURCE_DIR "/../shared/data/icp/";
+const std::string kData = CEILSIM_SOURCE_DIR "/tests/data/icp/";
 
 class SharedProblemTest : public ::testing::Test {
  protected:

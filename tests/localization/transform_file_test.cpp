@@ -18,14 +18,14 @@ std::string Write(const std::string& name, const std::string& text) {
 
 TEST(TransformFileTest, ReadsTheTInitBlockOfTheSharedTruthFile) {
   const Eigen::Isometry3d T =
-      ReadTransformFile(CEILSIM_SOURCE_DIR "/../shared/data/icp/icp_truth.txt", "T_init");
+      ReadTransformFile(CEILSIM_SOURCE_DIR "/tests/data/icp/icp_truth.txt", "T_init");
   // Values copied from the file's T_init block.
   EXPECT_NEAR(T.matrix()(0, 0), -0.998095092967, 1e-9);
   EXPECT_NEAR(T.matrix()(0, 3), 4.696045479854, 1e-12);
   EXPECT_NEAR(T.matrix()(2, 1), -0.010210545572, 1e-9);
   EXPECT_NEAR(T.matrix()(1, 3), 2.625172712088, 1e-12);
   const Eigen::Isometry3d U =
-      ReadTransformFile(CEILSIM_SOURCE_DIR "/../shared/data/icp/icp_truth.txt", "T_true");
+      ReadTransformFile(CEILSIM_SOURCE_DIR "/tests/data/icp/icp_truth.txt", "T_true");
   EXPECT_NEAR(U.matrix()(0, 2), -0.052335956243, 1e-9);
 }
 

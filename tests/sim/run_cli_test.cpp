@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +83,44 @@ TEST(RunCliTest, SameSeedSameBytes) {
             0);
   EXPECT_EQ(Slurp(Dir() / "b1" / "map.ply"), Slurp(Dir() / "b2" / "map.ply"));
   EXPECT_EQ(Slurp(Dir() / "b1" / "trajectory_est.txt"), Slurp(Dir() / "b2" / "trajectory_est.txt"));
+}
+
+TEST(RunCliTest, SigtermWritesWhatIsDone) {
+  // The default tour at 80 x 60 takes seconds: SIGTERM arrives in the middle of it.
+  std::ofstream(Dir() / "long.yaml") << "camera: {width: 80, height: 60}\n";
+  const fs::path out = Dir() / "interrupted";
+  fs::remove_all(out);
+  // Before fork: Dir() is named after the process.
+  const std::string scenario = (Dir() / "long.yaml").string(), dir = out.string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(CEILSIM_BINARY, CEILSIM_BINARY, "run", "--scenario", scenario.c_str(), "--out",
+            dir.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // The out folder is made after the handlers are in place; then let it run a little.
+  for (int i = 0; i < 600 && !fs::exists(out); ++i) ::usleep(50000);
+  ::usleep(500000);
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const std::string m = Slurp(out / "metrics.json");
+  EXPECT_NE(m.find("\"interrupted\": true"), std::string::npos) << m;
+  const size_t at = m.find("\"frames\": ");
+  ASSERT_NE(at, std::string::npos);
+  const long frames = std::stol(m.substr(at + 10));
+  EXPECT_GT(frames, 0);
+  EXPECT_LT(frames, 700) << "the run finished before the signal";
+  const auto truth = ceilsim::ReadTum((out / "trajectory_true.txt").string());
+  EXPECT_EQ(long(truth.size()), frames);
+  EXPECT_EQ(ceilsim::ReadPly((out / "map.ply").string()).points.empty(), false);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".part-"), std::string::npos) << e.path();
 }
 
 TEST(RunCliTest, BadInputExitsWithTwoAndOneLine) {

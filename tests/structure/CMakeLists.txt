@@ -19,3 +19,11 @@ foreach(m robot mapping localization landmarks navigation relocalization sim)
     endif()
   endif()
 endforeach()
+
+# A clone has nothing beside it: no test, tool or build file may read the folder handed out beside
+# the checkout (tools/check_self_contained.sh names the patterns).
+find_program(GIT_EXECUTABLE git)
+if(GIT_EXECUTABLE AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
+  add_test(NAME Structure.tests_read_only_the_repository
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_self_contained.sh)
+endif()

@@ -1,4 +1,4 @@
-// bench_icp: times scan-to-map ICP on the shared problem (/work/shared/data/icp) and sweeps
+// bench_icp: times scan-to-map ICP on the shared problem (tests/data/icp) and sweeps
 // its convergence basin.
 //   bench_icp [--data DIR] [--scan NAME] [--voxel M] [--repeat N] [--threads N] [--basin]
 // Prints the index build time, then per method the median registration time, errors against
@@ -53,7 +53,7 @@ Eigen::Isometry3d Perturb(const Eigen::Isometry3d& truth, double yaw, const Eige
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data = "/work/shared/data/icp", scan_name = "icp_scan_320x240.ply";
+  std::string data = CEILSIM_ICP_DATA, scan_name = "icp_scan_320x240.ply";
   double voxel = 0.10;
   int repeat = 21, threads = 2;
   bool basin = false;

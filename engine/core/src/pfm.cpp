@@ -2,20 +2,21 @@
 #include <fstream>
 #include <sstream>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 
 namespace ceilsim {
 
 void WritePfm(const std::string& path, const ImageF& image) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path + ": cannot open for writing");
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   out << "Pf\n" << image.width << " " << image.height << "\n-1\n";
   static_assert(sizeof(float) == 4);
   for (int row = image.height - 1; row >= 0; --row)
     out.write(reinterpret_cast<const char*>(&image.data[size_t(row) * image.width]),
               std::streamsize(sizeof(float) * image.width));
-  if (!out) throw InputError(path + ": write failed");
+  file.Commit();
 }
 
 ImageF ReadPfm(const std::string& path) {

@@ -2,6 +2,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 
@@ -14,8 +15,8 @@ void WritePly(const std::string& path, const PointCloud& cloud) {
     throw InputError(path + ": normals and points differ in number");
   if (has_c && cloud.counts.size() != cloud.points.size())
     throw InputError(path + ": counts and points differ in number");
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path + ": cannot open for writing");
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   out << "ply\nformat binary_little_endian 1.0\ncomment ceilsim\nelement vertex "
       << cloud.points.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
   if (has_n) out << "property float nx\nproperty float ny\nproperty float nz\n";
@@ -42,7 +43,7 @@ void WritePly(const std::string& path, const PointCloud& cloud) {
     }
   }
   out.write(buf.data(), std::streamsize(buf.size()));
-  if (!out) throw InputError(path + ": write failed");
+  file.Commit();
 }
 
 PointCloud ReadPly(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <fstream>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 
@@ -87,10 +88,7 @@ void WritePng16(const std::string& path, const ImageF& metres) {
   Chunk(png, "IHDR", ihdr);
   Chunk(png, "IDAT", z);
   Chunk(png, "IEND", {});
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path + ": cannot open for writing");
-  out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
-  if (!out) throw InputError(path + ": write failed");
+  WriteFileAtomically(path, std::string(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 ImageF ReadPng16(const std::string& path) {
@@ -110,8 +108,18 @@ void WritePreviewPng(const std::string& path, const ImageF& metres, double max_r
     const double m = metres.data[i];
     gray[i] = (m > 0) ? uint8_t(std::clamp(255.0 * (1.0 - m / max_range), 1.0, 255.0) + 0.5) : 0;
   }
-  if (!stbi_write_png(path.c_str(), metres.width, metres.height, 1, gray.data(), metres.width))
-    throw InputError(path + ": cannot write PNG");
+  WritePng8(path, metres.width, metres.height, 1, gray.data(), metres.width);
+}
+
+void WritePng8(const std::string& path, int width, int height, int channels, const uint8_t* data,
+               int stride) {
+  std::string bytes;
+  const auto append = [](void* to, void* chunk, int size) {
+    static_cast<std::string*>(to)->append(static_cast<const char*>(chunk), size_t(size));
+  };
+  if (!stbi_write_png_to_func(append, &bytes, width, height, channels, data, stride))
+    throw InputError(path + ": cannot encode PNG");
+  WriteFileAtomically(path, bytes);
 }
 
 }  // namespace ceilsim

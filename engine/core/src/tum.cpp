@@ -1,14 +1,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 
 namespace ceilsim {
 
 void WriteTum(const std::string& path, const std::vector<StampedPose>& trajectory) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot open for writing");
+  AtomicFile file(path, false);
+  std::ostream& out = file.stream();
   out << "# timestamp tx ty tz qx qy qz qw (camera optical frame in world)\n";
   char buf[256];
   for (const StampedPose& s : trajectory) {
@@ -19,7 +20,7 @@ void WriteTum(const std::string& path, const std::vector<StampedPose>& trajector
                   t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
     out << buf;
   }
-  if (!out) throw InputError(path + ": write failed");
+  file.Commit();
 }
 
 std::vector<StampedPose> ReadTum(const std::string& path) {

@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/io.h"
 
 namespace ceilsim {
 namespace {
@@ -106,8 +107,8 @@ void WriteCoveragePlot(const std::string& path, const std::vector<CoverageSample
                        const std::string& title) {
   const Image<Rgb> img = DrawCoveragePlot(samples, title);
   static_assert(sizeof(Rgb) == 3);
-  if (!stbi_write_png(path.c_str(), img.width, img.height, 3, img.data.data(), img.width * 3))
-    throw InputError(path + ": cannot write PNG");
+  WritePng8(path, img.width, img.height, 3, reinterpret_cast<const uint8_t*>(img.data.data()),
+            img.width * 3);
 }
 
 }  // namespace ceilsim

@@ -11,7 +11,8 @@ namespace ceilsim {
 ExploreResult RunExploration(
     Simulation& sim, const ExploreOptions& options, int sample_every,
     const std::function<void(const CoverageSample&)>& progress,
-    const std::function<void(const Explorer&, const CoverageScorer&)>& at_end) {
+    const std::function<void(const Explorer&, const CoverageScorer&)>& at_end,
+    const std::function<bool()>& stop) {
   if (sample_every < 1)
     throw InputError("explore: sample_every = " + std::to_string(sample_every) + " must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
@@ -33,7 +34,8 @@ ExploreResult RunExploration(
   };
   sample();
   int bumps = sim.bumps();
-  while (ex.Step()) {
+  bool interrupted = false;
+  while (!(interrupted = stop && stop()) && ex.Step()) {
     if (sim.bumps() != bumps) {
       bumps = sim.bumps();
       r.bump_log.push_back({ex.steps(), sim.true_pose(), sim.robot().Estimate()});
@@ -47,7 +49,7 @@ ExploreResult RunExploration(
   r.steps = ex.steps();
   r.replans = ex.replans();
   r.motions = ex.motions();
-  r.stop_reason = ex.stop_reason();
+  r.stop_reason = interrupted ? "interrupted" : ex.stop_reason();
   r.time_s = r.samples.back().time_s;
   const PlanarPose e = sim.robot().Estimate(), t = sim.true_pose();
   r.final_position_error_m = std::hypot(e.x - t.x, e.y - t.y);

@@ -5,6 +5,7 @@
 #include <cassert>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/io.h"
 
 namespace ceilsim {
 
@@ -38,8 +39,8 @@ Image<Rgb> DrawExplorerGrid(const Explorer& ex, int scale) {
 
 void WriteExplorerGrid(const std::string& path, const Explorer& ex, int scale) {
   const Image<Rgb> img = DrawExplorerGrid(ex, scale);
-  if (!stbi_write_png(path.c_str(), img.width, img.height, 3, img.data.data(), img.width * 3))
-    throw InputError(path + ": cannot write PNG");
+  WritePng8(path, img.width, img.height, 3, reinterpret_cast<const uint8_t*>(img.data.data()),
+            img.width * 3);
 }
 
 Image<Rgb> DrawCoverageMisses(const World& w, const CoverageScorer& scorer,
@@ -66,8 +67,8 @@ Image<Rgb> DrawCoverageMisses(const World& w, const CoverageScorer& scorer,
 void WriteCoverageMisses(const std::string& path, const World& w, const CoverageScorer& scorer,
                          const OccupancyGrid& grid) {
   const Image<Rgb> img = DrawCoverageMisses(w, scorer, grid);
-  if (!stbi_write_png(path.c_str(), img.width, img.height, 3, img.data.data(), img.width * 3))
-    throw InputError(path + ": cannot write PNG");
+  WritePng8(path, img.width, img.height, 3, reinterpret_cast<const uint8_t*>(img.data.data()),
+            img.width * 3);
 }
 
 }  // namespace ceilsim

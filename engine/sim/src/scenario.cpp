@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/pose.h"
 
@@ -566,10 +567,7 @@ std::string ScenarioToYaml(const Scenario& s) {
 }
 
 void SaveScenario(const Scenario& s, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot open for writing");
-  out << ScenarioToYaml(s);
-  if (!out) throw InputError(path + ": write failed");
+  WriteFileAtomically(path, ScenarioToYaml(s));
 }
 
 }  // namespace ceilsim

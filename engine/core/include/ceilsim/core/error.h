@@ -12,4 +12,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A request that names what its sender may not have (a file outside the folders a server
+// offers): refused, never attempted. The web API answers 403. The message quotes no file.
+class AccessDenied : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace ceilsim

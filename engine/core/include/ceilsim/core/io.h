@@ -20,6 +20,10 @@ void WritePng16(const std::string& path, const ImageF& metres);
 ImageF ReadPng16(const std::string& path);
 // 8-bit gray preview: near = light, no data = black, scaled over [0, max_range].
 void WritePreviewPng(const std::string& path, const ImageF& metres, double max_range);
+// An 8-bit PNG (1 gray, 3 RGB or 4 RGBA channels, rows top first, `stride` bytes apart),
+// written atomically (atomic_file.h). Throws InputError naming the path.
+void WritePng8(const std::string& path, int width, int height, int channels, const uint8_t* data,
+               int stride);
 
 // Binary little-endian PLY with float x y z and, when present, nx ny nz and uint count.
 struct PointCloud {

@@ -42,12 +42,14 @@ struct ExploreResult {
   std::vector<CoverageSample> samples;  // every sample_every steps and at the end
 };
 
-// Explores until the explorer stops; at_end sees the explorer and the scorer last. Throws
+// Explores until the explorer stops, or `stop` (asked before each step) says so: then
+// stop_reason is "interrupted". at_end sees the explorer and the scorer last. Throws
 // InputError on bad options.
 ExploreResult RunExploration(
     Simulation& sim, const ExploreOptions& options, int sample_every = 10,
     const std::function<void(const CoverageSample&)>& progress = {},
-    const std::function<void(const Explorer&, const CoverageScorer&)>& at_end = {});
+    const std::function<void(const Explorer&, const CoverageScorer&)>& at_end = {},
+    const std::function<bool()>& stop = {});
 
 // A start for a world without one (setup, not a decision of the robot): the free cell with the
 // largest clearance, nearest the world's centre among equals. Throws InputError when no cell

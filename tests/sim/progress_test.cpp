@@ -1,0 +1,24 @@
+// The progress line of the long verbs (app/cli/progress.h), worked out by hand.
+#include "cli/progress.h"
+
+#include <gtest/gtest.h>
+
+namespace ceilsim::cli {
+namespace {
+
+TEST(ProgressTest, RateAndTimeLeft) {
+  // 120 of 718 frames in 15 s: 8.0 frames/s, 598 left -> 74.75 s -> 1:15.
+  EXPECT_EQ(Progress::Line(120, 718, 15.0, "frames", false), "120/718 frames  8.0/s  1:15 left");
+  EXPECT_EQ(Progress::Line(0, 10, 0.0, "frames", false), "0/10 frames  0.0/s  - left");
+  EXPECT_EQ(Progress::Line(10, 10, 2.0, "frames", false), "10/10 frames  5.0/s  0:00 left");
+}
+
+TEST(ProgressTest, BarIsThirtyWide) {
+  EXPECT_EQ(Progress::Line(5, 10, 1.0, "frames", true),
+            "[###############...............] 5/10 frames  5.0/s  0:01 left");
+  EXPECT_EQ(Progress::Line(0, 0, 1.0, "frames", true).substr(0, 32),
+            "[" + std::string(30, '#') + "]");
+}
+
+}  // namespace
+}  // namespace ceilsim::cli
