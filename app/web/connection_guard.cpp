@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 namespace ceilsim::web {
@@ -216,7 +217,10 @@ class DeadlineStream : public httplib::Stream {
   // Reads until the unread bytes hold a whole header (up to its empty line).
   Header ReadHeader(Clock::time_point deadline) {
     for (;;) {
-      if (HasHeader()) return Header::kComplete;
+      if (const size_t n = HeaderLength(); n > 0) {
+        body_start_ = consumed_ + n;
+        return Header::kComplete;
+      }
       if (buf_.size() - pos_ >= kMaxHeader) return Header::kTooLarge;
       if (!Wait(POLLIN, deadline))
         return Clock::now() >= deadline ? Header::kTimeout : Header::kClosed;
@@ -224,6 +228,8 @@ class DeadlineStream : public httplib::Stream {
     }
   }
   bool HasUnread() const { return pos_ < buf_.size(); }
+  // Bytes handed out since the last complete header ended (its body, as far as it was read).
+  uint64_t BodyBytesRead() const { return consumed_ > body_start_ ? consumed_ - body_start_ : 0; }
   // Waits for the first byte of the next request on a kept-alive connection.
   bool WaitNextRequest(Clock::time_point until) { return HasUnread() || Wait(POLLIN, until); }
   void SetReadDeadline(Clock::time_point d) { read_deadline_ = d; }
@@ -248,6 +254,7 @@ class DeadlineStream : public httplib::Stream {
     const size_t n = std::min(size, buf_.size() - pos_);
     std::memcpy(ptr, buf_.data() + pos_, n);
     pos_ += n;
+    consumed_ += n;
     if (pos_ == buf_.size()) buf_.clear(), pos_ = 0;
     return ssize_t(n);
   }
@@ -264,10 +271,14 @@ class DeadlineStream : public httplib::Stream {
   socket_t socket() const override { return sock_; }
 
  private:
-  bool HasHeader() const {
+  // Bytes of the unread data up to and including the header's empty line, 0 if incomplete.
+  size_t HeaderLength() const {
     const std::string_view unread(buf_.data() + pos_, buf_.size() - pos_);
-    return unread.find("\n\r\n") != std::string_view::npos ||
-           unread.find("\n\n") != std::string_view::npos;
+    const size_t crlf = unread.find("\n\r\n"), lf = unread.find("\n\n");
+    const size_t a = crlf == std::string_view::npos ? crlf : crlf + 3;
+    const size_t b = lf == std::string_view::npos ? lf : lf + 2;
+    const size_t end = std::min(a, b);
+    return end == std::string_view::npos ? 0 : end;
   }
   // Appends what the socket has (it is readable); false at EOF or error.
   bool Fill() {
@@ -303,6 +314,7 @@ class DeadlineStream : public httplib::Stream {
   std::chrono::milliseconds io_timeout_;
   Clock::time_point read_deadline_ = Clock::time_point::max();
   mutable bool read_failed_ = false;
+  uint64_t consumed_ = 0, body_start_ = 0;
   std::string buf_;
   size_t pos_ = 0;
 };
@@ -361,8 +373,17 @@ bool GuardedServer::Serve(socket_t sock, const std::shared_ptr<ConnectionLimiter
     stream.SetReadDeadline(Clock::now() + options_.body_timeout);
     const bool last = request + 1 == keep_alive_max_count_ || Stopping();
     bool closed = false;
-    if (!process_request(stream, last, closed, nullptr)) return false;
+    uint64_t body_length = 0;
+    bool chunked = false;
+    const auto look = [&](httplib::Request& req) {
+      body_length = std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10);
+      chunked = req.get_header_value("Transfer-Encoding") == "chunked";
+    };
+    if (!process_request(stream, last, closed, look)) return false;
     if (stream.read_failed()) return false;  // a body cut at its deadline: do not read on
+    // A body left unread (a request refused before its body, such as a 401) would be taken for
+    // the next request: the connection ends instead.
+    if (chunked || stream.BodyBytesRead() < body_length) return true;
     if (closed || last) return true;
   }
   return true;

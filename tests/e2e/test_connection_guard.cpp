@@ -206,6 +206,26 @@ TEST_F(GuardedServerTest, AnswersAndKeepsAlive) {
   EXPECT_TRUE(closed);
 }
 
+TEST_F(GuardedServerTest, AnUnreadBodyEndsTheConnection) {
+  // A handler that answers without reading the body (as the token check does): the body must
+  // not be taken for the next request.
+  server_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (req.path != "/refuse") return httplib::Server::HandlerResponse::Unhandled;
+    res.status = 401;
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  const int fd = Connect();
+  const auto t = Clock::now();
+  Send(fd, "POST /refuse HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\n\r\n[]");
+  bool closed = false;
+  const std::string a = ReadAll(fd, 2000ms, &closed);
+  EXPECT_NE(a.find("401"), std::string::npos) << a;
+  EXPECT_EQ(a.find("408"), std::string::npos) << "'[]' was read as the next request: " << a;
+  EXPECT_TRUE(closed);
+  EXPECT_LE(Clock::now() - t, 200ms);  // at once, not at the header deadline (400 ms)
+  // A body that was read keeps the connection (AnswersAndKeepsAlive).
+}
+
 TEST_F(GuardedServerTest, TricklingHeaderIsCutAtTheDeadline) {
   const int fd = Connect();
   const auto t = Clock::now();
