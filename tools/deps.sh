@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what ceilsim needs from Debian 12 packages, and only what is missing (idempotent).
 #   bash tools/deps.sh          build + run dependencies
-#   bash tools/deps.sh --test   also what the tests need (xvfb, chromium, node for e2e)
+#   bash tools/deps.sh --test   also what the tests need (xvfb, chromium, node for e2e, pytest)
+#   bash tools/deps.sh --examples   also what examples/python needs (Open3D)
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -13,10 +14,15 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libimgui-dev libglfw3-dev libosmesa6-dev libglm-dev   # the UI: desktop and off-screen
   libcpp-httplib-dev libturbojpeg0-dev                  # ceilsim serve: HTTP + MJPEG
+  python3-dev python3-pybind11 python3-numpy            # the Python module (docs/python.md)
 )
-if [[ "${1:-}" == "--test" ]]; then
-  packages+=(xvfb xauth chromium nodejs npm)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --test) packages+=(xvfb xauth chromium nodejs npm python3-pytest) ;;
+    --examples) packages+=(python3-open3d) ;;
+    *) echo "tools/deps.sh: unknown option '$arg' (--test, --examples)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

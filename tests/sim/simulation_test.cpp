@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ceilsim/core/error.h"
@@ -146,6 +147,80 @@ TEST(SimulationTest, SameSeedSameTrajectoryAndMapWithOneOrTwoThreads) {
   const auto pa = a.map().Points(), pb = b.map().Points();
   ASSERT_EQ(pa.size(), pb.size());
   for (size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i].position, pb[i].position);
+}
+
+double MaxMapX(const Simulation& sim) {
+  double x = -1e9;
+  for (const MapPoint& p : sim.map().Points()) x = std::max(x, p.position.x());
+  return x;
+}
+
+TEST(SimulationTest, OdometryDeltaIsWhatTheWheelsReportedSinceTheLastFrame) {
+  Simulation sim(Quiet(), Box());
+  sim.Measure();
+  EXPECT_EQ(sim.frames().back().odometry_delta.x, 0.0);
+  sim.Drive(0.3);
+  const FrameRecord& a = sim.Measure();
+  EXPECT_EQ(a.odometry_delta.x, 0.3);  // one drive composes exactly
+  EXPECT_EQ(a.odometry_delta.y, 0.0);
+  EXPECT_EQ(a.odometry_delta.yaw, 0.0);
+  EXPECT_FALSE(a.bumped);
+  sim.Turn(0.5);
+  EXPECT_EQ(sim.Measure().odometry_delta.yaw, 0.5);
+  EXPECT_FALSE(sim.Drive(10.0));
+  const FrameRecord& c = sim.Measure();
+  EXPECT_TRUE(c.bumped);
+  EXPECT_GT(c.odometry_delta.x, 1.0);
+}
+
+TEST(SimulationTest, AnExternalEstimateBuildsTheMapAndLeavesTheTruth) {
+  // The east wall's face is at x = 4.975; the true camera at x = 2.5 sees it 2.475 m ahead.
+  // Told the camera is at x = 2.6, the map puts the wall at 5.075.
+  Scenario s = Quiet();
+  s.localization.mode = LocalizationMode::kExternal;
+  Simulation sim(s, Box());
+  sim.Measure();
+  EXPECT_TRUE(sim.frame_open());
+  EXPECT_EQ(sim.map().NumPoints(), 0u);  // waits for the estimate
+  Pose p = sim.frames().back().estimate;
+  p.position.x() = 2.6;
+  sim.SetEstimate(p);
+  EXPECT_FALSE(sim.frame_open());
+  EXPECT_GT(sim.map().NumPoints(), 100u);
+  EXPECT_NEAR(MaxMapX(sim), 5.075, 1e-5);
+  EXPECT_EQ(sim.frames().back().estimate.position.x(), 2.6);
+  EXPECT_EQ(sim.frames().back().truth.position.x(), 2.5);
+  EXPECT_EQ(sim.true_pose().x, 2.5);
+  EXPECT_EQ(sim.EstimatedTrajectory()[0].pose.translation().z(), 2.6);  // optical z = body x
+  EXPECT_EQ(sim.TrueTrajectory()[0].pose.translation().x(), 2.5);
+  // Odometry continues from the outside estimate; a frame given no estimate enters the map at
+  // that belief when the next one starts.
+  sim.Drive(0.1);
+  EXPECT_NEAR(sim.robot().Estimate().x, 2.7, 1e-12);
+  sim.Measure();
+  EXPECT_TRUE(sim.frame_open());
+  sim.Measure();
+  EXPECT_NEAR(sim.frames()[1].estimate.position.x(), 2.7, 1e-12);
+  EXPECT_NEAR(MaxMapX(sim), 5.075, 1e-5);  // 2.7 + 2.375
+  sim.FinishFrame();
+  EXPECT_FALSE(sim.frame_open());
+}
+
+TEST(SimulationTest, AnExternalEstimateIsRefusedWhenTheRobotLocalizesItself) {
+  Simulation sim(Quiet(), Box());  // mode odometry
+  sim.Measure();
+  try {
+    sim.SetEstimate(Pose{});
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs mode 'external'"), std::string::npos) << e.what();
+  }
+  Scenario s = Quiet();
+  s.localization.mode = LocalizationMode::kExternal;
+  Simulation ext(s, Box());
+  Pose bad;
+  bad.yaw = NAN;
+  EXPECT_THROW(ext.SetEstimate(bad), InputError);
 }
 
 }  // namespace

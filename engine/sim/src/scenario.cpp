@@ -347,7 +347,8 @@ LocalizationMode ParseLocalizationMode(const std::string& text, const std::strin
   if (text == "icp") return LocalizationMode::kIcp;
   if (text == "landmarks") return LocalizationMode::kLandmarks;
   if (text == "both") return LocalizationMode::kBoth;
-  throw InputError(what + " = '" + text + "' is not odometry, icp, landmarks or both");
+  if (text == "external") return LocalizationMode::kExternal;
+  throw InputError(what + " = '" + text + "' is not odometry, icp, landmarks, both or external");
 }
 
 const char* ToString(LocalizationMode m) {
@@ -360,6 +361,8 @@ const char* ToString(LocalizationMode m) {
       return "landmarks";
     case LocalizationMode::kBoth:
       return "both";
+    case LocalizationMode::kExternal:
+      return "external";
   }
   return "?";
 }

@@ -84,6 +84,10 @@ void Simulation::Init() {
   distance_ = 0.0;
   frame_counter_ = 0;
   graph_records_.clear();
+  odometry_delta_ = {};
+  bumped_since_frame_ = false;
+  open_frame_ = false;
+  open_body_.clear();
 }
 
 bool Simulation::DiscFree(double x, double y) const {
@@ -130,6 +134,8 @@ bool Simulation::Drive(double metres) {
       CorruptOdometry({actual, 0.0, bumped}, scenario_.odometry, odometry_rng_);
   robot_.ApplyOdometry(reading);
   odometry_only_ = Compose(odometry_only_, reading.distance, reading.turn);
+  odometry_delta_ = Compose(odometry_delta_, reading.distance, reading.turn);
+  bumped_since_frame_ = bumped_since_frame_ || reading.bumped;
   distance_ += free;
   bumps_ += bumped;
   true_trail_.push_back(truth_);
@@ -143,6 +149,8 @@ bool Simulation::Turn(double radians) {
       CorruptOdometry({0.0, radians, false}, scenario_.odometry, odometry_rng_);
   robot_.ApplyOdometry(reading);
   odometry_only_ = Compose(odometry_only_, reading.distance, reading.turn);
+  odometry_delta_ = Compose(odometry_delta_, reading.distance, reading.turn);
+  bumped_since_frame_ = bumped_since_frame_ || reading.bumped;
   return true;
 }
 
@@ -187,6 +195,8 @@ Pose Simulation::TrueCameraPose() const {
 }
 
 const FrameRecord& Simulation::Measure() {
+  FinishFrame();
+  const bool external = scenario_.localization.mode == LocalizationMode::kExternal;
   FrameRecord rec;
   rec.index = int(frames_.size());
   rec.timestamp = rec.index / scenario_.steps_per_second;
@@ -201,7 +211,7 @@ const FrameRecord& Simulation::Measure() {
   rec.localization = Localize(registration_points);
   const auto t3 = Clock::now();
   Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
-  if (!mapping_paused_ && localizer_->has_pose_graph()) {
+  if (!mapping_paused_ && !external && localizer_->has_pose_graph()) {
     const localization::KeyframeStep step = localizer_->BackEnd(registration_points, T);
     graph_records_.push_back(frames_.size());
     if (step.optimized) {
@@ -217,7 +227,7 @@ const FrameRecord& Simulation::Measure() {
       rec.localization.message += step.message;
     }
   }
-  if (!mapping_paused_) {
+  if (!mapping_paused_ && !external) {
     map_->InsertFrame(body, T, last_.intrinsics);
     localizer_->AddToMap(registration_points, T);
   }
@@ -242,9 +252,46 @@ const FrameRecord& Simulation::Measure() {
   rec.odometry.position.y() = odometry_only_.y;
   rec.odometry.yaw = odometry_only_.yaw;
   rec.map_points = map_->NumPoints();
+  rec.odometry_delta = odometry_delta_;
+  rec.bumped = bumped_since_frame_;
+  odometry_delta_ = {};
+  bumped_since_frame_ = false;
+  if (external && !mapping_paused_) {
+    open_frame_ = true;
+    open_body_ = std::move(body);
+  }
   estimate_trail_.push_back(robot_.Estimate());
   frames_.push_back(rec);
   return frames_.back();
+}
+
+void Simulation::InsertOpenFrame(const Eigen::Isometry3d& T) {
+  map_->InsertFrame(open_body_, T, last_.intrinsics);
+  for (size_t i = 0; i < open_body_.size(); ++i) last_points_world_[i] = T * open_body_[i];
+  frames_.back().map_points = map_->NumPoints();
+  open_frame_ = false;
+  open_body_.clear();
+}
+
+void Simulation::FinishFrame() {
+  if (open_frame_) InsertOpenFrame(robot_.EstimatedCameraPose().ToIsometry());
+}
+
+void Simulation::SetEstimate(const Pose& camera_pose) {
+  if (scenario_.localization.mode != LocalizationMode::kExternal)
+    throw InputError(std::string("set estimate: localization.mode is '") +
+                     ToString(scenario_.localization.mode) +
+                     "': the robot localizes itself; an outside estimate needs mode 'external'");
+  const Pose& p = camera_pose;
+  if (!(p.position.allFinite() && std::isfinite(p.yaw) && std::isfinite(p.pitch) &&
+        std::isfinite(p.roll)))
+    throw InputError("set estimate: the pose " + FormatPose(p) + " is not finite");
+  const Eigen::Isometry3d T = p.ToIsometry();
+  robot_.SetEstimateFromCamera(T);
+  estimate_trail_.back() = robot_.Estimate();
+  if (!open_frame_) return;
+  frames_.back().estimate = frames_.back().online = p;
+  InsertOpenFrame(T);
 }
 
 void Simulation::RecordSeenSurface(const Pose& true_pose, const ImageF& exact) {
@@ -364,6 +411,8 @@ int Simulation::loop_closures() const {
 
 void Simulation::ResetMap() {
   map_ = std::make_unique<PointMap>(scenario_.map);
+  open_frame_ = false;
+  open_body_.clear();
   mapping_paused_ = false;
   impl_->seen_surface.clear();
   impl_->seen_order.clear();
@@ -371,6 +420,7 @@ void Simulation::ResetMap() {
 }
 
 void Simulation::ResetRobot() {
+  FinishFrame();
   truth_ = odometry_only_ = scenario_.start;
   robot_ = Robot(scenario_.start, robot_.SensorHeight(), robot_.SensorPitch());
   true_trail_ = {truth_};

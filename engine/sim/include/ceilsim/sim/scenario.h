@@ -21,7 +21,9 @@ struct Motion {
   PlanarPose target;   // kKidnap: the new true pose
 };
 
-enum class LocalizationMode { kOdometry, kIcp, kLandmarks, kBoth };
+// kExternal: the robot does not localize itself; its estimate comes from outside
+// (Simulation::SetEstimate, e.g. the user's own SLAM from Python) and builds the map.
+enum class LocalizationMode { kOdometry, kIcp, kLandmarks, kBoth, kExternal };
 LocalizationMode ParseLocalizationMode(const std::string& text, const std::string& what);
 const char* ToString(LocalizationMode m);
 

@@ -45,6 +45,11 @@ struct FrameRecord {
   // Camera poses. `estimate` is the robot's latest belief of where it was at this frame (the
   // pose graph moves it when it closes a loop); `online` what it believed at the time.
   Pose truth, odometry, estimate, online;
+  // What the wheels reported since the previous frame, composed in the base frame at the
+  // previous frame (x forward, y left, yaw; a single drive d is exactly (d, 0, 0)), and whether
+  // a bump stopped a motion. The robot's own data.
+  PlanarPose odometry_delta;
+  bool bumped = false;
   StepTimings timings;
   LocalizationReport localization;
   size_t map_points = 0;
@@ -79,8 +84,20 @@ class Simulation {
   // Adds an error to the robot's estimate now (as a sudden odometry slip).
   void InjectOdometryError(double dx, double dy, double dyaw);
 
-  // Renders, localizes and inserts. Returns the frame's record.
+  // Renders, localizes and inserts. Returns the frame's record. With localization mode
+  // kExternal the frame is left open instead: nothing localizes it and it enters the map at
+  // the pose SetEstimate gives (or at the robot's odometry belief when the next frame starts,
+  // or FinishFrame is called, first).
   const FrameRecord& Measure();
+  // kExternal only (throws InputError otherwise, or for a non-finite pose): the camera pose an
+  // outside localizer estimated for the open frame. The frame is inserted into the map at
+  // exactly this pose and recorded as its estimate; the robot's planar belief (x, y, yaw)
+  // becomes the pose's, and odometry continues from it. Without an open frame only the belief
+  // changes (e.g. before the first frame).
+  void SetEstimate(const Pose& camera_pose);
+  // Inserts the open frame (kExternal) at the robot's current belief; no-op without one.
+  void FinishFrame();
+  bool frame_open() const { return open_frame_; }
   // Applies a motion and measures (kMeasure only measures).
   const FrameRecord& Step(const Motion& m);
   // The scripted motions (tour or scenario list, split); StepScript runs the next one.
@@ -146,6 +163,7 @@ class Simulation {
  private:
   struct Impl;
   void Init();
+  void InsertOpenFrame(const Eigen::Isometry3d& T);  // kExternal: the open frame at T
   LocalizationReport Localize(const std::vector<Eigen::Vector3d>& body_points);
   void ResetLocalizer();
   void RecordSeenSurface(const Pose& true_pose, const ImageF& exact);
@@ -176,6 +194,10 @@ class Simulation {
   double distance_ = 0.0;
   uint64_t frame_counter_ = 0;
   std::vector<size_t> graph_records_;  // frames_ index of each frame the pose graph holds
+  PlanarPose odometry_delta_;          // odometry since the last frame (FrameRecord)
+  bool bumped_since_frame_ = false;
+  bool open_frame_ = false;                 // kExternal: the last frame awaits its pose
+  std::vector<Eigen::Vector3d> open_body_;  // its body-frame points
 };
 
 }  // namespace ceilsim
