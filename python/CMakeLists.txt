@@ -1,6 +1,6 @@
 # The Python module `ceilsim` (docs/python.md): an adapter of the engine through pybind11, built
 # into build/python/ceilsim (PYTHONPATH=build/python) and installed with `cmake --install`.
-pybind11_add_module(ceilsim_python MODULE
+pybind11_add_module(ceilsim_python MODULE NO_EXTRAS
   src/module.cpp src/arrays.cpp src/errors.cpp src/geometry.cpp src/render.cpp src/simulation.cpp
   src/eval.cpp ${CMAKE_SOURCE_DIR}/app/cli/run_report.cpp)
 set_target_properties(ceilsim_python PROPERTIES

@@ -1,5 +1,6 @@
 // Pose (CONVENTIONS.md frames), Motion, and the file formats a Python user meets: TUM, PFM.
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <string>
 
@@ -163,13 +164,15 @@ void BindGeometry(py::module_& m) {
 
   m.def(
       "read_tum",
-      [](const std::string& path) {
+      [](const std::filesystem::path& file) {
+        const std::string path = file.string();
         return TrajectoryArray(WithFile(path, FileAccess::kRead, [&] { return ReadTum(path); }));
       },
       py::arg("path"), "TUM file -> (N, 8) rows t tx ty tz qx qy qz qw");
   m.def(
       "write_tum",
-      [](const std::string& path, const py::array& trajectory) {
+      [](const std::filesystem::path& file, const py::array& trajectory) {
+        const std::string path = file.string();
         const auto poses = ToTrajectory(trajectory, "write_tum");
         WithFile(path, FileAccess::kWrite, [&] {
           WriteTum(path, poses);
@@ -179,13 +182,15 @@ void BindGeometry(py::module_& m) {
       py::arg("path"), py::arg("trajectory"));
   m.def(
       "read_pfm",
-      [](const std::string& path) {
+      [](const std::filesystem::path& file) {
+        const std::string path = file.string();
         return TakeImage(WithFile(path, FileAccess::kRead, [&] { return ReadPfm(path); }));
       },
       py::arg("path"), "PFM -> (H, W) float32, row 0 the top");
   m.def(
       "write_pfm",
-      [](const std::string& path, const py::array& image) {
+      [](const std::filesystem::path& file, const py::array& image) {
+        const std::string path = file.string();
         const ImageF im = ToImage(image, "write_pfm");
         WithFile(path, FileAccess::kWrite, [&] {
           WritePfm(path, im);
@@ -195,7 +200,8 @@ void BindGeometry(py::module_& m) {
       py::arg("path"), py::arg("image"));
   m.def(
       "write_png16",
-      [](const std::string& path, const py::array& image) {
+      [](const std::filesystem::path& file, const py::array& image) {
+        const std::string path = file.string();
         const ImageF im = ToImage(image, "write_png16");
         WithFile(path, FileAccess::kWrite, [&] {
           WritePng16(path, im);

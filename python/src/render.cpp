@@ -2,6 +2,7 @@
 #include "render.h"
 
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
 #include <memory>
@@ -80,7 +81,8 @@ void BindRender(py::module_& m) {
                                             "the camera see it")
       .def_static(
           "load",
-          [](const std::string& path) {
+          [](const std::filesystem::path& file) {
+            const std::string path = file.string();
             return std::make_shared<World>(
                 WithFile(path, FileAccess::kRead, [&] { return LoadWorld(path); }));
           },

@@ -4,6 +4,7 @@
 #include "ceilsim/sim/simulation.h"
 
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
 #include <chrono>
@@ -339,7 +340,8 @@ void BindSimulation(py::module_& m) {
           "enters the map first)")
       .def(
           "save",
-          [](PySimulation& s, const std::string& dir) {
+          [](PySimulation& s, const std::filesystem::path& folder) {
+            const std::string dir = folder.string();
             Locked(s, [&] {
               MakeDir(dir);
               s.sim.FinishFrame();

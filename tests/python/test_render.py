@@ -97,7 +97,7 @@ def test_two_threads_render_at_once_and_both_get_the_right_bytes():
 def test_bad_inputs_raise_with_the_engines_message(tmp_path):
     with pytest.raises(ValueError, match="camera: width"):
         ceilsim.Camera(0, 10)
-    with pytest.raises(ValueError, match="camera.method = 'fast'"):
+    with pytest.raises(ValueError, match="camera.method: method 'fast' is not one of exact, march"):
         ceilsim.Camera(10, 10, method="fast")
     with pytest.raises(FileNotFoundError, match="nowhere.yaml"):
         ceilsim.World.load(tmp_path / "nowhere.yaml")

@@ -104,12 +104,14 @@ def test_set_estimate_changes_the_map_and_not_the_truth(box_world):
     # Scored against the truth: 0.1 m off in every frame, unaligned.
     ate = ceilsim.eval.ate(shifted.ground_truth.trajectory(), shifted.trajectory(), align="none")
     assert ate["rmse"] == pytest.approx(0.1, abs=1e-12)
-    assert shifted.metrics()["map.accuracy_mean_m"] > 0.09
-    assert exact.metrics()["map.accuracy_mean_m"] < 0.02
+    # The wall's points lie 0.1 m inside it (the floor's stay on the floor).
+    assert shifted.metrics()["map.accuracy_max_m"] == pytest.approx(0.1, abs=1e-5)
+    assert exact.metrics()["map.accuracy_max_m"] < 1e-5
     # The map's arrays, one row per point, weights >= 1, unit normals (the wall's is +-x).
     pts, w, n = shifted.map_points(), shifted.map_weights(), shifted.map_normals()
     assert len(pts) == len(w) == len(n) > 100 and w.min() >= 1 and w.dtype == np.uint32
-    wall = pts[:, 0] > 5.07
+    wall = (pts[:, 0] > 5.07) & (pts[:, 2] > 0.3)  # away from the floor's crease
+    assert np.count_nonzero(wall) > 50
     np.testing.assert_allclose(np.abs(n[wall, 0]), 1.0, atol=1e-6)
 
 
@@ -121,10 +123,15 @@ def test_a_frame_holds_what_the_robot_got(box_world):
     assert frame.timestamp == pytest.approx(0.1)  # 10 steps per second
     assert frame.odometry == (0.1, 0.0, 0.0) and not frame.bumped
     assert frame.range.shape == (24, 32) and frame.range.dtype == np.float32
-    # Every pixel sees the east wall (it is 2.375 m ahead now): depth 2.375 everywhere.
-    np.testing.assert_allclose(frame.depth, 2.375, atol=2e-6)
-    assert frame.points().shape == (32 * 24, 3)
-    np.testing.assert_allclose(frame.points()[:, 0], 2.375, atol=2e-6)
+    # Rows 0-18 see the east wall, 2.375 m ahead now: row 18's ray drops 6.5 / f * 2.375 =
+    # 0.557 m < 0.6 m (the sensor height) by then, row 19's 0.643 m: it sees the floor nearer.
+    f = 16 / np.tan(np.radians(30))
+    assert 6.5 / f * 2.375 < 0.6 < 7.5 / f * 2.375
+    np.testing.assert_allclose(frame.depth[:19], 2.375, atol=2e-6)
+    assert (frame.depth[19:] < 2.3).all()
+    points = frame.points()  # body frame: x forward
+    assert points.shape == (32 * 24, 3)
+    assert np.count_nonzero(np.abs(points[:, 0] - 2.375) < 2e-6) == 19 * 32
     # The range image: the frame's own copy, handed out as a read-only view (no further copy).
     assert np.shares_memory(frame.range, frame.range) and not frame.range.flags.writeable
     assert not hasattr(frame, "truth")
@@ -162,5 +169,5 @@ def test_bad_scenarios_and_calls_raise_with_the_message(tmp_path, box_world):
         sim.trajectory("true")
     with pytest.raises(ValueError, match="truth: expected an"):
         ceilsim.eval.ate(np.zeros((3, 7)), np.zeros((3, 8)))
-    with pytest.raises(ValueError, match="align = 'se2'"):
+    with pytest.raises(ValueError, match="align: 'se2' is not an alignment"):
         ceilsim.eval.ate(sim.trajectory(), sim.trajectory(), align="se2")

@@ -191,7 +191,7 @@ TEST(SimulationTest, AnExternalEstimateBuildsTheMapAndLeavesTheTruth) {
   EXPECT_EQ(sim.frames().back().estimate.position.x(), 2.6);
   EXPECT_EQ(sim.frames().back().truth.position.x(), 2.5);
   EXPECT_EQ(sim.true_pose().x, 2.5);
-  EXPECT_EQ(sim.EstimatedTrajectory()[0].pose.translation().z(), 2.6);  // optical z = body x
+  EXPECT_EQ(sim.EstimatedTrajectory()[0].pose.translation().x(), 2.6);
   EXPECT_EQ(sim.TrueTrajectory()[0].pose.translation().x(), 2.5);
   // Odometry continues from the outside estimate; a frame given no estimate enters the map at
   // that belief when the next one starts.
