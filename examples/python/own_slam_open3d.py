@@ -26,10 +26,14 @@ def cloud(points):
 
 class PlanarIcpSlam:
     """Frame-to-model point-to-plane ICP (Open3D), predicted by odometry. The sensor height and
-    pitch are the robot's own (it commands them), so only x, y and yaw are estimated."""
+    pitch are the robot's own (it commands them), so only x, y and yaw are estimated, from the
+    walls: points within max_range (the Kinect model's noise grows with the square of the
+    depth) and between 0.1 m above the floor and 0.2 m below the ceiling."""
 
-    def __init__(self, voxel=0.05, radius=6.0, max_correspondence=0.15):
+    def __init__(self, voxel=0.05, radius=6.0, max_correspondence=0.15, max_range=4.0,
+                 band=(0.1, 2.3), gate=(0.05, math.radians(2.0))):
         self.voxel, self.radius, self.max_corr = voxel, radius, max_correspondence
+        self.max_range, self.band, self.gate = max_range, band, gate
         self.model = o3d.geometry.PointCloud()
         self.x = self.y = self.yaw = None
 
@@ -45,8 +49,12 @@ class PlanarIcpSlam:
             c, s = math.cos(self.yaw), math.sin(self.yaw)
             self.x, self.y = self.x + c * dx - s * dy, self.y + s * dx + c * dy
             self.yaw += dyaw
-        scan = cloud(frame.points()).voxel_down_sample(self.voxel)
         predicted = self.pose(sensor).matrix()
+        body = frame.points()
+        world_z = body @ predicted[2, :3] + predicted[2, 3]
+        keep = (np.linalg.norm(body, axis=1) < self.max_range) & (world_z > self.band[0]) & (
+            world_z < self.band[1])
+        scan = cloud(body[keep]).voxel_down_sample(self.voxel)
         if len(self.model.points) > 100 and len(scan.points) > 50:
             centre = predicted[:3, 3]
             box = o3d.geometry.AxisAlignedBoundingBox(centre - self.radius, centre + self.radius)
@@ -56,12 +64,16 @@ class PlanarIcpSlam:
                 scan, target, self.max_corr, predicted,
                 o3d.pipelines.registration.TransformationEstimationPointToPlane(),
                 o3d.pipelines.registration.ICPConvergenceCriteria(max_iteration=30))
-            if result.fitness > 0.3:
-                refined = ceilsim.Pose.from_matrix(result.transformation)
+            refined = ceilsim.Pose.from_matrix(result.transformation)
+            # A motion gate: a correction larger than odometry can be off by in one step is a
+            # slide along a direction the scan does not constrain; keep the prediction then.
+            moved = math.hypot(refined.x - self.x, refined.y - self.y)
+            turned = abs(math.remainder(refined.yaw - self.yaw, 2 * math.pi))
+            if result.fitness > 0.3 and moved < self.gate[0] and turned < self.gate[1]:
                 self.x, self.y, self.yaw = refined.x, refined.y, refined.yaw
         estimate = self.pose(sensor)
         self.model += scan.transform(estimate.matrix())
-        self.model = self.model.voxel_down_sample(self.voxel / 2)
+        self.model = self.model.voxel_down_sample(self.voxel)
         return estimate
 
 
