@@ -127,7 +127,8 @@ cli::JsonObject Metrics(const Simulation& sim, double wall_s) {
       .Add("timing_ms.step", Median(total_ms))
       .Add("localization.mode", ToString(scenario.localization.mode))
       .Add("localization.refused", refused)
-      .Add("wall_time_s", wall_s);
+      .Add("wall_time_s", wall_s)
+      .Add("interrupted", false);  // as ceilsim run's key (a run stopped by a signal)
   m.Add("relocalization.enabled", false)
       .Add("relocalization.lost_events", 0)
       .Add("relocalization.found", 0)
