@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what ceilsim needs from Debian 12 packages, and only what is missing (idempotent).
 #   bash tools/deps.sh          build + run dependencies
-#   bash tools/deps.sh --test   also what the tests need (xvfb, chromium, node for e2e)
+#   bash tools/deps.sh --test   also what the tests need (xvfb, chromium, node for e2e, Slurm)
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -13,9 +13,11 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libimgui-dev libglfw3-dev libosmesa6-dev libglm-dev   # the UI: desktop and off-screen
   libcpp-httplib-dev libturbojpeg0-dev                  # ceilsim serve: HTTP + MJPEG
+  nlohmann-json3-dev     # ceilsim sweep: reading the runs' metrics.json
 )
 if [[ "${1:-}" == "--test" ]]; then
   packages+=(xvfb xauth chromium nodejs npm)
+  packages+=(slurm-wlm munge)   # the sweep's one-node Slurm cluster test (tests/sweep)
 fi
 missing=()
 for p in "${packages[@]}"; do

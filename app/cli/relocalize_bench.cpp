@@ -9,12 +9,14 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/relocalization/relocalizer.h"
 #include "ceilsim/sim/simulation.h"
+#include "cli/json.h"
 #include "cli/verb.h"
 
 namespace ceilsim::cli {
@@ -58,7 +60,14 @@ std::vector<Eigen::Vector2d> ReachableCells(const World& w, const PlanarPose& st
   return out;
 }
 
-int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, double turn_deg,
+// What the bench runs on: the default scenario, or a scenario file (camera, noise, map,
+// robot); --world and --seed given on the command line win over the scenario's.
+struct BenchSetup {
+  std::string scenario, world, out;
+  bool world_given = false, seed_given = false;
+};
+
+int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, double turn_deg,
           const std::string& map_cache, bool verbose, int min_frames) {
   if (trials < 1) throw InputError("--trials = " + std::to_string(trials) + ": must be >= 1");
   if (frames_max < 1)
@@ -69,13 +78,18 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
   if (min_frames < 0)
     throw InputError("--min-frames = " + std::to_string(min_frames) +
                      ": must be >= 0 (0: the relocalizer's default)");
-  Scenario s = DefaultScenario();
+  Scenario s = setup.scenario.empty() ? DefaultScenario() : LoadScenario(setup.scenario);
+  if (!setup.scenario.empty() && !setup.seed_given) seed = s.seed;
   s.seed = seed;
   s.odometry = OdometryNoise{};  // the map is built with noise-free odometry (see the docs)
   s.localization.mode = LocalizationMode::kOdometry;
-  if (world != "default") {
-    s.world = world;
-    s.tour = false;
+  if (setup.world_given || setup.scenario.empty()) s.world = setup.world;
+  if (s.world != "default") s.tour = false;
+  if (!setup.out.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(setup.out, ec);
+    if (ec || !std::filesystem::is_directory(setup.out))
+      throw InputError("--out: cannot create directory '" + setup.out + "'");
   }
   Simulation sim(s);
   const auto t_map = std::chrono::steady_clock::now();
@@ -285,13 +299,36 @@ int Bench(const std::string& world, int trials, uint64_t seed, int frames_max, d
               100 * truth_beams.contradicted_share());
   std::printf("  | frames used, median / p90                | %.0f / %.0f   |         |\n",
               Percentile(frames_used, 0.5), Percentile(frames_used, 0.9));
+  if (!setup.out.empty()) {
+    JsonObject m;
+    m.Add("world", s.world)
+        .Add("seed", (long long)seed)
+        .Add("trials", trials)
+        .Add("frames_max", frames_max)
+        .Add("map_points", map_points.size())
+        .Add("relocalized", double(ok) / trials)
+        .Add("found", double(found_any) / trials)
+        .Add("wrong_found", double(wrong) / trials)
+        .Add("error_found_median_m", Percentile(post_icp_errors, 0.5))
+        .Add("error_found_p90_m", Percentile(post_icp_errors, 0.9))
+        .Add("yaw_error_found_median_deg", Percentile(post_icp_turns, 0.5))
+        .Add("frames_used_median", Percentile(frames_used, 0.5))
+        .Add("frames_used_p90", Percentile(frames_used, 0.9))
+        .Add("timing_ms.compute_median", Percentile(compute_ms, 0.5))
+        .Add("timing_ms.compute_p90", Percentile(compute_ms, 0.9));
+    std::ofstream mf(setup.out + "/metrics.json");
+    if (!mf) throw InputError(setup.out + "/metrics.json: cannot open for writing");
+    mf << m.Dump() << "\n";
+    std::printf("  wrote           %s/metrics.json\n", setup.out.c_str());
+  }
   return 0;
 }
 
 const VerbRegistration kRelocalizeBench{
     {"relocalize-bench",
      [](CLI::App& sub) {
-       auto world = std::make_shared<std::string>("default");
+       auto setup = std::make_shared<BenchSetup>();
+       setup->world = "default";
        auto trials = std::make_shared<int>(100);
        auto seed = std::make_shared<uint64_t>(1);
        auto frames = std::make_shared<int>(10);
@@ -299,12 +336,19 @@ const VerbRegistration kRelocalizeBench{
        auto cache = std::make_shared<std::string>();
        auto verbose = std::make_shared<bool>(false);
        auto min_frames = std::make_shared<int>(0);
-       sub.add_option("--world", *world, "World YAML, or 'default' (mapped by its tour)")
-           ->capture_default_str();
+       sub.add_option_function<std::string>(
+           "--world",
+           [setup](const std::string& w) { setup->world = w, setup->world_given = true; },
+           "World YAML, or 'default' (mapped by its tour); default: the scenario's, else default");
+       sub.add_option("--scenario", setup->scenario,
+                      "Scenario YAML: camera, noise, map, robot, world and seed (default: the "
+                      "default scenario)");
+       sub.add_option("--out", setup->out, "Write metrics.json into this directory");
        sub.add_option("--trials", *trials, "Number of seeded random kidnaps")
            ->capture_default_str();
-       sub.add_option("--seed", *seed, "Seed of the kidnaps and of the particle filter")
-           ->capture_default_str();
+       sub.add_option_function<uint64_t>(
+           "--seed", [setup, seed](uint64_t v) { *seed = v, setup->seed_given = true; },
+           "Seed of the kidnaps and of the particle filter (default: the scenario's, else 1)");
        sub.add_option("--frames", *frames, "Frames allowed per trial")->capture_default_str();
        sub.add_option("--turn", *turn, "Degrees turned in place between frames")
            ->capture_default_str();
@@ -314,7 +358,7 @@ const VerbRegistration kRelocalizeBench{
        sub.add_option("--min-frames", *min_frames,
                       "Frames before 'found' may be declared (0: the relocalizer's default)");
        return [=] {
-         return Bench(*world, *trials, *seed, *frames, *turn, *cache, *verbose, *min_frames);
+         return Bench(*setup, *trials, *seed, *frames, *turn, *cache, *verbose, *min_frames);
        };
      },
      "Kidnap the robot on a fully mapped world and measure global relocalization"}};

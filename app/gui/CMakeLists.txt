@@ -36,6 +36,10 @@ if(TARGET ceilsim_sim AND TARGET ceilsim_mapping AND TARGET ceilsim_explore)
   target_link_libraries(ceilsim_gui PUBLIC ceilsim_gui_platform ceilsim_sim ceilsim_mapping
     ceilsim_world ceilsim_sensor ceilsim_explore)
   target_include_directories(ceilsim_gui PUBLIC ${CEILSIM_ROOT}/app)
+  if(TARGET ceilsim_sweep)  # the parameter panel's "Save as sweep base"
+    target_link_libraries(ceilsim_gui PUBLIC ceilsim_sweep)
+    target_compile_definitions(ceilsim_gui PRIVATE CEILSIM_HAS_SWEEP=1)
+  endif()
   ceilsim_warnings(ceilsim_gui)
   # shaders/*.vert|frag embedded so the binary runs from any folder. Same as
   # ceilsim_embed(ceilsim_gui NAMESPACE ceilsim::gui::shaders BASE shaders HEADER gui/shaders.h ...)

@@ -3,9 +3,15 @@
 // while the slider moves; map changes, which clear the map, when the slider is released).
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "ceilsim/core/pose.h"
 #include "gui/ui_app.h"
+#ifdef CEILSIM_HAS_SWEEP
+#include "ceilsim/sweep/atomic_file.h"
+#include "ceilsim/sweep/sweep_results.h"
+#include "ceilsim/sweep/sweep_spec.h"
+#endif
 
 namespace ceilsim::gui {
 
@@ -732,6 +738,28 @@ const char* GroupName(G g) {
   return "";
 }
 
+#ifdef CEILSIM_HAS_SWEEP
+// Saves the scenario at the path above and beside it <stem>_sweep.yaml, a minimal sweep spec
+// with the scenario as its base (docs/sweeps.md); the outcome goes to the status line.
+void SaveSweepBase(UiApp& app) {
+  if (!app.SaveScenarioFile(app.scenario_path)) return;
+  const std::filesystem::path p(app.scenario_path);
+  const std::string spec = (p.parent_path() / (p.stem().string() + "_sweep.yaml")).string();
+  try {
+    sweep::WriteFileAtomic(
+        spec, sweep::SweepBaseSpec(
+                  p.filename().string(), app.edit.seed, "localization.scan_information_share",
+                  sweep::FormatNumber(app.edit.localization.scan_information_share)));
+  } catch (const std::exception& e) {
+    app.status = e.what();
+    app.status_is_error = true;
+    return;
+  }
+  app.status = "Saved " + app.scenario_path + " and the sweep spec " + spec;
+  app.status_is_error = false;
+}
+#endif
+
 }  // namespace
 
 const std::vector<ParamDef>& Parameters() {
@@ -758,6 +786,12 @@ void DrawParametersPanel(UiApp& app) {
   ImGui::SameLine();
   if (ImGui::Button("Load")) app.LoadScenarioFile(app.scenario_path);
   app.Track("Load scenario");
+#ifdef CEILSIM_HAS_SWEEP
+  if (ImGui::Button("Save as sweep base")) SaveSweepBase(app);
+  app.Track("Save as sweep base");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Saves the scenario and <name>_sweep.yaml beside it: ceilsim sweep --spec");
+#endif
   ImGui::Separator();
   ImGui::BeginChild("params");
   ImGui::PushItemWidth(-150);

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <set>
 
 #include "ceilsim/core/error.h"
@@ -16,6 +18,9 @@
 #include "gui/platform_osmesa.h"
 #include "gui/ui_app.h"
 #include "gui/ui_script.h"
+#ifdef CEILSIM_HAS_SWEEP
+#include "ceilsim/sweep/sweep_spec.h"
+#endif
 
 namespace ceilsim::gui {
 namespace {
@@ -227,6 +232,30 @@ TEST_F(UiTest, BrokenWorldFileShowsTheErrorAndKeepsTheOldWorld) {
   app_->Measure();
   EXPECT_FALSE(app_->sim->last_measurement().range.empty());
 }
+
+#ifdef CEILSIM_HAS_SWEEP
+TEST_F(UiTest, SaveAsSweepBaseWritesTheScenarioAndASpecThatExpands) {
+  const std::string dir = ::testing::TempDir() + "/sweep_base_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  app_->scenario_path = dir + "/tuned.yaml";
+  std::snprintf(app_->scenario_field, sizeof app_->scenario_field, "%s",
+                app_->scenario_path.c_str());
+  app_->edit.localization.scan_information_share = 0.2;
+  app_->edit.camera.intrinsics.width = 160;
+  RunScript("click \"Save as sweep base\"\n");
+  EXPECT_FALSE(app_->status_is_error) << app_->status;
+  ASSERT_TRUE(std::filesystem::exists(dir + "/tuned_sweep.yaml")) << app_->status;
+  const std::vector<sweep::SweepRun> runs =
+      sweep::ExpandRuns(sweep::LoadSweepSpec(dir + "/tuned_sweep.yaml"));
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].seed, app_->edit.seed);
+  EXPECT_EQ(runs[0].values[0].first, "localization.scan_information_share");
+  EXPECT_EQ(runs[0].values[0].second, "0.2");
+  const Scenario s = ParseScenario(runs[0].scenario_yaml, "run");
+  EXPECT_EQ(s.camera.intrinsics.width, 160);
+  EXPECT_DOUBLE_EQ(s.localization.scan_information_share, 0.2);
+}
+#endif
 
 TEST_F(UiTest, BadScriptsNameTheLine) {
   EXPECT_THROW(ParseScript("wait 1\nfly 3\n", "s.txt"), InputError);
