@@ -126,8 +126,13 @@ Outcome FinishRun(const std::string& dir, const SweepRun& run, int status) {
     } else if (!nlohmann::json::accept(text) || !nlohmann::json::parse(text).is_object()) {
       o.message = "exited 0 but out/metrics.json is not a JSON object";
     } else {
-      sweep::WriteFileAtomic(d + "/metrics.json", text);
-      fs::remove(d + "/out/metrics.json");
+      // Flushed, then renamed into place: one atomic step, so the folder holds either
+      // out/metrics.json (not done) or metrics.json (done), never a partial one.
+      const int fd = ::open((d + "/out/metrics.json").c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd >= 0) ::fsync(fd), ::close(fd);
+      if (std::rename((d + "/out/metrics.json").c_str(), (d + "/metrics.json").c_str()) != 0)
+        throw std::runtime_error(d + "/metrics.json: cannot rename into place (" +
+                                 std::strerror(errno) + ")");
       fs::remove(d + "/failed.json");
       AppendLine(d + "/attempts.txt", "end " + UtcNow() + " exit 0 done");
       o.done = true;

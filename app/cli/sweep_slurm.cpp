@@ -37,7 +37,10 @@ std::string Quote(const std::string& s) {
 // 127 when it cannot run.
 int Capture(const std::vector<std::string>& argv, std::string* out, bool quiet = false) {
   std::string cmd;
-  for (const std::string& a : argv) cmd += (cmd.empty() ? "" : " ") + Quote(a);
+  for (const std::string& a : argv) {
+    if (!cmd.empty()) cmd += ' ';
+    cmd += Quote(a);
+  }
   if (quiet) cmd += " 2>/dev/null";
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return 127;
@@ -55,8 +58,9 @@ std::string Ranges(const std::vector<int>& v) {
   for (size_t i = 0; i < v.size();) {
     size_t j = i;
     while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
-    s += (s.empty() ? "" : ",") + std::to_string(v[i]) +
-         (j > i ? "-" + std::to_string(v[j]) : std::string());
+    if (!s.empty()) s += ',';
+    s += std::to_string(v[i]);
+    if (j > i) s += '-' + std::to_string(v[j]);
     i = j + 1;
   }
   return s;
@@ -95,7 +99,8 @@ bool QueueStates(const std::string& dir, std::map<int, std::string>* states) {
   std::string ids;
   for (const Submitted& s : jobs) {
     offset[s.job] = s.offset;
-    ids += (ids.empty() ? "" : ",") + s.job;
+    if (!ids.empty()) ids += ',';
+    ids += s.job;
   }
   std::string out;
   // %F array job id, %K array task id, %T state; -r: one line per task, pending ones too;
@@ -153,7 +158,7 @@ int SubmitSlurmSweep(const std::string& dir, const sweep::SweepPlan& plan, const
     const std::string script =
         abs + "/slurm/sweep_" + std::to_string(submission) + "_" + std::to_string(k++) + ".sbatch";
     std::string array = Ranges(tasks);
-    if (o.max_running > 0) array += "%" + std::to_string(o.max_running);
+    if (o.max_running > 0) array.append(1, '%').append(std::to_string(o.max_running));
     std::string s = "#!/bin/bash\n# ceilsim sweep " + abs + ": runs " + std::to_string(offset) +
                     " + task id (docs/sweeps.md). The sweep folder and " +
                     "the binary must be on a filesystem every node shares.\n";

@@ -1,6 +1,7 @@
 if(NOT TARGET ceilsim_sweep)
   return()
 endif()
+find_package(nlohmann_json 3 REQUIRED)
 ceilsim_test(NAME sweep_tests SOURCES sweep_spec_test.cpp sweep_results_test.cpp
   DEPS ceilsim_sweep)
 # The local runner end to end through the binary (tiny runs: 40x30 camera, a few frames).

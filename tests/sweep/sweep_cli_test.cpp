@@ -1,6 +1,7 @@
 // `ceilsim sweep` end to end with tiny runs (40x30 camera, five motions): bad specs refused
 // before anything runs, a failing run recorded while the sweep goes on, kill -9 and resume
 // doing every run exactly once, and collect's tables equal to the runs' metrics.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -130,18 +132,16 @@ TEST(SweepCliTest, FailedRunIsRecordedAndTheSweepGoesOn) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = ReadCsv(out + "/results.csv");
   ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[0][4], "status");
-  EXPECT_EQ(rows[1][4], "failed");
-  EXPECT_EQ(rows[1][5], "2");
-  EXPECT_EQ(rows[2][4], "done");
+  EXPECT_EQ(rows[0][3], "status");  // run, world, seed, (no varied key), status, exit_code
+  EXPECT_EQ(rows[1][3], "failed");
+  EXPECT_EQ(rows[1][4], "2");
+  EXPECT_EQ(rows[2][3], "done");
+  EXPECT_EQ(rows[2][4], "");
 }
 
 TEST(SweepCliTest, KilledSweepResumedDoesEveryRunExactlyOnce) {
   const fs::path d = Dir("kill");
-  // Longer runs (20 motions) so that the kill lands in the middle.
-  Write(d / "base.yaml",
-        "camera: {width: 40, height: 30, threads: 1}\ntrajectory: [{drive: 1.0}, {turn: 90}, "
-        "{drive: 0.5}, {turn: -90}, {drive: 0.5}]\nrobot: {max_step_distance: 0.05}\n");
+  Write(d / "base.yaml", kBase);
   Write(d / "spec.yaml",
         "verb: run\nbase: base.yaml\nseeds: [1, 2, 3]\ngrid:\n  map.threshold: [0.02, 0.03]\n");
   const fs::path out = d / "out";
@@ -186,10 +186,13 @@ TEST(SweepCliTest, KilledSweepResumedDoesEveryRunExactlyOnce) {
     ++folders;
     const std::string id = e.path().filename();
     ASSERT_TRUE(fs::exists(e.path() / "metrics.json")) << id;
-    EXPECT_EQ(CountLines(e.path() / "attempts.txt", "end ", "exit 0 done"), 1) << id;
+    const int ends = CountLines(e.path() / "attempts.txt", "end ", "exit 0 done");
     if (before.count(id)) {  // done before the kill: not run again
       EXPECT_EQ(Slurp(e.path() / "metrics.json"), before[id]) << id;
       EXPECT_EQ(CountLines(e.path() / "attempts.txt", "start "), 1) << id;
+      EXPECT_LE(ends, 1) << id;  // the kill may land between metrics.json and this line
+    } else {
+      EXPECT_EQ(ends, 1) << id;  // finished once, in the resumed sweep
     }
     EXPECT_FALSE(fs::exists(e.path() / "out" / "metrics.json")) << id;
   }

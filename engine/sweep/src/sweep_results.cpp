@@ -89,7 +89,10 @@ std::string ToCsv(const Table& t) {
   };
   const auto line = [&](const std::vector<std::string>& row) {
     std::string l;
-    for (size_t i = 0; i < row.size(); ++i) l += (i ? "," : "") + field(row[i]);
+    for (size_t i = 0; i < row.size(); ++i) {
+      if (i) l += ',';
+      l += field(row[i]);
+    }
     return l + "\n";
   };
   std::string s = line(t.header);
@@ -235,7 +238,10 @@ std::vector<NamedPlot> MakePlots(const SweepPlan& plan, const std::vector<RunRes
       for (const RunResult& r : results) {
         std::string label;
         for (const std::string& k : keys)
-          if (k != key) label += (label.empty() ? "" : ", ") + k + "=" + value_of(r.run, k);
+          if (k != key) {
+            if (!label.empty()) label += ", ";
+            label += k + "=" + value_of(r.run, k);
+          }
         if (std::find(series_keys.begin(), series_keys.end(), label) == series_keys.end())
           series_keys.push_back(label);
         if (r.state != RunState::kDone || !r.metrics.contains(metric) ||

@@ -90,7 +90,8 @@ void SetDotted(YAML::Node root, const std::string& key, const YAML::Node& value,
       node[part] = value;
       return;
     }
-    done += (done.empty() ? "" : ".") + part;
+    if (!done.empty()) done += '.';
+    done += part;
     const YAML::Node child = node[part];
     if (child.IsScalar() && done == "noise") {  // a preset name: keep it, set stages beside it
       YAML::Node m(YAML::NodeType::Map);
