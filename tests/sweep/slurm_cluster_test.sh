@@ -102,13 +102,24 @@ seeds: [1, 2]
 grid:
   localization.scan_information_share: [0.1, 0.3]
 EOF
+# Submitted while the node is drained: every task waits in the queue, status says so.
+scontrol update nodename="$host" state=drain reason=test || fail "cannot drain the node"
 "$ceilsim" sweep --spec spec.yaml --out "$T/work/slurm" --slurm --jobs 2 --time 5 \
-  --cpus-per-task 1 --wait >submit.txt 2>&1 || { cat submit.txt; fail "the Slurm sweep failed"; }
+  --cpus-per-task 1 >submit.txt 2>&1 || { cat submit.txt; fail "the Slurm sweep failed"; }
 cat submit.txt
 grep -q "submitted job array" submit.txt || fail "no job array submitted"
 grep -q '^#SBATCH --array=0-3%2$' slurm/slurm/sweep_0_0.sbatch || fail "array line: $(cat slurm/slurm/sweep_0_0.sbatch)"
 grep -q '^#SBATCH --cpus-per-task=1$' slurm/slurm/sweep_0_0.sbatch || fail "no --cpus-per-task"
-grep -q "4 runs: 4 done, 0 failed" submit.txt || fail "not all runs done on Slurm"
+grep -q '^#SBATCH --time=5$' slurm/slurm/sweep_0_0.sbatch || fail "no --time"
+"$ceilsim" sweep status "$T/work/slurm" | tee status.txt
+grep -q "4 runs (run): 0 done, 0 failed, 0 running, 4 pending" status.txt || fail "status while queued"
+scontrol update nodename="$host" state=resume || fail "cannot resume the node"
+for _ in $(seq 240); do
+  "$ceilsim" sweep status "$T/work/slurm" >status.txt
+  grep -q ": 4 done," status.txt && break
+  sleep 0.5
+done
+cat status.txt
 ls slurm/slurm/task_*_*.out >/dev/null || fail "no task logs"
 "$ceilsim" sweep status "$T/work/slurm" | tee status.txt
 grep -q "4 runs (run): 4 done, 0 failed, 0 running, 0 pending" status.txt || fail "status"
@@ -116,6 +127,16 @@ grep -q "4 runs (run): 4 done, 0 failed, 0 running, 0 pending" status.txt || fai
 # Submitting again: nothing left.
 "$ceilsim" sweep --spec spec.yaml --out "$T/work/slurm" --slurm | grep -q "nothing to submit" ||
   fail "a done sweep was submitted again"
+
+# A failing run on Slurm (a world that does not load), waited for: recorded, exit code 1.
+printf 'walls: missing_walls.png\nscale: 0.05\n' >broken.yaml
+printf 'verb: run\nbase: base.yaml\nworlds: [broken.yaml]\n' >broken_spec.yaml
+rc=0
+"$ceilsim" sweep --spec broken_spec.yaml --out "$T/work/broken" --slurm --wait >broken.txt 2>&1 || rc=$?
+cat broken.txt
+[[ $rc == 1 ]] || fail "a failed run on Slurm: exit $rc, expected 1"
+grep -q '"exit_code": 2' broken/runs/0000/failed.json || fail "failed.json: $(cat broken/runs/0000/failed.json)"
+"$ceilsim" sweep status "$T/work/broken" | grep -q "1 runs (run): 0 done, 1 failed" || fail "status of the failed sweep"
 
 # The same sweep here.
 "$ceilsim" sweep --spec spec.yaml --out "$T/work/local" --jobs 2 || fail "the local sweep failed"
