@@ -129,6 +129,28 @@ bool QueueStates(const std::string& dir, std::map<int, std::string>* states) {
   return true;
 }
 
+// Run index -> the accounting's final state of its task (TIMEOUT, OUT_OF_MEMORY, NODE_FAIL,
+// ...), where the cluster keeps accounting; empty otherwise.
+std::map<int, std::string> AccountingStates(const std::string& dir) {
+  std::map<int, std::string> states;
+  for (const Submitted& s : ReadJobs(dir)) {
+    std::string out;
+    if (Capture({"sacct", "-n", "-P", "-X", "-j", s.job, "-o", "JobID,State"}, &out, true) != 0)
+      return states;  // "Slurm accounting storage is disabled"
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);) {
+      const size_t u = line.find('_'), bar = line.find('|');
+      if (u == std::string::npos || bar == std::string::npos || line.substr(0, u) != s.job)
+        continue;
+      char* end = nullptr;
+      const long t = std::strtol(line.c_str() + u + 1, &end, 10);
+      if (end != line.c_str() + bar) continue;  // "12_[3-5]": not started yet
+      states[s.offset + int(t)] = line.substr(bar + 1);
+    }
+  }
+  return states;
+}
+
 }  // namespace
 
 int SubmitSlurmSweep(const std::string& dir, const sweep::SweepPlan& plan, const SlurmOptions& o) {
@@ -207,6 +229,8 @@ int PrintSweepStatus(const std::string& dir) {
   std::map<int, std::string> queue;
   const bool submitted = !ReadJobs(dir).empty();
   const bool asked = QueueStates(dir, &queue);
+  const std::map<int, std::string> accounting =
+      submitted ? AccountingStates(dir) : std::map<int, std::string>();
   // A local sweep in progress: its pid is alive and a run's last attempt has not ended.
   bool local_alive = false;
   {
@@ -249,8 +273,12 @@ int PrintSweepStatus(const std::string& dir) {
       // A task that ended without a result (time limit, memory, node failure) or a local
       // sweep that was killed: the end of its log says why.
       ++lost;
-      notes.push_back("  no result " + r.id + ": ended without metrics.json or failed.json; see " +
-                      d + "/log.txt" + (submitted ? " and " + dir + "/slurm/task_*_*.out" : ""));
+      const auto acc = accounting.find(r.index);
+      std::string note = "  no result " + r.id + ": ended without metrics.json or failed.json";
+      if (acc != accounting.end()) note += " (Slurm: " + acc->second + ")";
+      note += "; see " + d + "/log.txt";
+      if (submitted) note += " and " + dir + "/slurm/task_*_*.out";
+      notes.push_back(note);
     } else {
       ++pending;
     }
