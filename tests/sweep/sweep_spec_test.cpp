@@ -40,8 +40,9 @@ std::string ErrorOf(const std::string& spec) {
 TEST(SweepSpecTest, GridCrossesEveryKeyWithSeedsAndWorlds) {
   // 2 worlds x 3 shares x 2 widths x 2 seeds = 24 runs; seeds innermost, worlds outermost.
   Write("w.yaml", "walls: w.png\nscale: 0.05\n");
+  Write("motions.yaml", "trajectory: [{drive: 0.1}]\n");
   const SweepSpec s = ParseSweepSpec(
-      "verb: run\nworlds: [default, w.yaml]\nseeds: [1, 2]\ngrid:\n"
+      "verb: run\nbase: motions.yaml\nworlds: [default, w.yaml]\nseeds: [1, 2]\ngrid:\n"
       "  localization.scan_information_share: [0.1, 0.3, 0.5]\n  camera.width: [40, 80]\n",
       Write("grid.yaml", ""));
   ASSERT_EQ(s.axes.size(), 2u);
@@ -125,6 +126,9 @@ TEST(SweepSpecTest, UnknownKeysAndBadValuesAreRefusedNamingTheKey) {
   EXPECT_NE(e.find("'--out' is set by the sweep"), std::string::npos) << e;
   e = ErrorOf("verb: run\ngrid:\n  camera.width: [40]\nzip:\n  camera.width: [80]\n");
   EXPECT_NE(e.find("'camera.width' is varied twice"), std::string::npos) << e;
+  Write("w2.yaml", "walls: w.png\nscale: 0.05\n");
+  e = ErrorOf("verb: run\nworlds: [w2.yaml]\n");  // the default scenario's tour elsewhere
+  EXPECT_NE(e.find("trajectory 'tour' is the default world's tour"), std::string::npos) << e;
   e = ErrorOf("verb: run\ngrid:\n  odometry.distance_sigma.x: [1]\n");
   EXPECT_FALSE(e.empty());
 }

@@ -307,6 +307,11 @@ std::vector<SweepRun> ExpandRuns(const SweepSpec& spec) {
         } catch (const InputError& err) {
           throw InputError(where + ": " + err.what());
         }
+        if (spec.verb == "run" && parsed.tour && parsed.world != "default")
+          throw InputError(where +
+                           ": trajectory 'tour' is the default world's tour; give the "
+                           "base a 'trajectory' list of motions for world " +
+                           parsed.world);
         r.command = {spec.verb, "--scenario", "scenario.yaml", "--out", "out"};
         if (spec.verb == "explore") {
           r.command.insert(r.command.end(), {"--world", world, "--camera",
