@@ -2,6 +2,7 @@
 #include "cli/sweep_runner.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -173,6 +174,14 @@ std::string SelfExecutable() {
 
 int RunLocalSweep(const std::string& dir, const sweep::SweepPlan& plan, int jobs) {
   const std::string exe = SelfExecutable();
+  // One local runner per folder: two would run the same runs. The lock dies with the process.
+  const int lock = ::open((dir + "/local.lock").c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (lock < 0 || ::flock(lock, LOCK_EX | LOCK_NB) != 0) {
+    std::string pid;
+    sweep::ReadWholeFile(dir + "/local.pid", &pid);
+    while (!pid.empty() && pid.back() == '\n') pid.pop_back();
+    throw InputError("--out " + dir + ": another sweep runs in this folder (pid " + pid + ")");
+  }
   std::vector<const SweepRun*> todo;
   for (const SweepRun& r : plan.runs)
     if (sweep::StateOf(dir, r) != sweep::RunState::kDone) todo.push_back(&r);

@@ -154,9 +154,18 @@ std::map<int, std::string> AccountingStates(const std::string& dir) {
 }  // namespace
 
 int SubmitSlurmSweep(const std::string& dir, const sweep::SweepPlan& plan, const SlurmOptions& o) {
+  // Runs still queued or running from an earlier submission are not submitted again.
+  std::map<int, std::string> queued;
+  if (!QueueStates(dir, &queued)) throw std::runtime_error("squeue failed: is SLURM_CONF set?");
   std::vector<int> todo;
   for (const sweep::SweepRun& r : plan.runs)
-    if (sweep::StateOf(dir, r) != RunState::kDone) todo.push_back(r.index);
+    if (sweep::StateOf(dir, r) != RunState::kDone && !queued.count(r.index))
+      todo.push_back(r.index);
+  if (todo.empty() && !queued.empty()) {
+    std::printf("ceilsim sweep: %s: the %zu runs not done are queued or running already\n",
+                dir.c_str(), queued.size());
+    return 0;
+  }
   if (todo.empty()) {
     std::printf("ceilsim sweep: %s: all %zu runs are done; nothing to submit\n", dir.c_str(),
                 plan.runs.size());

@@ -113,6 +113,9 @@ grep -q '^#SBATCH --cpus-per-task=1$' slurm/slurm/sweep_0_0.sbatch || fail "no -
 grep -q '^#SBATCH --time=5$' slurm/slurm/sweep_0_0.sbatch || fail "no --time"
 "$ceilsim" sweep status "$T/work/slurm" | tee status.txt
 grep -q "4 runs (run): 0 done, 0 failed, 0 running, 4 pending" status.txt || fail "status while queued"
+"$ceilsim" sweep --spec spec.yaml --out "$T/work/slurm" --slurm | tee again.txt
+grep -q "queued or running already" again.txt || fail "queued runs were submitted again"
+[[ ! -e slurm/slurm/sweep_1_0.sbatch ]] || fail "a second array was written"
 scontrol update nodename="$host" state=resume || fail "cannot resume the node"
 for _ in $(seq 240); do
   "$ceilsim" sweep status "$T/work/slurm" >status.txt

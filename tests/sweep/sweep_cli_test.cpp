@@ -157,6 +157,16 @@ TEST(SweepCliTest, KilledSweepResumedDoesEveryRunExactlyOnce) {
     _exit(127);
   }
   const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(out / "local.pid") &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // While it runs, a second runner on the same folder is refused (it would run the same runs).
+  const ceilsim::testing::CliRun second = RunCeilsim("sweep --spec " + (d / "spec.yaml").string() +
+                                                     " --out " + out.string() + " --jobs 2");
+  EXPECT_EQ(second.exit_code, 2) << second.out << second.err;
+  EXPECT_NE(second.err.find("another sweep runs in this folder (pid " + std::to_string(pid) + ")"),
+            std::string::npos)
+      << second.err;
   while (CountDone(out) < 1 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
