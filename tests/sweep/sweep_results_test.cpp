@@ -171,10 +171,11 @@ TEST(SweepReportTest, Base64MatchesRfc4648AndTheReportEmbedsImages) {
   EXPECT_EQ(Base64(std::string("\xff\x00\x10", 3)), "/wAQ");
   Table t;
   t.header = {"a<b"};
-  t.rows = {{"1&2"}};
+  t.rows = {{"1&2"}, {"0.7330193359999999"}};
   const std::string html = ReportHtml("r", t, t, {{"plot", "foo"}});
   EXPECT_NE(html.find("<th>a&lt;b</th>"), std::string::npos);
   EXPECT_NE(html.find("<td>1&amp;2</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td title=\"0.7330193359999999\">0.733019</td>"), std::string::npos);
   EXPECT_NE(html.find("src=\"data:image/png;base64,Zm9v\""), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
 }

@@ -72,7 +72,7 @@ void Range(double lo, double hi, double* a, double* b) {
 
 std::string Tick(double v) {
   char s[32];
-  std::snprintf(s, sizeof s, "%.4g", std::abs(v) < 1e-12 ? 0.0 : v);
+  std::snprintf(s, sizeof s, "%.6g", std::abs(v) < 1e-12 ? 0.0 : v);
   return s;
 }
 

@@ -1,7 +1,20 @@
 #include "ceilsim/sweep/sweep_report.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace ceilsim::sweep {
 namespace {
+
+// A long number shows 6 significant digits; the full value (as in the CSV) is its tooltip.
+std::string HtmlCell(const std::string& c) {
+  char* end = nullptr;
+  const double v = c.size() > 10 ? std::strtod(c.c_str(), &end) : 0.0;
+  if (c.size() <= 10 || end != c.c_str() + c.size()) return "<td>" + HtmlEscape(c) + "</td>";
+  char s[32];
+  std::snprintf(s, sizeof s, "%.6g", v);
+  return "<td title=\"" + c + "\">" + s + "</td>";
+}
 
 std::string HtmlTable(const Table& t) {
   std::string s = "<table>\n<tr>";
@@ -9,7 +22,7 @@ std::string HtmlTable(const Table& t) {
   s += "</tr>\n";
   for (const auto& row : t.rows) {
     s += "<tr>";
-    for (const std::string& c : row) s += "<td>" + HtmlEscape(c) + "</td>";
+    for (const std::string& c : row) s += HtmlCell(c);
     s += "</tr>\n";
   }
   return s + "</table>\n";
