@@ -77,6 +77,8 @@ JobCompType=jobcomp/none
 MpiDefault=none
 ReturnToService=2
 MailProg=/bin/true
+# Task ids must be < MaxArraySize: 3 splits the 4 runs into arrays of 3 and 1 (ids + offset).
+MaxArraySize=3
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
@@ -102,20 +104,23 @@ seeds: [1, 2]
 grid:
   localization.scan_information_share: [0.1, 0.3]
 EOF
-# Submitted while the node is drained: every task waits in the queue, status says so.
+# A 2 x 2 sweep submitted while the node is drained: every task waits in the queue, status says so.
 scontrol update nodename="$host" state=drain reason=test || fail "cannot drain the node"
 "$ceilsim" sweep --spec spec.yaml --out "$T/work/slurm" --slurm --jobs 2 --time 5 \
   --cpus-per-task 1 >submit.txt 2>&1 || { cat submit.txt; fail "the Slurm sweep failed"; }
 cat submit.txt
-grep -q "submitted job array" submit.txt || fail "no job array submitted"
-grep -q '^#SBATCH --array=0-3%2$' slurm/slurm/sweep_0_0.sbatch || fail "array line: $(cat slurm/slurm/sweep_0_0.sbatch)"
+[[ $(grep -c "submitted job array" submit.txt) == 2 ]] || fail "not two job arrays submitted"
+grep -q '^#SBATCH --array=0-2%2$' slurm/slurm/sweep_0_0.sbatch || fail "array line: $(cat slurm/slurm/sweep_0_0.sbatch)"
+grep -q '^#SBATCH --array=0%2$' slurm/slurm/sweep_0_1.sbatch || fail "array line: $(cat slurm/slurm/sweep_0_1.sbatch)"
+grep -q 'sweep task .* --run $((SLURM_ARRAY_TASK_ID + 3))$' slurm/slurm/sweep_0_1.sbatch ||
+  fail "offset: $(cat slurm/slurm/sweep_0_1.sbatch)"
 grep -q '^#SBATCH --cpus-per-task=1$' slurm/slurm/sweep_0_0.sbatch || fail "no --cpus-per-task"
 grep -q '^#SBATCH --time=5$' slurm/slurm/sweep_0_0.sbatch || fail "no --time"
 "$ceilsim" sweep status "$T/work/slurm" | tee status.txt
 grep -q "4 runs (run): 0 done, 0 failed, 0 running, 4 pending" status.txt || fail "status while queued"
 "$ceilsim" sweep --spec spec.yaml --out "$T/work/slurm" --slurm | tee again.txt
 grep -q "queued or running already" again.txt || fail "queued runs were submitted again"
-[[ ! -e slurm/slurm/sweep_1_0.sbatch ]] || fail "a second array was written"
+[[ ! -e slurm/slurm/sweep_1_0.sbatch ]] || fail "a second submission was written"
 scontrol update nodename="$host" state=resume || fail "cannot resume the node"
 for _ in $(seq 240); do
   "$ceilsim" sweep status "$T/work/slurm" >status.txt
