@@ -173,6 +173,15 @@ TEST(SweepSpecTest, ExploreTakesTheWorldAndCameraOnItsCommandLine) {
                                                        "--camera", "64x240", "--max-steps", "5"}));
 }
 
+TEST(SweepSpecTest, TheShippedShareStudyIsThirtyRuns) {  // docs/sweeps/localization_share.yaml
+  const std::vector<SweepRun> runs = ExpandRuns(
+      LoadSweepSpec(std::string(CEILSIM_SOURCE_DIR) + "/docs/sweeps/localization_share.yaml"));
+  ASSERT_EQ(runs.size(), 30u);  // 5 shares x 6 seeds
+  EXPECT_EQ(runs[29].seed, 6u);
+  EXPECT_EQ(runs[29].values[0].second, "1.0");
+  EXPECT_TRUE(ParseScenario(runs[29].scenario_yaml, "run").tour);
+}
+
 TEST(SweepSpecTest, SweepBaseSpecExpandsToOneRun) {
   Write("saved.yaml", "seed: 3\n");
   const std::string text =
