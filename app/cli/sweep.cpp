@@ -26,7 +26,8 @@ void CheckVerbArguments(const std::string& spec, const sweep::SweepRun& run) {
   for (Verb& v : Verbs()) {
     if (v.name != run.command.front()) continue;
     CLI::App app{v.description, v.name};
-    v.setup(app);
+    // The returned body owns the variables the options write to: keep it while parsing.
+    const std::function<int()> body = v.setup(app);
     std::vector<std::string> args(run.command.begin() + 1, run.command.end());
     std::reverse(args.begin(), args.end());  // CLI11 takes them last first
     try {
