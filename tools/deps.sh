@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what ceilsim needs from Debian 12 packages, and only what is missing (idempotent).
 #   bash tools/deps.sh          build + run dependencies
-#   bash tools/deps.sh --test   also what the tests need (xvfb, chromium, node for e2e, pytest)
+#   bash tools/deps.sh --test   also what the tests need (xvfb, chromium, node for e2e, pytest,
+#                               Slurm for the sweep's one-node cluster test)
 #   bash tools/deps.sh --examples   also what examples/python needs (Open3D)
 set -euo pipefail
 packages=(
@@ -15,10 +16,11 @@ packages=(
   libimgui-dev libglfw3-dev libosmesa6-dev libglm-dev   # the UI: desktop and off-screen
   libcpp-httplib-dev libturbojpeg0-dev                  # ceilsim serve: HTTP + MJPEG
   python3-dev python3-pybind11 python3-numpy            # the Python module (docs/python.md)
+  nlohmann-json3-dev     # ceilsim sweep: reading the runs' metrics.json
 )
 for arg in "$@"; do
   case "$arg" in
-    --test) packages+=(xvfb xauth chromium nodejs npm python3-pytest) ;;
+    --test) packages+=(xvfb xauth chromium nodejs npm python3-pytest slurm-wlm munge) ;;
     --examples) packages+=(python3-open3d) ;;
     *) echo "tools/deps.sh: unknown option '$arg' (--test, --examples)" >&2; exit 2 ;;
   esac
