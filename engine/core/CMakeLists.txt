@@ -5,3 +5,4 @@ ceilsim_engine_module(NAME core
   DEPS Eigen3::Eigen Threads::Threads)
 target_include_directories(ceilsim_core PRIVATE /usr/include/stb)
 target_link_libraries(ceilsim_core PRIVATE stb)
+target_sources(ceilsim_core PRIVATE src/ply_reader.cpp)

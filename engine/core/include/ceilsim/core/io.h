@@ -28,6 +28,12 @@ struct PointCloud {
   std::vector<uint32_t> counts;          // empty or one per point
 };
 void WritePly(const std::string& path, const PointCloud& cloud);
+// Reads ascii, binary_little_endian and binary_big_endian PLY as CloudCompare, MeshLab, Open3D
+// and PCL write them: the vertex element's x y z (and nx ny nz or normal_x normal_y normal_z,
+// and count) of any scalar type (char/int8 ... double/float64) in any order; other properties,
+// list properties and other elements (faces, a camera) are read and skipped. Errors name the
+// file, the line (ascii) or byte (binary), the element, vertex and property; counts are checked
+// against the bytes the file holds before anything is allocated.
 PointCloud ReadPly(const std::string& path);
 
 // TUM trajectory: "timestamp tx ty tz qx qy qz qw" of the camera's OPTICAL frame in the world.
