@@ -4,7 +4,7 @@ find_package(CLI11 REQUIRED)
 file(GLOB CEILSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(ceilsim main.cpp ${CEILSIM_CLI_SOURCES})
 target_include_directories(ceilsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ceilsim PRIVATE CLI11::CLI11)
+target_link_libraries(ceilsim PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 ceilsim_warnings(ceilsim)
 # Module libraries the verbs use; a module that does not exist yet is skipped.
 foreach(m core world sensor robot mapping sim localization landmarks eval navigation relocalization explore)

@@ -9,6 +9,7 @@ packages=(
   libstb-dev             # stb_image / stb_image_write: PNG, BMP, PGM worlds and previews
   libyaml-cpp-dev        # world and scenario files
   libcli11-dev           # the command line
+  nlohmann-json3-dev     # JSON: serve's commands and input, metrics files
   libnanoflann-dev       # KD-tree for ICP correspondences
   libgtest-dev libgmock-dev libbenchmark-dev
   libimgui-dev libglfw3-dev libosmesa6-dev libglm-dev   # the UI: desktop and off-screen

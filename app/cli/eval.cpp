@@ -7,6 +7,7 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 #include "ceilsim/eval/trajectory_error.h"
+#include "cli/json.h"
 #include "cli/verb.h"
 
 namespace ceilsim::cli {
@@ -18,25 +19,16 @@ struct EvalArgs {
   bool all_pairs = false, json = false;
 };
 
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
-void PrintStatsJson(const char* name, const eval::ErrorStats& s, bool comma) {
-  std::printf("    \"%s\": {\"rmse\": %.9g, \"mean\": %.9g, \"median\": %.9g, \"max\": %.9g, \"min\": %.9g, "
-              "\"std\": %.9g, \"count\": %zu}%s\n",
-              name, s.rmse, s.mean, s.median, s.max, s.min, s.std, s.count, comma ? "," : "");
+JsonObject StatsJson(const eval::ErrorStats& s) {
+  JsonObject o;
+  o.Add("rmse", s.rmse)
+      .Add("mean", s.mean)
+      .Add("median", s.median)
+      .Add("max", s.max)
+      .Add("min", s.min)
+      .Add("std", s.std)
+      .Add("count", s.count);
+  return o;
 }
 
 // A trajectory shorter than delta still has an ATE: RPE failing is reported, not fatal.
@@ -69,22 +61,24 @@ int Run(const EvalArgs& a) {
   const eval::RpeResult rpe = TryRpe(truth, est, ro, &rpe_note);
   const bool have_rpe = rpe_note.empty();
   if (a.json) {
-    std::printf("{\n  \"truth\": %s, \"estimate\": %s, \"align\": \"%s\", \"associated\": %zu, "
-                "\"truth_poses\": %zu, \"estimate_poses\": %zu, \"scale\": %.9g,\n",
-                JsonString(a.truth).c_str(), JsonString(a.est).c_str(), eval::AlignmentName(align), ate.associated, truth.size(),
-                est.size(), ate.scale);
-    std::printf("  \"ate\": {\n");
-    PrintStatsJson("translation_m", ate.translation, false);
-    std::printf("  }");
-    if (have_rpe) {
-      std::printf(",\n  \"rpe\": {\n    \"delta_m\": %.9g, \"pairs\": %zu, \"translation_per_metre\": %.9g, "
-                  "\"rotation_deg_per_metre\": %.9g,\n",
-                  a.delta, rpe.pairs, rpe.translation_per_metre, rpe.rotation_per_metre);
-      PrintStatsJson("translation_m", rpe.translation, true);
-      PrintStatsJson("rotation_deg", rpe.rotation, false);
-      std::printf("  }");
-    }
-    std::printf("\n}\n");
+    JsonObject o;
+    o.Add("truth", a.truth)
+        .Add("estimate", a.est)
+        .Add("align", eval::AlignmentName(align))
+        .Add("associated", ate.associated)
+        .Add("truth_poses", truth.size())
+        .Add("estimate_poses", est.size())
+        .Add("scale", ate.scale)
+        .Add("ate", JsonObject().Add("translation_m", StatsJson(ate.translation)));
+    if (have_rpe)
+      o.Add("rpe", JsonObject()
+                       .Add("delta_m", a.delta)
+                       .Add("pairs", rpe.pairs)
+                       .Add("translation_per_metre", rpe.translation_per_metre)
+                       .Add("rotation_deg_per_metre", rpe.rotation_per_metre)
+                       .Add("translation_m", StatsJson(rpe.translation))
+                       .Add("rotation_deg", StatsJson(rpe.rotation)));
+    std::printf("%s\n", o.Dump().c_str());
     return 0;
   }
   std::printf("associated poses: %zu (truth %zu, estimate %zu, max difference %.3f s)\n", ate.associated,

@@ -17,7 +17,7 @@ add_library(ceilsim_web STATIC
   ${d}/frame_delta.cpp ${d}/frame_hub.cpp ${d}/input_sequencer.cpp ${d}/render_loop.cpp ${d}/web_server.cpp ${d}/probe_session.cpp)
 target_include_directories(ceilsim_web PUBLIC ${CEILSIM_ROOT}/app ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(ceilsim_web PUBLIC ceilsim_gui_platform ceilsim_core PkgConfig::TURBOJPEG
-  ${HTTPLIB_LIBRARY} Threads::Threads)
+  ${HTTPLIB_LIBRARY} Threads::Threads nlohmann_json::nlohmann_json)
 ceilsim_warnings(ceilsim_web)
 ceilsim_embed(ceilsim_web NAMESPACE ceilsim::web::assets BASE ${CMAKE_CURRENT_LIST_DIR}/assets
   HEADER web/assets.h FILES page.html)

@@ -31,7 +31,7 @@ int KeyFromBrowserCode(std::string_view code) {
 namespace {
 
 double Coordinate(const JsonValue& e, const char* key, const std::string& where) {
-  const JsonValue* v = e.Find(key);
+  const auto v = e.Find(key);
   if (!v) throw InputError(where + ": missing \"" + key + "\"");
   const double d = v->AsNumber(where + "." + key);
   if (std::fabs(d) > 1e5) throw InputError(where + "." + key + ": " + std::to_string(d) + " is out of range");
@@ -39,12 +39,12 @@ double Coordinate(const JsonValue& e, const char* key, const std::string& where)
 }
 
 int Mods(const JsonValue& e, const std::string& where) {
-  const JsonValue* v = e.Find("mods");
+  const auto v = e.Find("mods");
   return v ? int(v->AsInt(where + ".mods", 0, 15)) : 0;
 }
 
 bool Down(const JsonValue& e, const std::string& where) {
-  const JsonValue* v = e.Find("down");
+  const auto v = e.Find("down");
   if (!v) throw InputError(where + ": missing \"down\"");
   return v->AsBool(where + ".down");
 }
@@ -79,13 +79,13 @@ InputBatch ParseInputBatch(std::string_view body, const InputLimits& limits) {
     const std::string where = "event " + std::to_string(i);
     const JsonValue& e = items[i];
     e.AsObject(where);
-    const JsonValue* t = e.Find("t");
+    const auto t = e.Find("t");
     if (!t) throw InputError(where + ": missing \"t\" (the event type)");
     const std::string& type = t->AsString(where + ".t");
     if (type == "move") {
       batch.events.push_back(gui::InputEvent::MouseMove(Coordinate(e, "x", where), Coordinate(e, "y", where)));
     } else if (type == "button") {
-      const JsonValue* b = e.Find("button");
+      const auto b = e.Find("button");
       if (!b) throw InputError(where + ": missing \"button\"");
       const int button = int(b->AsInt(where + ".button", 0, 2));
       batch.events.push_back(gui::InputEvent::MouseButton(button, Down(e, where), Mods(e, where)));
@@ -94,7 +94,7 @@ InputBatch ParseInputBatch(std::string_view body, const InputLimits& limits) {
       if (std::fabs(dx) > 100 || std::fabs(dy) > 100) throw InputError(where + ": wheel step beyond +-100");
       batch.events.push_back(gui::InputEvent::Wheel(dx, dy));
     } else if (type == "key") {
-      const JsonValue* c = e.Find("code");
+      const auto c = e.Find("code");
       if (!c) throw InputError(where + ": missing \"code\"");
       const std::string& code = c->AsString(where + ".code");
       if (code.size() > 32) throw InputError(where + ".code: longer than 32 characters");
@@ -104,7 +104,7 @@ InputBatch ParseInputBatch(std::string_view body, const InputLimits& limits) {
       if (key < 0) ++batch.unknown_keys;
       else batch.events.push_back(gui::InputEvent::Key(key, down, mods));
     } else if (type == "text") {
-      const JsonValue* s = e.Find("text");
+      const auto s = e.Find("text");
       if (!s) throw InputError(where + ": missing \"text\"");
       const std::vector<uint32_t> cps = CodePoints(s->AsString(where + ".text"));
       if (cps.size() > limits.max_text)
@@ -112,8 +112,8 @@ InputBatch ParseInputBatch(std::string_view body, const InputLimits& limits) {
       for (uint32_t cp : cps)
         if (cp >= 0x20 && cp != 0x7F) batch.events.push_back(gui::InputEvent::Text(cp));
     } else if (type == "resize") {
-      const JsonValue* w = e.Find("width");
-      const JsonValue* h = e.Find("height");
+      const auto w = e.Find("width");
+      const auto h = e.Find("height");
       if (!w || !h) throw InputError(where + ": resize needs \"width\" and \"height\"");
       batch.events.push_back(gui::InputEvent::Resize(
           int(w->AsInt(where + ".width", limits.min_size, limits.max_size)),

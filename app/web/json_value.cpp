@@ -2,20 +2,44 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <set>
 
 #include "ceilsim/core/error.h"
 
 namespace ceilsim::web {
 
+using nlohmann::json;
+
+JsonValue::JsonValue() : JsonValue(json()) {}
+
+JsonValue::JsonValue(json value) {
+  root_ = std::make_shared<const json>(std::move(value));
+  node_ = root_.get();
+}
+
+JsonValue::Type JsonValue::type() const {
+  if (node_->is_boolean()) return Type::kBool;
+  if (node_->is_number()) return Type::kNumber;
+  if (node_->is_string()) return Type::kString;
+  if (node_->is_array()) return Type::kArray;
+  if (node_->is_object()) return Type::kObject;
+  return Type::kNull;  // null, and the binary and discarded kinds the parser never makes
+}
+
 const char* JsonValue::TypeName(Type t) {
   switch (t) {
-    case Type::kNull: return "null";
-    case Type::kBool: return "a boolean";
-    case Type::kNumber: return "a number";
-    case Type::kString: return "a string";
-    case Type::kArray: return "an array";
-    case Type::kObject: return "an object";
+    case Type::kNull:
+      return "null";
+    case Type::kBool:
+      return "a boolean";
+    case Type::kNumber:
+      return "a number";
+    case Type::kString:
+      return "a string";
+    case Type::kArray:
+      return "an array";
+    case Type::kObject:
+      return "an object";
   }
   return "?";
 }
@@ -27,12 +51,12 @@ namespace {
 }  // namespace
 
 bool JsonValue::AsBool(const std::string& what) const {
-  if (type_ != Type::kBool) WrongType(what, "a boolean", type_);
-  return bool_;
+  if (!is_bool()) WrongType(what, "a boolean", type());
+  return node_->get<bool>();
 }
 double JsonValue::AsNumber(const std::string& what) const {
-  if (type_ != Type::kNumber) WrongType(what, "a number", type_);
-  return number_;
+  if (!is_number()) WrongType(what, "a number", type());
+  return node_->get<double>();
 }
 long long JsonValue::AsInt(const std::string& what, long long lo, long long hi) const {
   const double d = AsNumber(what);
@@ -44,317 +68,76 @@ long long JsonValue::AsInt(const std::string& what, long long lo, long long hi) 
   return static_cast<long long>(d);
 }
 const std::string& JsonValue::AsString(const std::string& what) const {
-  if (type_ != Type::kString) WrongType(what, "a string", type_);
-  return string_;
+  if (!is_string()) WrongType(what, "a string", type());
+  return node_->get_ref<const std::string&>();
 }
-const std::vector<JsonValue>& JsonValue::AsArray(const std::string& what) const {
-  if (type_ != Type::kArray) WrongType(what, "an array", type_);
-  return array_;
+std::vector<JsonValue> JsonValue::AsArray(const std::string& what) const {
+  if (!is_array()) WrongType(what, "an array", type());
+  std::vector<JsonValue> items;
+  items.reserve(node_->size());
+  for (const json& item : *node_) items.push_back(JsonValue(root_, &item));
+  return items;
 }
-const std::map<std::string, JsonValue>& JsonValue::AsObject(const std::string& what) const {
-  if (type_ != Type::kObject) WrongType(what, "an object", type_);
-  return object_;
+std::map<std::string, JsonValue> JsonValue::AsObject(const std::string& what) const {
+  if (!is_object()) WrongType(what, "an object", type());
+  std::map<std::string, JsonValue> members;
+  for (auto it = node_->begin(); it != node_->end(); ++it)
+    members.emplace(it.key(), JsonValue(root_, &it.value()));
+  return members;
 }
-const JsonValue* JsonValue::Find(const std::string& key) const {
-  if (type_ != Type::kObject) return nullptr;
-  auto it = object_.find(key);
-  return it == object_.end() ? nullptr : &it->second;
-}
-
-JsonValue JsonValue::Bool(bool b) {
-  JsonValue v;
-  v.type_ = Type::kBool;
-  v.bool_ = b;
-  return v;
-}
-JsonValue JsonValue::Number(double d) {
-  JsonValue v;
-  v.type_ = Type::kNumber;
-  v.number_ = d;
-  return v;
-}
-JsonValue JsonValue::String(std::string s) {
-  JsonValue v;
-  v.type_ = Type::kString;
-  v.string_ = std::move(s);
-  return v;
-}
-JsonValue JsonValue::Array(std::vector<JsonValue> items) {
-  JsonValue v;
-  v.type_ = Type::kArray;
-  v.array_ = std::move(items);
-  return v;
-}
-JsonValue JsonValue::Object(std::map<std::string, JsonValue> members) {
-  JsonValue v;
-  v.type_ = Type::kObject;
-  v.object_ = std::move(members);
-  return v;
+std::optional<JsonValue> JsonValue::Find(const std::string& key) const {
+  if (!is_object()) return std::nullopt;
+  const auto it = node_->find(key);
+  if (it == node_->end()) return std::nullopt;
+  return JsonValue(root_, &*it);
 }
 
 namespace {
 
-// Recursive descent over RFC 8259's grammar.
-class Parser {
- public:
-  Parser(std::string_view text, const JsonLimits& limits) : s_(text), limits_(limits) {}
-
-  JsonValue ParseDocument() {
-    if (s_.size() > limits_.max_bytes)
-      throw InputError("JSON: body of " + std::to_string(s_.size()) + " bytes exceeds the limit of " +
-                       std::to_string(limits_.max_bytes));
-    SkipSpace();
-    JsonValue v = ParseValue(0);
-    SkipSpace();
-    if (i_ != s_.size()) Fail("unexpected data after the value");
-    return v;
-  }
-
- private:
-  [[noreturn]] void Fail(const std::string& why) const {
-    throw InputError("JSON at byte " + std::to_string(i_) + ": " + why);
-  }
-  bool AtEnd() const { return i_ >= s_.size(); }
-  char Peek() const { return AtEnd() ? '\0' : s_[i_]; }
-  void SkipSpace() {
-    while (!AtEnd() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
-  }
-  void Expect(std::string_view word) {
-    if (s_.substr(i_, word.size()) != word) Fail("invalid literal");
-    i_ += word.size();
-  }
-
-  JsonValue ParseValue(int depth) {
-    if (depth > limits_.max_depth) Fail("nesting deeper than " + std::to_string(limits_.max_depth));
-    switch (Peek()) {
-      case '{': return ParseObject(depth);
-      case '[': return ParseArray(depth);
-      case '"': return JsonValue::String(ParseString());
-      case 't': Expect("true"); return JsonValue::Bool(true);
-      case 'f': Expect("false"); return JsonValue::Bool(false);
-      case 'n': Expect("null"); return JsonValue::Null();
-      default:
-        if (Peek() == '-' || (Peek() >= '0' && Peek() <= '9')) return ParseNumber();
-        if (AtEnd()) Fail("unexpected end of input");
-        Fail(std::string("unexpected character '") + Peek() + "'");
-    }
-  }
-
-  JsonValue ParseObject(int depth) {
-    ++i_;  // {
-    std::map<std::string, JsonValue> members;
-    SkipSpace();
-    if (Peek() == '}') {
-      ++i_;
-      return JsonValue::Object(std::move(members));
-    }
-    for (;;) {
-      SkipSpace();
-      if (Peek() != '"') Fail("expected a string key");
-      std::string key = ParseString();
-      SkipSpace();
-      if (Peek() != ':') Fail("expected ':'");
-      ++i_;
-      SkipSpace();
-      JsonValue v = ParseValue(depth + 1);
-      if (!members.emplace(key, std::move(v)).second) Fail("duplicate key \"" + key + "\"");
-      SkipSpace();
-      if (Peek() == ',') {
-        ++i_;
-        continue;
-      }
-      if (Peek() == '}') {
-        ++i_;
-        return JsonValue::Object(std::move(members));
-      }
-      Fail("expected ',' or '}'");
-    }
-  }
-
-  JsonValue ParseArray(int depth) {
-    ++i_;  // [
-    std::vector<JsonValue> items;
-    SkipSpace();
-    if (Peek() == ']') {
-      ++i_;
-      return JsonValue::Array(std::move(items));
-    }
-    for (;;) {
-      SkipSpace();
-      items.push_back(ParseValue(depth + 1));
-      SkipSpace();
-      if (Peek() == ',') {
-        ++i_;
-        continue;
-      }
-      if (Peek() == ']') {
-        ++i_;
-        return JsonValue::Array(std::move(items));
-      }
-      Fail("expected ',' or ']'");
-    }
-  }
-
-  // number = [ minus ] int [ frac ] [ exp ]; int = zero / ( digit1-9 *DIGIT )
-  JsonValue ParseNumber() {
-    const size_t start = i_;
-    auto digits = [&] {
-      const size_t d0 = i_;
-      while (!AtEnd() && s_[i_] >= '0' && s_[i_] <= '9') ++i_;
-      return i_ - d0;
-    };
-    if (Peek() == '-') ++i_;
-    if (Peek() == '0') {
-      ++i_;
-      if (Peek() >= '0' && Peek() <= '9') Fail("leading zero in a number");
-    } else if (digits() == 0) {
-      Fail("expected a digit");
-    }
-    if (Peek() == '.') {
-      ++i_;
-      if (digits() == 0) Fail("expected a digit after '.'");
-    }
-    if (Peek() == 'e' || Peek() == 'E') {
-      ++i_;
-      if (Peek() == '+' || Peek() == '-') ++i_;
-      if (digits() == 0) Fail("expected a digit in the exponent");
-    }
-    const std::string text(s_.substr(start, i_ - start));
-    const double d = std::strtod(text.c_str(), nullptr);
-    if (!std::isfinite(d)) Fail("number " + text + " out of range");
-    return JsonValue::Number(d);
-  }
-
-  unsigned Hex4() {
-    if (i_ + 4 > s_.size()) Fail("short \\u escape");
-    unsigned v = 0;
-    for (int k = 0; k < 4; ++k) {
-      const char c = s_[i_++];
-      v <<= 4;
-      if (c >= '0' && c <= '9') v |= unsigned(c - '0');
-      else if (c >= 'a' && c <= 'f') v |= unsigned(c - 'a' + 10);
-      else if (c >= 'A' && c <= 'F') v |= unsigned(c - 'A' + 10);
-      else Fail("bad hex digit in \\u escape");
-    }
-    return v;
-  }
-
-  static void AppendUtf8(std::string* out, uint32_t cp) {
-    if (cp < 0x80) {
-      *out += char(cp);
-    } else if (cp < 0x800) {
-      *out += char(0xC0 | (cp >> 6));
-      *out += char(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      *out += char(0xE0 | (cp >> 12));
-      *out += char(0x80 | ((cp >> 6) & 0x3F));
-      *out += char(0x80 | (cp & 0x3F));
-    } else {
-      *out += char(0xF0 | (cp >> 18));
-      *out += char(0x80 | ((cp >> 12) & 0x3F));
-      *out += char(0x80 | ((cp >> 6) & 0x3F));
-      *out += char(0x80 | (cp & 0x3F));
-    }
-  }
-
-  // Copies one UTF-8 sequence starting at i_, checking it is well formed (RFC 3629).
-  void CopyUtf8(std::string* out) {
-    const auto b0 = static_cast<unsigned char>(s_[i_]);
-    int n = 0;
-    uint32_t cp = 0;
-    if (b0 >= 0xC2 && b0 <= 0xDF) n = 1, cp = b0 & 0x1F;
-    else if (b0 >= 0xE0 && b0 <= 0xEF) n = 2, cp = b0 & 0x0F;
-    else if (b0 >= 0xF0 && b0 <= 0xF4) n = 3, cp = b0 & 0x07;
-    else Fail("invalid UTF-8");
-    if (i_ + size_t(n) >= s_.size()) Fail("truncated UTF-8");
-    for (int k = 1; k <= n; ++k) {
-      const auto b = static_cast<unsigned char>(s_[i_ + size_t(k)]);
-      if ((b & 0xC0) != 0x80) Fail("invalid UTF-8");
-      cp = (cp << 6) | (b & 0x3F);
-    }
-    if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10FFFF)) ||
-        (cp >= 0xD800 && cp <= 0xDFFF))
-      Fail("invalid UTF-8");
-    out->append(s_.substr(i_, size_t(n) + 1));
-    i_ += size_t(n) + 1;
-  }
-
-  std::string ParseString() {
-    ++i_;  // opening quote
-    std::string out;
-    for (;;) {
-      if (AtEnd()) Fail("unterminated string");
-      const auto c = static_cast<unsigned char>(s_[i_]);
-      if (c == '"') {
-        ++i_;
-        return out;
-      }
-      if (c < 0x20) Fail("control character in a string");
-      if (c == '\\') {
-        ++i_;
-        if (AtEnd()) Fail("unterminated escape");
-        const char e = s_[i_++];
-        switch (e) {
-          case '"': out += '"'; break;
-          case '\\': out += '\\'; break;
-          case '/': out += '/'; break;
-          case 'b': out += '\b'; break;
-          case 'f': out += '\f'; break;
-          case 'n': out += '\n'; break;
-          case 'r': out += '\r'; break;
-          case 't': out += '\t'; break;
-          case 'u': {
-            uint32_t cp = Hex4();
-            if (cp >= 0xD800 && cp <= 0xDBFF) {
-              if (s_.substr(i_, 2) != "\\u") Fail("lone high surrogate");
-              i_ += 2;
-              const uint32_t lo = Hex4();
-              if (lo < 0xDC00 || lo > 0xDFFF) Fail("bad low surrogate");
-              cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
-            } else if (cp >= 0xDC00 && cp <= 0xDFFF) {
-              Fail("lone low surrogate");
-            }
-            AppendUtf8(&out, cp);
-            break;
-          }
-          default: --i_; Fail(std::string("bad escape '\\") + e + "'");
-        }
-      } else if (c < 0x80) {
-        out += char(c);
-        ++i_;
-      } else {
-        CopyUtf8(&out);
-      }
-    }
-  }
-
-  std::string_view s_;
-  JsonLimits limits_;
-  size_t i_ = 0;
-};
+// nlohmann's message without its "[json.exception.parse_error.101] parse error at line 1,
+// column 5: " prefix (the byte offset says where).
+std::string Reason(const std::string& what) {
+  const size_t bracket = what.find("] ");
+  std::string s = bracket == std::string::npos ? what : what.substr(bracket + 2);
+  const size_t colon = s.find(": ");
+  if (s.rfind("parse error", 0) == 0 && colon != std::string::npos) s = s.substr(colon + 2);
+  return s;
+}
 
 }  // namespace
 
 JsonValue ParseJson(std::string_view text, const JsonLimits& limits) {
-  return Parser(text, limits).ParseDocument();
+  if (text.size() > limits.max_bytes)
+    throw InputError("JSON: body of " + std::to_string(text.size()) +
+                     " bytes exceeds the limit of " + std::to_string(limits.max_bytes));
+  // The parser calls back on every event with the nesting depth: the limit and the duplicate
+  // keys are checked there, before anything deeper is read. The parser keeps its own stack
+  // (it does not recurse), so any depth of input is safe to reject this way.
+  std::vector<std::set<std::string>> keys;  // the keys seen so far in each open object
+  const auto check = [&](int depth, json::parse_event_t event, json& parsed) {
+    const bool opens =
+        event == json::parse_event_t::object_start || event == json::parse_event_t::array_start;
+    if ((opens || event == json::parse_event_t::value) && depth > limits.max_depth)
+      throw InputError("JSON: nesting deeper than " + std::to_string(limits.max_depth));
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    if (event == json::parse_event_t::object_end) keys.pop_back();
+    if (event == json::parse_event_t::key && !keys.back().insert(parsed.get<std::string>()).second)
+      throw InputError("JSON: duplicate key " + parsed.dump());
+    return true;
+  };
+  try {
+    return JsonValue(json::parse(text.begin(), text.end(), check));
+  } catch (const json::parse_error& e) {
+    throw InputError("JSON at byte " + std::to_string(e.byte) + ": " + Reason(e.what()));
+  } catch (const json::out_of_range& e) {  // 406: a number beyond a double's range
+    throw InputError("JSON: " + Reason(e.what()) + " (out of range)");
+  } catch (const json::exception& e) {
+    throw InputError("JSON: " + Reason(e.what()));
+  }
 }
 
 std::string JsonQuote(std::string_view s) {
-  std::string q = "\"";
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '"') q += "\\\"";
-    else if (c == '\\') q += "\\\\";
-    else if (c == '\n') q += "\\n";
-    else if (c == '\r') q += "\\r";
-    else if (c == '\t') q += "\\t";
-    else if (c < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", unsigned(c));
-      q += b;
-    } else q += ch;
-  }
-  return q + "\"";
+  return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 }  // namespace ceilsim::web

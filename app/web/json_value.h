@@ -1,27 +1,36 @@
 #pragma once
-// A small strict JSON reader (RFC 8259) for what browsers and scripts send to `ceilsim serve`:
-// input batches and API commands. Strict: no comments, no trailing commas, no NaN, no leading
-// zeros, no duplicate keys, UTF-8 checked, nesting and size bounded. Anything else throws
-// InputError saying where (byte offset) and what is wrong, so the server answers 400.
+// JSON for what browsers and scripts send to `ceilsim serve` (input batches, API commands) and
+// what it answers, through nlohmann-json. Reading is strict RFC 8259 (nlohmann's parser: no
+// comments, no trailing commas, no NaN, no leading zeros, UTF-8 checked) plus what ceilsim adds:
+// no duplicate keys, nesting and size bounded, numbers that overflow a double refused. Anything
+// else throws InputError saying what is wrong (and where, as the 1-based byte at which the
+// parser stopped, when it is the parser that refuses), so the server answers 400.
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace ceilsim::web {
 
+// A read-only view of one value of a parsed document; it shares the document, so copies are
+// cheap and a member outlives the value it came from. The accessors name `what` in their error.
 class JsonValue {
  public:
   enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
 
-  Type type() const { return type_; }
-  bool is_null() const { return type_ == Type::kNull; }
-  bool is_bool() const { return type_ == Type::kBool; }
-  bool is_number() const { return type_ == Type::kNumber; }
-  bool is_string() const { return type_ == Type::kString; }
-  bool is_array() const { return type_ == Type::kArray; }
-  bool is_object() const { return type_ == Type::kObject; }
+  JsonValue();  // null
+  explicit JsonValue(nlohmann::json value);
+
+  Type type() const;
+  bool is_null() const { return node_->is_null(); }
+  bool is_bool() const { return node_->is_boolean(); }
+  bool is_number() const { return node_->is_number(); }
+  bool is_string() const { return node_->is_string(); }
+  bool is_array() const { return node_->is_array(); }
+  bool is_object() const { return node_->is_object(); }
 
   // Accessors throw InputError naming `what` when the type does not match.
   bool AsBool(const std::string& what) const;
@@ -29,38 +38,33 @@ class JsonValue {
   // A number that is an integer in [lo, hi].
   long long AsInt(const std::string& what, long long lo, long long hi) const;
   const std::string& AsString(const std::string& what) const;
-  const std::vector<JsonValue>& AsArray(const std::string& what) const;
-  const std::map<std::string, JsonValue>& AsObject(const std::string& what) const;
-  // Object member or nullptr.
-  const JsonValue* Find(const std::string& key) const;
+  std::vector<JsonValue> AsArray(const std::string& what) const;
+  std::map<std::string, JsonValue> AsObject(const std::string& what) const;
+  // Object member, or nothing (also when this is not an object).
+  std::optional<JsonValue> Find(const std::string& key) const;
 
-  static JsonValue Null() { return JsonValue(); }
-  static JsonValue Bool(bool b);
-  static JsonValue Number(double d);
-  static JsonValue String(std::string s);
-  static JsonValue Array(std::vector<JsonValue> items);
-  static JsonValue Object(std::map<std::string, JsonValue> members);
+  // The value itself, for code that uses nlohmann-json directly.
+  const nlohmann::json& raw() const { return *node_; }
 
   static const char* TypeName(Type t);
 
  private:
-  Type type_ = Type::kNull;
-  bool bool_ = false;
-  double number_ = 0.0;
-  std::string string_;
-  std::vector<JsonValue> array_;
-  std::map<std::string, JsonValue> object_;
+  JsonValue(std::shared_ptr<const nlohmann::json> root, const nlohmann::json* node)
+      : root_(std::move(root)), node_(node) {}
+
+  std::shared_ptr<const nlohmann::json> root_;
+  const nlohmann::json* node_;
 };
 
 struct JsonLimits {
   size_t max_bytes = 1 << 20;
-  int max_depth = 16;
+  int max_depth = 16;  // the outermost value is at depth 0
 };
 
 // Parses exactly one JSON value (surrounding whitespace allowed); throws InputError.
 JsonValue ParseJson(std::string_view text, const JsonLimits& limits = {});
 
-// Quotes a string as a JSON string literal (UTF-8 passed through, controls escaped).
+// A string as a JSON string literal (controls escaped; bytes that are not UTF-8 become U+FFFD).
 std::string JsonQuote(std::string_view s);
 
 }  // namespace ceilsim::web

@@ -66,7 +66,7 @@ std::string ProbeSession::StateJson() {
 
 void ProbeSession::Command(const JsonValue& command) {
   const auto& members = command.AsObject("command");
-  const JsonValue* reset = command.Find("reset");
+  const auto reset = command.Find("reset");
   if (members.size() == 1 && reset && reset->is_string() && reset->AsString("reset") == "clicks") {
     clicks_ = 0;
     key_presses_ = 0;

@@ -80,6 +80,97 @@ TEST(JsonValue, TypedAccessorsNameTheField) {
   EXPECT_EQ(JsonQuote("a\"b\\\x01"), "\"a\\\"b\\\\\\u0001\"");
 }
 
+std::string JsonError(std::string_view text, const JsonLimits& limits = {}) {
+  try {
+    ParseJson(text, limits);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JsonValue, SizeLimitIsExactAndNamed) {
+  JsonLimits l;
+  l.max_bytes = 5;
+  EXPECT_NO_THROW(ParseJson("[1,2]", l));  // 5 bytes: at the limit
+  EXPECT_EQ(JsonError("[1,2] ", l), "JSON: body of 6 bytes exceeds the limit of 5");
+  // The default limit is 1 MiB, checked before anything is parsed.
+  const std::string big = "\"" + std::string((1 << 20) - 1, 'a') + "\"";
+  EXPECT_EQ(JsonError(big), "JSON: body of 1048577 bytes exceeds the limit of 1048576");
+  const std::string at_limit = "\"" + std::string((1 << 20) - 2, 'a') + "\"";
+  EXPECT_EQ(ParseJson(at_limit).AsString("s").size(), size_t((1 << 20) - 2));
+}
+
+TEST(JsonValue, DepthLimitCountsArraysObjectsAndValues) {
+  JsonLimits l;
+  l.max_depth = 2;
+  EXPECT_NO_THROW(ParseJson("[[1]]", l));               // the 1 is at depth 2
+  EXPECT_NO_THROW(ParseJson(R"({"a": {"b": 1}})", l));  // so is this 1
+  EXPECT_NO_THROW(ParseJson("[[[]]]", l));  // an empty array at depth 2 holds nothing deeper
+  EXPECT_EQ(JsonError("[[[1]]]", l), "JSON: nesting deeper than 2");
+  EXPECT_EQ(JsonError("[[[[]]]]", l), "JSON: nesting deeper than 2");
+  EXPECT_EQ(JsonError(R"({"a": {"b": [1]}})", l), "JSON: nesting deeper than 2");
+  EXPECT_EQ(JsonError(R"([[1, 2, "x"]])", l), "");
+  // 100000 brackets: refused at depth 17, no stack overflow.
+  EXPECT_EQ(JsonError(std::string(100000, '[')), "JSON: nesting deeper than 16");
+  EXPECT_EQ(JsonError(std::string(100000, '{')),
+            "JSON at byte 2: syntax error while parsing object key - unexpected '{'; expected "
+            "string literal");
+}
+
+TEST(JsonValue, NumbersBeyondADoubleAreRefused) {
+  for (const char* big : {"1e999", "-1e400", "[1, 2e308]"}) {
+    const std::string m = JsonError(big);
+    EXPECT_NE(m.find("out of range"), std::string::npos) << big << ": " << m;
+  }
+  EXPECT_EQ(ParseJson("1.7976931348623157e308").AsNumber("n"), 1.7976931348623157e308);
+  EXPECT_EQ(ParseJson("1e-400").AsNumber("n"), 0.0);  // underflow is zero, as strtod gives
+  EXPECT_EQ(ParseJson("-0").AsNumber("n"), 0.0);
+  // Integers beyond 64 bits are doubles; as an integer they are out of the asked range.
+  const JsonValue huge = ParseJson("123456789012345678901234567890");
+  EXPECT_EQ(huge.AsNumber("n"), 123456789012345678901234567890.0);
+  try {
+    huge.AsInt("width", 16, 4096);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "width: 1.2345678901234568e+29 is not an integer in [16, 4096]");
+  }
+  EXPECT_EQ(ParseJson("18446744073709551615").AsNumber("n"), 18446744073709551615.0);
+  EXPECT_EQ(ParseJson("-9223372036854775808").AsInt("n", -9223372036854775807LL - 1, 0),
+            -9223372036854775807LL - 1);
+}
+
+TEST(JsonValue, ErrorsSayWhereAndWhat) {
+  EXPECT_EQ(JsonError("[1,]"),
+            "JSON at byte 4: syntax error while parsing value - unexpected ']'; expected '[', "
+            "'{', or a literal");
+  EXPECT_EQ(JsonError(R"({"a":1,"a":2})"), "JSON: duplicate key \"a\"");
+  EXPECT_EQ(JsonError(R"({"x": {"a":1}, "a": 2})"), "");  // the same key in another object
+  EXPECT_NE(JsonError("\"\xc3\"").find("JSON at byte"), std::string::npos);
+  EXPECT_NE(JsonError("").find("unexpected end of input"), std::string::npos);
+  const JsonValue v = ParseJson(R"({"n": [1, {"k": null}]})");
+  // The byte is counted from 1: where the parser stopped (here the end, after 7 bytes).
+  EXPECT_EQ(
+      JsonError("{\"n\": 1"),
+      "JSON at byte 8: syntax error while parsing object - unexpected end of input; expected '}'");
+  try {
+    v.Find("n")->AsObject("command.n");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "command.n: expected an object, got an array");
+  }
+  EXPECT_TRUE(v.Find("n")->AsArray("n")[1].Find("k")->is_null());
+  EXPECT_FALSE(v.Find("missing").has_value());
+}
+
+TEST(JsonValue, QuoteWritesValidJson) {
+  EXPECT_EQ(JsonQuote("tab\there\nnl \x7f"), "\"tab\\there\\nnl \x7f\"");
+  EXPECT_EQ(JsonQuote("caf\xc3\xa9"), "\"caf\xc3\xa9\"");
+  EXPECT_EQ(JsonQuote("bad \xff byte"), "\"bad \xef\xbf\xbd byte\"");  // U+FFFD
+  EXPECT_EQ(ParseJson(JsonQuote("\x01\x1f\"\\")).AsString("s"), "\x01\x1f\"\\");
+}
+
 TEST(BrowserInput, KeepsOrderAndMapsKeys) {
   const InputBatch b = ParseInputBatch(R"([
     {"t":"move","x":10.5,"y":20},
