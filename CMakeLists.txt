@@ -14,6 +14,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(CEILSIM_WERROR "Treat warnings as errors (CI)" OFF)
 option(CEILSIM_SANITIZE "Build with ASan/UBSan" OFF)
 option(CEILSIM_GUI "Build the Dear ImGui front end" ON)
+# A fuzz tree (tools/fuzz.sh: build-fuzz/, clang): the engine instrumented for libFuzzer with
+# ASan + UBSan and the targets in fuzz/; the app, tests and tools are not built there.
+option(CEILSIM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(CeilsimWarnings)
@@ -31,6 +34,15 @@ find_package(nlohmann_json 3.11 REQUIRED)
 
 enable_testing()
 
+if(CEILSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CEILSIM_FUZZ needs clang (CC=clang-14 CXX=clang++-14); found ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Each engine module lives in engine/<module>/ with its own CMakeLists.txt.
 file(GLOB CEILSIM_ENGINE_MODULES LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/engine/*)
 foreach(dir ${CEILSIM_ENGINE_MODULES})
@@ -39,6 +51,11 @@ foreach(dir ${CEILSIM_ENGINE_MODULES})
   endif()
 endforeach()
 
+if(CEILSIM_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(app)
 add_subdirectory(tests)
 add_subdirectory(tools)
+add_subdirectory(fuzz)

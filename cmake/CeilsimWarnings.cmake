@@ -1,6 +1,9 @@
 # One function for warnings: every ceilsim target calls it.
 function(ceilsim_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wshadow=local)  # GCC's spelling; clang has none
+  endif()
   if(CEILSIM_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

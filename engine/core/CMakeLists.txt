@@ -6,3 +6,4 @@ ceilsim_engine_module(NAME core
 target_include_directories(ceilsim_core PRIVATE /usr/include/stb)
 target_link_libraries(ceilsim_core PRIVATE stb)
 target_sources(ceilsim_core PRIVATE src/ply_reader.cpp)
+target_sources(ceilsim_core PRIVATE src/image_limits.cpp)

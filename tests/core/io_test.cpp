@@ -56,6 +56,67 @@ TEST(IoTest, Png16LargeImageSpansSeveralDeflateBlocks) {
   for (size_t i = 0; i < img.data.size(); i += 997) ASSERT_NEAR(back.data[i], img.data[i], 1e-4);
 }
 
+std::string ReadError(ImageF (*read)(const std::string&), const std::string& path) {
+  try {
+    read(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A header claiming a huge image is refused before the image is allocated (before: a 20-byte
+// PFM claiming 65536 x 65536 asked for 16 GiB).
+TEST(IoTest, PfmSizeLimitAndTruncationBeforeAllocating) {
+  std::ofstream(Tmp("huge.pfm"), std::ios::binary) << "Pf\n65536 65536\n-1\n\x01\x02\x03\x04";
+  EXPECT_EQ(ReadError(ReadPfm, Tmp("huge.pfm")),
+            Tmp("huge.pfm") +
+                ": PFM size 65536x65536 is above the limit of 67108864 pixels (8192 x 8192)");
+  std::ofstream(Tmp("short.pfm"), std::ios::binary) << "Pf\n4 4\n-1\n" << std::string(60, '\0');
+  EXPECT_EQ(ReadError(ReadPfm, Tmp("short.pfm")),
+            Tmp("short.pfm") + ": PFM data is truncated (64 bytes expected, 60 found)");
+  std::ofstream(Tmp("exact.pfm"), std::ios::binary) << "Pf\n4 4\n-1\n" << std::string(64, '\0');
+  EXPECT_EQ(ReadPfm(Tmp("exact.pfm")).data.size(), 16u);
+}
+
+TEST(IoTest, Png16SizeLimitBeforeDecoding) {
+  // A 16-bit gray PGM header claiming 20000 x 20000 (stb_image reads PGM too).
+  std::ofstream(Tmp("huge16.pgm"), std::ios::binary) << "P5\n20000 20000\n65535\n\x01\x02";
+  EXPECT_EQ(ReadError(ReadPng16, Tmp("huge16.pgm")),
+            Tmp("huge16.pgm") +
+                ": the image is 20000x20000 pixels, above the limit of 67108864 pixels (8192 x "
+                "8192)");
+}
+
+// Found by fuzz_png16 (fuzz/corpus/png16/timeout-pgm-header-only): 12 bytes "P56 51564156"
+// are a PGM header of 6 x 5156415 (stb_image drops the last digit at the end of the file) with
+// no data; stb_image returned 31 M pixels of whatever memory held, and the round trip took
+// more than 10 s. A binary PGM must hold its header and a byte for each pixel it claims; a
+// header that does not parse (here: no maxval) still needs 1 byte for 8256 pixels.
+TEST(IoTest, Png16HeaderClaimingMorePixelsThanTheFileHoldsIsRefused) {
+  std::ofstream(Tmp("header_only.pgm"), std::ios::binary) << "P56 51564156";
+  EXPECT_EQ(ReadError(ReadPng16, Tmp("header_only.pgm")),
+            Tmp("header_only.pgm") +
+                ": the image is 6x5156415 pixels by its header, more than its 12 bytes can hold "
+                "(at least 3748)");
+  std::ofstream(Tmp("one_short.pgm"), std::ios::binary) << "P5 2 2 255\n" << std::string(3, 'x');
+  EXPECT_EQ(ReadError(ReadPng16, Tmp("one_short.pgm")),
+            Tmp("one_short.pgm") +
+                ": the image is 2x2 pixels by its header, more than its 14 bytes can hold (at "
+                "least 15)");
+  std::ofstream(Tmp("whole.pgm"), std::ios::binary) << "P5 2 2 255\n" << std::string(4, '\x0a');
+  EXPECT_NEAR(ReadPng16(Tmp("whole.pgm")).at(1, 1), 10 * 257 / 5000.0, 1e-6);
+}
+
+// Found by fuzz_png16 (fuzz/corpus/png16/crash-pnm-without-height): stb_image reads a PPM header
+// without its height ("P6 55156") as a W x 0 image; it was returned as an empty image that
+// WritePng16 could not write back.
+TEST(IoTest, Png16WithNoPixelIsRefused) {
+  std::ofstream(Tmp("noheight.ppm"), std::ios::binary) << "P6 55156 ";
+  EXPECT_EQ(ReadError(ReadPng16, Tmp("noheight.ppm")),
+            Tmp("noheight.ppm") + ": the image is 55156x0 pixels: it has no pixel");
+}
+
 TEST(IoTest, PlyRoundTripWithNormalsAndCounts) {
   PointCloud c;
   c.points = {{1, 2, 3}, {-1, 0.5, 2}};

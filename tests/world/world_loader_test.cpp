@@ -258,6 +258,64 @@ TEST(WorldLoader, BadInputsNameFileFieldAndValue) {
   ExpectError(f, "- walls.png\n", {"a list"});
 }
 
+// An image header claiming more than kMaxImagePixels is refused before it is decoded: a PGM
+// of 14 bytes must not make the loader allocate 10 GB.
+TEST(WorldLoader, ImagesAboveTheSizeLimitAreRefusedUnread) {
+  WorldFiles f;
+  f.Text("huge.pgm", "P5\n100000 100000\n255\n\x01\x02");
+  ExpectError(f, "walls: huge.pgm\n",
+              {"walls: 'huge.pgm' is 100000x100000 pixels, above the limit of 67108864 pixels "
+               "(8192 x 8192)"});
+  // The same for a ROS map's image, and one pixel over the limit (8193 x 8192).
+  f.Text("over.pgm", "P5\n8193 8192\n255\n\x01");
+  ExpectError(f,
+              "image: over.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+              "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
+              {"image: 'over.pgm' is 8193x8192 pixels, above the limit"});
+}
+
+// Found by fuzz_world_yaml (fuzz/corpus/world_yaml/crash-heightmap-without-height): a floor
+// height map "P5\n3 " decodes to 3 x 0 pixels and was then read out of bounds.
+TEST(WorldLoader, ImagesWithoutPixelsAreRefused) {
+  WorldFiles f;
+  f.Png("walls.png", {"#####", "#...#", "#####"});
+  f.Text("flat.pgm", "P5\n3 ");
+  ExpectError(f, "walls: walls.png\nfloor_heightmap: {image: flat.pgm, min: 0, max: 0.1}\n",
+              {"floor_heightmap.image: 'flat.pgm' is 3x0 pixels: it has no pixel"});
+  ExpectError(f, "walls: flat.pgm\n", {"walls: 'flat.pgm' is 3x0 pixels: it has no pixel"});
+  // A PGM header with no data is not decoded into memory that was never written.
+  f.Text("empty.pgm", "P5 4096 4096 255\n");
+  ExpectError(f, "walls: empty.pgm\n",
+              {"walls: 'empty.pgm' is 4096x4096 pixels by its header, more than its 17 bytes can "
+               "hold (at least 16777233)"});
+}
+
+// Objects together may hold at most 2^27 voxels (128 MiB); found from the first slice's size.
+TEST(WorldLoader, ObjectVoxelsAboveTheLimitAreRefused) {
+  WorldFiles f;
+  f.Png("walls.png", {"#####", "#...#", "#####"});
+  std::vector<std::vector<int>> big(2048, std::vector<int>(2048, 0));
+  f.Gray("s.png", big);  // 4 Mi pixels: 32 slices are 2^27 voxels, 33 are one slice too many
+  std::string slices32 = "[s.png", slices33;
+  for (int k = 1; k < 32; ++k) slices32 += ", s.png";
+  slices33 = slices32 + ", s.png]";
+  slices32 += "]";
+  ExpectError(f,
+              "walls: walls.png\nobjects:\n  - slices: " + slices33 +
+                  "\n    voxel: 0.01\n    position: [0, 0, 0]\n",
+              {"objects[0].slices: 33 slices of 2048x2048 pixels bring the objects to 138412032 "
+               "voxels, above the limit of 134217728"});
+  // Two objects of 17 and 16 slices: the second brings the total past the limit.
+  std::string s17 = "[s.png", s16 = "[s.png";
+  for (int k = 1; k < 17; ++k) s17 += ", s.png";
+  for (int k = 1; k < 16; ++k) s16 += ", s.png";
+  ExpectError(f,
+              "walls: walls.png\nobjects:\n  - slices: " + s17 +
+                  "]\n    voxel: 0.01\n    position: [0, 0, 0]\n  - slices: " + s16 +
+                  "]\n    voxel: 0.01\n    position: [0, 0, 0]\n",
+              {"objects[1].slices: 16 slices", "138412032 voxels"});
+}
+
 TEST(WorldLoader, MissingWorldFile) {
   WorldFiles f;
   try {

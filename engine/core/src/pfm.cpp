@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/image_limits.h"
 #include "ceilsim/core/io.h"
 
 namespace ceilsim {
@@ -30,8 +31,20 @@ ImageF ReadPfm(const std::string& path) {
   if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
     throw InputError(path + ": PFM size " + std::to_string(w) + "x" + std::to_string(h) +
                      " is invalid");
+  if ((long long)w * h > kMaxImagePixels)
+    throw InputError(path + ": PFM size " + std::to_string(w) + "x" + std::to_string(h) +
+                     " is above the limit of " + kMaxImagePixelsText);
   if (scale >= 0) throw InputError(path + ": big-endian PFM (scale > 0) is not supported");
   in.get();  // the single whitespace after the scale
+  // The data must be there before the image is allocated.
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff left = in.tellg() - data_start;
+  in.seekg(data_start);
+  const long long need = 4LL * w * h;
+  if (!in || left < need)
+    throw InputError(path + ": PFM data is truncated (" + std::to_string(need) +
+                     " bytes expected, " + std::to_string(left) + " found)");
   ImageF image(w, h);
   for (int row = h - 1; row >= 0; --row)
     in.read(reinterpret_cast<char*>(&image.data[size_t(row) * w]),

@@ -360,7 +360,18 @@ class PlyParser {
 PointCloud ReadPly(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open");
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string data;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && in) {  // a regular file: one read
+    data.resize(size_t(size));
+    in.read(data.data(), std::streamsize(size));
+    data.resize(size_t(in.gcount()));
+  } else {  // not seekable: whatever the stream gives
+    in.clear();
+    data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw InputError(path + ": read failed");
   return PlyParser(path, std::move(data)).Parse();
 }

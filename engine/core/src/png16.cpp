@@ -2,11 +2,14 @@
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <iterator>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/image_limits.h"
 #include "ceilsim/core/io.h"
 
 namespace ceilsim {
@@ -94,9 +97,23 @@ void WritePng16(const std::string& path, const ImageF& metres) {
 }
 
 ImageF ReadPng16(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open");
+  const std::vector<uint8_t> file((std::istreambuf_iterator<char>(in)), {});
+  if (in.bad()) throw InputError(path + ": read failed");
+  if (file.size() > size_t(INT_MAX)) throw InputError(path + ": the file is too large");
   int w = 0, h = 0, channels = 0;
-  uint16_t* data = stbi_load_16(path.c_str(), &w, &h, &channels, 1);
+  // The size from the header first: an image that cannot be is refused before it is decoded.
+  if (stbi_info_from_memory(file.data(), int(file.size()), &w, &h, &channels)) {
+    const std::string problem = ImageHeaderProblem(file, w, h);
+    if (!problem.empty()) throw InputError(path + ": the image " + problem);
+  }
+  uint16_t* data = stbi_load_16_from_memory(file.data(), int(file.size()), &w, &h, &channels, 1);
   if (!data) throw InputError(path + ": cannot read 16-bit PNG (" + stbi_failure_reason() + ")");
+  if (w <= 0 || h <= 0) {
+    stbi_image_free(data);
+    throw InputError(path + ": the image has no pixel");
+  }
   ImageF image(w, h);
   for (size_t i = 0; i < image.data.size(); ++i)
     image.data[i] = float(data[i] / kPng16UnitsPerMetre);

@@ -17,6 +17,11 @@ std::optional<GrayImage> DecodeGray(std::span<const uint8_t> bytes, std::string*
     *why = stbi_failure_reason() ? stbi_failure_reason() : "unknown format";
     return std::nullopt;
   }
+  if (w <= 0 || h <= 0) {
+    stbi_image_free(data);
+    *why = "no pixel";
+    return std::nullopt;
+  }
   GrayImage img;
   img.width = w;
   img.height = h;
@@ -30,6 +35,15 @@ std::optional<GrayImage> DecodeGray(std::span<const uint8_t> bytes, std::string*
   }
   stbi_image_free(data);
   return img;
+}
+
+std::optional<ImageSize> PeekSize(std::span<const uint8_t> bytes) {
+  if (bytes.empty() || bytes.size() > size_t(INT_MAX)) return std::nullopt;
+  ImageSize size;
+  int channels = 0;
+  if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &size.width, &size.height, &channels))
+    return std::nullopt;
+  return size;
 }
 
 }  // namespace ceilsim::detail

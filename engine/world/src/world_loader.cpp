@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/image_limits.h"
 #include "gray_image.h"
 
 namespace ceilsim {
@@ -102,6 +103,10 @@ class Fields {
 detail::GrayImage ReadImage(const FileReader& read, const std::string& where, const std::string& relative) {
   const std::optional<std::vector<uint8_t>> bytes = read(relative);
   if (!bytes) throw InputError(where + ": cannot read image file '" + relative + "'");
+  if (const auto size = detail::PeekSize(*bytes)) {
+    const std::string problem = ImageHeaderProblem(*bytes, size->width, size->height);
+    if (!problem.empty()) throw InputError(where + ": '" + relative + "' " + problem);
+  }
   std::string why;
   std::optional<detail::GrayImage> img = detail::DecodeGray(*bytes, &why);
   if (!img) throw InputError(where + ": '" + relative + "' is not an image stb_image can read (" + why + ")");
@@ -153,8 +158,12 @@ void ReadFloorHeightMap(World& w, const YAML::Node& node, const std::string& nam
   }
 }
 
+// The most voxels all objects of a world may have together (one byte each).
+constexpr long long kMaxObjectVoxels = 1LL << 27;
+
 VoxelObject ReadObject(const YAML::Node& node, const std::string& name, const std::string& prefix,
-                       const FileReader& read, std::vector<std::string>* warnings) {
+                       const FileReader& read, std::vector<std::string>* warnings,
+                       long long* voxels_so_far) {
   const Fields f(node, name, prefix, {"slices", "voxel", "position"}, warnings);
   VoxelObject o;
   o.voxel = f.Number("voxel");
@@ -175,6 +184,12 @@ VoxelObject ReadObject(const YAML::Node& node, const std::string& name, const st
       o.nx = img.width;
       o.ny = img.height;
       o.nz = int(slices.size());
+      *voxels_so_far += (long long)o.nx * o.ny * o.nz;
+      if (*voxels_so_far > kMaxObjectVoxels)
+        throw InputError(f.Where("slices") + ": " + std::to_string(o.nz) + " slices of " +
+                         SizeText(img) + " bring the objects to " +
+                         std::to_string(*voxels_so_far) + " voxels, above the limit of " +
+                         std::to_string(kMaxObjectVoxels));
       o.filled.assign(size_t(o.nx) * o.ny * o.nz, 0);
       o.source = name + ": " + prefix.substr(0, prefix.size() - 1) + " (" + file + ")";
       first = file;
@@ -212,9 +227,10 @@ World LoadCeilsim(const YAML::Node& root, const std::string& name, const FileRea
   if (f.Has("objects")) {
     const YAML::Node objects = f.Node("objects");
     if (!objects.IsSequence()) throw InputError(f.Where("objects") + ": expected a list, found " + Describe(objects));
+    long long voxels = 0;
     for (size_t i = 0; i < objects.size(); ++i) {
-      const VoxelObject& o =
-          w.objects.emplace_back(ReadObject(objects[i], name, "objects[" + std::to_string(i) + "].", read, &w.warnings));
+      const VoxelObject& o = w.objects.emplace_back(
+          ReadObject(objects[i], name, "objects[" + std::to_string(i) + "].", read, &w.warnings, &voxels));
       const Eigen::Vector3d hi = o.Max();
       const Eigen::Vector2d lo = w.origin, top = w.origin + w.Extent();
       const std::string what = name + ": objects[" + std::to_string(i) + "]";
