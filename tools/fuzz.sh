@@ -17,6 +17,7 @@ for p in clang-14 libfuzzer-14-dev libclang-rt-14-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]})); then
+  apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCEILSIM_FUZZ=ON \

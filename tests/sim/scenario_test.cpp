@@ -197,5 +197,35 @@ TEST(ScenarioTest, ParseScenarioFromText) {
   EXPECT_THROW(ParseScenario("seed: [1\n", "<text>"), InputError);
 }
 
+// Found by fuzz_scenario (fuzz/corpus/scenario/crash-explicit-null-key): a key that is not a
+// scalar (YAML's explicit "? " key) made ~Fields throw a yaml-cpp exception: std::terminate.
+TEST(ScenarioTest, KeysThatAreNotScalarsAreUnknownKeys) {
+  const auto error = [](const std::string& yaml) -> std::string {
+    try {
+      ParseScenario(yaml, "<text>");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error("seed: 3\n?\n"), "<text>: unknown key '(nothing)'");
+  EXPECT_NE(error("noise:\n  preset: kinect\n  ?\n").find("unknown key '(nothing)'"),
+            std::string::npos);
+  EXPECT_EQ(error("? [a, b]\n: 1\n"), "<text>: unknown key '(a list)'");
+  EXPECT_EQ(error("trajectory:\n  - {? {a: 1}: 2}\n"),
+            "<text>.trajectory[0]: unknown motion '(a map)'");
+}
+
+// Found by fuzz_scenario (fuzz/corpus/scenario/crash-world-path-with-cr): a world path ending in
+// carriage returns was written as a plain scalar and read back without them.
+TEST(ScenarioTest, WorldPathWithControlCharactersRoundTrips) {
+  const Scenario s = ParseScenario("world: \"d\\r\\r\"\n", "/tmp/x/s.yaml");
+  ASSERT_EQ(s.world, "/tmp/x/d\r\r");
+  const std::string yaml = ScenarioToYaml(s);
+  EXPECT_EQ(ParseScenario(yaml, "/tmp/x/s.yaml").world, s.world);
+  EXPECT_EQ(ScenarioToYaml(ParseScenario(yaml, "/tmp/x/s.yaml")), yaml);
+  EXPECT_EQ(ScenarioToYaml(DefaultScenario()).rfind("world: default\n", 0), 0u);  // plain as before
+}
+
 }  // namespace
 }  // namespace ceilsim

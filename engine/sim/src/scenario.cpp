@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,13 @@
 namespace ceilsim {
 namespace {
 
+// A map key as text; a key that is not a scalar (YAML's "? [a, b]: 1") is named by its kind,
+// as as<std::string>() would throw on it (from ~Fields: std::terminate, found by fuzz_scenario).
+std::string KeyText(const YAML::Node& key) {
+  if (key.IsScalar()) return key.Scalar();
+  return key.IsSequence() ? "(a list)" : key.IsMap() ? "(a map)" : "(nothing)";
+}
+
 // Reads typed fields from one YAML map, naming file and key in every error; unknown keys are
 // errors (a misspelt key would otherwise silently leave a default in place).
 class Fields {
@@ -24,7 +32,7 @@ class Fields {
   ~Fields() noexcept(false) {
     if (std::uncaught_exceptions()) return;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = KeyText(kv.first);
       if (!used_.count(key)) throw InputError(where_ + ": unknown key '" + key + "'");
     }
   }
@@ -108,7 +116,7 @@ Motion ReadMotion(const YAML::Node& n, const std::string& where) {
     throw InputError(where +
                      ": a motion is one of {drive: m}, {turn: deg}, {height: m}, "
                      "{pitch: deg}, {measure: true}, {kidnap: [x, y, yaw_deg]}, {lost: true}");
-  const std::string key = n.begin()->first.as<std::string>();
+  const std::string key = KeyText(n.begin()->first);
   const YAML::Node v = n.begin()->second;
   Motion m;
   auto number = [&]() {
@@ -438,7 +446,14 @@ std::string ScenarioToYaml(const Scenario& s) {
   YAML::Emitter e;
   e.SetDoublePrecision(10);
   e << YAML::BeginMap;
-  e << YAML::Key << "world" << YAML::Value << s.world;
+  // yaml-cpp writes a path with control characters or outer spaces as a plain scalar, which
+  // reads back without them (found by fuzz_scenario): such a path is written double-quoted.
+  const bool plain = !s.world.empty() && s.world.front() != ' ' && s.world.back() != ' ' &&
+                     std::none_of(s.world.begin(), s.world.end(),
+                                  [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+  e << YAML::Key << "world" << YAML::Value;
+  if (!plain) e << YAML::DoubleQuoted;
+  e << s.world;
   e << YAML::Key << "seed" << YAML::Value << s.seed;
   const CameraIntrinsics& K = s.camera.intrinsics;
   e << YAML::Key << "camera" << YAML::Value << YAML::BeginMap << YAML::Key << "width" << YAML::Value
