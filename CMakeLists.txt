@@ -29,6 +29,9 @@ else()
   set(CEILSIM_PYTHON_DEFAULT OFF)
 endif()
 option(CEILSIM_PYTHON "Build the Python module ceilsim (pybind11)" ${CEILSIM_PYTHON_DEFAULT})
+# A fuzz tree (tools/fuzz.sh: build-fuzz/, clang): the engine instrumented for libFuzzer with
+# ASan + UBSan and the targets in fuzz/; the app, tests and tools are not built there.
+option(CEILSIM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(CeilsimWarnings)
@@ -49,8 +52,18 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 
 enable_testing()
+
+if(CEILSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CEILSIM_FUZZ needs clang (CC=clang-14 CXX=clang++-14); found ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Each engine module lives in engine/<module>/ with its own CMakeLists.txt.
 file(GLOB CEILSIM_ENGINE_MODULES LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/engine/*)
@@ -60,9 +73,14 @@ foreach(dir ${CEILSIM_ENGINE_MODULES})
   endif()
 endforeach()
 
+if(CEILSIM_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(app)
 if(CEILSIM_PYTHON)
   add_subdirectory(python)
 endif()
 add_subdirectory(tests)
 add_subdirectory(tools)
+add_subdirectory(fuzz)

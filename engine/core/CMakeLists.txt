@@ -6,3 +6,5 @@ ceilsim_engine_module(NAME core
   DEPS Eigen3::Eigen Threads::Threads)
 target_include_directories(ceilsim_core PRIVATE /usr/include/stb)
 target_link_libraries(ceilsim_core PRIVATE stb)
+target_sources(ceilsim_core PRIVATE src/ply_reader.cpp)
+target_sources(ceilsim_core PRIVATE src/image_limits.cpp)
