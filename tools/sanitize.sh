@@ -28,7 +28,7 @@ for kind in "${kinds[@]}"; do
       flag=-DCEILSIM_TSAN=ON
       export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1"
       # The parts with threads of their own.
-      filter=(-R 'Guard|ConnectionLimiter|Web|web|Render|Parallel|Thread|Relocaliz|Frame|e2e|Serve')
+      filter=(-R 'Guard|ConnectionLimiter|Web|web|Render|Parallel|Thread|Relocaliz|Frame|e2e|Serve|Sweep|Slurm|Bytes')
       ;;
     *) echo "tools/sanitize.sh: '$kind' is not asan or tsan" >&2; exit 2 ;;
   esac
