@@ -23,13 +23,6 @@
 namespace ceilsim::cli {
 namespace {
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 void MakeDir(const std::string& dir, const std::string& option) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -195,39 +188,10 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   WriteTum(out + "/trajectory_est.txt", sim.EstimatedTrajectory());
   if (!tum.empty()) WriteTumExport(sim, depths, tum);
 
-  std::vector<double> render, backproject, localize, insert, total_ms;
-  int refused = 0;
-  for (const FrameRecord& f : sim.frames()) {
-    render.push_back(f.timings.render);
-    backproject.push_back(f.timings.backproject);
-    localize.push_back(f.timings.localize);
-    insert.push_back(f.timings.insert);
-    total_ms.push_back(f.timings.total);
-    refused += f.localization.attempted && !f.localization.accepted;
-  }
-  const Simulation::MapScore score = sim.ScoreMap();
-  const MapStatistics stats = sim.map().Statistics();
-  JsonObject m;
-  m.Add("scenario", scenario.source)
-      .Add("seed", (long long)scenario.seed)
-      .Add("frames", sim.frames().size())
-      .Add("distance_m", sim.distance_travelled())
-      .Add("bumps", sim.bumps())
-      .Add("map.points", stats.points)
-      .Add("map.cells", stats.cells)
-      .Add("map.bytes", stats.bytes)
-      .Add("map.accuracy_mean_m", score.accuracy_mean)
-      .Add("map.accuracy_max_m", score.accuracy_max)
-      .Add("map.completeness", score.completeness)
-      .Add("timing_ms.render", Median(render))
-      .Add("timing_ms.backproject", Median(backproject))
-      .Add("timing_ms.localize", Median(localize))
-      .Add("timing_ms.insert", Median(insert))
-      .Add("timing_ms.step", Median(total_ms))
-      .Add("localization.mode", ToString(scenario.localization.mode))
-      .Add("localization.refused", refused)
-      .Add("wall_time_s", wall_s)
-      .Add("interrupted", interrupted);
+  const RunFigures fig = MeasureRun(sim);
+  const Simulation::MapScore& score = fig.score;
+  const MapStatistics& stats = fig.stats;
+  JsonObject m = RunMetricsHead(sim, fig, wall_s, interrupted);
   int found = 0;
   double reloc_ms = 0.0;
   for (const RelocalizationEvent& e : loop.events()) {
@@ -253,7 +217,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
               score.accuracy_mean, score.accuracy_max, 100.0 * score.completeness);
   std::printf(
       "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
-      Median(render), Median(backproject), Median(localize), Median(insert));
+      fig.render_ms, fig.backproject_ms, fig.localize_ms, fig.insert_ms);
   PrintRunReport(sim);
   for (const RelocalizationEvent& e : loop.events())
     std::printf(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/eval/trajectory_error.h"
@@ -55,7 +56,62 @@ Scores Compute(const Simulation& sim) {
   return s;
 }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 }  // namespace
+
+RunFigures MeasureRun(const Simulation& sim) {
+  std::vector<double> render, backproject, localize, insert, total_ms;
+  RunFigures f;
+  for (const FrameRecord& r : sim.frames()) {
+    render.push_back(r.timings.render);
+    backproject.push_back(r.timings.backproject);
+    localize.push_back(r.timings.localize);
+    insert.push_back(r.timings.insert);
+    total_ms.push_back(r.timings.total);
+    f.refused += r.localization.attempted && !r.localization.accepted;
+  }
+  f.render_ms = Median(render);
+  f.backproject_ms = Median(backproject);
+  f.localize_ms = Median(localize);
+  f.insert_ms = Median(insert);
+  f.step_ms = Median(total_ms);
+  f.score = sim.ScoreMap();
+  f.stats = sim.map().Statistics();
+  return f;
+}
+
+JsonObject RunMetricsHead(const Simulation& sim, const RunFigures& f, double wall_s,
+                          bool interrupted) {
+  const Scenario& scenario = sim.scenario();
+  JsonObject m;
+  m.Add("scenario", scenario.source)
+      .Add("seed", (long long)scenario.seed)
+      .Add("frames", sim.frames().size())
+      .Add("distance_m", sim.distance_travelled())
+      .Add("bumps", sim.bumps())
+      .Add("map.points", f.stats.points)
+      .Add("map.cells", f.stats.cells)
+      .Add("map.bytes", f.stats.bytes)
+      .Add("map.accuracy_mean_m", f.score.accuracy_mean)
+      .Add("map.accuracy_max_m", f.score.accuracy_max)
+      .Add("map.completeness", f.score.completeness)
+      .Add("timing_ms.render", f.render_ms)
+      .Add("timing_ms.backproject", f.backproject_ms)
+      .Add("timing_ms.localize", f.localize_ms)
+      .Add("timing_ms.insert", f.insert_ms)
+      .Add("timing_ms.step", f.step_ms)
+      .Add("localization.mode", ToString(scenario.localization.mode))
+      .Add("localization.refused", f.refused)
+      .Add("wall_time_s", wall_s)
+      .Add("interrupted", interrupted);
+  return m;
+}
 
 void AddRunReport(const Simulation& sim, JsonObject* m) {
   if (sim.frames().size() < 2) return;

@@ -85,50 +85,10 @@ std::vector<Motion> Script(const Scenario& s) {
   return s.tour ? DefaultTour(s) : SplitMotions(s.motions, s.max_step_distance, s.max_step_turn);
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // The keys and values of `ceilsim run --no-relocalize`'s metrics.json (app/cli/run.cpp), from
 // the same code where it is shared (AddRunReport).
 cli::JsonObject Metrics(const Simulation& sim, double wall_s) {
-  const Scenario& scenario = sim.scenario();
-  std::vector<double> render, backproject, localize, insert, total_ms;
-  int refused = 0;
-  for (const FrameRecord& f : sim.frames()) {
-    render.push_back(f.timings.render);
-    backproject.push_back(f.timings.backproject);
-    localize.push_back(f.timings.localize);
-    insert.push_back(f.timings.insert);
-    total_ms.push_back(f.timings.total);
-    refused += f.localization.attempted && !f.localization.accepted;
-  }
-  const Simulation::MapScore score = sim.ScoreMap();
-  const MapStatistics stats = sim.map().Statistics();
-  cli::JsonObject m;
-  m.Add("scenario", scenario.source)
-      .Add("seed", (long long)scenario.seed)
-      .Add("frames", sim.frames().size())
-      .Add("distance_m", sim.distance_travelled())
-      .Add("bumps", sim.bumps())
-      .Add("map.points", stats.points)
-      .Add("map.cells", stats.cells)
-      .Add("map.bytes", stats.bytes)
-      .Add("map.accuracy_mean_m", score.accuracy_mean)
-      .Add("map.accuracy_max_m", score.accuracy_max)
-      .Add("map.completeness", score.completeness)
-      .Add("timing_ms.render", Median(render))
-      .Add("timing_ms.backproject", Median(backproject))
-      .Add("timing_ms.localize", Median(localize))
-      .Add("timing_ms.insert", Median(insert))
-      .Add("timing_ms.step", Median(total_ms))
-      .Add("localization.mode", ToString(scenario.localization.mode))
-      .Add("localization.refused", refused)
-      .Add("wall_time_s", wall_s)
-      .Add("interrupted", false);  // as ceilsim run's key (a run stopped by a signal)
+  cli::JsonObject m = cli::RunMetricsHead(sim, cli::MeasureRun(sim), wall_s, false);
   m.Add("relocalization.enabled", false)
       .Add("relocalization.lost_events", 0)
       .Add("relocalization.found", 0)
