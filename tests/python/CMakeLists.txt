@@ -4,10 +4,18 @@ if(NOT TARGET ceilsim_python)
   return()
 endif()
 file(GLOB CEILSIM_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+# Under ASan (tools/sanitize.sh) the interpreter is not instrumented: its runtime has to be
+# loaded first, and Python's own allocations are not ours to report as leaks.
+set(CEILSIM_PYTHON_SANITIZER_ENV "")
+if(CEILSIM_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE CEILSIM_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(CEILSIM_PYTHON_SANITIZER_ENV ";LD_PRELOAD=${CEILSIM_LIBASAN};ASAN_OPTIONS=detect_leaks=0")
+endif()
 foreach(t ${CEILSIM_PYTHON_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME python.${name}
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
   set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CEILSIM_BINARY=$<TARGET_FILE:ceilsim>;CEILSIM_BUILD_DIR=${CMAKE_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND}")
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CEILSIM_BINARY=$<TARGET_FILE:ceilsim>;CEILSIM_BUILD_DIR=${CMAKE_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND}${CEILSIM_PYTHON_SANITIZER_ENV}")
 endforeach()
