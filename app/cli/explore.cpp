@@ -2,6 +2,7 @@
 // curve as CSV and as a PNG plot.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "ceilsim/sim/simulation.h"
 #include "ceilsim/world/world_loader.h"
 #include "cli/json.h"
+#include "cli/progress.h"
 #include "cli/stop_signal.h"
 #include "cli/verb.h"
 
@@ -83,6 +85,7 @@ int Explore(const ExploreArgs& a) {
         world_name == "default" ? DefaultTourStart() : ChooseExploreStart(world, s.robot_radius);
   Simulation sim(s, std::move(world));
 
+  CatchStopSignals();  // before the out folder: once it exists, a signal stops cleanly
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec || !std::filesystem::is_directory(a.out))
@@ -91,23 +94,28 @@ int Explore(const ExploreArgs& a) {
   ExploreOptions o;
   o.max_steps = a.max_steps;
   const bool tty = isatty(STDERR_FILENO);
-  CatchStopSignals();
+  // On a terminal a bar redrawn in place; otherwise a plain line at each tenth of the step cap
+  // (exploration usually ends before it), or every 50 steps with --progress.
+  Progress progress("steps", size_t(std::max(0, a.max_steps)), true);
   const ExploreResult r = RunExploration(
       sim, o, 10,
       [&](const CoverageSample& c) {
-        if ((tty || a.progress) && c.step % 50 == 0)
-          std::fprintf(
-              stderr,
-              "%sstep %5d  path %6.1f m  coverage %5.1f %%  %6.1f s  error %.2f m %.1f deg%s",
-              tty ? "\r" : "", c.step, c.path_length_m, 100 * c.coverage, c.time_s,
-              c.position_error_m, c.yaw_error_deg, tty ? "" : "\n");
+        char note[96];
+        std::snprintf(note, sizeof note, "coverage %.1f %%  path %.1f m  error %.2f m %.1f deg",
+                      100 * c.coverage, c.path_length_m, c.position_error_m, c.yaw_error_deg);
+        if (!tty && a.progress) {
+          if (c.step % 50 == 0)
+            std::fprintf(stderr, "step %5d  %6.1f s  %s\n", c.step, c.time_s, note);
+        } else {
+          progress.Update(size_t(std::max(0, c.step)), note);
+        }
       },
       [&](const Explorer& ex, const CoverageScorer& scorer) {
         WriteExplorerGrid(a.out + "/grid.png", ex, 3);
         WriteCoverageMisses(a.out + "/coverage_miss.png", sim.world(), scorer, ex.grid());
       },
       [] { return StopRequested(); });
-  if (tty) std::fprintf(stderr, "\n");
+  progress.Finish();
   const bool interrupted = StopRequested();
   if (interrupted)
     std::fprintf(stderr, "ceilsim explore: stopped by %s after %d steps; writing what is done\n",

@@ -11,12 +11,15 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/relocalization/relocalizer.h"
 #include "ceilsim/sim/simulation.h"
 #include "cli/json.h"
+#include "cli/progress.h"
+#include "cli/stop_signal.h"
 #include "cli/verb.h"
 
 namespace ceilsim::cli {
@@ -85,6 +88,9 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
   s.localization.mode = LocalizationMode::kOdometry;
   if (setup.world_given || setup.scenario.empty()) s.world = setup.world;
   if (s.world != "default") s.tour = false;
+  // Ctrl-C / SIGTERM: while the map is built, stop and write nothing; during the trials, stop
+  // after the current one and summarize those done (metrics.json says interrupted).
+  CatchStopSignals();
   if (!setup.out.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(setup.out, ec);
@@ -99,12 +105,13 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
   } else {
     sim.Measure();
     if (s.tour) {
-      while (sim.StepScript()) {
+      while (!StopRequested() && sim.StepScript()) {
       }
     } else {  // a sweep: every free cell of a 1 m lattice, eight views each
       const World& w = sim.world();
       for (double y = w.origin.y() + 0.5; y < w.origin.y() + w.Extent().y(); y += 1.0)
-        for (double x = w.origin.x() + 0.5; x < w.origin.x() + w.Extent().x(); x += 1.0) {
+        for (double x = w.origin.x() + 0.5; x < w.origin.x() + w.Extent().x() && !StopRequested();
+             x += 1.0) {
           try {
             sim.Kidnap({x, y, 0.0});
           } catch (const InputError&) {
@@ -116,6 +123,13 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
             sim.Turn(kPi / 4);
           }
         }
+    }
+    if (StopRequested()) {
+      std::fprintf(stderr,
+                   "ceilsim relocalize-bench: stopped by %s while building the map; "
+                   "nothing written\n",
+                   StopSignal() == SIGINT ? "SIGINT" : "SIGTERM");
+      return 128 + StopSignal();
     }
     map_cloud = sim.map().ToCloud();
     if (!map_cache.empty()) WritePly(map_cache, map_cloud);
@@ -145,7 +159,9 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
       "  map: %zu points (%.1f s to build), free area %.1f m^2 from the map, relocalizer built in "
       "%.0f ms\n",
       map_points.size(), map_s, reloc.free_area(), reloc.build_ms());
-  for (int t = 0; t < trials; ++t) {
+  Progress progress("trials", size_t(trials));
+  int done = 0;
+  for (int t = 0; t < trials && !StopRequested(); ++t) {
     PlanarPose target;
     for (;;) {
       const Eigen::Vector2d c =
@@ -267,6 +283,12 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
     compute_ms.push_back(ms);
     frames_used.push_back(used);
     errors.push_back(e);
+    ++done;
+    {
+      char note[48];
+      std::snprintf(note, sizeof note, "%d relocalized, %d wrong", ok, wrong);
+      progress.Update(size_t(done), note);
+    }
     std::printf(
         "  trial %3d  true %6.2f %6.2f %7.1f  est %6.2f %6.2f %7.1f  err %.3f m %5.2f deg  %-9s "
         "%2d frames %7.0f ms  "
@@ -274,7 +296,17 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
         t, truth.x, truth.y, Rad2Deg(truth.yaw), est.x, est.y, Rad2Deg(est.yaw), e, ey,
         found ? "found" : "not found", used, ms, 100 * at_truth.explained_share(),
         100 * at_truth.contradicted_share(), step.message.c_str());
+    std::fflush(stdout);  // a log or a pipe shows each trial as it ends
   }
+  progress.Finish();
+  const bool interrupted = StopRequested();
+  if (interrupted) {
+    std::fprintf(
+        stderr, "ceilsim relocalize-bench: stopped by %s after %d of %d trials; summary of those\n",
+        StopSignal() == SIGINT ? "SIGINT" : "SIGTERM", done, trials);
+    if (done == 0) return 128 + StopSignal();
+  }
+  trials = done;
   std::printf("\n  | metric                                   | value   | target  |\n");
   std::printf("  |------------------------------------------|---------|---------|\n");
   std::printf("  | relocalized within %2d frames (<0.1 m, <3 deg) | %5.1f %% | >= 95 %% |\n",
@@ -315,13 +347,12 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
         .Add("frames_used_median", Percentile(frames_used, 0.5))
         .Add("frames_used_p90", Percentile(frames_used, 0.9))
         .Add("timing_ms.compute_median", Percentile(compute_ms, 0.5))
-        .Add("timing_ms.compute_p90", Percentile(compute_ms, 0.9));
-    std::ofstream mf(setup.out + "/metrics.json");
-    if (!mf) throw InputError(setup.out + "/metrics.json: cannot open for writing");
-    mf << m.Dump() << "\n";
+        .Add("timing_ms.compute_p90", Percentile(compute_ms, 0.9))
+        .Add("interrupted", interrupted);
+    WriteFileAtomically(setup.out + "/metrics.json", m.Dump() + "\n");
     std::printf("  wrote           %s/metrics.json\n", setup.out.c_str());
   }
-  return 0;
+  return interrupted ? 128 + StopSignal() : 0;
 }
 
 const VerbRegistration kRelocalizeBench{

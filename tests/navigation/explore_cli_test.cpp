@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +70,36 @@ TEST(ExploreCliTest, BadInputExitsWithCodeTwo) {
   EXPECT_NE(err.find("--radius -0.2"), std::string::npos) << err;
   EXPECT_EQ(Ceilsim("explore --max-steps -1 --out " + (Dir() / "x").string(), &err), 2);
   EXPECT_EQ(Ceilsim("explore --camera 0x0 --out " + (Dir() / "x").string(), &err), 2);
+}
+
+TEST(ExploreCliTest, SigtermWritesWhatIsDone) {
+  const fs::path out = Dir() / "interrupted";
+  fs::remove_all(out);
+  const std::string dir = out.string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(CEILSIM_BINARY, CEILSIM_BINARY, "explore", "--camera", "64x48", "--out", dir.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // The out folder is made after the handlers are in place; then let it run a little.
+  for (int i = 0; i < 600 && !fs::exists(out); ++i) ::usleep(50000);
+  ::usleep(1500000);
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const std::string m = Slurp(out / "metrics.json");
+  EXPECT_NE(m.find("\"interrupted\": true"), std::string::npos) << m;
+  const size_t at = m.find("\"steps\": ");
+  ASSERT_NE(at, std::string::npos) << m;
+  EXPECT_LT(std::stol(m.substr(at + 9)), 6000);
+  for (const char* f : {"coverage.csv", "coverage.png", "grid.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
 }
 
 }  // namespace

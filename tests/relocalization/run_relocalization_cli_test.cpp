@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -113,6 +114,49 @@ TEST(RelocalizeBenchCliTest, BadValuesExitWith2BeforeMapping) {
     EXPECT_EQ(Ceilsim(std::string("relocalize-bench") + c.args, &err), 2) << c.args;
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << ": " << err;
   }
+}
+
+TEST(RelocalizeBenchCliTest, SigtermAfterTwoTrialsWritesTheirSummary) {
+  // 80 x 60 camera: the map is built in a few seconds of CPU, each trial takes well under one.
+  const fs::path scenario = Dir() / "small.yaml", out = Dir() / "bench_interrupted",
+                 log = Dir() / "bench_stdout.txt";
+  std::ofstream(scenario) << "camera: {width: 80, height: 60}\n";
+  fs::remove_all(out);
+  fs::remove(log);
+  const std::string sc = scenario.string(), dir = out.string(), lg = log.string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen(lg.c_str(), "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(CEILSIM_BINARY, CEILSIM_BINARY, "relocalize-bench", "--scenario", sc.c_str(),
+            "--trials", "1000", "--out", dir.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Each trial's line is flushed as it ends: wait for the second (trial 1), at most 5 minutes.
+  for (int i = 0; i < 3000 && Slurp(log).find("  trial   1 ") == std::string::npos; ++i)
+    ::usleep(100000);
+  ASSERT_NE(Slurp(log).find("  trial   1 "), std::string::npos) << Slurp(log);
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const std::string m = Slurp(out / "metrics.json");
+  EXPECT_NE(m.find("\"interrupted\": true"), std::string::npos) << m;
+  const size_t at = m.find("\"trials\": ");
+  ASSERT_NE(at, std::string::npos) << m;
+  const long trials = std::stol(m.substr(at + 10));
+  EXPECT_GE(trials, 2);
+  EXPECT_LT(trials, 1000);
+  // The summary covers the trials done: their lines and the table's count agree.
+  const std::string text = Slurp(log);
+  EXPECT_NE(text.find("  trial " + std::string(trials - 1 < 10 ? "  " : " ") +
+                      std::to_string(trials - 1) + " "),
+            std::string::npos);
+  EXPECT_EQ(
+      text.find("  trial " + std::string(trials < 10 ? "  " : " ") + std::to_string(trials) + " "),
+      std::string::npos);
 }
 
 }  // namespace

@@ -20,5 +20,14 @@ TEST(ProgressTest, BarIsThirtyWide) {
             "[" + std::string(30, '#') + "]");
 }
 
+TEST(ProgressTest, CapAndNote) {
+  // Exploration: 600 of at most 6000 steps in 60 s: 10 steps/s, 5400 left -> 540 s -> 9:00.
+  EXPECT_EQ(Progress::Line(600, 6000, 60.0, "steps", false, true, "coverage 41.0 %"),
+            "600/6000 steps  10.0/s  at most 9:00 left  coverage 41.0 %");
+  EXPECT_EQ(Progress::Line(0, 6000, 0.0, "steps", false, true), "0/6000 steps  0.0/s  - left");
+  EXPECT_EQ(Progress::Line(3, 4, 3.0, "trials", false, false, "2 found"),
+            "3/4 trials  1.0/s  0:01 left  2 found");
+}
+
 }  // namespace
 }  // namespace ceilsim::cli
