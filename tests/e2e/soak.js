@@ -1,6 +1,7 @@
 // Soak of `ceilsim serve` (docs/reliability.md): N viewers in headless chromium plus a stream of
 // input batches and API calls for a while; samples the server's resident memory and open files
-// every 10 s and fails when either grows after the first minute's settling.
+// every 10 s and fails when either grows after the first minute's settling. The map is reset
+// every minute (it grows with each measure by design).
 //   node tests/e2e/soak.js [--minutes 10] [--viewers 4]
 // Not a CTest test (it runs for minutes): tools/soak.sh runs it.
 'use strict';
@@ -31,7 +32,7 @@ function sample(pid) {
   const samples = [];
   let inputs = 0, commands = 0;
   const t0 = Date.now();
-  let next = t0;
+  let next = t0, nextReset = t0 + 60000, resets = 0;
   while (Date.now() < end) {
     // Input: hovers and wheel over the 3D view from every page, a drive / turn now and then.
     for (const p of pages) {
@@ -44,8 +45,21 @@ function sample(pid) {
       if (r.status !== 200) throw new Error(`command answered ${r.status}`);
       ++commands;
     }
+    if (Date.now() >= nextReset) {
+      // The map grows with every measure by design: reset it each minute, so what is left
+      // growing is the server's own (a leak), not the robot's map.
+      const r = await h.postJson(`${server.url}/api/command`, {reset: 'map'});
+      if (r.status !== 200) throw new Error(`reset answered ${r.status}`);
+      ++resets;
+      nextReset += 60000;
+    }
     if (Date.now() >= next) {
-      const s = {t_s: Math.round((Date.now() - t0) / 1000), ...sample(server.child.pid)};
+      const st = await h.getJson(`${server.url}/api/state`);
+      const s = {
+        t_s: Math.round((Date.now() - t0) / 1000),
+        ...sample(server.child.pid),
+        map_points: st.body && st.body.map_points
+      };
       samples.push(s);
       console.log(JSON.stringify(s));
       next += 10000;
@@ -64,6 +78,7 @@ function sample(pid) {
     viewers,
     inputs,
     commands,
+    resets,
     rss_first_mb: first.rss_mb,
     rss_last_mb: last.rss_mb,
     rss_max_mb: Math.max(...samples.map(s => s.rss_mb)),

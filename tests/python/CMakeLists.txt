@@ -5,12 +5,19 @@ if(NOT TARGET ceilsim_python)
 endif()
 file(GLOB CEILSIM_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 # Under ASan (tools/sanitize.sh) the interpreter is not instrumented: its runtime has to be
-# loaded first, and Python's own allocations are not ours to report as leaks.
+# loaded first, and Python's own allocations are not ours to report as leaks. libstdc++ is
+# preloaded right after it: python3 does not link libstdc++, so without it ASan's __cxa_throw
+# interceptor finds no real __cxa_throw at start and the first C++ exception (a bad input's
+# error) aborts with "CHECK failed: real___cxa_throw != 0".
 set(CEILSIM_PYTHON_SANITIZER_ENV "")
 if(CEILSIM_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE CEILSIM_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(CEILSIM_PYTHON_SANITIZER_ENV ";LD_PRELOAD=${CEILSIM_LIBASAN};ASAN_OPTIONS=detect_leaks=0")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE CEILSIM_LIBSTDCXX OUTPUT_STRIP_TRAILING_WHITESPACE)
+  get_filename_component(CEILSIM_LIBSTDCXX "${CEILSIM_LIBSTDCXX}" REALPATH)
+  set(CEILSIM_PYTHON_SANITIZER_ENV
+      ";LD_PRELOAD=${CEILSIM_LIBASAN}:${CEILSIM_LIBSTDCXX};ASAN_OPTIONS=detect_leaks=0")
 endif()
 foreach(t ${CEILSIM_PYTHON_TESTS})
   get_filename_component(name ${t} NAME_WE)
