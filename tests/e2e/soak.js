@@ -58,7 +58,7 @@ function sample(pid) {
       const s = {
         t_s: Math.round((Date.now() - t0) / 1000),
         ...sample(server.child.pid),
-        map_points: st.body && st.body.map_points
+        map_points: st.body && st.body.counts && st.body.counts.map_points
       };
       samples.push(s);
       console.log(JSON.stringify(s));
