@@ -143,6 +143,9 @@ class UiApp {
   // Environment panel.
   PlanView plan;
   bool show_cells = false, show_fov = true, plan_dragged = false;
+  // Environment panel: keep the true pose at the canvas centre (a building's plan fitted to
+  // the canvas is a few pixels a metre); dragging the view turns it off.
+  bool follow_robot = false;
   unsigned world_texture = 0;
   int world_texture_version = -1;
   int world_version = 0;

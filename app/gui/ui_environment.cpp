@@ -1,7 +1,8 @@
 // Environment panel: the world from above (walls, floor height shading, object footprints),
 // the true and the estimated pose with their trails, the camera's field-of-view wedge and,
 // when toggled, the map's cells. Wheel zooms about the mouse, dragging pans, a click sets a goal
-// or kidnaps the robot (Controls: "Click").
+// or kidnaps the robot (Controls: "Click"); "Follow" keeps the robot at the canvas centre
+// (zooming then scales about the robot) until the view is dragged; "Fit" shows the whole world.
 //
 // Fit rule (tests rely on it): when the view is reset, the world's extent is centred in the
 // canvas at 0.95 * min(canvas_w / extent_x, canvas_h / extent_y) pixels per metre.
@@ -50,7 +51,8 @@ std::vector<uint8_t> WorldImage(const World& w) {
       } else if (object[c]) {
         p[0] = 205, p[1] = 125, p[2] = 60;
       } else {
-        const float t = (hi > lo && !w.floor_offset.empty()) ? (w.floor_offset[c] - lo) / (hi - lo) : 0.5f;
+        const float t =
+            (hi > lo && !w.floor_offset.empty()) ? (w.floor_offset[c] - lo) / (hi - lo) : 0.5f;
         p[0] = uint8_t(28 + 40 * t), p[1] = uint8_t(34 + 50 * t), p[2] = uint8_t(48 + 60 * t);
       }
       p[3] = 255;
@@ -59,17 +61,22 @@ std::vector<uint8_t> WorldImage(const World& w) {
   return rgba;
 }
 
-void DrawRobot(ImDrawList* dl, const PlanView& v, const PlanarPose& p, double radius, ImU32 color, bool filled) {
+void DrawRobot(ImDrawList* dl, const PlanView& v, const PlanarPose& p, double radius, ImU32 color,
+               bool filled) {
   const ImVec2 c = v.ToScreen(p.x, p.y);
   const float r = std::max(4.0f, float(radius * v.pixels_per_metre));
   // Heading: a tick from the rim outwards (the disc's centre stays the pose's colour).
   const float dx = std::cos(float(p.yaw)), dy = -std::sin(float(p.yaw));
-  if (filled) dl->AddCircleFilled(c, r, color, 24);
-  else dl->AddCircle(c, r, color, 24, 2.0f);
-  dl->AddLine(ImVec2(c.x + dx * r, c.y + dy * r), ImVec2(c.x + dx * r * 1.7f, c.y + dy * r * 1.7f), color, 2.0f);
+  if (filled)
+    dl->AddCircleFilled(c, r, color, 24);
+  else
+    dl->AddCircle(c, r, color, 24, 2.0f);
+  dl->AddLine(ImVec2(c.x + dx * r, c.y + dy * r), ImVec2(c.x + dx * r * 1.7f, c.y + dy * r * 1.7f),
+              color, 2.0f);
 }
 
-void DrawTrail(ImDrawList* dl, const PlanView& v, const std::vector<PlanarPose>& trail, ImU32 color) {
+void DrawTrail(ImDrawList* dl, const PlanView& v, const std::vector<PlanarPose>& trail,
+               ImU32 color) {
   if (trail.size() < 2) return;
   std::vector<ImVec2> pts;
   pts.reserve(trail.size());
@@ -97,27 +104,33 @@ void DrawEnvironmentPanel(UiApp& app) {
     v.pixels_per_metre = 0.95 * std::min(size.x / extent.x(), size.y / extent.y());
     v.center = world.origin + extent / 2;
   }
-  ImGui::InvisibleButton("environment_canvas", size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  ImGui::InvisibleButton("environment_canvas", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   ImGui::SetItemAllowOverlap();
   app.Track("Environment canvas");
   const ImGuiIO& io = ImGui::GetIO();
   const bool hovered = ImGui::IsItemHovered();
-  if (hovered && io.MouseWheel != 0) {  // zoom about the mouse
+  if (hovered && io.MouseWheel != 0) {  // zoom about the mouse (about the robot when following)
     const Eigen::Vector2d before = v.ToWorld(io.MousePos);
-    v.pixels_per_metre = std::clamp(v.pixels_per_metre * std::pow(1.2, io.MouseWheel), 2.0, 2000.0);
+    v.pixels_per_metre = std::clamp(v.pixels_per_metre * std::pow(1.2, io.MouseWheel), 0.5, 2000.0);
     const Eigen::Vector2d after = v.ToWorld(io.MousePos);
-    v.center += before - after;
+    if (!app.follow_robot) v.center += before - after;
   }
-  if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(0, 3.0f) || ImGui::IsMouseDragging(1, 3.0f))) {
+  if (ImGui::IsItemActive() &&
+      (ImGui::IsMouseDragging(0, 3.0f) || ImGui::IsMouseDragging(1, 3.0f))) {
     v.center.x() -= io.MouseDelta.x / v.pixels_per_metre;
     v.center.y() += io.MouseDelta.y / v.pixels_per_metre;
     app.plan_dragged = true;
+    app.follow_robot = false;
   }
+  if (app.follow_robot) v.center = Eigen::Vector2d(app.sim->true_pose().x, app.sim->true_pose().y);
   if (ImGui::IsItemDeactivated()) {
     if (!app.plan_dragged && hovered && ImGui::IsMouseReleased(0)) {
       const Eigen::Vector2d w = v.ToWorld(io.MousePos);
-      if (app.click_mode == UiApp::ClickMode::kGoal) app.QueueGoal(w.x(), w.y());
-      else app.Kidnap(w.x(), w.y(), app.sim->true_pose().yaw);
+      if (app.click_mode == UiApp::ClickMode::kGoal)
+        app.QueueGoal(w.x(), w.y());
+      else
+        app.Kidnap(w.x(), w.y(), app.sim->true_pose().yaw);
     }
     app.plan_dragged = false;
   }
@@ -139,7 +152,8 @@ void DrawEnvironmentPanel(UiApp& app) {
       app.cells_version = app.map_version;
     }
     for (auto [i, j] : app.map_cells)
-      dl->AddRect(v.ToScreen(i * L, (j + 1) * L), v.ToScreen((i + 1) * L, j * L), IM_COL32(90, 200, 255, 140));
+      dl->AddRect(v.ToScreen(i * L, (j + 1) * L), v.ToScreen((i + 1) * L, j * L),
+                  IM_COL32(90, 200, 255, 140));
   }
 
   DrawExploreOverlay(app, dl);  // the explorer's grid, frontiers and plan (ui_explore.cpp)
@@ -151,8 +165,10 @@ void DrawEnvironmentPanel(UiApp& app) {
     const double hfov = app.edit.camera.intrinsics.hfov;
     const double reach = std::min(app.edit.camera.intrinsics.max_range, 3.0);
     const ImVec2 c = v.ToScreen(truth.x, truth.y);
-    const ImVec2 a = v.ToScreen(truth.x + reach * std::cos(truth.yaw + hfov / 2), truth.y + reach * std::sin(truth.yaw + hfov / 2));
-    const ImVec2 b = v.ToScreen(truth.x + reach * std::cos(truth.yaw - hfov / 2), truth.y + reach * std::sin(truth.yaw - hfov / 2));
+    const ImVec2 a = v.ToScreen(truth.x + reach * std::cos(truth.yaw + hfov / 2),
+                                truth.y + reach * std::sin(truth.yaw + hfov / 2));
+    const ImVec2 b = v.ToScreen(truth.x + reach * std::cos(truth.yaw - hfov / 2),
+                                truth.y + reach * std::sin(truth.yaw - hfov / 2));
     dl->AddTriangleFilled(c, a, b, IM_COL32(60, 220, 90, 40));
     dl->AddTriangle(c, a, b, IM_COL32(60, 220, 90, 120), 1.0f);
   }
@@ -193,7 +209,13 @@ void DrawEnvironmentPanel(UiApp& app) {
   ImGui::Checkbox("Hypotheses", &app.show_hypotheses);
   app.Track("Hypotheses");
   ImGui::SameLine();
-  if (ImGui::SmallButton("Fit")) v.pixels_per_metre = 0;
+  ImGui::Checkbox("Follow", &app.follow_robot);
+  app.Track("Follow");
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Fit")) {
+    v.pixels_per_metre = 0;
+    app.follow_robot = false;
+  }
   app.Track("Fit");
 }
 

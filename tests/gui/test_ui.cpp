@@ -79,7 +79,8 @@ TEST_F(UiTest, RangePanelShowsGrayGradientMatchingTheMeasurement) {
   int checked = 0, valid = 0;
   for (int row = 0; row < range.height; row += 3)
     for (int u = 0; u < range.width; u += 3) {
-      const int x = int(rect->min.x + (u + 0.5f) * scale), y = int(rect->min.y + (row + 0.5f) * scale);
+      const int x = int(rect->min.x + (u + 0.5f) * scale),
+                y = int(rect->min.y + (row + 0.5f) * scale);
       const uint8_t* p = img.at(x, y);
       EXPECT_EQ(p[0], p[1]);
       EXPECT_EQ(p[1], p[2]);
@@ -112,16 +113,20 @@ TEST_F(UiTest, MapPointIsDrawnWhereThePinholeProjectsIt) {
   const Eigen::Vector3d T(c.x(), c.y(), 1.0);
   const double yaw = Deg2Rad(-60), pitch = Deg2Rad(50), d = 20.0;
   char cmd[128];
-  std::snprintf(cmd, sizeof(cmd), "view3d %f %f %f %f %f %f\n", Rad2Deg(yaw), Rad2Deg(pitch), d, T.x(), T.y(), T.z());
+  std::snprintf(cmd, sizeof(cmd), "view3d %f %f %f %f %f %f\n", Rad2Deg(yaw), Rad2Deg(pitch), d,
+                T.x(), T.y(), T.z());
   const RgbaImage img = RunScript(cmd);
-  const Eigen::Vector3d eye = T + d * Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+  const Eigen::Vector3d eye =
+      T + d * Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
+                              std::sin(pitch));
   const Eigen::Vector3d fwd = (T - eye).normalized();
   const Eigen::Vector3d right = fwd.cross(Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d up = right.cross(fwd);
   const double f = (kH / 2.0) / std::tan(Deg2Rad(22.5));
   const auto project = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d v = p - eye;
-    return Eigen::Vector2d(kW / 2.0 + f * v.dot(right) / v.dot(fwd), kH / 2.0 - f * v.dot(up) / v.dot(fwd));
+    return Eigen::Vector2d(kW / 2.0 + f * v.dot(right) / v.dot(fwd),
+                           kH / 2.0 - f * v.dot(up) / v.dot(fwd));
   };
   const std::vector<MapPoint> points = app_->sim->map().Points();
   ASSERT_GT(points.size(), 1000u);
@@ -142,7 +147,8 @@ TEST_F(UiTest, MapPointIsDrawnWhereThePinholeProjectsIt) {
       if (!Near(img.at(x + dx, y + dy), 15, 15, 20, 3)) ++drawn;
   EXPECT_GE(drawn, 4) << "point at " << px.transpose();
   for (int dy = -3; dy <= 3; ++dy)
-    EXPECT_TRUE(Near(img.at(x + 5, y + dy), 15, 15, 20, 3)) << "beyond the rightmost point, row " << dy;
+    EXPECT_TRUE(Near(img.at(x + 5, y + dy), 15, 15, 20, 3))
+        << "beyond the rightmost point, row " << dy;
   // And a point at the orbit target's own place would be at the image centre.
   EXPECT_NEAR(project(T).x(), kW / 2.0, 1e-9);
 }
@@ -162,8 +168,46 @@ TEST_F(UiTest, RobotIsDrawnAtItsPosePixel) {
       EXPECT_TRUE(Near(img.at(int(x) + dx, int(y) + dy), 60, 220, 90, 4)) << dx << "," << dy;
   const double r = std::max(4.0, app_->edit.robot_radius * ppm);
   // Behind the robot, just beyond its disc, the colour is not the robot's fill.
-  const int bx = int(x - (r + 4) * std::cos(t.yaw + 0.7)), by = int(y + (r + 4) * std::sin(t.yaw + 0.7));
+  const int bx = int(x - (r + 4) * std::cos(t.yaw + 0.7)),
+            by = int(y + (r + 4) * std::sin(t.yaw + 0.7));
   EXPECT_FALSE(Near(img.at(bx, by), 60, 220, 90, 4));
+}
+
+TEST_F(UiTest, WheelZoomsAboutTheMouse) {
+  app_->panel_mode = PanelMode::kEnvironment;
+  Frames(2);
+  const World& w = app_->sim->world();
+  const Eigen::Vector2d ext = w.Extent();
+  const double fit = 0.95 * std::min(kW / ext.x(), kH / ext.y());  // the documented fit rule
+  ASSERT_NEAR(app_->plan.pixels_per_metre, fit, 1e-9);
+  const Eigen::Vector2d under = app_->plan.ToWorld(ImVec2(400, 300));
+  RunScript("mouse 400 300\nwheel 2\n");
+  // Two notches: 1.2^2 = 1.44 times the scale; the world point under the mouse stays there.
+  EXPECT_NEAR(app_->plan.pixels_per_metre, fit * 1.44, 1e-9);
+  const Eigen::Vector2d still = app_->plan.ToWorld(ImVec2(400, 300));
+  EXPECT_NEAR(still.x(), under.x(), 1e-6);
+  EXPECT_NEAR(still.y(), under.y(), 1e-6);
+}
+
+TEST_F(UiTest, FollowKeepsTheRobotAtTheCentreUntilDragged) {
+  app_->panel_mode = PanelMode::kEnvironment;
+  RunScript("click Follow\ndrive 1.0\nmouse 640 400\nwheel 3\n");
+  ASSERT_TRUE(app_->follow_robot);
+  const PlanarPose& t = app_->sim->true_pose();
+  EXPECT_NEAR(app_->plan.center.x(), t.x, 1e-12);
+  EXPECT_NEAR(app_->plan.center.y(), t.y, 1e-12);
+  const World& w = app_->sim->world();
+  const double fit = 0.95 * std::min(kW / w.Extent().x(), kH / w.Extent().y());
+  EXPECT_NEAR(app_->plan.pixels_per_metre, fit * 1.728, 1e-9);  // 1.2^3, about the robot
+  const RgbaImage img = Frames(2);
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx)  // the true pose's filled disc at the canvas centre
+      EXPECT_TRUE(Near(img.at(kW / 2 + dx, kH / 2 + dy), 60, 220, 90, 4)) << dx << "," << dy;
+  // Dragging the view 120 px to the right moves the world with it and stops following.
+  RunScript("drag \"Environment canvas\" 120 0\n");
+  EXPECT_FALSE(app_->follow_robot);
+  EXPECT_NEAR(app_->plan.center.x(), t.x - 120 / app_->plan.pixels_per_metre, 1e-3);
+  EXPECT_NEAR(app_->plan.center.y(), t.y, 1e-9);
 }
 
 TEST_F(UiTest, ScriptedDriveMovesTheTruePoseByTheCommandedDistance) {
@@ -182,7 +226,7 @@ TEST_F(UiTest, KeysAndButtonsDrive) {
   const double step = app_->edit.max_step_distance;
   RunScript("key W\nkey W\nclick Back\nkey A\n");
   const PlanarPose& t = app_->sim->true_pose();
-  EXPECT_NEAR(std::hypot(t.x - start.x, t.y - start.y), step, 1e-9);  // W, W, Back
+  EXPECT_NEAR(std::hypot(t.x - start.x, t.y - start.y), step, 1e-9);          // W, W, Back
   EXPECT_NEAR(WrapAngle(t.yaw - start.yaw), app_->edit.max_step_turn, 1e-9);  // A turns left
 }
 
@@ -213,7 +257,8 @@ TEST_F(UiTest, BrokenWorldFileShowsTheErrorAndKeepsTheOldWorld) {
   std::ofstream(path) << "walls: no_such_image.png\nscale: 0.025\n";
   const int cols = app_->sim->world().cols;
   const std::string source = app_->sim->world().source;
-  std::string script = "click \"World file\"\nkey ctrl+A\nkey Backspace\ntype " + path + "\nclick \"Load world\"\n";
+  std::string script =
+      "click \"World file\"\nkey ctrl+A\nkey Backspace\ntype " + path + "\nclick \"Load world\"\n";
   const RgbaImage img = RunScript(script);
   EXPECT_TRUE(app_->status_is_error);
   EXPECT_NE(app_->status.find("no_such_image.png"), std::string::npos) << app_->status;
