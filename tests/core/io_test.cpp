@@ -117,6 +117,41 @@ TEST(IoTest, Png16WithNoPixelIsRefused) {
             Tmp("noheight.ppm") + ": the image is 55156x0 pixels: it has no pixel");
 }
 
+// Found by fuzz_png16 (fuzz/corpus/png16/timeout-png-chunk-overclaim): 79 bytes, a 3 x 2 PNG
+// whose IDAT chunk at byte 33 claims 0x72000016 = 1912602646 bytes. stb_image grew its buffer
+// to that before reading (546 MB resident under ASan, > 10 s). Every chunk must fit in the
+// file: 79 - 33 - 8 (length, type) - 4 (CRC) = 34 bytes are left for the data.
+TEST(IoTest, Png16ChunkClaimingMoreThanTheFileIsRefused) {
+  const std::string bytes(
+      "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x03\x00\x00"
+      "\x00\x02\x10\x00\x00\x00\x00\xe8\x8f\xe5\x85\x72\x00\x00\x16\x49\x44\x41\x54\x78\x9c\x63"
+      "\x60\x60\x10\xee\x30\xb8\x9c\x63\x60\x60\x10\xee\x30\xb8\x35\xc0\xc0\xf8\xff\x3f\x03\x03"
+      "\x00\x15\x7d\x03\x9f\xf2\xe8\x14\xc6\xae\x42\x60\x82",
+      79);
+  std::ofstream(Tmp("overclaim.png"), std::ios::binary) << bytes;
+  EXPECT_EQ(ReadError(ReadPng16, Tmp("overclaim.png")),
+            Tmp("overclaim.png") +
+                ": the image has a PNG chunk 'IDAT' at byte 33 that claims 1912602646 bytes, more "
+                "than the 34 the file holds after it");
+  // A PNG that ceilsim wrote, cut inside its IDAT (at byte 33, after the signature and IHDR):
+  // 46 bytes leave 5 after the IDAT's length and type, 1 of them for data before the CRC.
+  ImageF d(4, 3);
+  for (size_t i = 0; i < d.data.size(); ++i) d.data[i] = 0.5f + 0.1f * float(i);
+  WritePng16(Tmp("whole.png"), d);
+  std::ifstream in(Tmp("whole.png"), std::ios::binary);
+  std::string png((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NEAR(ReadPng16(Tmp("whole.png")).at(3, 2), 0.5 + 1.1, 1e-3);
+  ASSERT_EQ(png.substr(37, 4), "IDAT");
+  const unsigned length = (unsigned(uint8_t(png[33])) << 24) | (unsigned(uint8_t(png[34])) << 16) |
+                          (unsigned(uint8_t(png[35])) << 8) | unsigned(uint8_t(png[36]));
+  ASSERT_GT(length, 1u);
+  png.resize(46);
+  std::ofstream(Tmp("short.png"), std::ios::binary) << png;
+  EXPECT_EQ(ReadError(ReadPng16, Tmp("short.png")),
+            Tmp("short.png") + ": the image has a PNG chunk 'IDAT' at byte 33 that claims " +
+                std::to_string(length) + " bytes, more than the 1 the file holds after it");
+}
+
 TEST(IoTest, PlyRoundTripWithNormalsAndCounts) {
   PointCloud c;
   c.points = {{1, 2, 3}, {-1, 0.5, 2}};

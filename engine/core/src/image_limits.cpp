@@ -29,6 +29,27 @@ long long PnmBytes(std::span<const uint8_t> f, long long pixels) {
   return (long long)i + 1 + samples * (v[2] > 255 ? 2 : 1);
 }
 
+// A PNG whose chunk claims more bytes than the file holds after it: "" when every chunk up to
+// IEND (or the end of the file) fits. stb_image grows its IDAT buffer to what a chunk's length
+// claims before it reads it, so 79 bytes claiming a 1.9 GB IDAT made it allocate 1.9 GB.
+std::string PngChunkProblem(std::span<const uint8_t> f) {
+  size_t at = 8;  // after the signature
+  while (at + 8 <= f.size()) {
+    const uint64_t length = (uint64_t(f[at]) << 24) | (uint64_t(f[at + 1]) << 16) |
+                            (uint64_t(f[at + 2]) << 8) | uint64_t(f[at + 3]);
+    std::string type;
+    for (size_t k = 4; k < 8; ++k) type += std::isprint(f[at + k]) ? char(f[at + k]) : '?';
+    const uint64_t left = f.size() - at - 8;  // after the length and the type
+    if (length + 4 > left)                    // the data and its CRC
+      return "has a PNG chunk '" + type + "' at byte " + std::to_string(at) + " that claims " +
+             std::to_string(length) + " bytes, more than the " +
+             std::to_string(left < 4 ? 0 : left - 4) + " the file holds after it";
+    if (type == "IEND") break;
+    at += 12 + size_t(length);
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string ImageHeaderProblem(std::span<const uint8_t> file, int width, int height) {
@@ -43,6 +64,9 @@ std::string ImageHeaderProblem(std::span<const uint8_t> file, int width, int hei
   if (bytes < needed)
     return "is " + dims + " by its header, more than its " + std::to_string(bytes) +
            " bytes can hold (at least " + std::to_string(needed) + ")";
+  static constexpr uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (file.size() >= 8 && std::equal(kPngSignature, kPngSignature + 8, file.begin()))
+    return PngChunkProblem(file);
   return "";
 }
 

@@ -15,7 +15,8 @@ constexpr const char* kMaxImagePixelsText = "67108864 pixels (8192 x 8192)";
 // nothing is: more pixels than kMaxImagePixels, no pixel, or more pixels than its bytes can
 // hold. stb_image allocates what a header claims and fills what the file lacks with whatever
 // memory held, so this is checked first: a binary PGM/PPM must hold its header and every
-// sample; no other format compresses more than deflate's 1032:1 at one bit a pixel.
+// sample; no other format compresses more than deflate's 1032:1 at one bit a pixel. A PNG's
+// chunks must each fit in the file (stb_image allocates what a chunk's length claims).
 std::string ImageHeaderProblem(std::span<const uint8_t> file, int width, int height);
 
 }  // namespace ceilsim
