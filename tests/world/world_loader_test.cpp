@@ -290,6 +290,22 @@ TEST(WorldLoader, ImagesWithoutPixelsAreRefused) {
                "hold (at least 16777233)"});
 }
 
+// Found by fuzz_world_yaml (fuzz/corpus/world_yaml/timeout-png-chunk-overclaim): a PNG whose
+// IDAT claims about 2 GB made stb_image allocate it (> 10 s under ASan). Each chunk must fit.
+TEST(WorldLoader, PngChunkClaimingMoreThanTheFileIsRefusedUnread) {
+  WorldFiles f;
+  f.Text("over.png",
+         std::string("\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00"
+                     "\x03\x00\x00\x00\x02\x10\x00\x00\x00\x00\xe8\x8f\xe5\x85\x72\x00\x00\x16\x49"
+                     "\x44\x41\x54\x78\x9c\x63\x60\x60\x10\xee\x30\xb8\x9c\x63\x60\x60\x10\xee\x30"
+                     "\xb8\x35\xc0\xc0\xf8\xff\x3f\x03\x03\x00\x15\x7d\x03\x9f\xf2\xe8\x14\xc6\xae"
+                     "\x42\x60\x82",
+                     79));
+  ExpectError(f, "walls: over.png\n",
+              {"walls: 'over.png' has a PNG chunk 'IDAT' at byte 33 that claims 1912602646 bytes, "
+               "more than the 34 the file holds after it"});
+}
+
 // Objects together may hold at most 2^27 voxels (128 MiB); found from the first slice's size.
 TEST(WorldLoader, ObjectVoxelsAboveTheLimitAreRefused) {
   WorldFiles f;
