@@ -212,18 +212,8 @@ void ReadFloorCeiling(World& w, const Fields& f) {
                      FormatNumber(w.floor));
 }
 
-World LoadCeilsim(const YAML::Node& root, const std::string& name, const FileReader& read) {
-  World w;
-  w.source = name;
-  const Fields f(root, name, "", {"walls", "scale", "floor", "ceiling", "floor_heightmap", "objects"}, &w.warnings);
-  const std::string walls = f.Text("walls");
-  w.scale = f.Number("scale", 0.025);
-  if (w.scale <= 0) throw InputError(f.Where("scale") + ": must be > 0, found " + FormatNumber(w.scale));
-  ReadFloorCeiling(w, f);
-  const detail::GrayImage img = ReadImage(read, f.Where("walls"), walls);
-  SetWalls(w, img, [&](size_t i) { return img.gray[i] >= 128; });  // threshold at 50 %
-  CheckFreeSpace(w, f.Where("walls"), walls);
-  if (f.Has("floor_heightmap")) ReadFloorHeightMap(w, f.Node("floor_heightmap"), name, read);
+// The optional `objects` list of a world file (ceilsim's own or, as ceilsim's extension, a ROS one).
+void ReadObjects(World& w, const Fields& f, const std::string& name, const FileReader& read) {
   if (f.Has("objects")) {
     const YAML::Node objects = f.Node("objects");
     if (!objects.IsSequence()) throw InputError(f.Where("objects") + ": expected a list, found " + Describe(objects));
@@ -242,6 +232,21 @@ World LoadCeilsim(const YAML::Node& root, const std::string& name, const FileRea
                              " m), where everything is filled anyway");
     }
   }
+}
+
+World LoadCeilsim(const YAML::Node& root, const std::string& name, const FileReader& read) {
+  World w;
+  w.source = name;
+  const Fields f(root, name, "", {"walls", "scale", "floor", "ceiling", "floor_heightmap", "objects"}, &w.warnings);
+  const std::string walls = f.Text("walls");
+  w.scale = f.Number("scale", 0.025);
+  if (w.scale <= 0) throw InputError(f.Where("scale") + ": must be > 0, found " + FormatNumber(w.scale));
+  ReadFloorCeiling(w, f);
+  const detail::GrayImage img = ReadImage(read, f.Where("walls"), walls);
+  SetWalls(w, img, [&](size_t i) { return img.gray[i] >= 128; });  // threshold at 50 %
+  CheckFreeSpace(w, f.Where("walls"), walls);
+  if (f.Has("floor_heightmap")) ReadFloorHeightMap(w, f.Node("floor_heightmap"), name, read);
+  ReadObjects(w, f, name, read);
   return w;
 }
 
@@ -253,7 +258,7 @@ World LoadRos(const YAML::Node& root, const std::string& name, const FileReader&
   w.source = name;
   const Fields f(root, name, "",
                  {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode", "floor",
-                  "ceiling"},
+                  "ceiling", "floor_heightmap", "objects"},
                  &w.warnings);
   const std::string image = f.Text("image");
   w.scale = f.Number("resolution");
@@ -286,6 +291,9 @@ World LoadRos(const YAML::Node& root, const std::string& name, const FileReader&
     return !(p < free);  // occupied and unknown are both filled
   });
   CheckFreeSpace(w, f.Where("image"), image);
+  // ceilsim's extensions, read as in a ceilsim world file: the height map and voxel objects.
+  if (f.Has("floor_heightmap")) ReadFloorHeightMap(w, f.Node("floor_heightmap"), name, read);
+  ReadObjects(w, f, name, read);
   return w;
 }
 
