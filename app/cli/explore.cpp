@@ -146,6 +146,14 @@ int Explore(const ExploreArgs& a) {
       .Add("time", r.time_s)
       .Add("time_s", r.time_s)
       .Add("stop_reason", r.stop_reason)
+      .Add("frontiers_left", r.frontiers_left)
+      .Add("frontier_cells_left", (long long)r.frontier_cells_left)
+      .Add("goals", r.motions.goals)
+      .Add("goals_abandoned", r.motions.goals_abandoned)
+      .Add("faces_skipped", r.motions.faces_skipped)
+      .Add("frontier_cells_dropped", r.motions.frontier_cells_dropped)
+      .Add("grid_cells", std::to_string(r.grid_cols) + "x" + std::to_string(r.grid_rows))
+      .Add("grid_growths", r.grid_growths)
       .Add("final_position_error_m", r.final_position_error_m)
       .Add("interrupted", interrupted);
   WriteFileAtomically(a.out + "/metrics.json", m.Dump() + "\n");  // last: the proof it finished
@@ -168,8 +176,16 @@ int Explore(const ExploreArgs& a) {
         "  bump            step %d at %.3f, %.3f m, %.1f deg (estimate %.3f, %.3f m, %.1f deg)\n",
         b.step, b.truth.x, b.truth.y, Rad2Deg(b.truth.yaw), b.estimate.x, b.estimate.y,
         Rad2Deg(b.estimate.yaw));
-  std::printf("  stopped         %s after %.1f s; final position error %.3f m\n",
-              r.stop_reason.c_str(), r.time_s, r.final_position_error_m);
+  std::printf(
+      "  goals           %d chosen, %d abandoned, %d reached already seen (no facing turn)\n",
+      mo.goals, mo.goals_abandoned, mo.faces_skipped);
+  std::printf("  grid            %d x %d cells (grew %d times)\n", r.grid_cols, r.grid_rows,
+              r.grid_growths);
+  std::printf(
+      "  stopped         %s after %.1f s (%d frontiers, %zu cells left unreached); final "
+      "position error %.3f m\n",
+      r.stop_reason.c_str(), r.time_s, r.frontiers_left, r.frontier_cells_left,
+      r.final_position_error_m);
   std::printf(
       "  wrote           %s/{metrics.json, coverage.csv, coverage.png, grid.png, "
       "coverage_miss.png}\n",

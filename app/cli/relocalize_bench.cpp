@@ -13,9 +13,11 @@
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
+#include "ceilsim/explore/exploration_run.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/relocalization/relocalizer.h"
 #include "ceilsim/sim/simulation.h"
+#include "ceilsim/world/world_loader.h"
 #include "cli/json.h"
 #include "cli/verb.h"
 
@@ -83,8 +85,13 @@ int Bench(const BenchSetup& setup, int trials, uint64_t seed, int frames_max, do
   s.seed = seed;
   s.odometry = OdometryNoise{};  // the map is built with noise-free odometry (see the docs)
   s.localization.mode = LocalizationMode::kOdometry;
+  const std::string scenario_world = s.world;
   if (setup.world_given || setup.scenario.empty()) s.world = setup.world;
   if (s.world != "default") s.tour = false;
+  // Another world than the scenario's (a building of the corpus, a user's map): the scenario's
+  // start belongs to its own world, so start at the freest place (as explore does).
+  if (s.world != "default" && (setup.scenario.empty() || s.world != scenario_world))
+    s.start = ChooseExploreStart(LoadWorldOrDefault(s.world), s.robot_radius);
   if (!setup.out.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(setup.out, ec);

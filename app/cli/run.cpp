@@ -11,9 +11,12 @@
 #include "ceilsim/core/atomic_file.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/io.h"
+#include "ceilsim/explore/exploration_run.h"
+#include "ceilsim/explore/tour_planner.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/sim/relocalization_loop.h"
 #include "ceilsim/sim/simulation.h"
+#include "ceilsim/world/world_loader.h"
 #include "cli/json.h"
 #include "cli/progress.h"
 #include "cli/run_report.h"
@@ -124,11 +127,27 @@ void Inject(Simulation& sim, const std::vector<Injection>& injections, size_t st
 
 int Run(const std::string& scenario_path, const std::string& out, const std::string& tum,
         const std::vector<std::string>& kidnaps, const std::vector<std::string>& losts,
-        bool relocalize) {
+        bool relocalize, const std::string& world_path) {
   CatchStopSignals();  // Ctrl-C / SIGTERM from here on: stop after the frame, write what is done
   Scenario scenario = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
   const std::vector<Injection> injections = ParseInjections(kidnaps, losts);
-  Simulation sim(scenario);
+  // --world: that world, the scenario's settings, a tour planned on it (docs/navigation.md
+  // "Planned tour"); the start is the scenario's when the world is its own, else the freest place.
+  World world = LoadWorldOrDefault(world_path.empty() ? scenario.world : world_path);
+  if (!world_path.empty()) {
+    if (world_path != scenario.world)
+      scenario.start = ChooseExploreStart(world, scenario.robot_radius);
+    scenario.world = world_path;
+    scenario.tour = false;
+    scenario.motions.clear();
+  }
+  PlannedTour planned;
+  const bool plan = !scenario.tour && scenario.motions.empty();
+  if (plan) {
+    planned = PlanTour(world, scenario.start, scenario.robot_radius);
+    scenario.motions = planned.motions;
+  }
+  Simulation sim(scenario, std::move(world));
   RelocalizationLoopOptions lo;
   lo.relocalizer.seed = scenario.seed;
   RelocalizationLoop loop(lo);
@@ -203,12 +222,25 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       .Add("relocalization.found", found)
       .Add("relocalization.recovery_frames", recovery_frames)
       .Add("relocalization.compute_ms", reloc_ms)
-      .Add("relocalization.state", std::string(ToString(loop.state())));
+      .Add("relocalization.state", std::string(ToString(loop.state())))
+      .Add("tour.planned", plan);
+  if (plan)
+    m.Add("tour.waypoints", planned.waypoints.size())
+        .Add("tour.length_m", planned.length_m)
+        .Add("tour.turned_deg", Rad2Deg(planned.turned_rad))
+        .Add("tour.reachable_m2", planned.reachable_m2)
+        .Add("tour.free_m2", planned.free_m2);
   AddRunReport(sim, &m);
   // Last, and whole or not at all: a metrics.json is the proof that a run finished writing.
   WriteFileAtomically(out + "/metrics.json", m.Dump() + "\n");
 
   std::printf("ceilsim run: %s\n", scenario.source.c_str());
+  if (plan)
+    std::printf(
+        "  tour            planned on the true map: %zu waypoints, %.1f m, %.0f deg of turns "
+        "(%.1f m^2 of %.1f m^2 free floor reachable)\n",
+        planned.waypoints.size(), planned.length_m, Rad2Deg(planned.turned_rad),
+        planned.reachable_m2, planned.free_m2);
   std::printf("  frames          %zu (%.1f m travelled, %d bumps) in %.1f s\n", sim.frames().size(),
               sim.distance_travelled(), sim.bumps(), wall_s);
   std::printf("  map             %zu points in %zu cells, %.1f MB\n", stats.points, stats.cells,
@@ -248,13 +280,17 @@ const VerbRegistration kRun{
        auto kidnaps = std::make_shared<std::vector<std::string>>();
        auto losts = std::make_shared<std::vector<std::string>>();
        auto no_reloc = std::make_shared<bool>(false);
+       auto world = std::make_shared<std::string>();
+       sub.add_option("--world", *world,
+                      "World YAML or 'default': run the scenario's settings there on a tour "
+                      "planned through its reachable floor (docs/navigation.md)");
        sub.add_option("--kidnap", *kidnaps,
                       "STEP:X,Y,YAW_DEG: after script step STEP move the true pose there without "
                       "telling the robot (repeatable)");
        sub.add_option("--lost", *losts, "STEP: after script step STEP tell the robot it is lost");
        sub.add_flag("--no-relocalize", *no_reloc,
                     "Do not detect being lost nor relocalize (docs/relocalization.md)");
-       return [=] { return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc); };
+       return [=] { return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc, *world); };
      },
      "Run a scenario headless: map, trajectories and metrics"}};
 

@@ -2,6 +2,7 @@
 # measurements, bump flags); the ground truth is used for scoring coverage alone.
 ceilsim_engine_module(NAME explore
   SOURCES src/explorer.cpp src/coverage.cpp src/coverage_plot.cpp src/exploration_run.cpp src/grid_image.cpp
+    src/tour_planner.cpp
   DEPS ceilsim_navigation ceilsim_sim ceilsim_world ceilsim_core)
 target_include_directories(ceilsim_explore PRIVATE /usr/include/stb)
 target_link_libraries(ceilsim_explore PRIVATE stb)

@@ -68,9 +68,11 @@ TEST(ExploreTest, TwoRoomsFullyCoveredWithoutBumps) {
   // (origin start - 25 m) has borders at 2.0, 2.05, 2.1, so at most two strips of 0.025 m along
   // the wall's 2.2 m (3 m less the door) lie in cells it touches: 0.11 m^2 (0.069 measured).
   // The outer walls lie on grid borders.
-  EXPECT_LE(r.missed_unknown_m2, 0.01);
+  // Left unknown: 0.0013 m^2 before frontier cells still open after two looks were dropped
+  // (ExploreOptions::max_frontier_tries, issue 13); 0.011 m^2 since (18 world cells at wall feet).
+  EXPECT_LE(r.missed_unknown_m2, 0.02);
   EXPECT_LE(r.missed_occupied_m2, 2 * 0.025 * 2.2 + 1e-9);
-  EXPECT_GE(r.coverage, 1.0 - (0.01 + 0.11) / r.reachable_area_m2);  // 0.990
+  EXPECT_GE(r.coverage, 1.0 - (0.02 + 0.11) / r.reachable_area_m2);  // 0.989
   EXPECT_EQ(r.bumps, 0);
   EXPECT_GT(r.path_length_m, 0.5);
   EXPECT_LT(s, 30.0);

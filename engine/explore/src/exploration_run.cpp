@@ -50,6 +50,11 @@ ExploreResult RunExploration(
   r.replans = ex.replans();
   r.motions = ex.motions();
   r.stop_reason = interrupted ? "interrupted" : ex.stop_reason();
+  r.frontiers_left = ex.frontiers_left();
+  r.frontier_cells_left = ex.frontier_cells_left();
+  r.grid_cols = ex.grid().cols();
+  r.grid_rows = ex.grid().rows();
+  r.grid_growths = ex.grid().growths();
   r.time_s = r.samples.back().time_s;
   const PlanarPose e = sim.robot().Estimate(), t = sim.true_pose();
   r.final_position_error_m = std::hypot(e.x - t.x, e.y - t.y);

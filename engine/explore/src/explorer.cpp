@@ -56,6 +56,10 @@ void ExploreOptions::Validate(const std::string& what) const {
   need(recent_frames >= 0, "recent_frames", recent_frames, ">= 0");
   need(recent_min_count >= 1, "recent_min_count", recent_min_count, ">= 1");
   need(max_steps >= 0, "max_steps", max_steps, ">= 0");
+  need(progress_steps >= 1, "progress_steps", progress_steps, ">= 1 step");
+  need(progress_distance >= 0, "progress_distance", progress_distance, ">= 0 m");
+  need(stuck_turns >= 1, "stuck_turns", stuck_turns, ">= 1");
+  need(max_frontier_tries >= 1, "max_frontier_tries", max_frontier_tries, ">= 1");
 }
 
 Explorer::Explorer(Simulation& sim, const ExploreOptions& options)
@@ -76,6 +80,7 @@ void Explorer::Observe() {
   const std::vector<Eigen::Vector3d>& pts = sim_.last_points_world();
   grid_.InsertRays({e.x, e.y, sim_.robot().SensorHeight()}, pts);
   grid_.MarkDiscFree(e.x, e.y, options_.planner.robot_radius);
+  FollowGridShift();
   // This frame's band cells (each once) in, the oldest frame's out.
   const OccupancyGridOptions& go = grid_.options();
   std::vector<uint64_t> cells;
@@ -95,6 +100,73 @@ void Explorer::Observe() {
       if (--recent_[k] == 0) recent_.erase(k);
     recent_frames_.pop_front();
   }
+}
+
+void Explorer::FollowGridShift() {
+  const GridCell t = grid_.total_shift();
+  const int dx = t.x - shift_seen_.x, dy = t.y - shift_seen_.y;
+  if (dx == 0 && dy == 0) return;
+  shift_seen_ = t;
+  auto move = [&](GridCell& c) { c = {c.x + dx, c.y + dy}; };
+  move(goal_);
+  move(look_cell_);
+  for (GridCell& c : path_.cells) move(c);
+  for (Frontier& f : frontiers_)
+    for (GridCell& c : f.cells) move(c);
+  clearance_ = Clearance::Compute(grid_, options_.planner.ClearanceCap());
+}
+
+size_t Explorer::frontier_cells_left() const {
+  size_t n = 0;
+  for (const Frontier& f : frontiers_) n += f.cells.size();
+  return n;
+}
+
+uint64_t Explorer::WorldKey(GridCell c) const {
+  // Cells anchored in the world (the grid's lattice without its shift), so growth keeps them.
+  const GridCell t = grid_.total_shift();
+  return RecentKey(c.x - t.x, c.y - t.y);
+}
+
+void Explorer::MarkTried() {
+  const int r = int(std::ceil(options_.view_distance / grid_.resolution()));
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      const GridCell c{look_cell_.x + dx, look_cell_.y + dy};
+      if (dx * dx + dy * dy <= r * r && IsFrontierCell(grid_, c)) ++tried_[WorldKey(c)];
+    }
+}
+
+void Explorer::DropTriedFrontiers() {
+  motions_.frontier_cells_dropped = 0;
+  if (tried_.empty()) return;
+  std::vector<Frontier> kept;
+  for (Frontier& f : frontiers_) {
+    Frontier g;
+    for (const GridCell& c : f.cells) {
+      const auto it = tried_.find(WorldKey(c));
+      if (it != tried_.end() && it->second >= options_.max_frontier_tries)
+        ++motions_.frontier_cells_dropped;
+      else
+        g.cells.push_back(c);
+    }
+    if (int(g.cells.size()) < options_.min_frontier_cells) {
+      motions_.frontier_cells_dropped += g.cells.size();
+      continue;
+    }
+    for (const GridCell& c : g.cells) g.centroid += grid_.Centre(c);
+    g.centroid /= double(g.cells.size());
+    kept.push_back(std::move(g));
+  }
+  frontiers_ = std::move(kept);
+}
+
+void Explorer::Abandon() {
+  AddVisited(grid_.Centre(goal_));
+  has_goal_ = false;
+  facing_ = false;
+  blocked_ = 0;
+  ++motions_.goals_abandoned;
 }
 
 void Explorer::Resync() {
@@ -128,9 +200,12 @@ void Explorer::Move(bool drive, double amount, int ExploreMotions::*reason) {
                  why, amount, e.x, e.y, Rad2Deg(e.yaw), g.x(), g.y(), path_.cells.size());
   }
 
-  if (drive)
+  if (has_goal_) ++goal_steps_;
+  if (drive) {
     ++motions_.drives;
-  else {
+    stuck_in_row_ = 0;
+  } else {
+    if (reason == &ExploreMotions::stuck) ++stuck_in_row_;
     if (reason) ++(motions_.*reason);
     motions_.turned += std::abs(amount);
   }
@@ -148,9 +223,25 @@ void Explorer::Move(bool drive, double amount, int ExploreMotions::*reason) {
   ++since_plan_;
 }
 
+void Explorer::AddVisited(const Eigen::Vector2d& p) {
+  visited_.push_back(p);
+  if (options_.visited_radius <= 0) return;
+  const double b = options_.visited_radius;
+  visited_buckets_[RecentKey(int(std::floor(p.x() / b)), int(std::floor(p.y() / b)))].push_back(p);
+}
+
 bool Explorer::NearVisited(const Eigen::Vector2d& p) const {
-  for (const Eigen::Vector2d& v : visited_)
-    if (Dist(v, p) < options_.visited_radius) return true;
+  // Buckets of visited_radius: a goal nearer than that lies in one of the 3 x 3 around p's.
+  if (options_.visited_radius <= 0) return false;
+  const double b = options_.visited_radius;
+  const int bx = int(std::floor(p.x() / b)), by = int(std::floor(p.y() / b));
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const auto it = visited_buckets_.find(RecentKey(bx + dx, by + dy));
+      if (it == visited_buckets_.end()) continue;
+      for (const Eigen::Vector2d& v : it->second)
+        if (Dist(v, p) < options_.visited_radius) return true;
+    }
   return false;
 }
 
@@ -226,29 +317,29 @@ bool Explorer::LineTraversable(const Eigen::Vector2d& a, const Eigen::Vector2d& 
 
 bool Explorer::ChooseGoal(GridCell start) {
   const PlannerOptions& po = options_.planner;
-  const std::vector<double> cost = PathCosts(grid_, clearance_, start, po);
   const PlanarPose e = sim_.robot().Estimate();
   const double res = grid_.resolution();
   const int reach = int(std::ceil(options_.view_distance / res));
-  double best = std::numeric_limits<double>::infinity();
-  GridCell best_cell{};
-  Eigen::Vector2d best_look = Eigen::Vector2d::Zero();
-  for (const Frontier& f : frontiers_) {
-    // The cheapest reachable cell within view_distance of a frontier cell, seen over free cells
-    // (a straight line of free cells: the camera must see the frontier from the goal).
-    double f_best = std::numeric_limits<double>::infinity();
-    GridCell f_cell{};
+  // 1. Every frontier's goal candidates: traversable cells, not near a goal already visited,
+  // within view_distance of one of its cells and seen from there over non-occupied cells (the
+  // camera must see the frontier from the goal). Per cell and frontier the first frontier cell
+  // that sees it is the one to face on arrival.
+  struct Candidate {
+    int frontier;
+    GridCell seen;
+  };
+  std::unordered_map<size_t, std::vector<Candidate>> candidates;
+  for (size_t fi = 0; fi < frontiers_.size(); ++fi) {
+    const Frontier& f = frontiers_[fi];
     for (size_t k = 0; k < f.cells.size(); k += 2) {
       const GridCell fc = f.cells[k];
       for (int dy = -reach; dy <= reach; ++dy)
         for (int dx = -reach; dx <= reach; ++dx) {
           if (dx * dx + dy * dy > reach * reach) continue;
           const GridCell c{fc.x + dx, fc.y + dy};
-          if (!grid_.InGrid(c)) continue;
-          const double g = cost[grid_.Index(c)];
-          if (!(g < f_best)) continue;
-          if (!Traversable(grid_, clearance_, po, c) || NearVisited(grid_.Centre(c))) continue;
-          // Line of sight over non-occupied cells.
+          if (!grid_.InGrid(c) || !Traversable(grid_, clearance_, po, c)) continue;
+          const auto it = candidates.find(grid_.Index(c));
+          if (it != candidates.end() && it->second.back().frontier == int(fi)) continue;
           bool clear = true;
           const int steps = std::max(std::abs(dx), std::abs(dy));
           for (int s = 1; s < steps && clear; ++s) {
@@ -256,30 +347,65 @@ bool Explorer::ChooseGoal(GridCell start) {
                              fc.y + int(std::lround(double(dy) * s / steps))};
             clear = grid_.State(m) != CellState::kOccupied;
           }
-          if (!clear) continue;
-          f_best = g;
-          f_cell = c;
+          if (!clear || NearVisited(grid_.Centre(c))) continue;
+          candidates[grid_.Index(c)].push_back({int(fi), fc});
         }
     }
-    if (!std::isfinite(f_best)) continue;
-    const Eigen::Vector2d to = grid_.Centre(f_cell) - Xy(e);
-    const double turn =
-        to.norm() > 1e-9 ? std::abs(WrapAngle(std::atan2(to.y(), to.x()) - e.yaw)) : 0.0;
-    const double score = f_best -
-                         options_.gain_weight * std::min(f.Length(res), options_.gain_cap) +
-                         options_.turn_weight * turn;
-    if (score < best) {
-      best = score;
-      best_cell = f_cell;
-      best_look = f.centroid;
-    }
   }
+  // 2. A Dijkstra from the robot, stopped once no frontier can beat the best found: a frontier's
+  // goal is its candidate settled first (its cheapest), its score path cost - gain + turns, and
+  // no frontier scores below cost - gain_weight * gain_cap. So the search covers the floor up
+  // to the best frontier (plus the largest gain), not the whole building.
+  double best = std::numeric_limits<double>::infinity();
+  GridCell best_cell{};
+  Eigen::Vector2d best_look = Eigen::Vector2d::Zero();
+  GridCell best_look_cell{};
+  std::vector<uint8_t> done(frontiers_.size(), 0);
+  const double most_gain = options_.gain_weight * options_.gain_cap;
+  const auto settled = [&](size_t index, double g) {
+    if (g - most_gain > best) return true;
+    const auto it = candidates.find(index);
+    if (it == candidates.end()) return false;
+    const GridCell c{int(index % size_t(grid_.cols())), int(index / size_t(grid_.cols()))};
+    for (const Candidate& k : it->second) {
+      if (done[size_t(k.frontier)]) continue;
+      done[size_t(k.frontier)] = 1;
+      const Frontier& f = frontiers_[size_t(k.frontier)];
+      const Eigen::Vector2d to = grid_.Centre(c) - Xy(e);
+      const double travel = to.norm() > 1e-9 ? std::atan2(to.y(), to.x()) : e.yaw;
+      double turn = to.norm() > 1e-9 ? std::abs(WrapAngle(travel - e.yaw)) : 0.0;
+      const Eigen::Vector2d look = options_.face_only_open ? grid_.Centre(k.seen) : f.centroid;
+      if (options_.face_only_open) {
+        // And the turn on arrival, from the way it came to the frontier it is to see.
+        const Eigen::Vector2d v = look - grid_.Centre(c);
+        if (v.norm() > 1e-9)
+          turn += std::max(0.0, std::abs(WrapAngle(std::atan2(v.y(), v.x()) - travel)) -
+                                    options_.face_tolerance);
+      }
+      const double score = g - options_.gain_weight * std::min(f.Length(res), options_.gain_cap) +
+                           options_.turn_weight * turn;
+      if (score < best) {
+        best = score;
+        best_cell = c;
+        best_look = look;
+        best_look_cell = k.seen;
+      }
+    }
+    return false;
+  };
+  std::vector<double> cost, length;
+  std::vector<long long> parent;
+  PathCostsUntil(grid_, clearance_, start, po, settled, &cost, &parent, &length);
   if (!std::isfinite(best)) return false;
-  path_ = PlanPath(grid_, clearance_, start, best_cell, po);
+  path_ = PathTo(grid_, best_cell, cost, parent, length);
   if (!path_.found) return false;
   goal_ = best_cell;
   goal_look_ = best_look;
+  look_cell_ = best_look_cell;
   has_goal_ = true;
+  goal_steps_ = 0;
+  goal_best_length_ = path_.length;
+  ++motions_.goals;
   return true;
 }
 
@@ -288,8 +414,14 @@ bool Explorer::Replan(bool keep_goal) {
   since_plan_ = 0;
   facing_ = false;
   if (options_.obstacles_from_map) RebuildObstacles();
-  clearance_ = Clearance::Compute(grid_, options_.planner.ClearanceCap());
+  // Incremental: only what changed since the last plan, and its surroundings (clearance.h).
+  const std::pair<GridCell, GridCell> dirty = grid_.TakeDirty();
+  if (clearance_.max_distance() <= 0)
+    clearance_ = Clearance::Compute(grid_, options_.planner.ClearanceCap());
+  else
+    clearance_.Update(grid_, dirty.first, dirty.second);
   frontiers_ = FindFrontiers(grid_, options_.min_frontier_cells);
+  DropTriedFrontiers();
   // Plan from the robot's cell or, when it stands inside the inflation, from the nearest
   // traversable cell it can reach in a straight safe line.
   const PlanarPose e = sim_.robot().Estimate();
@@ -322,6 +454,10 @@ bool Explorer::Replan(bool keep_goal) {
     if (useful) {
       path_ = PlanPath(grid_, clearance_, start, goal_, options_.planner);
       ok = path_.found;
+      if (ok && path_.length < goal_best_length_ - options_.progress_distance) {
+        goal_best_length_ = path_.length;
+        goal_steps_ = 0;
+      }
     }
   }
   if (!ok) {
@@ -352,6 +488,11 @@ bool Explorer::Step() {
     stop_reason_ = "max_steps";
     return false;
   }
+  if (stuck_in_row_ >= options_.stuck_turns) {
+    finished_ = true;
+    stop_reason_ = "stuck";
+    return false;
+  }
   if (spin_left_ > 0) {
     --spin_left_;
     Move(false, options_.step_turn, &ExploreMotions::spin);
@@ -365,8 +506,26 @@ bool Explorer::Step() {
         return false;
       }
     }
+    if (!facing_ && goal_steps_ > options_.progress_steps) {
+      Abandon();  // no progress towards it: the plan is not working
+      since_plan_ = options_.replan_every;
+      continue;
+    }
     const PlanarPose e = sim_.robot().Estimate();
     const Eigen::Vector2d here = Xy(e), goal = grid_.Centre(goal_);
+    if (!facing_ && options_.face_only_open && Dist(here, goal) <= options_.goal_tolerance) {
+      // Arrived: is the part of the frontier it came to see still open?
+      bool open = false;
+      for (int dy = -2; dy <= 2 && !open; ++dy)
+        for (int dx = -2; dx <= 2 && !open; ++dx)
+          open = IsFrontierCell(grid_, {look_cell_.x + dx, look_cell_.y + dy});
+      if (!open) {
+        ++motions_.faces_skipped;
+        AddVisited(goal);
+        has_goal_ = false;
+        continue;
+      }
+    }
     if (facing_ || Dist(here, goal) <= options_.goal_tolerance) {
       // Arrived: look at the frontier, then drop it (what is left of it cannot be seen from here).
       facing_ = true;
@@ -374,7 +533,8 @@ bool Explorer::Step() {
       if (d.norm() > 1e-6 &&
           TurnToward(std::atan2(d.y(), d.x()), &ExploreMotions::face, options_.face_tolerance))
         return true;
-      visited_.push_back(goal);
+      MarkTried();  // what is still open there after looking counts one try
+      AddVisited(goal);
       has_goal_ = false;
       facing_ = false;
       continue;
@@ -402,11 +562,7 @@ bool Explorer::Step() {
     if (TurnToward(heading, &ExploreMotions::pursuit, options_.heading_tolerance)) return true;
     const double step = std::min(options_.step_distance, d.norm());
     if (!SafeDrive(e, step, /*learn=*/true)) {
-      if (++blocked_ >= 3) {
-        visited_.push_back(grid_.Centre(goal_));
-        has_goal_ = false;
-        blocked_ = 0;
-      }
+      if (++blocked_ >= 3) Abandon();
       since_plan_ = options_.replan_every;  // re-plan on the updated grid
       continue;
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <queue>
 
 #include "ceilsim/core/error.h"
@@ -28,7 +29,8 @@ struct Node {
 // Shared search: A* when goal is given (heuristic on), Dijkstra over everything otherwise.
 void Search(const OccupancyGrid& grid, const Clearance& clr, GridCell start, const GridCell* goal,
             const PlannerOptions& o, std::vector<double>* g, std::vector<long long>* parent,
-            std::vector<double>* len) {
+            std::vector<double>* len,
+            const std::function<bool(size_t, double)>* settled = nullptr) {
   const int cols = grid.cols();
   const size_t n = size_t(cols) * grid.rows();
   g->assign(n, kInf);
@@ -50,6 +52,7 @@ void Search(const OccupancyGrid& grid, const Clearance& clr, GridCell start, con
     if (closed[size_t(top.index)]) continue;
     closed[size_t(top.index)] = 1;
     if (top.index == goal_index) return;
+    if (settled && (*settled)(size_t(top.index), (*g)[size_t(top.index)])) return;
     const GridCell c{int(top.index % cols), int(top.index / cols)};
     for (int k = 0; k < 8; ++k) {
       const GridCell m{c.x + kDx[k], c.y + kDy[k]};
@@ -76,7 +79,8 @@ void Search(const OccupancyGrid& grid, const Clearance& clr, GridCell start, con
 void PlannerOptions::Validate(const std::string& what) const {
   auto need = [&](bool ok, const char* field, double v, const char* range) {
     if (!ok || !std::isfinite(v))
-      throw InputError(what + "." + field + " = " + std::to_string(v) + " is invalid (" + range + ")");
+      throw InputError(what + "." + field + " = " + std::to_string(v) + " is invalid (" + range +
+                       ")");
   };
   need(robot_radius > 0, "robot_radius", robot_radius, "> 0 m");
   need(safety_margin >= 0, "safety_margin", safety_margin, ">= 0 m");
@@ -89,23 +93,28 @@ double OctileDistance(GridCell a, GridCell b) {
   return std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
 }
 
-bool Traversable(const OccupancyGrid& grid, const Clearance& clearance, const PlannerOptions& o, GridCell c) {
+bool Traversable(const OccupancyGrid& grid, const Clearance& clearance, const PlannerOptions& o,
+                 GridCell c) {
   return grid.State(c) == CellState::kFree && clearance.At(c) > o.HardRadius();
 }
 
 Path PlanPath(const OccupancyGrid& grid, const Clearance& clearance, GridCell start, GridCell goal,
               const PlannerOptions& options) {
   options.Validate();
-  auto name = [](GridCell c) { return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")"; };
-  if (!grid.InGrid(goal)) throw InputError("planner: goal cell " + name(goal) + " is outside the grid");
+  auto name = [](GridCell c) {
+    return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+  };
+  if (!grid.InGrid(goal))
+    throw InputError("planner: goal cell " + name(goal) + " is outside the grid");
   if (grid.State(goal) == CellState::kOccupied)
     throw InputError("planner: goal cell " + name(goal) + " is in an obstacle");
   if (!Traversable(grid, clearance, options, goal))
     throw InputError("planner: goal cell " + name(goal) + " is not free for a robot of radius " +
                      std::to_string(options.robot_radius) + " m (clearance " +
-                     std::to_string(clearance.At(goal)) + " m, needs > " + std::to_string(options.HardRadius()) +
-                     " m, or the cell is unknown)");
-  if (!grid.InGrid(start)) throw InputError("planner: start cell " + name(start) + " is outside the grid");
+                     std::to_string(clearance.At(goal)) + " m, needs > " +
+                     std::to_string(options.HardRadius()) + " m, or the cell is unknown)");
+  if (!grid.InGrid(start))
+    throw InputError("planner: start cell " + name(start) + " is outside the grid");
   std::vector<double> g, len;
   std::vector<long long> parent;
   Search(grid, clearance, start, &goal, options, &g, &parent, &len);
@@ -131,6 +140,34 @@ std::vector<double> PathCosts(const OccupancyGrid& grid, const Clearance& cleara
   if (parent) *parent = std::move(par);
   if (lengths) *lengths = std::move(len);
   return g;
+}
+
+void PathCostsUntil(const OccupancyGrid& grid, const Clearance& clearance, GridCell start,
+                    const PlannerOptions& options,
+                    const std::function<bool(size_t, double)>& settled, std::vector<double>* costs,
+                    std::vector<long long>* parent, std::vector<double>* lengths) {
+  options.Validate();
+  std::vector<double> g, len;
+  std::vector<long long> par;
+  Search(grid, clearance, start, nullptr, options, &g, &par, &len, &settled);
+  if (costs) *costs = std::move(g);
+  if (parent) *parent = std::move(par);
+  if (lengths) *lengths = std::move(len);
+}
+
+Path PathTo(const OccupancyGrid& grid, GridCell goal, const std::vector<double>& costs,
+            const std::vector<long long>& parent, const std::vector<double>& lengths) {
+  Path p;
+  if (!grid.InGrid(goal)) return p;
+  const size_t gi = grid.Index(goal);
+  if (gi >= costs.size() || !std::isfinite(costs[gi])) return p;
+  p.found = true;
+  p.cost = costs[gi];
+  p.length = lengths[gi];
+  for (long long i = (long long)gi; i >= 0; i = parent[size_t(i)])
+    p.cells.push_back({int(i % grid.cols()), int(i / grid.cols())});
+  std::reverse(p.cells.begin(), p.cells.end());
+  return p;
 }
 
 }  // namespace ceilsim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "ceilsim/core/error.h"
 
@@ -22,6 +23,9 @@ void OccupancyGridOptions::Validate(const std::string& what) const {
        "> obstacle_min_height");
   need(min_hits >= 1, "min_hits", min_hits, ">= 1");
   need(pass_ratio >= 0, "pass_ratio", pass_ratio, ">= 0");
+  need(grow_margin >= resolution, "grow_margin", grow_margin, ">= resolution");
+  need(max_cells >= 1 && max_cells <= 20000 && half_extent / resolution <= max_cells, "max_cells",
+       max_cells, "1 .. 20000 and at least the first extent");
 }
 
 OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& centre)
@@ -102,6 +106,79 @@ void OccupancyGrid::Touch(GridCell c) {
   lo_.y = std::min(lo_.y, c.y);
   hi_.x = std::max(hi_.x, c.x);
   hi_.y = std::max(hi_.y, c.y);
+  dirty_lo_.x = std::min(dirty_lo_.x, c.x);
+  dirty_lo_.y = std::min(dirty_lo_.y, c.y);
+  dirty_hi_.x = std::max(dirty_hi_.x, c.x);
+  dirty_hi_.y = std::max(dirty_hi_.y, c.y);
+}
+
+std::pair<GridCell, GridCell> OccupancyGrid::TakeDirty() {
+  const std::pair<GridCell, GridCell> d{dirty_lo_, dirty_hi_};
+  dirty_lo_ = {1 << 30, 1 << 30};
+  dirty_hi_ = {-1, -1};
+  return d;
+}
+
+void OccupancyGrid::EnsureContains(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  if (!options_.grow || !lo.allFinite() || !hi.allFinite()) return;
+  // Far beyond any allowed size (a wild point): clamp before converting to cells.
+  const double lim = 2.0 * options_.max_cells * options_.resolution;
+  const Eigen::Vector2d mid = origin_ + 0.5 * options_.resolution * Eigen::Vector2d(cols_, rows_);
+  const Eigen::Vector2d l = Eigen::Vector2d::Constant(lim);
+  const Eigen::Vector2d a = lo.cwiseMax(mid - l), b = hi.cwiseMin(mid + l);
+  const GridCell c0 = CellOf(a.x(), a.y()), c1 = CellOf(b.x(), b.y());
+  if (InGrid(c0) && InGrid(c1)) return;
+  Grow(c0, c1);
+}
+
+void OccupancyGrid::Grow(GridCell need_lo, GridCell need_hi) {
+  const int m = int(std::ceil(options_.grow_margin / options_.resolution));
+  GridCell lo{0, 0}, hi{cols_ - 1, rows_ - 1};
+  if (need_lo.x < 0) lo.x = need_lo.x - m;
+  if (need_lo.y < 0) lo.y = need_lo.y - m;
+  if (need_hi.x >= cols_) hi.x = need_hi.x + m;
+  if (need_hi.y >= rows_) hi.y = need_hi.y + m;
+  // At most max_cells a side: what is beyond is dropped (the side that needed less keeps more).
+  auto clamp_side = [&](int& l, int& h, int n) {
+    const int excess = (h - l + 1) - std::max(n, options_.max_cells);
+    if (excess <= 0) return;
+    const int west = -l, east = h - (n - 1);  // how much each side grows
+    int cut_w = std::min(west, excess / 2), cut_e = std::min(east, excess - cut_w);
+    cut_w = std::min(west, excess - cut_e);
+    l += cut_w;
+    h -= cut_e;
+  };
+  clamp_side(lo.x, hi.x, cols_);
+  clamp_side(lo.y, hi.y, rows_);
+  if (lo.x == 0 && lo.y == 0 && hi.x == cols_ - 1 && hi.y == rows_ - 1) return;
+  const int nc = hi.x - lo.x + 1, nr = hi.y - lo.y + 1, dx = -lo.x, dy = -lo.y;
+  auto move = [&](auto& v, auto fill) {
+    std::remove_reference_t<decltype(v)> n(size_t(nc) * size_t(nr), fill);
+    for (int y = 0; y < rows_; ++y)
+      std::copy(v.begin() + std::ptrdiff_t(size_t(y) * cols_),
+                v.begin() + std::ptrdiff_t(size_t(y + 1) * cols_),
+                n.begin() + std::ptrdiff_t(size_t(y + dy) * nc + size_t(dx)));
+    v.swap(n);
+  };
+  move(seen_free_, uint8_t(0));
+  move(fixed_, uint8_t(0));
+  move(map_hits_, 0u);
+  move(ray_hits_, 0u);
+  move(passes_, 0u);
+  move(max_hit_z_, -1e30f);
+  cols_ = nc;
+  rows_ = nr;
+  origin_ -= options_.resolution * Eigen::Vector2d(dx, dy);
+  if (lo_.x <= hi_.x) {
+    lo_ = {lo_.x + dx, lo_.y + dy};
+    hi_ = {hi_.x + dx, hi_.y + dy};
+  }
+  if (dirty_lo_.x <= dirty_hi_.x) {
+    dirty_lo_ = {dirty_lo_.x + dx, dirty_lo_.y + dy};
+    dirty_hi_ = {dirty_hi_.x + dx, dirty_hi_.y + dy};
+  }
+  shift_ = {shift_.x + dx, shift_.y + dy};
+  ++growths_;
 }
 
 void OccupancyGrid::MarkFree(GridCell c) {
@@ -134,6 +211,16 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor,
                                const std::vector<Eigen::Vector3d>& points) {
   const double z_lo = options_.floor_z + options_.obstacle_min_height;
   const double z_top = options_.floor_z + options_.obstacle_max_height;
+  if (options_.grow) {  // room for every ray and the half cell beyond its end
+    Eigen::Vector2d lo = sensor.head<2>(), hi = lo;
+    for (const Eigen::Vector3d& p : points)
+      if (p.allFinite()) {
+        lo = lo.cwiseMin(p.head<2>());
+        hi = hi.cwiseMax(p.head<2>());
+      }
+    const Eigen::Vector2d e = Eigen::Vector2d::Constant(options_.resolution);
+    EnsureContains(lo - e, hi + e);
+  }
   const GridCell s = CellOf(sensor.x(), sensor.y());
   for (const Eigen::Vector3d& p : points) {
     if (!p.allFinite()) continue;
@@ -177,7 +264,15 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor,
     const int dx = std::abs(e.x - c.x), sx = c.x < e.x ? 1 : -1;
     const int dy = -std::abs(e.y - c.y), sy = c.y < e.y ? 1 : -1;
     int err = dx + dy;
+    // A wild point (far beyond the grid) frees nothing; a ray that has left the grid (a convex
+    // box) never comes back into it.
+    if (std::max(dx, -dy) > 4 * (cols_ + rows_)) continue;
+    bool was_in = false;
     for (;;) {
+      if (InGrid(c))
+        was_in = true;
+      else if (was_in)
+        break;
       const bool at_end = c.x == e.x && c.y == e.y;
       if (at_end) {
         if (keep_end) MarkFree(c);
@@ -189,7 +284,10 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor,
         const size_t i = Index(c);
         if (ray_hits_[i] > 0) {
           const double t = (Centre(c) - s2).dot(dir2) * inv_len2;
-          if (sensor.z() + t * (p.z() - sensor.z()) <= max_hit_z_[i]) ++passes_[i];
+          if (sensor.z() + t * (p.z() - sensor.z()) <= max_hit_z_[i]) {
+            ++passes_[i];
+            Touch(c);  // the vote may free it
+          }
         }
       }
       const int e2 = 2 * err;
@@ -208,6 +306,10 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor,
 void OccupancyGrid::SetObstaclesFromMap(const std::vector<Eigen::Vector3d>& positions,
                                         const std::vector<uint32_t>& counts) {
   std::fill(map_hits_.begin(), map_hits_.end(), 0u);
+  if (lo_.x <= hi_.x) {  // every touched cell may change
+    Touch(lo_);
+    Touch(hi_);
+  }
   const double z_lo = options_.floor_z + options_.obstacle_min_height;
   const double z_top = options_.floor_z + options_.obstacle_max_height;
   for (size_t i = 0; i < positions.size(); ++i) {
@@ -221,6 +323,7 @@ void OccupancyGrid::SetObstaclesFromMap(const std::vector<Eigen::Vector3d>& posi
 }
 
 void OccupancyGrid::MarkDiscFree(double x, double y, double radius) {
+  EnsureContains({x - radius, y - radius}, {x + radius, y + radius});
   const GridCell lo = CellOf(x - radius, y - radius), hi = CellOf(x + radius, y + radius);
   for (int cy = lo.y; cy <= hi.y; ++cy)
     for (int cx = lo.x; cx <= hi.x; ++cx)

@@ -29,6 +29,12 @@ struct ExploreResult {
   ExploreMotions motions;
   double time_s = 0.0;
   std::string stop_reason;
+  // At the stop: the frontiers the explorer still knew (none reachable when it stopped with "no
+  // reachable frontier": behind gaps narrower than the robot, or seen where it cannot stand).
+  int frontiers_left = 0;
+  size_t frontier_cells_left = 0;
+  // The explorer's grid at the end: cells a side, its extent in metres and how often it grew.
+  int grid_cols = 0, grid_rows = 0, grid_growths = 0;
   double reachable_area_m2 = 0.0;
   double final_position_error_m = 0.0;  // |estimate - truth| at the end (scoring only)
   // The reachable floor the grid misses at the end: never seen, or marked occupied.

@@ -24,7 +24,12 @@ namespace ceilsim {
 class Simulation;
 
 struct ExploreOptions {
-  OccupancyGridOptions grid;
+  // The grid grows with what the robot sees (no fixed extent: a building of any size).
+  OccupancyGridOptions grid = [] {
+    OccupancyGridOptions g;
+    g.grow = true;
+    return g;
+  }();
   PlannerOptions planner;                   // robot_radius is replaced by the scenario's
   double drive_margin = 0.02;               // m: a drive step keeps clearance > radius + this
   double step_distance = 0.1;               // m, <= 0.1
@@ -51,6 +56,20 @@ struct ExploreOptions {
   int recent_frames = 20;
   int recent_min_count = 2;
   int max_steps = 6000;
+  // No stall (docs/navigation.md "No stall"): a goal whose remaining path has not shortened by
+  // progress_distance in progress_steps steps is abandoned (dropped like a reached one), and
+  // exploration stops with "stuck" after stuck_turns turns in a row with no safe drive.
+  int progress_steps = 150;
+  double progress_distance = 0.1;  // m
+  int stuck_turns = 36;
+  // On arrival the robot faces the frontier cell its goal was chosen to see; when that part of
+  // the frontier is gone (seen on the way) it does not turn at all.
+  bool face_only_open = true;
+  // A frontier cell still open after the robot has stood at a goal and faced it this many times
+  // cannot be resolved by looking (a wall's foot the camera does not see, a slit in a wall): it
+  // is dropped from the frontiers. Without this the robot zig-zags along a long corridor to the
+  // same wall-side remnants from every goal within view_distance of them.
+  int max_frontier_tries = 2;
   bool initial_spin = true;  // one full turn in place before the first plan
   // Also mark the map's points in the band as obstacles at each re-plan. Off by default: map
   // points carry no ray, so each wall face on a cell border would also block the free cell in
@@ -68,6 +87,10 @@ struct ExploreMotions {
   int spin = 0, face = 0, pursuit = 0, stuck = 0;
   double turned = 0.0;  // rad, the sum of |turn|
   int turns() const { return spin + face + pursuit + stuck; }
+  int goals = 0;                      // goals chosen
+  int goals_abandoned = 0;            // given up: blocked, or no progress (progress_steps)
+  int faces_skipped = 0;              // arrivals whose frontier was already seen: no facing turn
+  size_t frontier_cells_dropped = 0;  // at the last plan: cells tried max_frontier_tries times
 };
 
 class Explorer {
@@ -86,6 +109,10 @@ class Explorer {
   int steps() const { return steps_; }
   int replans() const { return replans_; }
   const ExploreMotions& motions() const { return motions_; }
+  // At the stop: the frontiers left (none reachable when the stop reason is "no reachable
+  // frontier") and their cells.
+  int frontiers_left() const { return int(frontiers_.size()); }
+  size_t frontier_cells_left() const;
 
   const OccupancyGrid& grid() const { return grid_; }
   const Clearance& clearance() const { return clearance_; }
@@ -109,7 +136,11 @@ class Explorer {
   // Every cell along the segment (sampled every half cell) is traversable.
   bool LineTraversable(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   bool NearVisited(const Eigen::Vector2d& p) const;
+  void AddVisited(const Eigen::Vector2d& p);
   void Move(bool drive, double amount, int ExploreMotions::*reason = nullptr);
+  // After the grid grew: moves every stored cell index by the grid's shift.
+  void FollowGridShift();
+  void Abandon();
 
   // Band points of the last recent_frames frames, in cells of kRecentCell: how many frames saw
   // each cell.
@@ -127,11 +158,22 @@ class Explorer {
   // Goals reached (or given up): no goal is chosen within visited_radius of one again, so a
   // frontier that cannot be seen from there is tried from elsewhere or dropped.
   std::vector<Eigen::Vector2d> visited_;
+  std::unordered_map<uint64_t, std::vector<Eigen::Vector2d>> visited_buckets_;
+  // Frontier cells (world cells of the grid's resolution) looked at on arrival and still open.
+  std::unordered_map<uint64_t, int> tried_;
+  uint64_t WorldKey(GridCell c) const;
+  void MarkTried();
+  void DropTriedFrontiers();
   Path path_;
   size_t path_pos_ = 0;
   bool has_goal_ = false, facing_ = false;
   GridCell goal_{};
   Eigen::Vector2d goal_look_ = Eigen::Vector2d::Zero();  // where to look on arrival
+  GridCell look_cell_{};                                 // the frontier cell it is to see
+  GridCell shift_seen_{0, 0};                            // the grid's total_shift() we follow
+  int goal_steps_ = 0;                                   // steps since the goal last progressed
+  double goal_best_length_ = 0.0;                        // the shortest remaining path, m
+  int stuck_in_row_ = 0;
   int spin_left_ = 0;
   int steps_ = 0, since_plan_ = 0, replans_ = 0, blocked_ = 0;
   bool finished_ = false;

@@ -7,18 +7,27 @@
 // - free: cells crossed by a measured ray while the ray is inside the band (2-D Bresenham from
 //   the estimated sensor position to each point's footprint), and the robot's own footprint.
 // A cell is kOccupied when it holds enough obstacle evidence (obstacles win over free),
-// kFree when a ray crossed it, kUnknown otherwise. The grid has a fixed extent around an
-// origin; cells outside it are unknown.
+// kFree when a ray crossed it, kUnknown otherwise. The grid starts at an extent around an
+// origin and, with `grow`, grows (by whole cells, in steps of grow_margin) to hold every ray
+// and footprint it is given, up to max_cells a side; cells outside it are unknown.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ceilsim {
 
 struct OccupancyGridOptions {
   double resolution = 0.05;   // m, cell side
-  double half_extent = 25.0;  // m, the grid covers the start +- half_extent
+  double half_extent = 25.0;  // m, the grid covers the start +- half_extent at first
+  // Grow to hold what is inserted (docs/navigation.md "Grid"): a building larger than the first
+  // extent is mapped whole. A growth adds at least grow_margin beyond what is needed, so it is
+  // rare; what lies beyond max_cells a side (from the first extent) is dropped. Off here (a
+  // hand-made grid keeps its cells); the explorer turns it on (ExploreOptions::grid).
+  bool grow = false;
+  double grow_margin = 10.0;  // m
+  int max_cells = 6000;       // a side: 300 m at 5 cm, 650 MB of cells
   double floor_z = 0.0;       // m, the floor the robot stands on
   // The band: above the default world's 5 cm hump (plus noise), below the 7 cm teacup's top,
   // and up to the robot's height (sensor at 0.6 m plus its housing).
@@ -63,6 +72,16 @@ class OccupancyGrid {
   void MarkDiscFree(double x, double y, double radius);
   // Sets a cell's evidence directly (tests, hand-made grids).
   void Set(GridCell c, CellState s);
+  // Grows the grid (when `grow` is on) so that the world box [lo, hi] lies inside it. Cells
+  // keep their world position; their indices move by the shift (see total_shift()).
+  void EnsureContains(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
+  // How many cells the grid has grown by towards -x and -y since it was made: a cell (x, y)
+  // of an earlier grid is (x + dx, y + dy) now, with d = total_shift() now - then.
+  GridCell total_shift() const { return shift_; }
+  int growths() const { return growths_; }
+  // The bounding box of the cells whose evidence changed since the last TakeDirty() (empty when
+  // lo > hi); clears it. The planner's incremental updates start from it.
+  std::pair<GridCell, GridCell> TakeDirty();
   // Marks a cell occupied for good, whatever the rays say (a bump, an obstacle seen up close):
   // no later evidence frees it.
   void MarkObstacle(GridCell c);
@@ -85,6 +104,7 @@ class OccupancyGrid {
 
  private:
   void Touch(GridCell c);
+  void Grow(GridCell lo, GridCell hi);
   void MarkFree(GridCell c);
 
   OccupancyGridOptions options_;
@@ -94,6 +114,9 @@ class OccupancyGrid {
   std::vector<uint32_t> map_hits_, ray_hits_, passes_;
   std::vector<float> max_hit_z_;
   GridCell lo_{1 << 30, 1 << 30}, hi_{-1, -1};
+  GridCell dirty_lo_{1 << 30, 1 << 30}, dirty_hi_{-1, -1};
+  GridCell shift_{0, 0};
+  int growths_ = 0;
 };
 
 }  // namespace ceilsim
