@@ -55,9 +55,12 @@ TEST(ExploreScaleTest, GridGrowsPastTheFirstExtentAlongA30MetreCorridor) {
   const ExploreResult r = RunExploration(sim, o, 50);
   EXPECT_EQ(r.stop_reason, "no reachable frontier");
   EXPECT_EQ(r.bumps, 0);
-  EXPECT_GE(r.grid_growths, 1);
-  // The grid reaches the far end: 1000 cells first, then the 4 m it lacked and the 10 m margin.
-  EXPECT_GE(r.grid_cols, 1000 + 80 + 200);
+  // 1000 cells first (x from -24 m); the first ray beyond x = 26 m grows it by what that ray
+  // lacks (1 .. 80 cells: nothing lies beyond the far wall at x = 30 m) and the 10 m margin
+  // (200 cells), which then holds the rest: 1201 .. 1280 cells, at least the 1080 to x = 30 m.
+  EXPECT_EQ(r.grid_growths, 1);
+  EXPECT_GE(r.grid_cols, 1201);
+  EXPECT_LE(r.grid_cols, 1280);
   EXPECT_GE(r.coverage, 0.95);
   // The reachable floor, worked out: 598 x 22 free cells less 8 in each corner (kCornerCells).
   EXPECT_NEAR(r.reachable_area_m2, (598 * 22 - 4 * kCornerCells) * 0.0025, 1e-9);  // 32.81 m^2

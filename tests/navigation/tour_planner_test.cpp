@@ -32,7 +32,9 @@ World TwoRooms() {
 TEST(TourPlannerTest, VisitsBothRoomsAndReturnsToTheStart) {
   const World w = TwoRooms();
   const PlanarPose start{1.0, 1.0, 0.3};
-  const PlannedTour t = PlanTour(w, start, 0.2);
+  TourOptions o;
+  o.spacing = 3.0;  // the rooms' size (the default is 4 m)
+  const PlannedTour t = PlanTour(w, start, 0.2, o);
   // Squares of 3 m from the origin: [0, 3) holds room A, [3, 6) room B and the door, [6, 9) only
   // the east wall's inner strip (not traversable): exactly two waypoints.
   ASSERT_EQ(t.waypoints.size(), 2u);

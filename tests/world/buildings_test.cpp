@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,6 +14,7 @@
 
 #include "ceilsim/explore/coverage.h"
 #include "ceilsim/explore/exploration_run.h"
+#include "ceilsim/explore/tour_planner.h"
 #include "ceilsim/world/world_loader.h"
 
 namespace ceilsim {
@@ -158,6 +160,44 @@ TEST(Buildings, LookLikeSlamMaps) {
     if (n != "open_hall") {
       EXPECT_GE(b.through_gaps, 1) << n;
     }
+  }
+}
+
+TEST(Buildings, PlannedTourVisitsEveryRoomAndCorridor) {
+  // `ceilsim run --world`'s tour (tour_planner.h) on every building: the robot's path passes
+  // through every room and corridor of the plan (sampled every 0.1 m), and ends at the start.
+  for (const std::string& n : bld::Names()) {
+    const Loaded l = Load(n);
+    const PlanarPose start = ChooseExploreStart(l.world, kRadius);
+    const PlannedTour t = PlanTour(l.world, start, kRadius);
+    std::vector<PlanarPose> along{start};
+    PlanarPose p = start;
+    for (const Motion& m : t.motions) {
+      if (m.kind != Motion::Kind::kDrive) {
+        p = Compose(p, 0.0, m.value);
+        continue;
+      }
+      for (double d = 0.1; d < m.value; d += 0.1) along.push_back(Compose(p, d, 0.0));
+      p = Compose(p, m.value, 0.0);
+      along.push_back(p);
+    }
+    auto passes = [&](const std::array<double, 4>& r) {
+      for (const PlanarPose& q : along)
+        if (q.x > r[0] && q.x < r[2] && q.y > r[1] && q.y < r[3]) return true;
+      return false;
+    };
+    for (const auto& r : l.plan.rooms)
+      EXPECT_TRUE(passes(r)) << n << ": room " << r[0] << "," << r[1];
+    for (const auto& r : l.plan.corridors)
+      EXPECT_TRUE(passes(r)) << n << ": corridor " << r[0] << "," << r[1];
+    // At least one waypoint a room (the large ones have several), and the motions bring the
+    // robot back.
+    EXPECT_GE(t.waypoints.size(), l.plan.rooms.size()) << n;
+    std::printf("%s: %zu waypoints, %.1f m, %.0f deg, %.1f of %.1f m^2 reachable\n", n.c_str(),
+                t.waypoints.size(), t.length_m, Rad2Deg(t.turned_rad), t.reachable_m2, t.free_m2);
+    EXPECT_NEAR(p.x, start.x, 1e-6) << n;
+    EXPECT_NEAR(p.y, start.y, 1e-6) << n;
+    EXPECT_GT(t.reachable_m2, 0.5 * t.free_m2) << n;
   }
 }
 

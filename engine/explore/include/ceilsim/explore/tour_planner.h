@@ -27,7 +27,7 @@ namespace ceilsim {
 
 struct TourOptions {
   double resolution = 0.05;  // m, the planning grid
-  double spacing = 3.0;      // m, the side of the waypoint squares
+  double spacing = 4.0;      // m, the side of the waypoint squares (half the camera's 8 m range)
   // Cells nearer a wall than radius + safety_margin are not driven through; paths keep off the
   // walls up to radius + inflation_margin (PlannerOptions). More than the explorer's margins:
   // the tour has the whole map and can afford the middle of a corridor.
