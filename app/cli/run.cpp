@@ -222,10 +222,10 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       .Add("relocalization.found", found)
       .Add("relocalization.recovery_frames", recovery_frames)
       .Add("relocalization.compute_ms", reloc_ms)
-      .Add("relocalization.state", std::string(ToString(loop.state())))
-      .Add("tour.planned", plan);
-  if (plan)
-    m.Add("tour.waypoints", planned.waypoints.size())
+      .Add("relocalization.state", std::string(ToString(loop.state())));
+  if (plan)  // only then: a scripted run's keys stay those of Python's metrics()
+    m.Add("tour.planned", true)
+        .Add("tour.waypoints", planned.waypoints.size())
         .Add("tour.length_m", planned.length_m)
         .Add("tour.turned_deg", Rad2Deg(planned.turned_rad))
         .Add("tour.reachable_m2", planned.reachable_m2)
