@@ -4,6 +4,8 @@
 #   bash tools/deps.sh --test   also what the tests need (xvfb, chromium, node for e2e, pytest,
 #                               Slurm for the sweep's one-node cluster test)
 #   bash tools/deps.sh --examples   also what examples/python needs (Open3D)
+#   bash tools/deps.sh --bench      also the benchmark-only peers (Embree 3 for bench_sensor_embree;
+#                                   ceilsim never depends on it)
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -23,7 +25,8 @@ for arg in "$@"; do
   case "$arg" in
     --test) packages+=(xvfb xauth chromium nodejs npm python3-pytest slurm-wlm munge) ;;
     --examples) packages+=(python3-open3d) ;;
-    *) echo "tools/deps.sh: unknown option '$arg' (--test, --examples)" >&2; exit 2 ;;
+    --bench) packages+=(libembree-dev) ;;
+    *) echo "tools/deps.sh: unknown option '$arg' (--test, --examples, --bench)" >&2; exit 2 ;;
   esac
 done
 missing=()

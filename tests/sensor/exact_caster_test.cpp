@@ -9,6 +9,7 @@
 #include "ceilsim/core/random.h"
 #include "ceilsim/sensor/march_caster.h"
 #include "ceilsim/sensor/range_camera.h"
+#include "ceilsim/world/world_loader.h"
 #include "test_worlds.h"
 
 namespace ceilsim {
@@ -138,6 +139,58 @@ TEST(MarchCaster, SlipsThroughACorner) {
   const Vector3d o(2.5, 2.901, 1.0), d(1, -1, 0);
   EXPECT_NEAR(Exact(w, o, d), 0.5 * kSqrt2, 1e-9);
   EXPECT_NEAR(March(w, o, d), 2.475 * kSqrt2, 0.01);
+}
+
+TEST(MarchCaster, SkippingGivesMarchRaysBytes) {
+  // The image marcher skips samples in provably free boxes; every ray's range must be
+  // MarchRay's, bit for bit: random rays through pillars, a thin wall, a hump, a pit and a
+  // voxel object, with 1 cm and 3.7 cm steps; rays grazing the floor (dz = -1e-9, and exactly
+  // 0 at a height just above it), axis-parallel rays along cell boundaries, the slip through a
+  // corner, and rays from the default apartment's free cells.
+  World w = test::BoxWithPillar();
+  test::SetWall(w, 30, 150, 90, 153);
+  test::SetFloor(w, 20, 20, 60, 60, 0.15f);
+  test::SetFloor(w, 150, 20, 180, 180, -0.05f);
+  VoxelObject ob;
+  ob.nx = 8, ob.ny = 6, ob.nz = 12, ob.voxel = 0.05, ob.position = {1.5, 3.0, 0.0};
+  Rng fill(3);
+  for (int i = 0; i < 8 * 6 * 12; ++i) ob.filled.push_back(fill.Uniform() < 0.3);
+  w.objects.push_back(ob);
+  w.Finalize();
+  const World flat = test::BoxWithPillar();
+  const World apartment = LoadWorldOrDefault("default");
+  Rng rng(19);
+  long rays = 0, hits = 0;
+  for (const World* world : {static_cast<const World*>(&w), &flat, &apartment}) {
+    const MarchCaster marcher(*world);
+    auto check = [&](const Vector3d& o, const Vector3d& d, double step) {
+      const double a = marcher.Cast(o, d, 20.0, step), b = MarchRay(*world, o, d, 20.0, step);
+      ASSERT_EQ(a, b) << "o " << o.transpose() << " d " << d.transpose() << " step " << step;
+      ++rays, hits += b > 0.0;
+    };
+    const Eigen::Vector2d lo = world->origin, size = world->Extent();
+    for (int i = 0; i < 6000; ++i) {
+      const Vector3d o(lo.x() + size.x() * rng.Uniform(), lo.y() + size.y() * rng.Uniform(),
+                       0.05 + 2.4 * rng.Uniform());
+      const Eigen::Vector2i c = world->CellOf(o.x(), o.y());
+      if (world->IsWall(c.x(), c.y()) || o.z() <= world->FloorAt(c.x(), c.y())) continue;
+      const Vector3d d = Vector3d(rng.Normal(), rng.Normal(), 0.3 * rng.Normal()).normalized();
+      check(o, d, i % 3 ? 0.01 : 0.037);
+      // Grazing the floor of o's cell, and axis-parallel along o's cell boundary.
+      const double f = world->FloorAt(c.x(), c.y());
+      check({o.x(), o.y(), f + 1e-7}, Vector3d(d.x(), d.y(), -1e-9).normalized(), 0.01);
+      check({o.x(), o.y(), f + 1e-12}, Vector3d(d.x(), d.y(), 0.0).normalized(), 0.01);
+      const Eigen::Vector2d corner = world->CellMin(c.x(), c.y());
+      check({corner.x(), o.y(), o.z()}, {0.0, i % 2 ? 1.0 : -1.0, 0.0}, 0.01);
+      check({o.x(), corner.y(), o.z()}, {i % 2 ? 1.0 : -1.0, 0.0, 0.0}, 0.01);
+    }
+  }
+  EXPECT_GT(rays, 40000);
+  EXPECT_GT(hits, rays * 9 / 10);
+  // The corner slip is kept: the fast marcher misses the pillar as MarchRay does.
+  const MarchCaster marcher(flat);
+  EXPECT_NEAR(marcher.Cast({2.5, 2.901, 1.0}, Vector3d(1, -1, 0).normalized(), 20.0, 0.01),
+              2.475 * kSqrt2, 0.01);
 }
 
 TEST(ExactCaster, HeightMapStepHumpAndPit) {

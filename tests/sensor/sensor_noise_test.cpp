@@ -3,10 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/random.h"
 #include "ceilsim/sensor/range_camera.h"
+#include "ceilsim/world/world_loader.h"
 #include "test_worlds.h"
 
 namespace ceilsim {
@@ -44,6 +49,149 @@ TEST(SensorNoise, OffByDefaultAndValidated) {
   EXPECT_THROW(bad.Validate("n"), InputError);
   bad = n, bad.quant_coefficient = 0, bad.quant_step = 0;
   EXPECT_THROW(bad.Validate("n"), InputError);
+}
+
+double Phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }  // standard normal CDF
+
+TEST(SensorNoise, GaussianDrawsAreStandardNormal) {
+  // One million Ziggurat draws against N(0, 1): moments, the CDF at nine points, the mass
+  // beyond the Ziggurat's tail boundary R = 3.4426 (drawn by its own path), and the
+  // Kolmogorov-Smirnov distance. Tolerances are 5 standard errors of each statistic.
+  SensorNoise n;
+  n.seed = 123;
+  const NoiseStream g(n, 7, NoiseStage::kAxial);
+  const int count = 1000000;
+  std::vector<double> x(count);
+  double s1 = 0, s2 = 0, s4 = 0;
+  for (int i = 0; i < count; ++i) {
+    x[size_t(i)] = g.Gaussian(uint64_t(i));
+    s1 += x[size_t(i)], s2 += x[size_t(i)] * x[size_t(i)], s4 += std::pow(x[size_t(i)], 4);
+  }
+  const double N = count;
+  EXPECT_NEAR(s1 / N, 0.0, 5.0 / std::sqrt(N));         // sd of the mean: 1 / sqrt(N)
+  EXPECT_NEAR(s2 / N, 1.0, 5.0 * std::sqrt(2.0 / N));   // Var(x^2) = 3 - 1 = 2
+  EXPECT_NEAR(s4 / N, 3.0, 5.0 * std::sqrt(96.0 / N));  // Var(x^4) = 105 - 9 = 96
+  std::sort(x.begin(), x.end());
+  for (double z : {-3.0, -2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0, 3.0}) {
+    const double p = Phi(z);
+    const double below = double(std::lower_bound(x.begin(), x.end(), z) - x.begin()) / N;
+    EXPECT_NEAR(below, p, 5.0 * std::sqrt(p * (1 - p) / N)) << "z = " << z;
+  }
+  const double R = 3.442619855899, tail = 2.0 * (1.0 - Phi(R));  // 5.76e-4
+  const double beyond = double((std::lower_bound(x.begin(), x.end(), -R) - x.begin()) +
+                               (x.end() - std::upper_bound(x.begin(), x.end(), R))) /
+                        N;
+  EXPECT_NEAR(beyond, tail, 5.0 * std::sqrt(tail / N));
+  EXPECT_GT(x.back(), 4.0);  // the tail path really ran: P(max of 1e6 > 4) = 1 - (1-3.2e-5)^1e6
+  double ks = 0;
+  for (int i = 0; i < count; i += 7) {  // every 7th order statistic
+    const double p = Phi(x[size_t(i)]);
+    ks = std::max({ks, std::abs(p - i / N), std::abs(p - (i + 1) / N)});
+  }
+  EXPECT_LT(ks, 1.95 / std::sqrt(N));  // the KS test's 0.1 % critical value
+}
+
+TEST(SensorNoise, StreamsArePureFunctionsOfSeedFrameStageIndex) {
+  SensorNoise a, b;
+  a.seed = 3, b.seed = 4;
+  const NoiseStream s(a, 9, NoiseStage::kDropout);
+  // The uniform draws are core/random.h's counter hash, bit for bit (dropout and edges kept
+  // their bytes when the Gaussian changed).
+  for (uint64_t i : {0ull, 1ull, 76799ull, 1ull << 40}) {
+    EXPECT_EQ(s.Uniform(i), Uniform01(3, Mix64(9) ^ uint64_t(NoiseStage::kDropout), i));
+    EXPECT_EQ(NoiseUniform(a, 9, NoiseStage::kDropout, i), s.Uniform(i));
+  }
+  const NoiseStream g(a, 9, NoiseStage::kAxial);
+  EXPECT_EQ(g.Gaussian(5), NoiseGaussian(a, 9, NoiseStage::kAxial, 5));
+  EXPECT_EQ(g.Gaussian(5), NoiseStream(a, 9, NoiseStage::kAxial).Gaussian(5));
+  EXPECT_NE(g.Gaussian(5), NoiseStream(b, 9, NoiseStage::kAxial).Gaussian(5));
+  EXPECT_NE(g.Gaussian(5), NoiseStream(a, 10, NoiseStage::kAxial).Gaussian(5));
+  EXPECT_NE(g.Gaussian(5), NoiseStream(a, 9, NoiseStage::kLateralU).Gaussian(5));
+  EXPECT_NE(g.Gaussian(5), g.Gaussian(6));
+}
+
+TEST(SensorNoise, AxialSigmaAtThreeDepths) {
+  // The east wall at depth 1.0, 2.475 and 4.0 m: the depth error's sd against
+  // sigma(z) = a + b (z - c)^2 = 1.884, 9.38 and 25.82 mm; 25 600 pixels each, the sd of a
+  // sample sd is sigma / sqrt(2 n) = 0.44 %: tolerance 2.5 % (5.6 of them).
+  SensorNoise n;
+  n.seed = 8;
+  n.axial = true;
+  const World w = test::Box();
+  const CameraOptions o = WallView(n);
+  for (double z0 : {1.0, 2.475, 4.0}) {
+    Pose p;
+    p.position = {4.975 - z0, 2.5, 1.0};
+    const ImageF depth = RangeToDepth(o.intrinsics, RenderRange(w, p, o, 3));
+    double sum = 0, sum2 = 0;
+    int count = 0;
+    for (int row = 80; row < 160; ++row)
+      for (int u = 0; u < 320; ++u) {
+        const double e = depth.at(u, row) - z0;
+        sum += e, sum2 += e * e, ++count;
+      }
+    const double mean = sum / count, sigma = std::sqrt(sum2 / count - mean * mean);
+    const double expected = n.axial_a + n.axial_b * (z0 - n.axial_c) * (z0 - n.axial_c);
+    EXPECT_NEAR(sigma, expected, 0.025 * expected) << "depth " << z0;
+    EXPECT_NEAR(mean, 0.0, 5.0 * expected / std::sqrt(count)) << "depth " << z0;
+  }
+}
+
+TEST(SensorNoise, LateralSigmaAtAnEdge) {
+  // The pillar's face x = 3.0 at depth 0.5 m spans y in [2.4, 2.6): from (2.5, 2.5) the ray
+  // through image column coordinate uc (pixel u's centre is u + 0.5) hits it when
+  // |W/2 - uc| < 0.2 f, f = 160 / tan(30 deg) = 277.128, i.e. uc in (104.574, 215.426). With
+  // the ray moved by sigma g, g ~ N(0, 1), pixel u sees the pillar with probability
+  // Phi((u + 0.5 - 104.574) / sigma) near the left edge and Phi((215.426 - u - 0.5) / sigma)
+  // near the right one. 240 pixels a column: tolerance 5 binomial sd (+ 1/240).
+  for (double sigma : {0.8, 2.0}) {
+    SensorNoise n;
+    n.seed = 21;
+    n.lateral = true;
+    n.lateral_sigma_px = sigma;
+    const World w = test::BoxWithPillar();
+    const ImageF r = RenderRange(w, FacingEastWall(), WallView(n), 1);
+    const double f = 160.0 / std::tan(Deg2Rad(30.0)), lo = 160.0 - 0.2 * f, hi = 160.0 + 0.2 * f;
+    for (int u = 96; u < 224; ++u) {
+      if (u > 112 && u < 208) continue;
+      int pillar = 0;
+      for (int row = 0; row < 240; ++row) pillar += r.at(u, row) < 1.0f;
+      const double uc = u + 0.5;
+      const double p = uc < 160.0 ? Phi((uc - lo) / sigma) : Phi((hi - uc) / sigma);
+      EXPECT_NEAR(pillar / 240.0, p, 5.0 * std::sqrt(p * (1 - p) / 240.0) + 1.0 / 240.0)
+          << "sigma " << sigma << " column " << u;
+    }
+  }
+}
+
+TEST(SensorNoise, KinectSameBytesForOneToFourThreads) {
+  // The whole Kinect chain on the default apartment, a level and a tilted pose, both casters.
+  const World w = LoadWorldOrDefault("default");
+  Pose level, tilted;
+  level.position = tilted.position = {2.0, 2.0, 0.6};
+  level.yaw = 0.3;
+  tilted.yaw = -2.0, tilted.pitch = Deg2Rad(25.0), tilted.roll = Deg2Rad(-8.0);
+  for (CastMethod m : {CastMethod::kExact, CastMethod::kMarch}) {
+    CameraOptions o = WallView(SensorNoise::Kinect(99));
+    o.intrinsics.min_range = 0.1;
+    o.method = m;
+    if (m == CastMethod::kMarch) o.intrinsics.width = 80, o.intrinsics.height = 60;
+    for (const Pose& p : {level, tilted}) {
+      o.threads = 1;
+      const ImageF one = RenderRange(w, p, o, 12);
+      int valid = 0;
+      for (float v : one.data) valid += v > 0.0f;
+      EXPECT_GT(valid, int(one.data.size()) / 2);
+      for (int threads : {2, 3, 4}) {
+        o.threads = threads;
+        const ImageF other = RenderRange(w, p, o, 12);
+        ASSERT_EQ(other.data.size(), one.data.size());
+        EXPECT_EQ(0,
+                  std::memcmp(one.data.data(), other.data.data(), one.data.size() * sizeof(float)))
+            << ToString(m) << " threads " << threads;
+      }
+    }
+  }
 }
 
 TEST(SensorNoise, AxialSigmaMatchesModel) {

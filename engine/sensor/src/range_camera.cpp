@@ -9,7 +9,6 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/sensor/exact_caster.h"
 #include "ceilsim/sensor/march_caster.h"
-#include "noise_memo.h"
 
 namespace ceilsim {
 
@@ -264,14 +263,14 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
           depth, &pieces[size_t(j)]);
   });
 
-  GaussianMemo& gu = GaussianMemo::For(noise, frame, NoiseStage::kLateralU, size_t(W) * H);
-  GaussianMemo& gv = GaussianMemo::For(noise, frame, NoiseStage::kLateralV, size_t(W) * H);
+  const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
+  const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
   const double inv_width = width > 0.0 ? 1.0 / width : 0.0;
   ParallelFor(H, threads, [&](int row) {
     for (int u = 0; u < W; ++u) {
       const size_t i = size_t(row) * W + u;
-      const double du = noise.lateral_sigma_px * gu.Get(i);
-      const double dv = noise.lateral_sigma_px * gv.Get(i);
+      const double du = noise.lateral_sigma_px * gu.Gaussian(i);
+      const double dv = noise.lateral_sigma_px * gv.Gaussian(i);
       const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
       const Piece* piece = nullptr;
       if (d.x() != 0.0 || d.y() != 0.0) {
@@ -305,15 +304,20 @@ ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOpt
   const CameraIntrinsics& K = options.intrinsics;
   ImageF out(K.width, K.height, 0.0f);
   const PixelRays rays(pose, K);
+  if (options.method == CastMethod::kMarch) {
+    const MarchCaster marcher(world);  // MarchRay's result for every ray, bit for bit
+    ParallelFor(K.height, options.threads, [&](int row) {
+      for (int u = 0; u < K.width; ++u)
+        out.data[size_t(row) * K.width + u] =
+            Clip(marcher.Cast(pose.position, rays.Dir(u, row), K.max_range, options.march_step), K);
+    });
+    return out;
+  }
   const ExactCaster caster(world, /*accelerate_floor=*/true);
   ParallelFor(K.height, options.threads, [&](int row) {
-    for (int u = 0; u < K.width; ++u) {
-      const Eigen::Vector3d d = rays.Dir(u, row);
-      const double t = options.method == CastMethod::kMarch
-                           ? MarchRay(world, pose.position, d, K.max_range, options.march_step)
-                           : caster.Cast(pose.position, d, K.max_range);
-      out.data[size_t(row) * K.width + u] = Clip(t, K);
-    }
+    for (int u = 0; u < K.width; ++u)
+      out.data[size_t(row) * K.width + u] =
+          Clip(caster.Cast(pose.position, rays.Dir(u, row), K.max_range), K);
   });
   return out;
 }
@@ -342,17 +346,17 @@ ImageF RenderRange(const World& world, const Pose& pose, const CameraOptions& op
       RenderJitteredExact(world, pose, K, noise, frame, options.threads, &range);
     } else {
       const PixelRays rays(pose, K);
-      const size_t n = size_t(K.width) * K.height;
-      GaussianMemo& gu = GaussianMemo::For(noise, frame, NoiseStage::kLateralU, n);
-      GaussianMemo& gv = GaussianMemo::For(noise, frame, NoiseStage::kLateralV, n);
+      const MarchCaster marcher(world);
+      const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
+      const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
       ParallelFor(K.height, options.threads, [&](int row) {
         for (int u = 0; u < K.width; ++u) {
           const uint64_t index = uint64_t(row) * uint64_t(K.width) + uint64_t(u);
-          const double du = noise.lateral_sigma_px * gu.Get(index);
-          const double dv = noise.lateral_sigma_px * gv.Get(index);
+          const double du = noise.lateral_sigma_px * gu.Gaussian(index);
+          const double dv = noise.lateral_sigma_px * gv.Gaussian(index);
           const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
           range.data[index] =
-              Clip(MarchRay(world, pose.position, d, K.max_range, options.march_step), K);
+              Clip(marcher.Cast(pose.position, d, K.max_range, options.march_step), K);
         }
       });
     }

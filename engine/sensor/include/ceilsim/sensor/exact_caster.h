@@ -80,6 +80,9 @@ class ExactCaster {
   bool FootprintCrossed(size_t i, double ox, double oy, double dx, double dy) const;
 
   bool FlatFloor() const { return flat_; }
+  // The flat-floor clearance (empty for a flat floor or without accelerate_floor): Chebyshev
+  // distance in cells to the nearest free cell whose floor is not at World::floor.
+  const std::vector<uint16_t>& FlatClearance() const { return flat_clearance_; }
   const World& world() const { return w_; }
 
  private:

@@ -1,10 +1,12 @@
 #pragma once
 // Sensor noise models, all off by default, seeded, each stage switchable on its own.
+#include <cmath>
 #include <cstdint>
 #include <string>
 
 #include "ceilsim/core/image.h"
 #include "ceilsim/core/intrinsics.h"
+#include "ceilsim/core/random.h"
 
 namespace ceilsim {
 
@@ -42,6 +44,37 @@ struct SensorNoise {
 // The random streams, one per stage: a draw is a pure function of (seed, frame, stage, pixel
 // index) (core/random.h), so noise does not depend on the thread count or visiting order.
 enum class NoiseStage : uint64_t { kLateralU = 1, kLateralV, kEdgeMissing, kEdgeBlend, kAxial, kDropout };
+
+// The draws of one stage over one frame. The part of the counter hash that depends only on
+// (seed, frame, stage) is taken once here, so a draw is one SplitMix64 round of the pixel
+// index: Uniform(i) is bit for bit core/random.h's Uniform01(seed, stream, i); Gaussian(i) is
+// a standard normal by the Ziggurat method (Marsaglia & Tsang 2000, in Doornik's 2005 form:
+// 128 layers), 98.8% of draws one hash, one table look-up and one multiply; the rest take
+// further hashes of the same (frame, stage, pixel), so a draw stays a pure function of them.
+class NoiseStream {
+ public:
+  NoiseStream(const SensorNoise& n, uint64_t frame, NoiseStage stage);
+  // In [0, 1) with 53 random bits.
+  double Uniform(uint64_t index) const { return double(Bits(index) >> 11) * 0x1.0p-53; }
+  // N(0, 1). The low 7 bits of the hash pick the layer, the high 53 a signed uniform u in
+  // [-1, 1); inside the layer's rectangle (|u| < x[i+1] / x[i]) the draw is u x[i].
+  double Gaussian(uint64_t index) const {
+    const uint64_t h = Bits(index);
+    const int layer = int(h & 127);
+    const double u = double(int64_t(h) >> 11) * 0x1.0p-52;
+    if (std::abs(u) < ratio_[layer]) return u * x_[layer];
+    return GaussianWedgeOrTail(h, u, layer);
+  }
+
+ private:
+  uint64_t Bits(uint64_t index) const { return Mix64(key_ ^ index); }
+  double GaussianWedgeOrTail(uint64_t h, double u, int layer) const;
+  uint64_t key_;
+  const double* x_;      // 129 layer edges x[0] = V / f(R) > x[1] = R > ... > x[128] = 0
+  const double* ratio_;  // x[i + 1] / x[i]
+};
+
+// NoiseStream(n, frame, stage).Gaussian(index) and .Uniform(index), one draw.
 double NoiseGaussian(const SensorNoise& n, uint64_t frame, NoiseStage stage, uint64_t index);
 double NoiseUniform(const SensorNoise& n, uint64_t frame, NoiseStage stage, uint64_t index);
 
