@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,12 @@ struct EmbreeScene {
   EmbreeScene(const World& w, int threads) {
     device = rtcNewDevice(("threads=" + std::to_string(threads)).c_str());
     if (!device) throw std::runtime_error("rtcNewDevice failed");
+    rtcSetDeviceErrorFunction(
+        device,
+        [](void*, RTCError code, const char* text) {
+          std::fprintf(stderr, "embree error %d: %s\n", int(code), text);
+        },
+        nullptr);
     scene = rtcNewScene(device);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
     const Mesh mesh = MeshOf(w);
@@ -165,6 +172,7 @@ struct EmbreeScene {
     ParallelFor(tiles_y, threads, [&](int ty) {
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // primary rays of a 4 x 4 tile
       alignas(64) RTCRayHit16 packet;
       alignas(64) int valid[16];
       for (int tx = 0; tx < tiles_x; ++tx) {

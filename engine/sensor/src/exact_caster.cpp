@@ -7,40 +7,16 @@ namespace ceilsim {
 
 ExactCaster::ExactCaster(const World& world, bool accelerate_floor)
     : w_(world), flat_(world.floor_min == world.floor_max) {
-  if (!accelerate_floor || flat_) return;
-  // Two-pass Chebyshev distance transform (Rosenfeld & Pfaltz 1966) from the cells whose floor
-  // differs from World::floor; walls count as flat (their floor is never seen), and so does
-  // the outside (a walk that leaves the grid stops there).
-  const int cols = w_.cols, rows = w_.rows;
-  const int kFar = 65535;
-  flat_clearance_.assign(size_t(cols) * rows, 0);
-  auto at = [&](int ix, int iy) { return (ix < 0 || iy < 0 || ix >= cols || iy >= rows) ? kFar : int(flat_clearance_[size_t(iy) * cols + ix]); };
-  auto source = [&](int ix, int iy) { return !w_.wall[size_t(iy) * cols + ix] && w_.FloorAt(ix, iy) != w_.floor; };
-  for (int iy = 0; iy < rows; ++iy)
-    for (int ix = 0; ix < cols; ++ix) {
-      int d = source(ix, iy) ? 0 : kFar;
-      if (d) d = std::min({d, at(ix - 1, iy) + 1, at(ix - 1, iy - 1) + 1, at(ix, iy - 1) + 1, at(ix + 1, iy - 1) + 1});
-      flat_clearance_[size_t(iy) * cols + ix] = uint16_t(std::min(d, kFar));
-    }
-  for (int iy = rows - 1; iy >= 0; --iy)
-    for (int ix = cols - 1; ix >= 0; --ix) {
-      int d = flat_clearance_[size_t(iy) * cols + ix];
-      d = std::min({d, at(ix + 1, iy) + 1, at(ix + 1, iy + 1) + 1, at(ix, iy + 1) + 1, at(ix - 1, iy + 1) + 1});
-      flat_clearance_[size_t(iy) * cols + ix] = uint16_t(std::min(d, kFar));
-    }
+  // World::Finalize computed the flat-floor clearance (Chebyshev distance from the cells whose
+  // floor differs from World::floor, walls and the outside counting as flat).
+  if (accelerate_floor && !flat_ && world.flat_floor_clearance.size() == world.wall.size())
+    flat_clearance_ = world.flat_floor_clearance.data();
 }
 
 bool ExactCaster::StartsFilled(const Eigen::Vector3d& o) const {
   const Eigen::Vector2i c = w_.CellOf(o.x(), o.y());
   if (w_.IsWall(c.x(), c.y())) return true;
   return o.z() <= w_.FloorAt(c.x(), c.y()) || o.z() >= w_.ceiling;
-}
-
-double ExactCaster::Planes(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
-  const double inv_dz = 1.0 / d.z();
-  if (d.z() > 0.0) return (w_.ceiling - o.z()) * inv_dz;
-  if (flat_ && d.z() < 0.0) return (w_.floor_min - o.z()) * inv_dz;
-  return kNoHit;
 }
 
 WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, double t_max) const {
@@ -88,6 +64,8 @@ WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, doub
     if (h.t > t_max) return {};
     if (w_.IsWall(ix, iy)) {
       h.ix = ix, h.iy = iy;
+      h.along = h.axis == 0 ? oy + h.t * dy : ox + h.t * dx;
+      h.axis_ray = sx == 0 || sy == 0;
       return h;
     }
   }
@@ -115,7 +93,8 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
   for (;;) {
     if (w_.IsWall(ix, iy)) return kNoHit;  // walls are TraceWalls' business
     // Cells within Chebyshev distance r are all at World::floor: cross that square at once.
-    const int r = flat_clearance_.empty() ? 0 : std::max(0, int(flat_clearance_[size_t(iy) * w_.cols + ix]) - 1);
+    const int r =
+        flat_clearance_ ? std::max(0, int(flat_clearance_[size_t(iy) * w_.cols + ix]) - 1) : 0;
     const double tx = sx != 0 ? (gx + double(sx > 0 ? ix + r + 1 : ix - r) * s - o.x()) * inv_dx : kNoHit;
     const double ty = sy != 0 ? (gy + double(sy > 0 ? iy + r + 1 : iy - r) * s - o.y()) * inv_dy : kNoHit;
     const double t_out = std::min(tx, ty);

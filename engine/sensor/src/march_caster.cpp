@@ -16,9 +16,6 @@ double MarchRay(const World& world, const Eigen::Vector3d& o, const Eigen::Vecto
   }
 }
 
-MarchCaster::MarchCaster(const World& world)
-    : w_(world), flat_clearance_(ExactCaster(world, /*accelerate_floor=*/true).FlatClearance()) {}
-
 double MarchCaster::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range,
                          double step) const {
   const double m = kMargin;
@@ -61,11 +58,15 @@ double MarchCaster::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
     const size_t ci = size_t(c.y()) * w_.cols + c.x();
     int r = int(w_.clearance[ci]) - 1;
     double f = w_.floor;
-    if (!flat_clearance_.empty()) {
-      if (flat_clearance_[ci] == 0)
-        r = 0, f = w_.FloorAt(c.x(), c.y());
-      else
-        r = std::min(r, int(flat_clearance_[ci]) - 1);
+    if (w_.floor_min != w_.floor_max) {  // a height map: World::flat_floor_clearance
+      const int flat =
+          w_.flat_floor_clearance.size() == w_.wall.size() ? w_.flat_floor_clearance[ci] : 0;
+      if (flat == 0) {
+        r = 0;
+        f = w_.FloorAt(c.x(), c.y());
+      } else {
+        r = std::min(r, flat - 1);
+      }
     }
     const double xlo = gx + double(c.x() - r) * s + m, xhi = gx + double(c.x() + r + 1) * s - m;
     const double ylo = gy + double(c.y() - r) * s + m, yhi = gy + double(c.y() + r + 1) * s - m;

@@ -63,6 +63,48 @@ float Clip(double t, const CameraIntrinsics& K) {
   return (t <= K.max_range && t >= K.min_range && t > 0.0) ? float(t) : 0.0f;
 }
 
+// Where in the image voxel objects can be seen: for each object's box, the rectangle of
+// continuous image coordinates (uc, rc) (pixel (u, row)'s centre is (u + 0.5, row + 0.5))
+// that holds its 8 corners' projections, grown by a pixel for rounding. A ray whose image
+// point lies outside every rectangle misses every box, so CastObjects would return kNoHit for
+// it; skipping the call changes no pixel. When a corner is not in front of the camera the
+// box's projection is unbounded and every pixel tests it.
+class ObjectWindow {
+ public:
+  ObjectWindow(const World& world, const Pose& pose, const PixelRays& rays,
+               const CameraIntrinsics& K) {
+    const Eigen::Matrix3d Rt = rays.R().transpose();
+    for (const VoxelObject& ob : world.objects) {
+      double u0 = kNoHit, u1 = -kNoHit, r0 = kNoHit, r1 = -kNoHit;
+      const Eigen::Vector3d lo = ob.position, hi = ob.Max();
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                     c & 4 ? hi.z() : lo.z());
+        const Eigen::Vector3d q = Rt * (corner - pose.position);  // body frame: x forward
+        if (!(q.x() > 1e-6 * q.norm())) everywhere_ = true;
+        const double uc = K.width / 2.0 - rays.focal() * q.y() / q.x();
+        const double rc = K.height / 2.0 - rays.focal() * q.z() / q.x();
+        u0 = std::min(u0, uc), u1 = std::max(u1, uc), r0 = std::min(r0, rc), r1 = std::max(r1, rc);
+      }
+      rects_.push_back({u0 - 1.0, u1 + 1.0, r0 - 1.0, r1 + 1.0});
+    }
+  }
+  // Whether a ray through image point (uc, rc) may meet an object's box.
+  bool Contains(double uc, double rc) const {
+    if (everywhere_) return true;
+    for (const Rect& q : rects_)
+      if (uc >= q.u0 && uc <= q.u1 && rc >= q.r0 && rc <= q.r1) return true;
+    return false;
+  }
+
+ private:
+  struct Rect {
+    double u0, u1, r0, r1;
+  };
+  std::vector<Rect> rects_;
+  bool everywhere_ = false;
+};
+
 // Level camera: every pixel of column u shares the column's horizontal direction, so the wall
 // grid is traversed once per column and each pixel only takes the distance to the column's
 // wall face, its planes, the floor band and the objects the column's footprint crosses.
@@ -121,9 +163,14 @@ void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntri
   const Eigen::Vector3d o = pose.position;
   if (caster.StartsFilled(o)) return;
   const int W = K.width, H = K.height;
+  const ObjectWindow objects(world, pose, rays, K);
   ParallelFor(W, threads, [&](int u) {
-    std::vector<WallHit> hit(static_cast<size_t>(H));
-    std::vector<Eigen::Vector3d> dir(static_cast<size_t>(H));
+    // Per-thread buffers, kept between columns and frames (no allocation per column).
+    thread_local std::vector<WallHit> hit;
+    thread_local std::vector<Eigen::Vector3d> dir;
+    thread_local std::vector<std::pair<int, int>> spans;
+    hit.resize(size_t(H));
+    dir.resize(size_t(H));
     for (int row = 0; row < H; ++row) dir[size_t(row)] = rays.Dir(u, row);
     auto trace = [&](int row) {
       const Eigen::Vector3d& d = dir[size_t(row)];
@@ -131,12 +178,13 @@ void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntri
     };
     trace(0);
     if (H > 1) trace(H - 1);
-    std::vector<std::pair<int, int>> spans{{0, H - 1}};
+    spans.assign(1, {0, H - 1});
     while (!spans.empty()) {
       const auto [r0, r1] = spans.back();
       spans.pop_back();
       if (r1 - r0 <= 1) continue;
-      if (hit[size_t(r0)].SameFace(hit[size_t(r1)])) {
+      if (hit[size_t(r0)].SameFace(hit[size_t(r1)]) ||
+          hit[size_t(r0)].SameFaceLine(hit[size_t(r1)], world.scale)) {
         for (int r = r0 + 1; r < r1; ++r) hit[size_t(r)] = hit[size_t(r0)];
         continue;
       }
@@ -148,10 +196,12 @@ void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntri
     for (int row = 0; row < H; ++row) {
       const Eigen::Vector3d& d = dir[size_t(row)];
       double best = caster.Planes(o, d);
-      if (!world.objects.empty()) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
+      if (objects.Contains(u + 0.5, row + 0.5))
+        best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
       const WallHit& h = hit[size_t(row)];
       if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
-      if (!caster.FlatFloor()) best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
+      if (!caster.FlatFloor())
+        best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
       out->data[size_t(row) * W + u] = Clip(best, K);
     }
   });
@@ -251,7 +301,8 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
   std::function<void(double, double, const WallHit&, const WallHit&, int, std::vector<Piece>*)>
       split = [&](double k0, double k1, const WallHit& h0, const WallHit& h1, int left,
                   std::vector<Piece>* list) {
-        if (h0.SameFace(h1)) return list->push_back({k1, true, h0});
+        if (h0.SameFace(h1) || h0.SameFaceLine(h1, world.scale))
+          return list->push_back({k1, true, h0});
         const double km = 0.5 * (k0 + k1);
         if (left == 0 || !(km > k0 && km < k1)) return list->push_back({k1, false, WallHit{}});
         const WallHit hm = trace_key(km);
@@ -265,6 +316,7 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
 
   const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
   const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
+  const ObjectWindow objects(world, pose, rays, K);
   const double inv_width = width > 0.0 ? 1.0 / width : 0.0;
   ParallelFor(H, threads, [&](int row) {
     for (int u = 0; u < W; ++u) {
@@ -280,15 +332,17 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
           while (j > 0 && k < bound[size_t(j)]) --j;  // now bound[j] <= k <= bound[j + 1]
           while (j + 1 < buckets && k > bound[size_t(j) + 1]) ++j;
           const std::vector<Piece>& list = pieces[size_t(j)];
-          piece = list.data();  // most buckets are one piece
-          while (piece->end < k) ++piece;
+          piece = list.data();  // most buckets are one piece; else the first ending at or past k
+          if (list.size() > 1)
+            piece = &*std::lower_bound(list.begin(), list.end() - 1, k,
+                                       [](const Piece& q, double key) { return q.end < key; });
         }
       }
       const WallHit h = piece && piece->shared
                             ? piece->face
                             : caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
       double best = caster.Planes(o, d);
-      if (!world.objects.empty())
+      if (objects.Contains(u + du + 0.5, row + dv + 0.5))
         best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
       if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
       if (!caster.FlatFloor())

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "ceilsim/core/error.h"
@@ -111,68 +113,142 @@ double NoiseUniform(const SensorNoise& n, uint64_t frame, NoiseStage stage, uint
   return NoiseStream(n, frame, stage).Uniform(index);
 }
 
+namespace {
+
+// Per-pixel geometry of an image size and focal length: cos of the angle between the pixel's
+// ray and the optical axis (f / |(f, a, b)|) and its inverse, computed once and shared by every
+// frame of that camera (the last few kept).
+struct PixelGeometry {
+  int width = 0, height = 0;
+  double focal = 0.0;
+  std::vector<double> cos_axis, sec_axis;
+};
+
+std::shared_ptr<const PixelGeometry> GeometryFor(const CameraIntrinsics& K) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const PixelGeometry>> kept;  // most recent last
+  const double f = K.Focal();
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& g : kept)
+      if (g->width == K.width && g->height == K.height && g->focal == f) return g;
+  }
+  auto g = std::make_shared<PixelGeometry>();
+  g->width = K.width, g->height = K.height, g->focal = f;
+  const size_t n = size_t(K.width) * K.height;
+  g->cos_axis.resize(n);
+  g->sec_axis.resize(n);
+  for (int row = 0; row < K.height; ++row) {
+    const double b = K.height / 2.0 - (row + 0.5);
+    for (int u = 0; u < K.width; ++u) {
+      const double a = K.width / 2.0 - (u + 0.5);
+      const double norm = std::sqrt(f * f + a * a + b * b);
+      g->cos_axis[size_t(row) * K.width + u] = f / norm;
+      g->sec_axis[size_t(row) * K.width + u] = norm / f;
+    }
+  }
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (kept.size() >= 4) kept.erase(kept.begin());
+  kept.push_back(g);
+  return g;
+}
+
+// 1 / n for the disparity steps n = round(1 / (z c)) of depths beyond 1 / (4096 c) (9 cm for
+// the Kinect's c): a multiplication instead of a division; nearer depths divide.
+const std::vector<double>& InverseIntegers() {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(4096, 0.0);
+    for (size_t n = 1; n < t.size(); ++n) t[n] = 1.0 / double(n);
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
 void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64_t frame,
                      ImageF* range, int threads) {
+  if (!(noise.edges || noise.axial || noise.quantize || noise.dropout)) return;
   const int W = range->width, H = range->height;
-  std::vector<float>& r = range->data;
+  float* r = range->data.data();
+  // One pass, the stages in order per pixel: edges, axial, quantisation, dropout. The edge test
+  // reads the image as it came in (a copy kept by the calling thread between frames, so no
+  // page is faulted in again); every other stage reads only the pixel's own value.
+  thread_local std::vector<float> scratch;
+  const float* src = r;
   if (noise.edges) {
-    // A valid pixel farther than a valid 4-neighbour by more than the threshold sits on the
-    // far side of a depth discontinuity: missing, or a "flying" pixel between the two surfaces.
-    const std::vector<float> src = r;
-    const NoiseStream missing(noise, frame, NoiseStage::kEdgeMissing);
-    const NoiseStream blend_draws(noise, frame, NoiseStage::kEdgeBlend);
-    ParallelFor(H, threads, [&](int row) {
-      for (int u = 0; u < W; ++u) {
-        const size_t i = size_t(row) * W + u;
-        const float far = src[i];
-        if (!(far > 0.0f)) continue;
-        float near = far;
-        auto look = [&](int uu, int rr) {
-          if (uu < 0 || rr < 0 || uu >= W || rr >= H) return;
-          const float q = src[size_t(rr) * W + uu];
-          if (q > 0.0f && far - q > noise.edge_threshold) near = std::min(near, q);
-        };
-        look(u - 1, row), look(u + 1, row), look(u, row - 1), look(u, row + 1);
-        if (near == far) continue;
-        if (missing.Uniform(i) < noise.edge_missing_probability) {
-          r[i] = 0.0f;
-        } else {
-          const double blend = blend_draws.Uniform(i);
-          r[i] = float(near + blend * (far - near));
-        }
-      }
-    });
+    scratch.assign(range->data.begin(), range->data.end());
+    src = scratch.data();
   }
-  const double f = K.Focal();
+  const std::shared_ptr<const PixelGeometry> geometry = GeometryFor(K);
+  const double* cos_axis = geometry->cos_axis.data();
+  const double* sec_axis = geometry->sec_axis.data();
+  const std::vector<double>& inverse = InverseIntegers();
+  const double c = noise.quant_coefficient, inv_c = c > 0.0 ? 1.0 / c : 0.0;
+  const double inv_step = noise.quant_step > 0.0 ? 1.0 / noise.quant_step : 0.0;
+  const bool depth_stages = noise.axial || noise.quantize;
+  const float threshold = float(noise.edge_threshold);
+  const NoiseStream missing(noise, frame, NoiseStage::kEdgeMissing);
+  const NoiseStream blend_draws(noise, frame, NoiseStage::kEdgeBlend);
   const NoiseStream axial(noise, frame, NoiseStage::kAxial);
   const NoiseStream dropout(noise, frame, NoiseStage::kDropout);
   // Rows are independent (every draw is the pixel's own): the same bytes for any thread count.
   ParallelFor(H, threads, [&](int row) {
-    const double b = K.height / 2.0 - (row + 0.5);
+    const float* up = row > 0 ? src + size_t(row - 1) * W : nullptr;
+    const float* down = row + 1 < H ? src + size_t(row + 1) * W : nullptr;
+    const float* here = src + size_t(row) * W;
     for (int u = 0; u < W; ++u) {
       const size_t i = size_t(row) * W + u;
-      if (!(r[i] > 0.0f)) continue;
-      const double a = K.width / 2.0 - (u + 0.5);
-      const double cos_axis = f / std::sqrt(f * f + a * a + b * b);  // depth = range * cos
-      double z = double(r[i]) * cos_axis;
+      float value = here[u];
+      if (!(value > 0.0f)) continue;
+      if (noise.edges) {
+        // A valid pixel farther than a valid 4-neighbour by more than the threshold sits on
+        // the far side of a depth discontinuity: missing, or a "flying" pixel between the two.
+        const float far = value;
+        float near = far;
+        auto look = [&](float q) {
+          if (q > 0.0f && far - q > threshold) near = std::min(near, q);
+        };
+        if (u > 0) look(here[u - 1]);
+        if (u + 1 < W) look(here[u + 1]);
+        if (up) look(up[u]);
+        if (down) look(down[u]);
+        if (near != far) {
+          if (missing.Uniform(i) < noise.edge_missing_probability) {
+            r[i] = 0.0f;
+            continue;
+          }
+          value = float(near + blend_draws.Uniform(i) * (far - near));
+        }
+      }
+      if (noise.dropout && dropout.Uniform(i) < noise.dropout_probability) {
+        r[i] = 0.0f;
+        continue;
+      }
+      if (!depth_stages) {
+        r[i] = (value >= K.min_range && value <= K.max_range) ? value : 0.0f;
+        continue;
+      }
+      double z = double(value) * cos_axis[i];  // depth = range * cos
       if (noise.axial) {
         // Nguyen, Izadi & Lovell (2012), eq. 4: sigma_z = a + b (z - c)^2.
         const double dz = z - noise.axial_c;
         z += (noise.axial_a + noise.axial_b * dz * dz) * axial.Gaussian(i);
       }
-      if (noise.quantize && z > 0.0) {
-        if (noise.quant_coefficient > 0.0) {
+      double t = 0.0;  // back to range: t = z / cos
+      if (z > 0.0) {
+        if (noise.quantize && inv_c > 0.0) {
           // Disparity is proportional to 1/z and comes in fixed steps (Khoshelham & Elberink
-          // 2012): quantising 1/z by c gives depth steps of about c z^2.
-          const double w = std::round((1.0 / z) / noise.quant_coefficient) * noise.quant_coefficient;
-          z = w > 0.0 ? 1.0 / w : 0.0;
+          // 2012): 1/z rounded to a multiple n c gives depth steps of about c z^2, z = 1/(n c).
+          const double n = std::round((1.0 / z) * inv_c);
+          if (n > 0.0) t = sec_axis[i] * inv_c * (n < 4096.0 ? inverse[size_t(n)] : 1.0 / n);
+        } else if (noise.quantize) {
+          t = std::round(z * inv_step) * noise.quant_step * sec_axis[i];
         } else {
-          z = std::round(z / noise.quant_step) * noise.quant_step;
+          t = z * sec_axis[i];
         }
       }
-      if (noise.dropout && dropout.Uniform(i) < noise.dropout_probability) z = 0.0;
-      const double t = z / cos_axis;
-      r[i] = (z > 0.0 && t >= K.min_range && t <= K.max_range) ? float(t) : 0.0f;
+      r[i] = (t > 0.0 && t >= K.min_range && t <= K.max_range) ? float(t) : 0.0f;
     }
   });
 }

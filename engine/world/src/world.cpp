@@ -47,6 +47,32 @@ void World::Finalize() {
     floor_min = floor + *lo;
     floor_max = floor + *hi;
   }
+  flat_floor_clearance.clear();
+  if (floor_min != floor_max) {
+    // The same two-pass transform from the cells whose floor differs from `floor`.
+    const uint16_t kFar = 65535;
+    flat_floor_clearance.assign(n, 0);
+    std::vector<uint16_t>& fc = flat_floor_clearance;
+    auto far_at = [&](int ix, int iy) -> int {
+      return InGrid(ix, iy) ? fc[size_t(iy) * cols + ix] : kFar;
+    };
+    for (int iy = 0; iy < rows; ++iy)
+      for (int ix = 0; ix < cols; ++ix) {
+        const size_t i = size_t(iy) * cols + ix;
+        int d = (!wall[i] && FloorAt(ix, iy) != floor) ? 0 : kFar;
+        if (d)
+          d = std::min({d, far_at(ix - 1, iy) + 1, far_at(ix - 1, iy - 1) + 1,
+                        far_at(ix, iy - 1) + 1, far_at(ix + 1, iy - 1) + 1});
+        fc[i] = uint16_t(std::min(d, int(kFar)));
+      }
+    for (int iy = rows - 1; iy >= 0; --iy)
+      for (int ix = cols - 1; ix >= 0; --ix) {
+        const size_t i = size_t(iy) * cols + ix;
+        const int d = std::min({int(fc[i]), far_at(ix + 1, iy) + 1, far_at(ix + 1, iy + 1) + 1,
+                                far_at(ix, iy + 1) + 1, far_at(ix - 1, iy + 1) + 1});
+        fc[i] = uint16_t(std::min(d, int(kFar)));
+      }
+  }
   if (FreeArea() <= 0.0) throw InputError(source + ": the world has no free space (every cell is wall)");
   if (floor_max >= ceiling)
     throw InputError(source + ": floor_heightmap: the floor surface reaches " + std::to_string(floor_max) +

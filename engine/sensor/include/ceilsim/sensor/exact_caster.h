@@ -12,6 +12,7 @@
 // so a hit is exact to a few ulps. Walls are closed at corners: a ray through the exact corner
 // of a wall cell hits it.
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct WallHit {
   double coord = 0.0;
   int ix = 0, iy = 0;     // the wall cell whose face it is
   bool corner = false;    // stopped exactly at a cell corner (either axis' face)
+  double along = 0.0;     // the hit's other coordinate (y on a face x = coord, x on y = coord)
+  bool axis_ray = false;  // the 2-D ray was parallel to an axis (dx == 0 or dy == 0)
   // Two 2-D rays from one point that stop at the same face of the same cell: every ray
   // between them stops there too (no wall cell fits inside the triangle they span with the
   // face, which is at most one cell wide). docs/sensor.md "Shared faces".
@@ -38,14 +41,24 @@ struct WallHit {
     return t != kNoHit && o.t != kNoHit && axis != 2 && !corner && !o.corner && axis == o.axis && coord == o.coord &&
            ix == o.ix && iy == o.iy;
   }
+  // The same conclusion for two rays, neither parallel to an axis, that stop on the same face
+  // line less than one cell (`cell` metres) apart, in the same or adjacent wall cells: the
+  // triangle they span with the line is less than a cell wide along the line at every depth,
+  // so a grid cell meeting its inside would cut one of the two rays (docs/sensor.md "Shared
+  // face lines"). Every ray between them stops on that line: FaceDistance gives its distance.
+  bool SameFaceLine(const WallHit& o, double cell) const {
+    return t != kNoHit && o.t != kNoHit && axis != 2 && !corner && !o.corner && !axis_ray &&
+           !o.axis_ray && axis == o.axis && coord == o.coord &&
+           std::abs(along - o.along) < cell * (1.0 - 1e-9);
+  }
 };
 
 class ExactCaster {
  public:
-  // With `accelerate_floor`, a height-map floor also gets a "flat clearance" (Chebyshev
-  // distance, in cells, to the nearest cell whose floor is not at World::floor), computed
-  // once here (~1 ms for 400 x 320 cells), so WalkFloor can jump through flat floor the way
-  // TraceWalls jumps through empty space. Worth it for a whole image, not for one ray.
+  // With `accelerate_floor`, a height-map floor also uses its "flat clearance"
+  // (World::flat_floor_clearance: Chebyshev distance, in cells, to the nearest cell whose
+  // floor is not at World::floor, computed once by World::Finalize), so WalkFloor can jump
+  // through flat floor the way TraceWalls jumps through empty space.
   explicit ExactCaster(const World& world, bool accelerate_floor = false);
 
   // Distance along the unit ray (o, d) to the first filled point, kNoHit when beyond t_max.
@@ -55,7 +68,12 @@ class ExactCaster {
   // True when o itself is filled (wall, outside, on or under the floor, at or above the ceiling).
   bool StartsFilled(const Eigen::Vector3d& o) const;
   // Nearest of the ceiling plane and, for a flat floor, the floor plane; kNoHit if neither.
-  double Planes(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const;
+  double Planes(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
+    const double inv_dz = 1.0 / d.z();
+    if (d.z() > 0.0) return (w_.ceiling - o.z()) * inv_dz;
+    if (flat_ && d.z() < 0.0) return (w_.floor_min - o.z()) * inv_dz;
+    return kNoHit;
+  }
   // 2-D wall traversal of the ray x = o + t d (d need not be unit in 2-D).
   WallHit TraceWalls(double ox, double oy, double dx, double dy, double t_max) const;
   static double FaceDistance(const WallHit& h, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
@@ -80,15 +98,13 @@ class ExactCaster {
   bool FootprintCrossed(size_t i, double ox, double oy, double dx, double dy) const;
 
   bool FlatFloor() const { return flat_; }
-  // The flat-floor clearance (empty for a flat floor or without accelerate_floor): Chebyshev
-  // distance in cells to the nearest free cell whose floor is not at World::floor.
-  const std::vector<uint16_t>& FlatClearance() const { return flat_clearance_; }
+
   const World& world() const { return w_; }
 
  private:
   const World& w_;
   bool flat_;
-  std::vector<uint16_t> flat_clearance_;  // empty unless accelerate_floor and a height map
+  const uint16_t* flat_clearance_ = nullptr;  // World::flat_floor_clearance, or none
 };
 
 }  // namespace ceilsim

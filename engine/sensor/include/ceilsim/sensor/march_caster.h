@@ -28,14 +28,12 @@ double MarchRay(const World& world, const Eigen::Vector3d& o, const Eigen::Vecto
 class MarchCaster {
  public:
   static constexpr double kMargin = 1e-6;  // metres
-  // Computes the flat-floor clearance of a height-map floor once (~1 ms for 400 x 320 cells).
-  explicit MarchCaster(const World& world);
+  explicit MarchCaster(const World& world) : w_(world) {}
   double Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range,
               double step) const;
 
  private:
   const World& w_;
-  std::vector<uint16_t> flat_clearance_;  // empty for a flat floor
 };
 
 }  // namespace ceilsim

@@ -45,6 +45,10 @@ class World {
   // outside the grid counts as wall: 0 on a wall cell, 1 next to one. Used to skip empty space.
   std::vector<uint16_t> clearance;
   double floor_min = 0.0, floor_max = 0.0;       // lowest / highest floor surface anywhere
+  // For a height-map floor (floor_min < floor_max; empty otherwise): Chebyshev distance, in
+  // cells, from each cell to the nearest free cell whose floor is not at `floor` (walls and
+  // the outside count as flat). The sensor crosses flat floor squares with it in one step.
+  std::vector<uint16_t> flat_floor_clearance;
 
   // Recomputes the derived data; throws InputError when the world has no free space.
   void Finalize();
