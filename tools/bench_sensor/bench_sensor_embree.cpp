@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -252,11 +253,16 @@ int main(int argc, char** argv) {
       (void)RenderRangeExact(w, poses[0], o);  // warm-up of both
       (void)embree.Render(poses[0], o.intrinsics, threads);
       std::vector<double> exact_ms, embree_ms;
+      double exact_cpu = 0, embree_cpu = 0;  // process CPU ms, summed over threads
+      auto cpu_ms = [] { return 1000.0 * double(std::clock()) / CLOCKS_PER_SEC; };
       long agree = 0, valid = 0;
       for (const Pose& p : poses) {
         ImageF a, b;
+        const double c0 = cpu_ms();
         exact_ms.push_back(Millis([&] { a = RenderRangeExact(w, p, o); }));
+        const double c1 = cpu_ms();
         embree_ms.push_back(Millis([&] { b = embree.Render(p, o.intrinsics, threads); }));
+        embree_cpu += cpu_ms() - c1, exact_cpu += c1 - c0;
         for (size_t i = 0; i < a.data.size(); ++i) {
           if (a.data[i] == 0.0f && b.data[i] == 0.0f) continue;
           ++valid;
@@ -271,9 +277,9 @@ int main(int argc, char** argv) {
       std::printf(
           "%-5s %-6s (%zu quads)  exact median %7.3f ms, total %8.2f ms | embree median %7.3f ms, "
           "total %8.2f ms"
-          " | exact/embree total %.2f, worst pose %.2f | %.3f%% of pixels agree to 1 mm\n",
+          " | exact/embree total %.2f, worst pose %.2f, cpu %.2f | %.3f%% of pixels agree to 1 mm\n",
           scene, tilted ? "tilted" : "level", embree.quads, Median(exact_ms), sum_exact,
-          Median(embree_ms), sum_embree, sum_exact / sum_embree, worst,
+          Median(embree_ms), sum_embree, sum_exact / sum_embree, worst, exact_cpu / embree_cpu,
           100.0 * double(agree) / double(std::max(1L, valid)));
     }
   }

@@ -318,12 +318,24 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
   const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
   const ObjectWindow objects(world, pose, rays, K);
   const double inv_width = width > 0.0 ? 1.0 / width : 0.0;
+  // Each row in three passes (the jittered rays; their faces; their distances), so that the
+  // long chains of each pixel (hash, square root, divisions) overlap with their neighbours'.
   ParallelFor(H, threads, [&](int row) {
+    thread_local std::vector<Eigen::Vector3d> dir;
+    thread_local std::vector<Eigen::Vector2d> at;  // the jittered image point (uc, rc)
+    thread_local std::vector<const Piece*> piece_of;
+    dir.resize(size_t(W));
+    at.resize(size_t(W));
+    piece_of.resize(size_t(W));
+    const size_t row0 = size_t(row) * W;
     for (int u = 0; u < W; ++u) {
-      const size_t i = size_t(row) * W + u;
-      const double du = noise.lateral_sigma_px * gu.Gaussian(i);
-      const double dv = noise.lateral_sigma_px * gv.Gaussian(i);
-      const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
+      const double du = noise.lateral_sigma_px * gu.Gaussian(row0 + u);
+      const double dv = noise.lateral_sigma_px * gv.Gaussian(row0 + u);
+      dir[size_t(u)] = rays.Dir(u + du, row + dv);
+      at[size_t(u)] = {u + du + 0.5, row + dv + 0.5};
+    }
+    for (int u = 0; u < W; ++u) {
+      const Eigen::Vector3d& d = dir[size_t(u)];
       const Piece* piece = nullptr;
       if (d.x() != 0.0 || d.y() != 0.0) {
         const double k = key_of(d);
@@ -338,16 +350,19 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
                                        [](const Piece& q, double key) { return q.end < key; });
         }
       }
-      const WallHit h = piece && piece->shared
-                            ? piece->face
-                            : caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
+      piece_of[size_t(u)] = piece && piece->shared ? piece : nullptr;
+    }
+    for (int u = 0; u < W; ++u) {
+      const Eigen::Vector3d& d = dir[size_t(u)];
+      const Piece* piece = piece_of[size_t(u)];
+      const WallHit h = piece ? piece->face : caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
       double best = caster.Planes(o, d);
-      if (objects.Contains(u + du + 0.5, row + dv + 0.5))
+      if (objects.Contains(at[size_t(u)].x(), at[size_t(u)].y()))
         best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
       if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
       if (!caster.FlatFloor())
         best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
-      out->data[i] = Clip(best, K);
+      out->data[row0 + u] = Clip(best, K);
     }
   });
 }
