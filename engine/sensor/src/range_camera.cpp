@@ -9,7 +9,6 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/sensor/exact_caster.h"
 #include "ceilsim/sensor/march_caster.h"
-#include "noise_memo.h"
 
 namespace ceilsim {
 
@@ -63,6 +62,48 @@ namespace {
 float Clip(double t, const CameraIntrinsics& K) {
   return (t <= K.max_range && t >= K.min_range && t > 0.0) ? float(t) : 0.0f;
 }
+
+// Where in the image voxel objects can be seen: for each object's box, the rectangle of
+// continuous image coordinates (uc, rc) (pixel (u, row)'s centre is (u + 0.5, row + 0.5))
+// that holds its 8 corners' projections, grown by a pixel for rounding. A ray whose image
+// point lies outside every rectangle misses every box, so CastObjects would return kNoHit for
+// it; skipping the call changes no pixel. When a corner is not in front of the camera the
+// box's projection is unbounded and every pixel tests it.
+class ObjectWindow {
+ public:
+  ObjectWindow(const World& world, const Pose& pose, const PixelRays& rays,
+               const CameraIntrinsics& K) {
+    const Eigen::Matrix3d Rt = rays.R().transpose();
+    for (const VoxelObject& ob : world.objects) {
+      double u0 = kNoHit, u1 = -kNoHit, r0 = kNoHit, r1 = -kNoHit;
+      const Eigen::Vector3d lo = ob.position, hi = ob.Max();
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                     c & 4 ? hi.z() : lo.z());
+        const Eigen::Vector3d q = Rt * (corner - pose.position);  // body frame: x forward
+        if (!(q.x() > 1e-6 * q.norm())) everywhere_ = true;
+        const double uc = K.width / 2.0 - rays.focal() * q.y() / q.x();
+        const double rc = K.height / 2.0 - rays.focal() * q.z() / q.x();
+        u0 = std::min(u0, uc), u1 = std::max(u1, uc), r0 = std::min(r0, rc), r1 = std::max(r1, rc);
+      }
+      rects_.push_back({u0 - 1.0, u1 + 1.0, r0 - 1.0, r1 + 1.0});
+    }
+  }
+  // Whether a ray through image point (uc, rc) may meet an object's box.
+  bool Contains(double uc, double rc) const {
+    if (everywhere_) return true;
+    for (const Rect& q : rects_)
+      if (uc >= q.u0 && uc <= q.u1 && rc >= q.r0 && rc <= q.r1) return true;
+    return false;
+  }
+
+ private:
+  struct Rect {
+    double u0, u1, r0, r1;
+  };
+  std::vector<Rect> rects_;
+  bool everywhere_ = false;
+};
 
 // Level camera: every pixel of column u shares the column's horizontal direction, so the wall
 // grid is traversed once per column and each pixel only takes the distance to the column's
@@ -122,9 +163,14 @@ void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntri
   const Eigen::Vector3d o = pose.position;
   if (caster.StartsFilled(o)) return;
   const int W = K.width, H = K.height;
+  const ObjectWindow objects(world, pose, rays, K);
   ParallelFor(W, threads, [&](int u) {
-    std::vector<WallHit> hit(static_cast<size_t>(H));
-    std::vector<Eigen::Vector3d> dir(static_cast<size_t>(H));
+    // Per-thread buffers, kept between columns and frames (no allocation per column).
+    thread_local std::vector<WallHit> hit;
+    thread_local std::vector<Eigen::Vector3d> dir;
+    thread_local std::vector<std::pair<int, int>> spans;
+    hit.resize(size_t(H));
+    dir.resize(size_t(H));
     for (int row = 0; row < H; ++row) dir[size_t(row)] = rays.Dir(u, row);
     auto trace = [&](int row) {
       const Eigen::Vector3d& d = dir[size_t(row)];
@@ -132,12 +178,13 @@ void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntri
     };
     trace(0);
     if (H > 1) trace(H - 1);
-    std::vector<std::pair<int, int>> spans{{0, H - 1}};
+    spans.assign(1, {0, H - 1});
     while (!spans.empty()) {
       const auto [r0, r1] = spans.back();
       spans.pop_back();
       if (r1 - r0 <= 1) continue;
-      if (hit[size_t(r0)].SameFace(hit[size_t(r1)])) {
+      if (hit[size_t(r0)].SameFace(hit[size_t(r1)]) ||
+          hit[size_t(r0)].SameFaceLine(hit[size_t(r1)], world.scale)) {
         for (int r = r0 + 1; r < r1; ++r) hit[size_t(r)] = hit[size_t(r0)];
         continue;
       }
@@ -149,10 +196,12 @@ void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntri
     for (int row = 0; row < H; ++row) {
       const Eigen::Vector3d& d = dir[size_t(row)];
       double best = caster.Planes(o, d);
-      if (!world.objects.empty()) best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
+      if (objects.Contains(u + 0.5, row + 0.5))
+        best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
       const WallHit& h = hit[size_t(row)];
       if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
-      if (!caster.FlatFloor()) best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
+      if (!caster.FlatFloor())
+        best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
       out->data[size_t(row) * W + u] = Clip(best, K);
     }
   });
@@ -252,7 +301,8 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
   std::function<void(double, double, const WallHit&, const WallHit&, int, std::vector<Piece>*)>
       split = [&](double k0, double k1, const WallHit& h0, const WallHit& h1, int left,
                   std::vector<Piece>* list) {
-        if (h0.SameFace(h1)) return list->push_back({k1, true, h0});
+        if (h0.SameFace(h1) || h0.SameFaceLine(h1, world.scale))
+          return list->push_back({k1, true, h0});
         const double km = 0.5 * (k0 + k1);
         if (left == 0 || !(km > k0 && km < k1)) return list->push_back({k1, false, WallHit{}});
         const WallHit hm = trace_key(km);
@@ -264,15 +314,28 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
           depth, &pieces[size_t(j)]);
   });
 
-  GaussianMemo& gu = GaussianMemo::For(noise, frame, NoiseStage::kLateralU, size_t(W) * H);
-  GaussianMemo& gv = GaussianMemo::For(noise, frame, NoiseStage::kLateralV, size_t(W) * H);
+  const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
+  const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
+  const ObjectWindow objects(world, pose, rays, K);
   const double inv_width = width > 0.0 ? 1.0 / width : 0.0;
+  // Each row in three passes (the jittered rays; their faces; their distances), so that the
+  // long chains of each pixel (hash, square root, divisions) overlap with their neighbours'.
   ParallelFor(H, threads, [&](int row) {
+    thread_local std::vector<Eigen::Vector3d> dir;
+    thread_local std::vector<Eigen::Vector2d> at;  // the jittered image point (uc, rc)
+    thread_local std::vector<const Piece*> piece_of;
+    dir.resize(size_t(W));
+    at.resize(size_t(W));
+    piece_of.resize(size_t(W));
+    const size_t row0 = size_t(row) * W;
     for (int u = 0; u < W; ++u) {
-      const size_t i = size_t(row) * W + u;
-      const double du = noise.lateral_sigma_px * gu.Get(i);
-      const double dv = noise.lateral_sigma_px * gv.Get(i);
-      const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
+      const double du = noise.lateral_sigma_px * gu.Gaussian(row0 + u);
+      const double dv = noise.lateral_sigma_px * gv.Gaussian(row0 + u);
+      dir[size_t(u)] = rays.Dir(u + du, row + dv);
+      at[size_t(u)] = {u + du + 0.5, row + dv + 0.5};
+    }
+    for (int u = 0; u < W; ++u) {
+      const Eigen::Vector3d& d = dir[size_t(u)];
       const Piece* piece = nullptr;
       if (d.x() != 0.0 || d.y() != 0.0) {
         const double k = key_of(d);
@@ -281,20 +344,25 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
           while (j > 0 && k < bound[size_t(j)]) --j;  // now bound[j] <= k <= bound[j + 1]
           while (j + 1 < buckets && k > bound[size_t(j) + 1]) ++j;
           const std::vector<Piece>& list = pieces[size_t(j)];
-          piece = list.data();  // most buckets are one piece
-          while (piece->end < k) ++piece;
+          piece = list.data();  // most buckets are one piece; else the first ending at or past k
+          if (list.size() > 1)
+            piece = &*std::lower_bound(list.begin(), list.end() - 1, k,
+                                       [](const Piece& q, double key) { return q.end < key; });
         }
       }
-      const WallHit h = piece && piece->shared
-                            ? piece->face
-                            : caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
+      piece_of[size_t(u)] = piece && piece->shared ? piece : nullptr;
+    }
+    for (int u = 0; u < W; ++u) {
+      const Eigen::Vector3d& d = dir[size_t(u)];
+      const Piece* piece = piece_of[size_t(u)];
+      const WallHit h = piece ? piece->face : caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
       double best = caster.Planes(o, d);
-      if (!world.objects.empty())
+      if (objects.Contains(at[size_t(u)].x(), at[size_t(u)].y()))
         best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
       if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
       if (!caster.FlatFloor())
         best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
-      out->data[i] = Clip(best, K);
+      out->data[row0 + u] = Clip(best, K);
     }
   });
 }
@@ -305,15 +373,20 @@ ImageF RenderRangePerPixel(const World& world, const Pose& pose, const CameraOpt
   const CameraIntrinsics& K = options.intrinsics;
   ImageF out(K.width, K.height, 0.0f);
   const PixelRays rays(pose, K);
+  if (options.method == CastMethod::kMarch) {
+    const MarchCaster marcher(world);  // MarchRay's result for every ray, bit for bit
+    ParallelFor(K.height, options.threads, [&](int row) {
+      for (int u = 0; u < K.width; ++u)
+        out.data[size_t(row) * K.width + u] =
+            Clip(marcher.Cast(pose.position, rays.Dir(u, row), K.max_range, options.march_step), K);
+    });
+    return out;
+  }
   const ExactCaster caster(world, /*accelerate_floor=*/true);
   ParallelFor(K.height, options.threads, [&](int row) {
-    for (int u = 0; u < K.width; ++u) {
-      const Eigen::Vector3d d = rays.Dir(u, row);
-      const double t = options.method == CastMethod::kMarch
-                           ? MarchRay(world, pose.position, d, K.max_range, options.march_step)
-                           : caster.Cast(pose.position, d, K.max_range);
-      out.data[size_t(row) * K.width + u] = Clip(t, K);
-    }
+    for (int u = 0; u < K.width; ++u)
+      out.data[size_t(row) * K.width + u] =
+          Clip(caster.Cast(pose.position, rays.Dir(u, row), K.max_range), K);
   });
   return out;
 }
@@ -342,17 +415,17 @@ ImageF RenderRange(const World& world, const Pose& pose, const CameraOptions& op
       RenderJitteredExact(world, pose, K, noise, frame, options.threads, &range);
     } else {
       const PixelRays rays(pose, K);
-      const size_t n = size_t(K.width) * K.height;
-      GaussianMemo& gu = GaussianMemo::For(noise, frame, NoiseStage::kLateralU, n);
-      GaussianMemo& gv = GaussianMemo::For(noise, frame, NoiseStage::kLateralV, n);
+      const MarchCaster marcher(world);
+      const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
+      const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
       ParallelFor(K.height, options.threads, [&](int row) {
         for (int u = 0; u < K.width; ++u) {
           const uint64_t index = uint64_t(row) * uint64_t(K.width) + uint64_t(u);
-          const double du = noise.lateral_sigma_px * gu.Get(index);
-          const double dv = noise.lateral_sigma_px * gv.Get(index);
+          const double du = noise.lateral_sigma_px * gu.Gaussian(index);
+          const double dv = noise.lateral_sigma_px * gv.Gaussian(index);
           const Eigen::Vector3d d = rays.Dir(u + du, row + dv);
           range.data[index] =
-              Clip(MarchRay(world, pose.position, d, K.max_range, options.march_step), K);
+              Clip(marcher.Cast(pose.position, d, K.max_range, options.march_step), K);
         }
       });
     }
