@@ -39,7 +39,7 @@ struct ChunkSum {
 
 // One pass over the source at pose T: correspondences and, when `linearize`, the weighted
 // normal equations J^T W J, J^T W r with left-perturbation Jacobians (docs Eq. 5-6).
-ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
+ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const RegistrationTarget& target,
                    const Eigen::Isometry3d& T, double max_distance, double kernel_scale,
                    IcpMethod method, bool linearize, int threads, std::vector<int64_t>* hint,
                    const std::vector<double>* weights, bool planar,
@@ -146,13 +146,14 @@ void RegistrationOptions::Validate() const {
     throw InputError("threads: " + std::to_string(threads) + " not in 1..256");
 }
 
-RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
-                            const Eigen::Isometry3d& T_init, const RegistrationOptions& options) {
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
+                            const RegistrationTarget& target, const Eigen::Isometry3d& T_init,
+                            const RegistrationOptions& options) {
   return Register(source, {}, target, T_init, options);
 }
 
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
-                            const std::vector<double>& weights, const TargetIndex& target,
+                            const std::vector<double>& weights, const RegistrationTarget& target,
                             const Eigen::Isometry3d& T_init, const RegistrationOptions& options) {
   return Register(source, weights, {}, target, T_init, options);
 }
@@ -160,7 +161,7 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
                             const std::vector<double>& weights,
                             const std::vector<Eigen::Vector3d>& source_normals,
-                            const TargetIndex& target, const Eigen::Isometry3d& T_init,
+                            const RegistrationTarget& target, const Eigen::Isometry3d& T_init,
                             const RegistrationOptions& options) {
   options.Validate();
   if (!source_normals.empty() && source_normals.size() != source.size())
@@ -261,7 +262,8 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
 }
 
 RegistrationResult EvaluateRegistration(const std::vector<Eigen::Vector3d>& source,
-                                        const TargetIndex& target, const Eigen::Isometry3d& pose,
+                                        const RegistrationTarget& target,
+                                        const Eigen::Isometry3d& pose,
                                         double max_correspondence_distance, int threads) {
   RegistrationOptions check;
   check.convergence.max_correspondence_distance = max_correspondence_distance;

@@ -150,10 +150,12 @@ std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m)
 
 Localizer::Localizer(const LocalizationSettings& settings)
     : settings_(settings), target_([&] {
-        localization::TargetIndexOptions o;
+        localization::VoxelTargetOptions o;
         o.normal_neighbours = settings.normal_neighbours;
         o.project_to_surface = settings.project_to_surface;
         o.max_surface_variation = settings.max_surface_variation;
+        o.crease_noise_factor = settings.crease_noise_factor;
+        o.search_cell = 3.0 * settings.map_voxel;
         return o;
       }()) {
   if (settings_.frame_to_frame) {
@@ -434,30 +436,31 @@ localization::KeyframeStep Localizer::BackEnd(const std::vector<Eigen::Vector3d>
 
 void Localizer::Accumulate(const FrameCells& cells, const Eigen::Isometry3d& T,
                            const std::vector<uint64_t>* keys) {
+  // Each voxel's observation weighs by the inverse depth variance at the frame centroid's depth
+  // times its point count (a weight from each noisy point's own depth would favour points
+  // measured too near). The crease test's noise: a noisy surface's voxel centroids scatter
+  // about as far as its single points do (a voxel averages only the points that fell into it),
+  // so each target point carries the sensor model's variance at the depths it was seen from
+  // (harmonic mean), times crease_noise_factor (VoxelTargetOptions).
+  std::vector<localization::VoxelObservation> obs(cells.centroids.size());
   for (size_t i = 0; i < cells.centroids.size(); ++i) {
     const Eigen::Vector3d& c = cells.centroids[i];
-    const uint64_t key =
-        keys ? (*keys)[i] : localization::PackedVoxelKey(T * c, settings_.map_voxel);
-    const auto [it, fresh] = voxel_slot_.emplace(key, voxels_.size());
-    if (fresh) voxels_.emplace_back();
-    VoxelSum& v = voxels_[it->second];
-    const double n = double(cells.counts[i]);
-    const double w = DepthWeight(c.x()) * n;
-    v.sum += w * (T * c);
-    v.weight += w;
-    v.count += n;
-    v.inverse_variance += n / std::pow(DepthSigma(c.x()), 2);
+    localization::VoxelObservation& o = obs[i];
+    o.point = T * c;
+    o.key = keys ? (*keys)[i] : localization::PackedVoxelKey(o.point, settings_.map_voxel);
+    o.count = double(cells.counts[i]);
+    o.weight = DepthWeight(c.x()) * o.count;
+    o.noise_variance = std::pow(DepthSigma(c.x()), 2);
   }
+  target_.Integrate(obs);
 }
 
 void Localizer::RebuildTarget() {
   // Every stored frame again, at the pose the graph gives it now (one centroid per frame and
   // voxel goes where the centroid falls: a point near a voxel face may change voxel).
-  voxel_slot_.clear();
-  voxels_.clear();
+  target_.Clear();
   for (size_t f = 0; f < stored_frames_.size(); ++f)
     Accumulate(stored_frames_[f], graph_->FramePose(f));
-  frames_since_rebuild_ = settings_.rebuild_every;  // the next AddToMap rebuilds the index
 }
 
 void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
@@ -468,9 +471,7 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
     RebuildTarget();
     rebuild_pending_ = false;
   }
-  // The frame's points per map voxel, averaged first: each voxel's observation weighs by the
-  // inverse depth variance at the frame centroid's depth times its point count (a weight from
-  // each noisy point's own depth would favour points measured too near).
+  // The frame's points per map voxel, averaged first.
   std::unordered_map<uint64_t, size_t> frame_slot;
   FrameCells cells;
   std::vector<uint64_t> keys;
@@ -489,35 +490,6 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
   for (size_t i = 0; i < cells.centroids.size(); ++i) cells.centroids[i] /= double(cells.counts[i]);
   Accumulate(cells, T, &keys);
   if (graph_) stored_frames_.push_back(std::move(cells));
-  auto centroid = [](const VoxelSum& v) { return Eigen::Vector3d(v.sum / v.weight); };
-  // The crease test's noise: a noisy surface's voxel centroids scatter about as far as its
-  // single points do (a voxel averages only the points that fell into it), so each target
-  // point carries the sensor model's variance at the depths it was seen from (harmonic mean),
-  // times crease_noise_factor.
-  const double f = settings_.crease_noise_factor;
-  auto variance = [f](const VoxelSum& v) { return f * v.count / v.inverse_variance; };
-  // Rebuild from the refined centroids every few frames; in between append new voxels only.
-  if (++frames_since_rebuild_ >= settings_.rebuild_every || target_.empty()) {
-    std::vector<Eigen::Vector3d> all;
-    std::vector<double> var;
-    all.reserve(voxels_.size());
-    for (const VoxelSum& v : voxels_) {
-      all.push_back(centroid(v));
-      if (f > 0.0) var.push_back(variance(v));
-    }
-    if (!all.empty()) target_.Build(std::move(all), {}, std::move(var));
-    indexed_ = voxels_.size();
-    frames_since_rebuild_ = 0;
-  } else if (indexed_ < voxels_.size()) {
-    std::vector<Eigen::Vector3d> fresh;
-    std::vector<double> var;
-    for (size_t i = indexed_; i < voxels_.size(); ++i) {
-      fresh.push_back(centroid(voxels_[i]));
-      if (f > 0.0) var.push_back(variance(voxels_[i]));
-    }
-    target_.Add(fresh, {}, var);
-    indexed_ = voxels_.size();
-  }
 }
 
 }  // namespace ceilsim

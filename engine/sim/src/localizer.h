@@ -15,6 +15,7 @@
 #include "ceilsim/localization/range_smoothing.h"
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
+#include "ceilsim/localization/voxel_target.h"
 #include "ceilsim/sim/scenario.h"
 #include "ceilsim/sim/simulation.h"
 
@@ -58,15 +59,10 @@ class Localizer {
 
  private:
   LocalizationSettings settings_;
-  localization::TargetIndex target_;
   // The target: the centroid of every map voxel (side map_voxel) of the frames inserted so
-  // far. Averaging many observations puts the centroid on the surface despite sensor noise.
-  struct VoxelSum {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // of weight * point
-    double weight = 0.0;
-    double count = 0.0;             // points merged
-    double inverse_variance = 0.0;  // sum over points of 1 / sigma(depth)^2
-  };
+  // far, kept up incrementally. Averaging many observations puts the centroid on the surface
+  // despite sensor noise.
+  localization::VoxelTarget target_;
   double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
   localization::RangeSmoothingOptions SmoothingOptions(double focal_px) const;
   localization::MotionNoiseBelief MotionBelief() const;  // the robot's belief of its odometry
@@ -81,10 +77,6 @@ class Localizer {
   void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
                      std::vector<Eigen::Vector3d>* source, std::vector<double>* weights,
                      std::vector<Eigen::Vector3d>* normals = nullptr) const;
-  std::unordered_map<uint64_t, size_t> voxel_slot_;
-  std::vector<VoxelSum> voxels_;  // in creation order (deterministic)
-  size_t indexed_ = 0;            // voxels_[0, indexed_) are in target_
-  int frames_since_rebuild_ = 0;
   std::unique_ptr<localization::FrameToFrame> f2f_;
   std::unique_ptr<localization::KeyframeGraph> graph_;
   // The odometry prediction of the current frame (yaw drift removed), for the graph.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ceilsim/localization/registration_target.h"
 #include "ceilsim/localization/se3.h"
 #include "ceilsim/localization/target_index.h"
 
@@ -87,15 +88,15 @@ struct RegistrationResult {
 // starting from T_init. Point-to-plane needs target normals (TargetIndex computes them unless
 // told not to) and throws std::logic_error without them. Never throws on a bad alignment:
 // a failed registration comes back with converged = false / low fitness (see RegistrationGuard).
-RegistrationResult Register(const std::vector<Eigen::Vector3d>& source, const TargetIndex& target,
-                            const Eigen::Isometry3d& T_init,
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
+                            const RegistrationTarget& target, const Eigen::Isometry3d& T_init,
                             const RegistrationOptions& options = {});
 // The same with one weight per source point (its inverse residual variance, e.g. from the
 // sensor's depth noise model; relative values matter against prior_weight, which is in units
 // of a weight-1 point). Empty = every weight 1. Throws std::invalid_argument when the count
 // differs from the source's or a weight is negative or not finite.
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
-                            const std::vector<double>& weights, const TargetIndex& target,
+                            const std::vector<double>& weights, const RegistrationTarget& target,
                             const Eigen::Isometry3d& T_init, const RegistrationOptions& options);
 
 // The same with a normal per source point (source frame; a zero vector: unknown, no check),
@@ -103,12 +104,13 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
 RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
                             const std::vector<double>& weights,
                             const std::vector<Eigen::Vector3d>& source_normals,
-                            const TargetIndex& target, const Eigen::Isometry3d& T_init,
+                            const RegistrationTarget& target, const Eigen::Isometry3d& T_init,
                             const RegistrationOptions& options);
 
 // Fitness and inlier RMSE of `pose` without moving it (the evaluation Register ends with).
 RegistrationResult EvaluateRegistration(const std::vector<Eigen::Vector3d>& source,
-                                        const TargetIndex& target, const Eigen::Isometry3d& pose,
+                                        const RegistrationTarget& target,
+                                        const Eigen::Isometry3d& pose,
                                         double max_correspondence_distance, int threads = 2);
 
 // "point2plane" / "point2point"; throws InputError naming `what` otherwise.

@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "ceilsim/core/io.h"
+#include "ceilsim/localization/registration_target.h"
 
 namespace ceilsim::localization {
 
 struct TargetIndexOptions {
-  int leaf_size = 20;            // KD-tree leaf size (nanoflann leaf_max_size; 20 measured fastest)
-  bool compute_normals = true;   // estimate normals by PCA when the cloud has none
-  int normal_neighbours = 10;    // k of the k-nearest-neighbour PCA
+  int leaf_size = 20;           // KD-tree leaf size (nanoflann leaf_max_size; 20 measured fastest)
+  bool compute_normals = true;  // estimate normals by PCA when the cloud has none
+  int normal_neighbours = 10;   // k of the k-nearest-neighbour PCA
   // After the PCA normals, each new point moves onto the plane of its neighbourhood (through
   // the neighbours' centroid, along the normal): one moving-least-squares step of degree 1
   // (Alexa et al. 2003, "Computing and rendering point set surfaces"). A noisy surface sampled
@@ -26,7 +27,7 @@ struct TargetIndexOptions {
   // a corner, where a PCA normal mixes two planes and biases point-to-plane ICP: they get a
   // zero normal (no plane constraint) and are not projected. 0 = keep every normal.
   double max_surface_variation = 0.0;
-  int threads = 2;               // threads for normal estimation (result independent of it)
+  int threads = 2;  // threads for normal estimation (result independent of it)
   // Throws InputError naming the field when a value is out of range.
   void Validate() const;
 };
@@ -37,7 +38,7 @@ struct TargetIndexTiming {
   double normals_ms = 0.0;
 };
 
-class TargetIndex {
+class TargetIndex : public RegistrationTarget {
  public:
   TargetIndex();
   explicit TargetIndex(const TargetIndexOptions& options);  // empty, built later
@@ -45,7 +46,7 @@ class TargetIndex {
   explicit TargetIndex(const PointCloud& cloud, const TargetIndexOptions& options = {});
   TargetIndex(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
               const TargetIndexOptions& options = {});
-  ~TargetIndex();
+  ~TargetIndex() override;
   TargetIndex(TargetIndex&&) noexcept;
   TargetIndex& operator=(TargetIndex&&) noexcept;
 
@@ -63,18 +64,15 @@ class TargetIndex {
            const std::vector<Eigen::Vector3d>& normals = {},
            const std::vector<double>& noise_variances = {});
 
-  const std::vector<Eigen::Vector3d>& points() const { return points_; }
-  const std::vector<Eigen::Vector3d>& normals() const { return normals_; }  // empty or one each
-  size_t size() const { return points_.size(); }
-  bool empty() const { return points_.empty(); }
-  bool has_normals() const { return !normals_.empty(); }
+  const std::vector<Eigen::Vector3d>& points() const override { return points_; }
+  const std::vector<Eigen::Vector3d>& normals() const override { return normals_; }
   const TargetIndexTiming& timing() const { return timing_; }
   const TargetIndexOptions& options() const { return options_; }
 
   // Index of the nearest point strictly closer than max_distance, or -1; writes its squared
   // distance. Thread-safe (const).
   int64_t Nearest(const Eigen::Vector3d& query, double max_distance,
-                  double* squared_distance) const;
+                  double* squared_distance) const override;
   // The k nearest points (fewer when the target is smaller), nearest first.
   std::vector<size_t> KNearest(const Eigen::Vector3d& query, int k) const;
 

@@ -1,0 +1,170 @@
+#include "ceilsim/localization/point_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "ceilsim/core/error.h"
+
+namespace ceilsim::localization {
+namespace {
+
+// Cell coordinates are clamped to +-kLimit so that three fit one 64-bit key without aliasing
+// (a far point shares the edge cell; searches clamp the same way, so nothing is missed).
+constexpr int kLimit = (1 << 20) - 1;
+
+int ClampedFloor(double v) {
+  const double f = std::floor(v);
+  if (!(f > -kLimit)) return -kLimit;  // also NaN
+  if (f > kLimit) return kLimit;
+  return int(f);
+}
+
+// (squared distance, slot) pairs kept sorted, at most k.
+void Offer(std::vector<std::pair<double, uint32_t>>* best, size_t k, double d2, uint32_t slot) {
+  const std::pair<double, uint32_t> item(d2, slot);
+  if (best->size() == k && !(item < best->back())) return;
+  if (best->size() == k) best->pop_back();
+  best->insert(std::upper_bound(best->begin(), best->end(), item), item);
+}
+
+}  // namespace
+
+PointGrid::PointGrid(double cell) : cell_(cell), inv_(1.0 / cell) {
+  if (!(cell > 0.0) || !std::isfinite(cell))
+    throw InputError("point grid: cell " + std::to_string(cell) + " is not a length > 0");
+}
+
+Eigen::Vector3i PointGrid::CellOf(const Eigen::Vector3d& p) const {
+  return {ClampedFloor(p.x() * inv_), ClampedFloor(p.y() * inv_), ClampedFloor(p.z() * inv_)};
+}
+
+uint64_t PointGrid::Pack(const Eigen::Vector3i& c) {
+  const uint64_t m = (uint64_t(1) << 21) - 1;
+  return ((uint64_t(c.x() + kLimit) & m) << 42) | ((uint64_t(c.y() + kLimit) & m) << 21) |
+         (uint64_t(c.z() + kLimit) & m);
+}
+
+const PointGrid::Cell* PointGrid::Find(const Eigen::Vector3i& c) const {
+  const auto it = cell_index_.find(Pack(c));
+  return it == cell_index_.end() ? nullptr : &cells_[it->second];
+}
+
+bool PointGrid::Contains(uint32_t slot) const {
+  return slot < where_.size() && where_[slot].cell != kNone;
+}
+
+void PointGrid::Set(uint32_t slot, const Eigen::Vector3d& p) {
+  if (slot >= where_.size()) where_.resize(size_t(slot) + 1);
+  const Eigen::Vector3i c = CellOf(p);
+  Where& w = where_[slot];
+  if (w.cell != kNone && cell_coords_[w.cell] == c) {
+    cells_[w.cell].points[w.index] = p;  // moved within its cell
+    return;
+  }
+  Remove(slot);
+  const auto [it, fresh] = cell_index_.emplace(Pack(c), uint32_t(cells_.size()));
+  if (fresh) {
+    cells_.emplace_back();
+    cell_coords_.push_back(c);
+    if (size_ == 0 && cells_.size() == 1) lo_ = hi_ = c;
+  }
+  lo_ = lo_.cwiseMin(c);
+  hi_ = hi_.cwiseMax(c);
+  Cell& cell = cells_[it->second];
+  w.cell = it->second;
+  w.index = uint32_t(cell.points.size());
+  cell.points.push_back(p);
+  cell.slots.push_back(slot);
+  ++size_;
+}
+
+void PointGrid::Remove(uint32_t slot) {
+  if (!Contains(slot)) return;
+  Where& w = where_[slot];
+  Cell& cell = cells_[w.cell];
+  const uint32_t last = uint32_t(cell.points.size() - 1);
+  if (w.index != last) {  // the cell's last point takes the freed place
+    cell.points[w.index] = cell.points[last];
+    cell.slots[w.index] = cell.slots[last];
+    where_[cell.slots[w.index]].index = w.index;
+  }
+  cell.points.pop_back();
+  cell.slots.pop_back();
+  w.cell = kNone;
+  --size_;
+}
+
+void PointGrid::Clear() {
+  cell_index_.clear();
+  cells_.clear();
+  cell_coords_.clear();
+  where_.clear();
+  size_ = 0;
+  lo_ = hi_ = Eigen::Vector3i::Zero();
+}
+
+int64_t PointGrid::Nearest(const Eigen::Vector3d& query, double max_distance,
+                           double* squared_distance) const {
+  if (size_ == 0 || !(max_distance > 0.0)) return -1;
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(max_distance);
+  const Eigen::Vector3i a = CellOf(query - r).cwiseMax(lo_), b = CellOf(query + r).cwiseMin(hi_);
+  double best = max_distance * max_distance;
+  int64_t found = -1;
+  for (int x = a.x(); x <= b.x(); ++x)
+    for (int y = a.y(); y <= b.y(); ++y)
+      for (int z = a.z(); z <= b.z(); ++z) {
+        const Cell* c = Find({x, y, z});
+        if (!c) continue;
+        for (size_t i = 0; i < c->points.size(); ++i) {
+          const double d2 = (c->points[i] - query).squaredNorm();
+          if (d2 < best || (d2 == best && found >= 0 && c->slots[i] < uint32_t(found))) {
+            best = d2;
+            found = c->slots[i];
+          }
+        }
+      }
+  if (found >= 0 && squared_distance) *squared_distance = best;
+  return found;
+}
+
+void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32_t>* slots) const {
+  slots->clear();
+  if (size_ == 0 || k <= 0) return;
+  const size_t want = std::min(size_t(k), size_);
+  std::vector<std::pair<double, uint32_t>> best;
+  best.reserve(want + 1);
+  const Eigen::Vector3i c = CellOf(query);
+  auto visit = [&](int x, int y, int z) {
+    const Cell* cell = Find({x, y, z});
+    if (!cell) return;
+    for (size_t i = 0; i < cell->points.size(); ++i)
+      Offer(&best, want, (cell->points[i] - query).squaredNorm(), cell->slots[i]);
+  };
+  for (int R = 0;; ++R) {
+    // The shell of cells at Chebyshev distance R from the query's cell, within the bounds.
+    for (int x = std::max(c.x() - R, lo_.x()); x <= std::min(c.x() + R, hi_.x()); ++x)
+      for (int y = std::max(c.y() - R, lo_.y()); y <= std::min(c.y() + R, hi_.y()); ++y) {
+        const bool side = std::abs(x - c.x()) == R || std::abs(y - c.y()) == R;
+        if (side) {
+          for (int z = std::max(c.z() - R, lo_.z()); z <= std::min(c.z() + R, hi_.z()); ++z)
+            visit(x, y, z);
+        } else {
+          if (c.z() - R >= lo_.z() && c.z() - R <= hi_.z()) visit(x, y, c.z() - R);
+          if (R > 0 && c.z() + R >= lo_.z() && c.z() + R <= hi_.z()) visit(x, y, c.z() + R);
+        }
+      }
+    // Everything within `cover` of the query lies in the block read so far.
+    double cover = kLimit * cell_;
+    for (int a = 0; a < 3; ++a) {
+      cover = std::min(cover, query(a) - (c(a) - R) * cell_);
+      cover = std::min(cover, (c(a) + R + 1) * cell_ - query(a));
+    }
+    const bool all = (c.array() - R <= lo_.array()).all() && (c.array() + R >= hi_.array()).all();
+    if (all || (best.size() == want && best.back().first < cover * cover)) break;
+  }
+  slots->reserve(best.size());
+  for (const auto& b : best) slots->push_back(b.second);
+}
+
+}  // namespace ceilsim::localization

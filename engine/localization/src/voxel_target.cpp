@@ -1,0 +1,152 @@
+#include "ceilsim/localization/voxel_target.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/localization/target_index.h"
+#include "parallel_chunks.h"
+
+namespace ceilsim::localization {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void VoxelTargetOptions::Validate() const {
+  if (normal_neighbours < 3 || normal_neighbours > 200)
+    throw InputError("voxel_target.normal_neighbours: " + std::to_string(normal_neighbours) +
+                     " not in 3..200");
+  if (!(max_surface_variation >= 0.0) || !std::isfinite(max_surface_variation))
+    throw InputError("voxel_target.max_surface_variation: " +
+                     std::to_string(max_surface_variation) + " is not >= 0");
+  if (!(crease_noise_factor >= 0.0) || !std::isfinite(crease_noise_factor))
+    throw InputError("voxel_target.crease_noise_factor: " + std::to_string(crease_noise_factor) +
+                     " is not >= 0");
+  if (!(refresh_growth >= 1.0) || !std::isfinite(refresh_growth))
+    throw InputError("voxel_target.refresh_growth: " + std::to_string(refresh_growth) +
+                     " is not >= 1");
+  if (!(search_cell > 0.0) || !std::isfinite(search_cell))
+    throw InputError("voxel_target.search_cell: " + std::to_string(search_cell) +
+                     " m is not a length > 0");
+  if (threads < 1 || threads > 256)
+    throw InputError("voxel_target.threads: " + std::to_string(threads) + " not in 1..256");
+}
+
+VoxelTarget::VoxelTarget(const VoxelTargetOptions& options)
+    : options_(options), centroid_grid_(options.search_cell), point_grid_(options.search_cell) {
+  options_.Validate();
+}
+
+void VoxelTarget::Clear() {
+  slot_of_key_.clear();
+  voxels_.clear();
+  centroids_.clear();
+  points_.clear();
+  normals_.clear();
+  centroid_grid_.Clear();
+  point_grid_.Clear();
+  timing_ = {};
+}
+
+void VoxelTarget::Integrate(const std::vector<VoxelObservation>& observations) {
+  const auto t0 = std::chrono::steady_clock::now();
+  timing_ = {};
+  ++frame_;
+  std::vector<uint32_t> touched;
+  touched.reserve(observations.size());
+  for (const VoxelObservation& o : observations) {
+    if (!(o.weight > 0.0) || !o.point.allFinite()) continue;
+    const auto [it, fresh] = slot_of_key_.emplace(o.key, uint32_t(voxels_.size()));
+    if (fresh) {
+      voxels_.emplace_back();
+      centroids_.emplace_back();
+      points_.emplace_back();
+      normals_.emplace_back(Eigen::Vector3d::Zero());
+      ++timing_.created;
+    }
+    Voxel& v = voxels_[it->second];
+    v.sum += o.weight * o.point;
+    v.weight += o.weight;
+    v.count += o.count;
+    if (o.noise_variance > 0.0) v.inverse_variance += o.count / o.noise_variance;
+    if (v.stamp != frame_) {
+      v.stamp = frame_;
+      touched.push_back(it->second);
+    }
+  }
+  std::vector<uint32_t> refresh;
+  for (uint32_t s : touched) {
+    centroids_[s] = voxels_[s].sum / voxels_[s].weight;
+    centroid_grid_.Set(s, centroids_[s]);
+    const Voxel& v = voxels_[s];
+    if (v.count_at_plane == 0.0 || v.count >= options_.refresh_growth * v.count_at_plane)
+      refresh.push_back(s);
+  }
+  timing_.touched = touched.size();
+  timing_.refreshed = refresh.size();
+  const auto t1 = std::chrono::steady_clock::now();
+  EstimatePlanes(refresh);
+  timing_.planes_ms = MsSince(t1);
+  for (uint32_t s : touched) {
+    points_[s] = Project(s);
+    point_grid_.Set(s, points_[s]);
+  }
+  timing_.integrate_ms = MsSince(t0) - timing_.planes_ms;
+}
+
+void VoxelTarget::EstimatePlanes(const std::vector<uint32_t>& slots) {
+  const int k = options_.normal_neighbours;
+  const double f = options_.crease_noise_factor;
+  std::vector<Eigen::Vector3d> normal(slots.size()), mean(slots.size());
+  detail::ForEachChunk(slots.size(), 256, options_.threads, [&](size_t, size_t begin, size_t end) {
+    std::vector<uint32_t> nb;
+    std::vector<size_t> idx;
+    for (size_t i = begin; i < end; ++i) {
+      centroid_grid_.KNearest(centroids_[slots[i]], k, &nb);
+      idx.assign(nb.begin(), nb.end());
+      // The crease test's noise: the neighbours' mean expected variance (TargetIndex::Build).
+      double noise = 0.0;
+      if (f > 0.0) {
+        for (uint32_t j : nb) {
+          const Voxel& v = voxels_[j];
+          if (v.inverse_variance > 0.0) noise += f * v.count / v.inverse_variance;
+        }
+        noise /= double(std::max<size_t>(nb.size(), 1));
+      }
+      double variation = 0.0;
+      normal[i] = PcaNormal(centroids_, idx, &variation, noise);
+      if (options_.max_surface_variation > 0.0 && variation > options_.max_surface_variation)
+        normal[i].setZero();  // a crease or a corner: no plane
+      mean[i].setZero();
+      for (uint32_t j : nb) mean[i] += centroids_[j];
+      mean[i] /= double(std::max<size_t>(nb.size(), 1));
+    }
+  });
+  for (size_t i = 0; i < slots.size(); ++i) {
+    Voxel& v = voxels_[slots[i]];
+    normals_[slots[i]] = normal[i];
+    v.plane_point = mean[i];
+    v.count_at_plane = v.count;
+  }
+}
+
+Eigen::Vector3d VoxelTarget::Project(uint32_t slot) const {
+  const Eigen::Vector3d& c = centroids_[slot];
+  const Eigen::Vector3d& n = normals_[slot];
+  if (!options_.project_to_surface || n.isZero()) return c;
+  // One moving-least-squares step of degree 1 (Alexa et al. 2003): onto the plane through the
+  // neighbourhood's mean along its normal.
+  return c - n * n.dot(c - voxels_[slot].plane_point);
+}
+
+int64_t VoxelTarget::Nearest(const Eigen::Vector3d& query, double max_distance,
+                             double* squared_distance) const {
+  return point_grid_.Nearest(query, max_distance, squared_distance);
+}
+
+}  // namespace ceilsim::localization

@@ -1,0 +1,187 @@
+#include "ceilsim/localization/voxel_target.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ceilsim/core/error.h"
+#include "ceilsim/localization/registration.h"
+#include "ceilsim/localization/voxel_downsample.h"
+
+namespace ceilsim::localization {
+namespace {
+
+constexpr double kVoxel = 0.03;
+
+VoxelObservation Obs(const Eigen::Vector3d& p, double weight = 1.0, double count = 1.0) {
+  VoxelObservation o;
+  o.key = PackedVoxelKey(p, kVoxel);
+  o.point = p;
+  o.weight = weight;
+  o.count = count;
+  o.noise_variance = 1e-6;
+  return o;
+}
+
+// Voxel centres of the plane z = z0 over [0, n) x [0, n) voxels.
+std::vector<VoxelObservation> Floor(int n, double z0) {
+  std::vector<VoxelObservation> out;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out.push_back(Obs({kVoxel * (i + 0.5), kVoxel * (j + 0.5), z0}));
+  return out;
+}
+
+TEST(VoxelTargetTest, CentroidsAreWeightedMeansOfTheObservations) {
+  VoxelTarget t;
+  t.Integrate({Obs({0.01, 0.01, 0.01}, 1.0)});
+  t.Integrate({Obs({0.02, 0.01, 0.01}, 3.0)});  // the same voxel
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t.centroids()[0].x(), (0.01 * 1 + 0.02 * 3) / 4.0, 1e-15);
+  EXPECT_EQ(t.timing().created, 0u);
+  EXPECT_EQ(t.timing().touched, 1u);
+}
+
+TEST(VoxelTargetTest, APlaneGetsVerticalNormalsAndStaysOnIt) {
+  VoxelTarget t;
+  t.Integrate(Floor(10, 1.005));
+  ASSERT_EQ(t.size(), 100u);
+  ASSERT_TRUE(t.has_normals());
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(std::abs(t.normals()[i].z()), 1.0, 1e-12) << i;
+    EXPECT_NEAR(t.points()[i].z(), 1.005, 1e-12);
+  }
+  double d2 = 0;
+  const int64_t j = t.Nearest({0.045, 0.045, 1.055}, 0.1, &d2);  // above voxel (1, 1)
+  ASSERT_EQ(j, 11);
+  EXPECT_NEAR(d2, 0.05 * 0.05, 1e-12);
+  EXPECT_EQ(t.Nearest({0.045, 0.045, 1.055}, 0.05, &d2), -1);  // strictly closer only
+}
+
+TEST(VoxelTargetTest, SheetsAVoxelApartAreProjectedOntoOneSurface) {
+  // A checkerboard of centroids 4 mm above and below z = 1 (a noisy surface's voxel sheets):
+  // each point moves to its neighbourhood's mean plane, within the neighbourhood's imbalance.
+  std::vector<VoxelObservation> obs;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      obs.push_back(Obs({kVoxel * (i + 0.5), kVoxel * (j + 0.5), (i + j) % 2 ? 1.004 : 0.996}));
+  VoxelTargetOptions o;
+  o.max_surface_variation = 0.0;
+  VoxelTarget t(o);
+  t.Integrate(obs);
+  // Interior voxels (their 20 neighbours around them): within 1 mm of z = 1 instead of 4 mm.
+  for (int i = 3; i < 9; ++i)
+    for (int j = 3; j < 9; ++j) EXPECT_NEAR(t.points()[size_t(i * 12 + j)].z(), 1.0, 1e-3);
+  o.project_to_surface = false;
+  VoxelTarget raw(o);
+  raw.Integrate(obs);
+  EXPECT_NEAR(raw.points()[5 * 12 + 5].z(), 0.996, 1e-12);
+}
+
+TEST(VoxelTargetTest, ACreaseGetsNoNormal) {
+  // A floor z = 0 meeting a wall x = -1 mm (both 10 x 10 voxels). The 20 nearest centroids of
+  // floor voxels 1, 2 and 3 columns from the join (x = 0.015, 0.045, 0.075) have surface
+  // variations 0.0556, 0.0317 and 0 (worked out with numpy's eigvalsh, less the 1e-6 m^2 noise):
+  // with a threshold of 0.03 the first two are creases, the third a plane.
+  std::vector<VoxelObservation> obs;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) {
+      obs.push_back(Obs({kVoxel * (i + 0.5), kVoxel * (j + 0.5), 0.0}));
+      obs.push_back(Obs({-0.001, kVoxel * (j + 0.5), kVoxel * (i + 0.5)}));
+    }
+  VoxelTargetOptions o;
+  o.max_surface_variation = 0.03;
+  VoxelTarget t(o);
+  t.Integrate(obs);
+  const size_t row = 3;  // y = 0.105, away from the open ends
+  const auto floor_voxel = [&](size_t i) { return 2 * (i * 10 + row); };
+  EXPECT_TRUE(t.normals()[floor_voxel(0)].isZero());
+  EXPECT_TRUE(t.normals()[floor_voxel(1)].isZero());
+  EXPECT_NEAR(std::abs(t.normals()[floor_voxel(2)].z()), 1.0, 1e-12);
+  EXPECT_EQ(t.points()[floor_voxel(0)], t.centroids()[floor_voxel(0)]);  // not projected
+  o.max_surface_variation = 0.06;  // above 0.0556: a (tilted) plane
+  VoxelTarget loose(o);
+  loose.Integrate(obs);
+  EXPECT_FALSE(loose.normals()[floor_voxel(0)].isZero());
+}
+
+TEST(VoxelTargetTest, PlanesAreEstimatedAgainOnlyWhenObservationsDoubled) {
+  VoxelTarget t;  // refresh_growth 2
+  const std::vector<VoxelObservation> once = Floor(4, 0.0);
+  t.Integrate(once);
+  EXPECT_EQ(t.timing().refreshed, 16u);  // new
+  t.Integrate(once);
+  EXPECT_EQ(t.timing().refreshed, 16u);  // 2 >= 2 * 1
+  t.Integrate(once);
+  EXPECT_EQ(t.timing().refreshed, 0u);  // 3 < 2 * 2
+  t.Integrate(once);
+  EXPECT_EQ(t.timing().refreshed, 16u);  // 4 >= 2 * 2
+  t.Integrate({Obs({0.015, 0.015, 0.0}, 1.0, 3.0)});
+  EXPECT_EQ(t.timing().refreshed, 0u);  // 7 < 2 * 4
+  t.Integrate({Obs({0.015, 0.015, 0.0}, 1.0, 1.0)});
+  EXPECT_EQ(t.timing().touched, 1u);
+  EXPECT_EQ(t.timing().refreshed, 1u);  // 8 >= 2 * 4
+}
+
+TEST(VoxelTargetTest, SameBytesForAnyThreadCount) {
+  std::vector<VoxelObservation> obs;
+  for (int i = 0; i < 3000; ++i) {
+    const double a = 0.002 * i;
+    obs.push_back(Obs({std::cos(a) * 2.0, std::sin(a) * 2.0, 0.3 + 0.0007 * (i % 1500)}));
+  }
+  VoxelTargetOptions o1, o2;
+  o1.threads = 1;
+  o2.threads = 2;
+  VoxelTarget a(o1), b(o2);
+  for (int f = 0; f < 3; ++f) {
+    a.Integrate(obs);
+    b.Integrate(obs);
+  }
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.points()[i], b.points()[i]);
+    ASSERT_EQ(a.normals()[i], b.normals()[i]);
+  }
+}
+
+TEST(VoxelTargetTest, RegistersAShiftedScanOfABox) {
+  // Floor, two walls and a pillar face: 2 x 2 m, sampled at voxel centres.
+  std::vector<VoxelObservation> obs;
+  std::vector<Eigen::Vector3d> scan;
+  for (int i = 0; i < 66; ++i)
+    for (int j = 0; j < 66; ++j) {
+      const double a = kVoxel * (i + 0.5), b = kVoxel * (j + 0.5);
+      for (const Eigen::Vector3d& p :
+           {Eigen::Vector3d(a, b, 0.0), Eigen::Vector3d(0.0, a, b), Eigen::Vector3d(a, 0.0, b)}) {
+        obs.push_back(Obs(p));
+        // Away from the box's edges, where voxels on a crease have no normal.
+        if ((i + j) % 3 == 0 && i >= 5 && j >= 5) scan.push_back(p);
+      }
+    }
+  VoxelTarget t;
+  t.Integrate(obs);
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() << 0.02, -0.03, 0.01;
+  std::vector<Eigen::Vector3d> moved;
+  for (const Eigen::Vector3d& p : scan) moved.push_back(truth.inverse() * p);
+  const RegistrationResult r = Register(moved, t, Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR((r.pose.translation() - truth.translation()).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(r.pose.linear()).angle(), 0.0, 1e-6);
+}
+
+TEST(VoxelTargetTest, BadOptionsNameTheField) {
+  VoxelTargetOptions o;
+  o.refresh_growth = 0.5;
+  try {
+    VoxelTarget t(o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("refresh_growth"), std::string::npos);
+  }
+  o = {};
+  o.search_cell = 0.0;
+  EXPECT_THROW(VoxelTarget{o}, InputError);
+}
+
+}  // namespace
+}  // namespace ceilsim::localization
