@@ -60,6 +60,8 @@ void RelocalizationLoop::Reset() {
   verdict_ = {};
   check_ = {};
   snapshot_ = current_ = {};
+  snapshot_map_.Clear();
+  snapshot_stale_ = false;
   snapshot_frame_ = -1;
   last_step_ = {};
   state_ = LoopState::kTracking;
@@ -106,14 +108,23 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
   const int index = sim.frames().back().index;
   if (!suspect && verdict_.streak == 0 &&
       (snapshot_frame_ < 0 || index - snapshot_frame_ >= options_.snapshot_every)) {
-    snapshot_ = sim.map().ToCloud();
+    snapshot_map_ = sim.map();
+    snapshot_stale_ = true;
     snapshot_frame_ = index;
   }
   return state_;
 }
 
+const PointCloud& RelocalizationLoop::Snapshot() const {
+  if (snapshot_stale_) {
+    snapshot_ = snapshot_map_.ToCloud();
+    snapshot_stale_ = false;
+  }
+  return snapshot_;
+}
+
 const PointCloud& RelocalizationLoop::MapForSearch(const Simulation& sim) {
-  if (snapshot_frame_ >= 0) return snapshot_;
+  if (snapshot_frame_ >= 0) return Snapshot();
   current_ = sim.map().ToCloud();  // nothing judged good yet: the map as it is
   return current_;
 }
@@ -121,7 +132,7 @@ const PointCloud& RelocalizationLoop::MapForSearch(const Simulation& sim) {
 relocalization::ScanAgreement RelocalizationLoop::CheckAgainstMap(const Simulation& sim) const {
   const relocalization::RelocalizerOptions& ro = options_.relocalizer;
   const PointCloud fresh = snapshot_frame_ < 0 ? sim.map().ToCloud() : PointCloud{};
-  const PointCloud& map = snapshot_frame_ < 0 ? fresh : snapshot_;
+  const PointCloud& map = snapshot_frame_ < 0 ? fresh : Snapshot();
   const double h = sim.robot().SensorHeight();
   std::vector<Eigen::Vector2d> band;
   std::vector<uint32_t> counts;

@@ -10,6 +10,7 @@
 #include "ceilsim/eval/map_score.h"
 #include "ceilsim/eval/true_corners.h"
 #include "ceilsim/eval/visible_corners.h"
+#include "ceilsim/mapping/cell_hash_table.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/sensor/range_camera.h"
 #include "ceilsim/world/world_loader.h"
@@ -23,20 +24,19 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-struct KeyHash {
-  size_t operator()(const Eigen::Vector3i& k) const {
-    return size_t(k.x()) * 73856093u ^ size_t(k.y()) * 19349663u ^ size_t(k.z()) * 83492791u;
-  }
-};
-
 }  // namespace
 
 // Ground-truth bookkeeping the robot never sees: the true surface points seen so far, one per
 // voxel of side r, for the completeness score.
 struct Simulation::Impl {
-  std::unordered_map<Eigen::Vector3i, Eigen::Vector3d, KeyHash> seen_surface;
-  std::vector<Eigen::Vector3i> seen_order;  // insertion order, for deterministic scoring
-  std::vector<eval::TrueCorner> corners;    // the world's true corners
+  // The first true surface point seen in each voxel of side map.threshold (packed voxel key ->
+  // index into seen_points, which keeps the order they were first seen in: deterministic).
+  CellHashTable seen_surface;
+  std::vector<Eigen::Vector3d> seen_points;
+  // The camera's unit rays, one per pixel (row-major), for the intrinsics they were made for.
+  std::vector<Eigen::Vector3d> rays;
+  CameraIntrinsics rays_for;
+  std::vector<eval::TrueCorner> corners;  // the world's true corners
   LandmarkTotals landmarks;
 };
 
@@ -298,13 +298,32 @@ void Simulation::RecordSeenSurface(const Pose& true_pose, const ImageF& exact) {
   const Eigen::Isometry3d T = true_pose.ToIsometry();
   const double r = scenario_.map.threshold;
   const CameraIntrinsics& K = scenario_.camera.intrinsics;
+  std::vector<Eigen::Vector3d>& rays = impl_->rays;
+  const CameraIntrinsics& built = impl_->rays_for;
+  if (rays.size() != size_t(exact.width) * size_t(exact.height) || built.width != K.width ||
+      built.height != K.height || built.hfov != K.hfov) {
+    rays.resize(size_t(exact.width) * size_t(exact.height));
+    for (int row = 0; row < exact.height; ++row)
+      for (int u = 0; u < exact.width; ++u)
+        rays[size_t(row) * size_t(exact.width) + size_t(u)] = K.UnitRay(u, row);
+    impl_->rays_for = K;
+  }
+  const auto index = [r](double v) {
+    return int(std::clamp(std::floor(v / r), double(-kCellIndexLimit), double(kCellIndexLimit)));
+  };
+  uint64_t previous = CellHashTable::kEmpty;
   for (int row = 0; row < exact.height; ++row)
     for (int u = 0; u < exact.width; ++u) {
       const float d = exact.at(u, row);
       if (!(d > 0)) continue;
-      const Eigen::Vector3d p = T * (double(d) * K.UnitRay(u, row));
-      const Eigen::Vector3i key = (p / r).array().floor().cast<int>();
-      if (impl_->seen_surface.emplace(key, p).second) impl_->seen_order.push_back(key);
+      const Eigen::Vector3d p =
+          T * (double(d) * rays[size_t(row) * size_t(exact.width) + size_t(u)]);
+      const uint64_t key = PackCellKey({index(p.x()), index(p.y()), index(p.z())});
+      if (key == previous) continue;  // the neighbouring pixel's voxel: already seen
+      previous = key;
+      bool inserted = false;
+      impl_->seen_surface.FindOrInsert(key, uint32_t(impl_->seen_points.size()), &inserted);
+      if (inserted) impl_->seen_points.push_back(p);
     }
 }
 
@@ -414,8 +433,8 @@ void Simulation::ResetMap() {
   open_frame_ = false;
   open_body_.clear();
   mapping_paused_ = false;
-  impl_->seen_surface.clear();
-  impl_->seen_order.clear();
+  impl_->seen_surface.Clear();
+  impl_->seen_points.clear();
   ResetLocalizer();
 }
 
@@ -493,10 +512,7 @@ Simulation::MapScore Simulation::ScoreMap() const {
   const eval::MapAccuracyResult a = eval::MapAccuracy(*world_, pts, 0.5);
   s.accuracy_mean = a.mean;
   s.accuracy_max = a.max;
-  std::vector<Eigen::Vector3d> seen;
-  seen.reserve(impl_->seen_order.size());
-  for (const Eigen::Vector3i& key : impl_->seen_order) seen.push_back(impl_->seen_surface.at(key));
-  s.completeness = eval::Completeness(seen, pts, 2.0 * scenario_.map.threshold);
+  s.completeness = eval::Completeness(impl_->seen_points, pts, 2.0 * scenario_.map.threshold);
   return s;
 }
 

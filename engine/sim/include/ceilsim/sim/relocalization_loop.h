@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ceilsim/mapping/point_map.h"
 #include "ceilsim/relocalization/lost_detector.h"
 #include "ceilsim/relocalization/relocalizer.h"
 #include "ceilsim/sim/simulation.h"
@@ -96,7 +97,14 @@ class RelocalizationLoop {
   relocalization::LostVerdict verdict_;
   relocalization::ScanAgreement check_;
   int checks_ = 0;
-  PointCloud snapshot_, current_;  // the map at the last good snapshot frame; scratch
+  // The map at the last good snapshot frame, copied as a PointMap (an assignment that reuses
+  // its storage; ToCloud's sort is paid only when a check or a search reads it), its cloud
+  // made on first use, and scratch.
+  PointMap snapshot_map_;
+  mutable PointCloud snapshot_;
+  mutable bool snapshot_stale_ = false;
+  PointCloud current_;
+  const PointCloud& Snapshot() const;
   int snapshot_frame_ = -1;
   std::unique_ptr<relocalization::Relocalizer> reloc_;
   relocalization::RelocalizationStep last_step_;
