@@ -218,6 +218,9 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   std::printf(
       "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
       fig.render_ms, fig.backproject_ms, fig.localize_ms, fig.insert_ms);
+  std::printf(
+      "                  of insert the ICP target %.2f ms; scoring after the step %.2f ms\n",
+      fig.target_ms, fig.scoring_ms);
   PrintRunReport(sim);
   for (const RelocalizationEvent& e : loop.events())
     std::printf(

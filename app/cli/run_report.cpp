@@ -66,7 +66,7 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 RunFigures MeasureRun(const Simulation& sim) {
-  std::vector<double> render, backproject, localize, insert, total_ms;
+  std::vector<double> render, backproject, localize, insert, total_ms, target, scoring;
   RunFigures f;
   for (const FrameRecord& r : sim.frames()) {
     render.push_back(r.timings.render);
@@ -74,6 +74,8 @@ RunFigures MeasureRun(const Simulation& sim) {
     localize.push_back(r.timings.localize);
     insert.push_back(r.timings.insert);
     total_ms.push_back(r.timings.total);
+    target.push_back(r.timings.target);
+    scoring.push_back(r.timings.scoring);
     f.refused += r.localization.attempted && !r.localization.accepted;
   }
   f.render_ms = Median(render);
@@ -81,6 +83,8 @@ RunFigures MeasureRun(const Simulation& sim) {
   f.localize_ms = Median(localize);
   f.insert_ms = Median(insert);
   f.step_ms = Median(total_ms);
+  f.target_ms = Median(target);
+  f.scoring_ms = Median(scoring);
   f.score = sim.ScoreMap();
   f.stats = sim.map().Statistics();
   return f;
@@ -106,6 +110,8 @@ JsonObject RunMetricsHead(const Simulation& sim, const RunFigures& f, double wal
       .Add("timing_ms.localize", f.localize_ms)
       .Add("timing_ms.insert", f.insert_ms)
       .Add("timing_ms.step", f.step_ms)
+      .Add("timing_ms.target", f.target_ms)
+      .Add("timing_ms.scoring", f.scoring_ms)
       .Add("localization.mode", ToString(scenario.localization.mode))
       .Add("localization.refused", f.refused)
       .Add("wall_time_s", wall_s)

@@ -11,7 +11,8 @@ struct RunFigures {
   Simulation::MapScore score;
   MapStatistics stats;
   double render_ms = 0, backproject_ms = 0, localize_ms = 0, insert_ms = 0, step_ms = 0;  // medians
-  int refused = 0;  // registrations the guard refused
+  double target_ms = 0, scoring_ms = 0;  // medians: of insert the ICP target; after the step
+  int refused = 0;                       // registrations the guard refused
 };
 RunFigures MeasureRun(const Simulation& sim);
 // metrics.json from "scenario" to "interrupted" (a signal stopped the run).

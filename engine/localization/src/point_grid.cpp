@@ -33,6 +33,46 @@ void Offer(std::vector<std::pair<double, uint32_t>>* best, size_t k, double d2, 
 PointGrid::PointGrid(double cell) : cell_(cell), inv_(1.0 / cell) {
   if (!(cell > 0.0) || !std::isfinite(cell))
     throw InputError("point grid: cell " + std::to_string(cell) + " is not a length > 0");
+  Clear();
+}
+
+size_t PointGrid::Hash(uint64_t key) {
+  // SplitMix64's finaliser (Steele, Lea & Flood 2014) spreads the packed fields over all bits.
+  uint64_t z = key + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return size_t(z ^ (z >> 31));
+}
+
+uint32_t PointGrid::FindIndex(uint64_t key) const {
+  for (size_t s = Hash(key) & mask_;; s = (s + 1) & mask_) {
+    if (table_[s].first == key) return table_[s].second;
+    if (table_[s].first == kEmptyKey) return kNone;
+  }
+}
+
+uint32_t PointGrid::Insert(const Eigen::Vector3i& c) {
+  const uint64_t key = Pack(c);
+  if (2 * (cells_.size() + 1) > table_.size()) {  // grow: keep the table at most half full
+    std::vector<std::pair<uint64_t, uint32_t>> old;
+    old.swap(table_);
+    table_.assign(old.size() * 2, {kEmptyKey, kNone});
+    mask_ = table_.size() - 1;
+    for (const auto& e : old) {
+      if (e.first == kEmptyKey) continue;
+      size_t s = Hash(e.first) & mask_;
+      while (table_[s].first != kEmptyKey) s = (s + 1) & mask_;
+      table_[s] = e;
+    }
+  }
+  size_t s = Hash(key) & mask_;
+  for (; table_[s].first != kEmptyKey; s = (s + 1) & mask_)
+    if (table_[s].first == key) return table_[s].second;
+  table_[s] = {key, uint32_t(cells_.size())};
+  cells_.emplace_back();
+  cell_coords_.push_back(c);
+  if (cells_.size() == 1 && size_ == 0) lo_ = hi_ = c;
+  return table_[s].second;
 }
 
 Eigen::Vector3i PointGrid::CellOf(const Eigen::Vector3d& p) const {
@@ -46,8 +86,8 @@ uint64_t PointGrid::Pack(const Eigen::Vector3i& c) {
 }
 
 const PointGrid::Cell* PointGrid::Find(const Eigen::Vector3i& c) const {
-  const auto it = cell_index_.find(Pack(c));
-  return it == cell_index_.end() ? nullptr : &cells_[it->second];
+  const uint32_t i = FindIndex(Pack(c));
+  return i == kNone ? nullptr : &cells_[i];
 }
 
 bool PointGrid::Contains(uint32_t slot) const {
@@ -63,16 +103,11 @@ void PointGrid::Set(uint32_t slot, const Eigen::Vector3d& p) {
     return;
   }
   Remove(slot);
-  const auto [it, fresh] = cell_index_.emplace(Pack(c), uint32_t(cells_.size()));
-  if (fresh) {
-    cells_.emplace_back();
-    cell_coords_.push_back(c);
-    if (size_ == 0 && cells_.size() == 1) lo_ = hi_ = c;
-  }
+  const uint32_t index = Insert(c);
   lo_ = lo_.cwiseMin(c);
   hi_ = hi_.cwiseMax(c);
-  Cell& cell = cells_[it->second];
-  w.cell = it->second;
+  Cell& cell = cells_[index];
+  w.cell = index;
   w.index = uint32_t(cell.points.size());
   cell.points.push_back(p);
   cell.slots.push_back(slot);
@@ -96,7 +131,8 @@ void PointGrid::Remove(uint32_t slot) {
 }
 
 void PointGrid::Clear() {
-  cell_index_.clear();
+  table_.assign(64, {kEmptyKey, kNone});
+  mask_ = table_.size() - 1;
   cells_.clear();
   cell_coords_.clear();
   where_.clear();

@@ -1,5 +1,6 @@
 #include "ceilsim/localization/voxel_target.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -48,6 +49,7 @@ void VoxelTarget::Clear() {
   centroids_.clear();
   points_.clear();
   normals_.clear();
+  neighbours_.clear();
   centroid_grid_.Clear();
   point_grid_.Clear();
   timing_ = {};
@@ -67,6 +69,7 @@ void VoxelTarget::Integrate(const std::vector<VoxelObservation>& observations) {
       centroids_.emplace_back();
       points_.emplace_back();
       normals_.emplace_back(Eigen::Vector3d::Zero());
+      neighbours_.resize(neighbours_.size() + size_t(options_.normal_neighbours), kNoSlot);
       ++timing_.created;
     }
     Voxel& v = voxels_[it->second];
@@ -93,6 +96,7 @@ void VoxelTarget::Integrate(const std::vector<VoxelObservation>& observations) {
   EstimatePlanes(refresh);
   timing_.planes_ms = MsSince(t1);
   for (uint32_t s : touched) {
+    if (voxels_[s].count_at_plane != voxels_[s].count) UpdatePlanePoint(s);  // not estimated now
     points_[s] = Project(s);
     point_grid_.Set(s, points_[s]);
   }
@@ -103,6 +107,7 @@ void VoxelTarget::EstimatePlanes(const std::vector<uint32_t>& slots) {
   const int k = options_.normal_neighbours;
   const double f = options_.crease_noise_factor;
   std::vector<Eigen::Vector3d> normal(slots.size()), mean(slots.size());
+  std::vector<uint32_t> found(slots.size() * size_t(k), kNoSlot);
   detail::ForEachChunk(slots.size(), 256, options_.threads, [&](size_t, size_t begin, size_t end) {
     std::vector<uint32_t> nb;
     std::vector<size_t> idx;
@@ -123,6 +128,7 @@ void VoxelTarget::EstimatePlanes(const std::vector<uint32_t>& slots) {
       if (options_.max_surface_variation > 0.0 && variation > options_.max_surface_variation)
         normal[i].setZero();  // a crease or a corner: no plane
       mean[i].setZero();
+      for (size_t a = 0; a < nb.size(); ++a) found[i * size_t(k) + a] = nb[a];
       for (uint32_t j : nb) mean[i] += centroids_[j];
       mean[i] /= double(std::max<size_t>(nb.size(), 1));
     }
@@ -132,7 +138,22 @@ void VoxelTarget::EstimatePlanes(const std::vector<uint32_t>& slots) {
     normals_[slots[i]] = normal[i];
     v.plane_point = mean[i];
     v.count_at_plane = v.count;
+    std::copy(found.begin() + long(i) * k, found.begin() + long(i + 1) * k,
+              neighbours_.begin() + long(slots[i]) * k);
   }
+}
+
+void VoxelTarget::UpdatePlanePoint(uint32_t slot) {
+  const size_t k = size_t(options_.normal_neighbours);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  size_t n = 0;
+  for (size_t a = 0; a < k; ++a) {
+    const uint32_t j = neighbours_[slot * k + a];
+    if (j == kNoSlot) break;
+    sum += centroids_[j];
+    ++n;
+  }
+  if (n > 0) voxels_[slot].plane_point = sum / double(n);
 }
 
 Eigen::Vector3d VoxelTarget::Project(uint32_t slot) const {

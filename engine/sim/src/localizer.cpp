@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "ceilsim/landmarks/landmark_association.h"
 #include "ceilsim/landmarks/landmark_pose.h"
@@ -156,6 +157,7 @@ Localizer::Localizer(const LocalizationSettings& settings)
         o.max_surface_variation = settings.max_surface_variation;
         o.crease_noise_factor = settings.crease_noise_factor;
         o.search_cell = 3.0 * settings.map_voxel;
+        o.refresh_growth = settings.target_refresh_growth;
         return o;
       }()) {
   if (settings_.frame_to_frame) {
@@ -453,6 +455,13 @@ void Localizer::Accumulate(const FrameCells& cells, const Eigen::Isometry3d& T,
     o.noise_variance = std::pow(DepthSigma(c.x()), 2);
   }
   target_.Integrate(obs);
+  if (std::getenv("CEILSIM_DEBUG_TARGET")) {  // TEMP
+    const auto& t = target_.timing();
+    std::fprintf(
+        stderr,
+        "target obs %zu touched %zu created %zu refreshed %zu int %.2f planes %.2f size %zu\n",
+        obs.size(), t.touched, t.created, t.refreshed, t.integrate_ms, t.planes_ms, target_.size());
+  }
 }
 
 void Localizer::RebuildTarget() {

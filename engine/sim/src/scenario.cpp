@@ -287,6 +287,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Get("project_to_surface", &s.localization.project_to_surface);
     l.Number("max_surface_variation", &s.localization.max_surface_variation, 0, 1);
     l.Number("crease_noise_factor", &s.localization.crease_noise_factor, 0, 100);
+    l.Number("target_refresh_growth", &s.localization.target_refresh_growth, 1, 1000);
     if (l.Has("normal_neighbours")) {
       l.Get("normal_neighbours", &s.localization.normal_neighbours);
       if (s.localization.normal_neighbours < 3 || s.localization.normal_neighbours > 200)
@@ -527,7 +528,8 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.source_centroids << YAML::Key << "project_to_surface" << YAML::Value
     << s.localization.project_to_surface << YAML::Key << "max_surface_variation" << YAML::Value
     << s.localization.max_surface_variation << YAML::Key << "crease_noise_factor" << YAML::Value
-    << s.localization.crease_noise_factor << YAML::Key << "normal_neighbours" << YAML::Value
+    << s.localization.crease_noise_factor << YAML::Key << "target_refresh_growth" << YAML::Value
+    << s.localization.target_refresh_growth << YAML::Key << "normal_neighbours" << YAML::Value
     << s.localization.normal_neighbours << YAML::Key << "edge_margin_px" << YAML::Value
     << s.localization.edge_margin_px << YAML::Key << "max_normal_angle_deg" << YAML::Value
     << Rad2Deg(s.localization.max_normal_angle) << YAML::Key << "max_source_variation"

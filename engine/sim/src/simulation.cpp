@@ -211,6 +211,7 @@ const FrameRecord& Simulation::Measure() {
   rec.localization = Localize(registration_points);
   const auto t3 = Clock::now();
   Eigen::Isometry3d T = robot_.EstimatedCameraPose().ToIsometry();
+  double target_ms = 0.0;
   if (!mapping_paused_ && !external && localizer_->has_pose_graph()) {
     const localization::KeyframeStep step = localizer_->BackEnd(registration_points, T);
     graph_records_.push_back(frames_.size());
@@ -229,7 +230,9 @@ const FrameRecord& Simulation::Measure() {
   }
   if (!mapping_paused_ && !external) {
     map_->InsertFrame(body, T, last_.intrinsics);
+    const auto m0 = Clock::now();
     localizer_->AddToMap(registration_points, T);
+    target_ms = Ms(m0, Clock::now());
   }
   localizer_->EndFrame(T);
   last_points_world_.resize(body.size());
@@ -243,7 +246,8 @@ const FrameRecord& Simulation::Measure() {
   if (landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0)
     ScoreLandmarks(true_pose, exact, T);
   ++frame_counter_;
-  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t0, t4)};
+  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3),          Ms(t3, t4),
+                 Ms(t0, t4), target_ms,  Ms(t4, Clock::now())};
   rec.truth = true_pose;
   rec.estimate = robot_.EstimatedCameraPose();
   rec.online = rec.estimate;

@@ -5,7 +5,7 @@
 // move and remove cost O(1); a search reads only the cells a query's ball overlaps.
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace ceilsim::localization {
@@ -42,12 +42,19 @@ class PointGrid {
     uint32_t index = 0;
   };
   static constexpr uint32_t kNone = 0xffffffffu;
+  static constexpr uint64_t kEmptyKey = ~uint64_t(0);  // no packed key has all bits set
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;
   static uint64_t Pack(const Eigen::Vector3i& c);
   const Cell* Find(const Eigen::Vector3i& c) const;
+  // Open addressing (linear probing, at most half full) from a packed cell key to its index
+  // in cells_: a search reads up to 27 cells, so the lookup must be cheap.
+  static size_t Hash(uint64_t key);
+  uint32_t FindIndex(uint64_t key) const;
+  uint32_t Insert(const Eigen::Vector3i& c);  // the cell's index, creating it when absent
 
   double cell_, inv_;
-  std::unordered_map<uint64_t, uint32_t> cell_index_;
+  std::vector<std::pair<uint64_t, uint32_t>> table_;  // (key, cell index); kEmptyKey: free
+  size_t mask_ = 0;
   std::vector<Cell> cells_;
   std::vector<Eigen::Vector3i> cell_coords_;  // per cell
   std::vector<Where> where_;                  // per slot

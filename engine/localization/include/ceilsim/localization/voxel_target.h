@@ -3,8 +3,9 @@
 // centroid of every observation that fell into it, moved onto the plane of its neighbourhood
 // and given that plane's normal (or none on a crease). Each frame costs O(the voxels it
 // touched): centroids are summed in place, two PointGrids follow the moved points, and a
-// voxel's plane is estimated again only when it is new or its observations have grown by
-// refresh_growth since its plane was last estimated. No global rebuild.
+// voxel's plane (neighbours, normal, crease test) is estimated again only when it is new or its
+// observations have grown by refresh_growth since; in between, the plane's offset follows the
+// current centroids of the same neighbours. No global rebuild.
 #include <Eigen/Core>
 #include <cstdint>
 #include <unordered_map>
@@ -79,12 +80,17 @@ class VoxelTarget : public RegistrationTarget {
     uint64_t stamp = 0;                                     // last frame that touched it
   };
   void EstimatePlanes(const std::vector<uint32_t>& slots);
+  void UpdatePlanePoint(uint32_t slot);  // the stored neighbours' current mean
   Eigen::Vector3d Project(uint32_t slot) const;
 
   VoxelTargetOptions options_;
   std::unordered_map<uint64_t, uint32_t> slot_of_key_;
   std::vector<Voxel> voxels_;
   std::vector<Eigen::Vector3d> centroids_, points_, normals_;
+  // Each voxel's neighbours at its last plane estimate (normal_neighbours slots per voxel,
+  // kNoSlot-padded): between estimates the plane's offset follows their current centroids.
+  std::vector<uint32_t> neighbours_;
+  static constexpr uint32_t kNoSlot = 0xffffffffu;
   PointGrid centroid_grid_, point_grid_;
   uint64_t frame_ = 0;
   VoxelTargetTiming timing_;

@@ -41,7 +41,7 @@ struct LocalizationSettings {
   double max_range = 5.0;           // m: only points this near register and build the target
                                     // (the Kinect model's axial sigma is < 4.2 cm there; 4 m
                                     // measured worse on the tour: far walls fix the pose)
-  int rebuild_every = 10;           // frames between rebuilds of the target from its centroids
+  int rebuild_every = 10;           // no effect since the target is incremental (kept: old files)
   double min_fitness = 0.3;         // below it a registration is refused
   double max_rmse = 0.05;           // m, above it a registration is refused...
   // ...widened by the scan's own noise: the limit is sqrt(max_rmse^2 + (k sigma)^2) with sigma
@@ -101,6 +101,10 @@ struct LocalizationSettings {
   // The crease test's allowance for noise: each target point's expected variance is this
   // times the sensor model's sigma(z)^2 at the depths it was seen from (below); 0 = none.
   double crease_noise_factor = 1.0;
+  // The ICP target is kept up incrementally (localization::VoxelTarget): a voxel's plane (normal,
+  // crease test, projection) is estimated again when its observed points have grown by this
+  // factor since the last estimate; 1 = every frame that sees it.
+  double target_refresh_growth = 2.0;
   // Range smoothing before registration and its target (an edge-aware box filter of radius
   // smooth_radius_deg in pixels of the camera, rows then columns): the sensor's disparity
   // quantisation lays sloping surfaces out as terraces of constant depth that move with the camera,

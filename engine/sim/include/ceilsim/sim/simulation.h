@@ -23,6 +23,8 @@ class Localizer;
 
 struct StepTimings {  // milliseconds
   double render = 0, backproject = 0, localize = 0, insert = 0, total = 0;
+  double target = 0;   // of insert: the ICP target's upkeep (Localizer::AddToMap)
+  double scoring = 0;  // after the step (not in total): ground-truth scoring of the frame
 };
 
 struct LocalizationReport {
