@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 fs::path Dir() {
   // Per process: CTest runs the tests of this file in parallel.
-  const fs::path d = fs::temp_directory_path() / ("ceilsim_run_cli_test." + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("ceilsim_run_cli_test." + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
@@ -56,10 +57,12 @@ TEST(RunCliTest, WritesMapTrajectoriesMetricsAndTum) {
                         "trajectory_est.txt", "metrics.json"})
     EXPECT_TRUE(fs::exists(Dir() / "a" / f)) << f;
   const std::string m = Slurp(Dir() / "a" / "metrics.json");
-  for (const char* key : {"\"frames\": 8", "\"map.points\"", "\"map.cells\"", "\"map.bytes\"",
-                          "\"timing_ms.render\"", "\"timing_ms.insert\"", "\"map.accuracy_mean_m\"",
-                          "\"map.accuracy_max_m\"", "\"map.completeness\"", "\"ate.odometry_m\"",
-                          "\"ate.estimate_m\"", "\"rpe.translation_per_m\"", "\"landmarks.precision\"", "\"landmarks.recall\""})
+  for (const char* key :
+       {"\"frames\": 8", "\"map.points\"", "\"map.cells\"", "\"map.bytes\"", "\"timing_ms.render\"",
+        "\"timing_ms.insert\"", "\"timing_ms.target\"", "\"timing_ms.scoring\"",
+        "\"map.accuracy_mean_m\"", "\"map.accuracy_max_m\"", "\"map.completeness\"",
+        "\"ate.odometry_m\"", "\"ate.estimate_m\"", "\"rpe.translation_per_m\"",
+        "\"landmarks.precision\"", "\"landmarks.recall\""})
     EXPECT_NE(m.find(key), std::string::npos) << key;
   // 1 + 3 + 2 + 2 frames; the TUM export has one depth image and one ground-truth line each.
   const auto truth = ceilsim::ReadTum((Dir() / "tum" / "groundtruth.txt").string());

@@ -37,6 +37,7 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.localization.motion_yaw_per_m = Deg2Rad(0.25);
   s.localization.scan_information_share = 0.2;
   s.localization.crease_noise_factor = 0.5;
+  s.localization.target_refresh_growth = 1.5;
   s.localization.pose_graph = true;
   s.localization.keyframe_distance = 0.5;
   s.localization.keyframe_turn = Deg2Rad(15.0);
@@ -69,6 +70,7 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   EXPECT_NEAR(b.localization.motion_yaw_per_m, Deg2Rad(0.25), 1e-12);
   EXPECT_DOUBLE_EQ(b.localization.scan_information_share, 0.2);
   EXPECT_DOUBLE_EQ(b.localization.crease_noise_factor, 0.5);
+  EXPECT_DOUBLE_EQ(b.localization.target_refresh_growth, 1.5);
   EXPECT_TRUE(b.localization.pose_graph);
   EXPECT_DOUBLE_EQ(b.localization.keyframe_distance, 0.5);
   EXPECT_NEAR(b.localization.keyframe_turn, Deg2Rad(15.0), 1e-12);
@@ -115,6 +117,8 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {motion_turn_sigma_deg_per_rad: -1}\n")
                 .find("motion_turn_sigma_deg_per_rad"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {target_refresh_growth: 0.5}\n").find("target_refresh_growth"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {crease_noise_factor: -1}\n").find("crease_noise_factor"),
             std::string::npos);

@@ -3,7 +3,6 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "ceilsim/landmarks/landmark_association.h"
 #include "ceilsim/landmarks/landmark_pose.h"
@@ -455,13 +454,6 @@ void Localizer::Accumulate(const FrameCells& cells, const Eigen::Isometry3d& T,
     o.noise_variance = std::pow(DepthSigma(c.x()), 2);
   }
   target_.Integrate(obs);
-  if (std::getenv("CEILSIM_DEBUG_TARGET")) {  // TEMP
-    const auto& t = target_.timing();
-    std::fprintf(
-        stderr,
-        "target obs %zu touched %zu created %zu refreshed %zu int %.2f planes %.2f size %zu\n",
-        obs.size(), t.touched, t.created, t.refreshed, t.integrate_ms, t.planes_ms, target_.size());
-  }
 }
 
 void Localizer::RebuildTarget() {
