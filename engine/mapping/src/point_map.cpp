@@ -24,7 +24,9 @@ constexpr size_t kHeapBlockOverhead = 16;  // glibc malloc: 8-byte header, 16-by
 }  // namespace
 
 PointMap::PointMap(PointMapOptions options)
-    : options_(options), near_((options.Validate("mapping"), options.threshold)) {
+    : options_(options),
+      near_((options.Validate("mapping"), options.threshold)),
+      surfels_(options) {
   n_ = options_.ResolvedSubdivision();
   voxel_ = options_.cell_size / double(n_);
   inv_voxel_ = 1.0 / voxel_;
@@ -36,6 +38,7 @@ PointMap::PointMap(PointMapOptions options)
 }
 
 void PointMap::Clear() {
+  surfels_.Clear();
   voxel_index_.Clear();
   voxels_.clear();
   cells_.Clear();
@@ -160,6 +163,7 @@ void PointMap::RemoveUsed(int keep) {
 
 InsertOutcome PointMap::Insert(const Eigen::Vector3d& world_point, uint32_t count) {
   assert(count >= 1);
+  assert(!fused());
   Eigen::Vector3i v;
   if (!VoxelOf(world_point, &v)) return InsertOutcome::kInvalid;
   Gather(world_point, v);
@@ -242,6 +246,18 @@ InsertStats PointMap::InsertFrame(const std::vector<Eigen::Vector3d>& body_point
                                   const CameraIntrinsics& K) {
   K.Validate("mapping: InsertFrame intrinsics");
   InsertStats st;
+  if (fused()) {
+    const SurfelFrameStats f = surfels_.InsertFrame(body_points, world_from_body, K);
+    st.received = f.received;
+    st.invalid = f.invalid;
+    st.merged = f.merged;
+    st.inserted_new = f.created;
+    st.unusable = f.unusable;
+    st.conflicting = f.conflicting;
+    st.violations = f.violations;
+    st.removed = f.removed;
+    return st;
+  }
   st.received = body_points.size();
   st.critical_distance = CriticalDistance(K, options_.threshold);
   const double dc2 = st.critical_distance * st.critical_distance;
@@ -287,7 +303,13 @@ InsertStats PointMap::InsertFrame(const std::vector<Eigen::Vector3d>& body_point
   return st;
 }
 
+size_t PointMap::NumCells() const {
+  if (!fused()) return cells_.size();
+  return Statistics().cells;
+}
+
 size_t PointMap::Bytes() const {
+  if (fused()) return sizeof(*this) - sizeof(SurfelMap) + surfels_.Bytes();
   size_t bytes = sizeof(*this) + voxel_index_.Bytes() + cells_.Bytes() + 2 * kHeapBlockOverhead;
   bytes += voxels_.capacity() * sizeof(Voxel) + kHeapBlockOverhead;
   for (const Voxel& v : voxels_)
@@ -299,6 +321,25 @@ size_t PointMap::Bytes() const {
 
 MapStatistics PointMap::Statistics() const {
   MapStatistics s;
+  if (fused()) {  // the cell grid of the confirmed surfels, counted when asked
+    s.points = surfels_.NumConfirmed();
+    s.voxels = surfels_.NumBlocks();
+    s.bytes = Bytes();
+    CellHashTable cells;
+    const double inv = 1.0 / options_.cell_size;
+    for (const SurfelValue& v : surfels_.Surfels()) {
+      const Eigen::Vector3d q = v.position * inv;
+      ++cells.FindOrInsert(PackCellKey({FastFloor(q.x()), FastFloor(q.y()), FastFloor(q.z())}), 0,
+                           nullptr);
+    }
+    s.cells = cells.size();
+    for (const CellHashTable::Entry& e : cells.slots()) {
+      if (e.key == CellHashTable::kEmpty) continue;
+      if (s.points_per_cell.size() <= e.value) s.points_per_cell.resize(size_t(e.value) + 1, 0);
+      ++s.points_per_cell[e.value];
+    }
+    return s;
+  }
   s.points = num_points_;
   s.cells = cells_.size();
   s.voxels = voxels_.size();
@@ -312,6 +353,13 @@ MapStatistics PointMap::Statistics() const {
 }
 
 std::vector<MapPoint> PointMap::Points() const {
+  if (fused()) {
+    const std::vector<SurfelValue> sv = surfels_.Surfels();
+    std::vector<MapPoint> out(sv.size());
+    for (size_t i = 0; i < sv.size(); ++i)
+      out[i] = {sv[i].position, sv[i].count, sv[i].normal, sv[i].radius, sv[i].sigma, sv[i].range};
+    return out;
+  }
   struct Keyed {
     uint64_t cell;
     uint32_t seq;
@@ -325,13 +373,25 @@ std::vector<MapPoint> PointMap::Points() const {
     return a.cell != b.cell ? a.cell < b.cell : a.seq < b.seq;
   });
   std::vector<MapPoint> out(all.size());
-  for (size_t i = 0; i < all.size(); ++i)
-    out[i] = {Eigen::Vector3d(all[i].rec->x, all[i].rec->y, all[i].rec->z), all[i].rec->count};
+  for (size_t i = 0; i < all.size(); ++i) {
+    out[i].position = Eigen::Vector3d(all[i].rec->x, all[i].rec->y, all[i].rec->z);
+    out[i].count = all[i].rec->count;
+  }
   return out;
 }
 
 PointCloud PointMap::ToCloud() const {
   PointCloud cloud;
+  if (fused()) {
+    for (const SurfelValue& v : surfels_.Surfels()) {
+      cloud.points.push_back(v.position);
+      cloud.normals.push_back(v.normal);
+      cloud.radii.push_back(float(v.radius));
+      cloud.confidences.push_back(float(v.count));
+      cloud.sigmas.push_back(float(v.sigma));
+    }
+    return cloud;
+  }
   for (const MapPoint& p : Points()) {
     cloud.points.push_back(p.position);
     cloud.counts.push_back(p.count);

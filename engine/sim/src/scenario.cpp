@@ -217,6 +217,28 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
       m.Get("near_filter", &v);
       s.map.near_filter = ParseNearFilter(v, m.Sub("near_filter"));
     }
+    if (m.Has("method")) {
+      std::string v;
+      m.Get("method", &v);
+      s.map.method = ParseMapMethod(v, m.Sub("method"));
+    }
+    FusedMapOptions& fo = s.map.fused;
+    m.Number("gate_sigmas", &fo.gate_sigmas, 0, 100);
+    m.Number("max_normal_angle_deg", &fo.max_normal_angle, 0, 180, kPi / 180.0);
+    m.Number("max_incidence_deg", &fo.max_incidence, 0, 90, kPi / 180.0);
+    m.Get("normal_stride", &fo.normal_stride);
+    m.Get("confirm_frames", &fo.confirm_frames);
+    m.Get("timeout_frames", &fo.timeout_frames);
+    if (m.Has("sensor")) {
+      Fields b(m.Node("sensor"), m.Sub("sensor"));
+      fo.sensor_from_camera = false;
+      b.Number("axial_a", &fo.sensor.axial_a, 0, 1);
+      b.Number("axial_b", &fo.sensor.axial_b, 0, 1);
+      b.Number("axial_c", &fo.sensor.axial_c, 0, 10);
+      b.Number("lateral_px", &fo.sensor.lateral_px, 0, 10);
+      b.Number("quant_coefficient", &fo.sensor.quant_coefficient, 0, 1);
+      b.Number("min_sigma", &fo.sensor.min_sigma, 0, 1);
+    }
   }
   if (f.Has("localization")) {
     Fields l(f.Node("localization"), f.Sub("localization"));
@@ -397,6 +419,21 @@ void Scenario::Validate() const {
                      " must be > 0 when depth_weighting is on");
 }
 
+PointMapOptions ResolvedMapOptions(const Scenario& s) {
+  PointMapOptions o = s.map;
+  if (!o.fused.sensor_from_camera) return o;
+  const SensorNoise& n = s.camera.noise;
+  SensorBelief& b = o.fused.sensor;
+  b.axial_a = n.axial ? n.axial_a : 0.0;
+  b.axial_b = n.axial ? n.axial_b : 0.0;
+  b.axial_c = n.axial ? n.axial_c : 0.0;
+  b.lateral_px = n.lateral ? n.lateral_sigma_px : 0.0;
+  b.quant_coefficient = n.quantize ? n.quant_coefficient : 0.0;
+  if (n.quantize && n.quant_coefficient == 0.0)
+    b.min_sigma = std::max(b.min_sigma, n.quant_step / std::sqrt(12.0));
+  return o;
+}
+
 Scenario DefaultScenario() {
   Scenario s;
   s.seed = 1;
@@ -408,6 +445,7 @@ Scenario DefaultScenario() {
   s.camera.intrinsics.max_range = 8.0;
   s.camera.noise = SensorNoise::Kinect(s.seed);
   s.odometry = OdometryNoise::Default(s.seed);
+  s.map.method = MapMethod::kFused;
   s.start = DefaultTourStart();
   s.tour = true;
   return s;
@@ -488,7 +526,24 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Key << "weighted" << YAML::Value << s.map.weighted << YAML::Key
     << "merge_across_borders" << YAML::Value << s.map.merge_across_borders << YAML::Key << "remerge"
     << YAML::Value << s.map.remerge << YAML::Key << "near_filter" << YAML::Value
-    << ToString(s.map.near_filter) << YAML::EndMap;
+    << ToString(s.map.near_filter) << YAML::Key << "method" << YAML::Value
+    << ToString(s.map.method) << YAML::Key << "gate_sigmas" << YAML::Value
+    << s.map.fused.gate_sigmas << YAML::Key << "max_normal_angle_deg" << YAML::Value
+    << Rad2Deg(s.map.fused.max_normal_angle) << YAML::Key << "max_incidence_deg" << YAML::Value
+    << Rad2Deg(s.map.fused.max_incidence) << YAML::Key << "normal_stride" << YAML::Value
+    << s.map.fused.normal_stride << YAML::Key << "confirm_frames" << YAML::Value
+    << s.map.fused.confirm_frames << YAML::Key << "timeout_frames" << YAML::Value
+    << s.map.fused.timeout_frames;
+  if (!s.map.fused.sensor_from_camera) {
+    const SensorBelief& b = s.map.fused.sensor;
+    e << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap << YAML::Key << "axial_a"
+      << YAML::Value << b.axial_a << YAML::Key << "axial_b" << YAML::Value << b.axial_b
+      << YAML::Key << "axial_c" << YAML::Value << b.axial_c << YAML::Key << "lateral_px"
+      << YAML::Value << b.lateral_px << YAML::Key << "quant_coefficient" << YAML::Value
+      << b.quant_coefficient << YAML::Key << "min_sigma" << YAML::Value << b.min_sigma
+      << YAML::EndMap;
+  }
+  e << YAML::EndMap;
   e << YAML::Key << "localization" << YAML::Value << YAML::BeginMap << YAML::Key << "mode"
     << YAML::Value << ToString(s.localization.mode) << YAML::Key << "method" << YAML::Value
     << (s.localization.point_to_plane ? "point2plane" : "point2point") << YAML::Key

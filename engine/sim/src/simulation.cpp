@@ -64,7 +64,7 @@ void Simulation::Init() {
                      "," + std::to_string(scenario_.start.y) +
                      " is not free for a robot of radius " +
                      std::to_string(scenario_.robot_radius) + " m");
-  map_ = std::make_unique<PointMap>(scenario_.map);
+  map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   impl_ = std::make_unique<Impl>();
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
   impl_->corners = eval::ExtractTrueCorners(*world_);
@@ -410,7 +410,7 @@ int Simulation::loop_closures() const {
 }
 
 void Simulation::ResetMap() {
-  map_ = std::make_unique<PointMap>(scenario_.map);
+  map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   open_frame_ = false;
   open_body_.clear();
   mapping_paused_ = false;

@@ -30,6 +30,10 @@ struct PointCloud {
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Vector3d> normals;  // empty or one per point
   std::vector<uint32_t> counts;          // empty or one per point
+  // Surfel properties (written as float radius, confidence, sigma), empty or one per point.
+  std::vector<float> radii;        // metres
+  std::vector<float> confidences;  // frames that confirmed the surfel
+  std::vector<float> sigmas;       // metres
 };
 void WritePly(const std::string& path, const PointCloud& cloud);
 // Reads ascii, binary_little_endian and binary_big_endian PLY as CloudCompare, MeshLab, Open3D

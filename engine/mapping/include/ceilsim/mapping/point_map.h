@@ -1,5 +1,7 @@
 #pragma once
-// The report's point map (docs/mapping.md): a sparse grid of cubic cells of side L, created on
+// The robot's point map (docs/mapping.md). map.method: fused keeps a SurfelMap (surfel_map.h)
+// behind the same interface; the rest of this comment is map.method: report.
+// The report's point map: a sparse grid of cubic cells of side L, created on
 // demand. A new point meets the points of its cell (and, with merge_across_borders, of the
 // neighbouring cells); all within r of it are replaced, with it, by one point at their
 // (count-weighted) average. Afterwards no two points of the map (of a cell, with borders off)
@@ -14,6 +16,7 @@
 #include "ceilsim/core/io.h"
 #include "ceilsim/mapping/cell_hash_table.h"
 #include "ceilsim/mapping/point_map_options.h"
+#include "ceilsim/mapping/surfel_map.h"
 #include "ceilsim/mapping/voxel_average.h"
 
 namespace ceilsim {
@@ -21,6 +24,11 @@ namespace ceilsim {
 struct MapPoint {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world frame, metres
   uint32_t count = 0;                                  // observations merged into it
+  // map.method: fused only (report: normal zero, radius, sigma and range 0).
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit surface normal
+  double radius = 0.0;                               // metres
+  double sigma = 0.0;  // metres: the surfel's position sigma, 1/sqrt(summed weights)
+  double range = 0.0;  // metres: range of the nearest measurement merged into it
 };
 
 // What InsertFrame did with a frame's points. received = non-finite + near + far. The points
@@ -35,6 +43,12 @@ struct InsertStats {
   size_t inserted_new = 0;  // points that met no point within r
   size_t merged = 0;        // points merged into existing ones
   double critical_distance = 0.0;
+  // map.method: fused (received = invalid + unusable + merged + conflicting + the rest, which
+  // went to new surfels: inserted_new counts the surfels they made).
+  size_t unusable = 0;     // no consistent neighbours (depth edges, flying pixels), too oblique
+  size_t conflicting = 0;  // agreed in range with a surfel but not in normal: dropped
+  size_t violations = 0;   // measurements behind a surfel they saw through
+  size_t removed = 0;      // surfels removed (seen through, or never confirmed)
 };
 
 enum class InsertOutcome { kNew, kMerged, kInvalid };
@@ -60,22 +74,27 @@ class PointMap {
   // transforms to the world and inserts each point in order. Throws InputError for invalid K.
   InsertStats InsertFrame(const std::vector<Eigen::Vector3d>& body_points,
                           const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K);
-  // Inserts one world point standing for `count` observations (count >= 1).
+  // Inserts one world point standing for `count` observations (count >= 1). map.method: report
+  // only (a surfel needs a frame for its normal): asserts for fused.
   InsertOutcome Insert(const Eigen::Vector3d& world_point, uint32_t count = 1);
   void Clear();
 
-  size_t NumPoints() const { return num_points_; }
-  size_t NumCells() const { return cells_.size(); }
+  size_t NumPoints() const { return fused() ? surfels_.NumConfirmed() : num_points_; }
+  size_t NumCells() const;
   // Memory held: hash tables, voxel records and point storage at their capacity, plus 16 bytes
   // of allocator overhead per heap block.
   size_t Bytes() const;
   MapStatistics Statistics() const;
   // Every point, sorted by cell (i, j, k) and then by when the point was first created.
   std::vector<MapPoint> Points() const;
-  // Points() as a PLY-ready cloud with counts.
+  // (fused: the confirmed surfels, in SurfelMap::Surfels order.)
+  // Points() as a PLY-ready cloud with counts (fused: normals, radius, confidence = frames that
+  // merged into the surfel, and sigma, instead of counts).
   PointCloud ToCloud() const;
 
   const PointMapOptions& options() const { return options_; }
+  bool fused() const { return options_.method == MapMethod::kFused; }
+  const SurfelMap& surfels() const { return surfels_; }
   // Side of the search voxels: cell_size / ResolvedSubdivision().
   double voxel_size() const { return voxel_; }
 
@@ -129,6 +148,8 @@ class PointMap {
   std::vector<uint32_t> nearby_;  // voxels of the last query range
   Eigen::Vector3i nearby_lo_{1, 1, 1}, nearby_hi_{0, 0, 0};
   VoxelAverager near_;
+
+  SurfelMap surfels_;  // map.method: fused
 };
 
 }  // namespace ceilsim

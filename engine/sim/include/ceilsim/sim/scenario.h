@@ -154,8 +154,12 @@ struct Scenario {
 };
 
 // The built-in default scenario: default world, tour, 320x240 at 60 deg, Kinect noise,
-// odometry noise OdometryNoise::Default, ICP localization.
+// odometry noise OdometryNoise::Default, ICP localization, the fused map.
 Scenario DefaultScenario();
+// The map's options as the simulation builds the map with them: with
+// map.fused.sensor_from_camera, the fused map's sensor belief is the camera's noise model (the
+// stages that are off count 0; min_sigma stays, raised to a fixed quantisation step / sqrt 12).
+PointMapOptions ResolvedMapOptions(const Scenario& s);
 // The default world's tour (>= 30 m, every room), as motions of at most the given sizes.
 std::vector<Motion> DefaultTour(const Scenario& s);
 // Start pose of the default tour.

@@ -1,0 +1,292 @@
+// The fused map (map.method: fused) on small worlds worked out by hand: a camera at the
+// origin looking along +x at planes x = d, ranges given per pixel.
+#include "ceilsim/mapping/surfel_map.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+
+#include "ceilsim/core/random.h"
+#include "ceilsim/mapping/point_map.h"
+
+namespace ceilsim {
+namespace {
+
+using Eigen::Vector3d;
+
+CameraIntrinsics SmallCamera() {
+  CameraIntrinsics K;
+  K.width = 32;
+  K.height = 24;
+  K.hfov = 20.0 * 3.14159265358979323846 / 180.0;
+  K.min_range = 0.1;
+  K.max_range = 10.0;
+  return K;
+}
+
+// A belief of a constant range sigma along the ray.
+PointMapOptions FusedOptions(double sigma) {
+  PointMapOptions o;
+  o.method = MapMethod::kFused;
+  o.fused.sensor = SensorBelief{sigma, 0.0, 0.0, 0.0, 0.0, 0.0};
+  o.fused.sensor_from_camera = false;
+  return o;
+}
+
+// Body points of a frame whose pixel (u, v) sees range range(u, v) (0 = nothing), plus
+// Gaussian noise of `sigma` along the ray, drawn from (seed, frame).
+std::vector<Vector3d> Frame(const CameraIntrinsics& K, const std::function<double(int, int)>& range,
+                            double sigma, uint64_t seed, uint64_t frame) {
+  std::vector<Vector3d> pts;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const double r = range(u, v);
+      if (!(r > 0)) continue;
+      const uint64_t index = uint64_t(v * K.width + u);
+      pts.push_back((r + sigma * Gaussian(seed, frame, index)) * K.UnitRay(u, v));
+    }
+  return pts;
+}
+
+// Range of the plane x = d along pixel (u, v)'s ray.
+std::function<double(int, int)> Plane(const CameraIntrinsics& K, double d) {
+  return [K, d](int u, int v) { return d / K.UnitRay(u, v).x(); };
+}
+
+struct PlaneError {
+  double rms = 0.0;         // RMS of (x - d) over the confirmed surfels
+  double rms_scaled = 0.0;  // RMS of (x - d) / sigma_normal(surfel), sigma from its weights
+  size_t surfels = 0;
+};
+PlaneError ErrorOnPlane(const SurfelMap& map, double d) {
+  PlaneError e;
+  double s2 = 0.0, z2 = 0.0;
+  for (const SurfelValue& s : map.Surfels()) {
+    const double err = s.position.x() - d;
+    s2 += err * err;
+    z2 += (err / s.sigma) * (err / s.sigma);
+    ++e.surfels;
+  }
+  if (e.surfels > 0) {
+    e.rms = std::sqrt(s2 / double(e.surfels));
+    e.rms_scaled = std::sqrt(z2 / double(e.surfels));
+  }
+  return e;
+}
+
+TEST(SurfelMap, SurfelIsTwentyTwoBytes) { EXPECT_EQ(SurfelMap::kSurfelBytes, 22u); }
+
+// Pooled over `trials` seeds: the plane x = d seen n times from the origin with range noise
+// sigma along the rays.
+PlaneError PooledPlaneError(const PointMapOptions& o, double d, double sigma, int n, int trials) {
+  const CameraIntrinsics K = SmallCamera();
+  PlaneError sum;
+  double rms2 = 0.0, scaled2 = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    SurfelMap map(o);
+    for (int f = 0; f < n; ++f)
+      map.InsertFrame(Frame(K, Plane(K, d), sigma, 100 + uint64_t(trial), uint64_t(f)),
+                      Eigen::Isometry3d::Identity(), K);
+    const PlaneError e = ErrorOnPlane(map, d);
+    rms2 += e.rms * e.rms * double(e.surfels);
+    scaled2 += e.rms_scaled * e.rms_scaled * double(e.surfels);
+    sum.surfels += e.surfels;
+  }
+  sum.rms = std::sqrt(rms2 / double(sum.surfels));
+  sum.rms_scaled = std::sqrt(scaled2 / double(sum.surfels));
+  return sum;
+}
+
+// A plane at 4 m seen N times from the same pose with range noise sigma = 1 cm. There a
+// pixel's footprint (4.4 cm) exceeds a surfel's diameter (2r = 4 cm), so each surfel sees one
+// pixel, the same every frame: its position is the mean of N measurements on one ray, whose
+// error along the normal (x) is sigma * ray.x / sqrt(N). The gate is 5 sigma so that no
+// measurement (p < 1e-6) falls outside it and starts a second surfel.
+TEST(SurfelMap, PlaneErrorShrinksAsSigmaOverSqrtN) {
+  const CameraIntrinsics K = SmallCamera();
+  const double d = 4.0, sigma = 0.01;
+  PointMapOptions o = FusedOptions(sigma);
+  o.fused.gate_sigmas = 5.0;
+  // RMS of ray.x over the pixels that get a normal (stride 2 from the border).
+  double rx2 = 0.0;
+  int pixels = 0;
+  for (int v = 2; v < K.height - 2; ++v)
+    for (int u = 2; u < K.width - 2; ++u) {
+      rx2 += K.UnitRay(u, v).x() * K.UnitRay(u, v).x();
+      ++pixels;
+    }
+  const double ray_x = std::sqrt(rx2 / pixels);
+  for (const int n : {2, 8, 32}) {
+    const PlaneError e = PooledPlaneError(o, d, sigma, n, 6);
+    EXPECT_EQ(e.surfels, size_t(6 * pixels)) << n;  // one surfel a pixel
+    // 6 x 560 surfels: the RMS is known to 1.2 % (1 / sqrt(2 * 3360)); 5 % tolerance.
+    EXPECT_NEAR(e.rms / (sigma * ray_x / std::sqrt(double(n))), 1.0, 0.05) << n;
+    EXPECT_NEAR(e.rms_scaled, 1.0, 0.05) << n;  // the stored sigma is the error's sigma
+  }
+}
+
+// The same at 2 m, where a surfel overlaps ~2 x 2 pixels and neighbours share them: the error
+// still falls with N, and each surfel's stored sigma still describes its error.
+TEST(SurfelMap, OverlappingSurfelsKeepTheirSigma) {
+  const double d = 2.0, sigma = 0.01;
+  const PointMapOptions o = FusedOptions(sigma);
+  const PlaneError e4 = PooledPlaneError(o, d, sigma, 4, 6);
+  const PlaneError e16 = PooledPlaneError(o, d, sigma, 16, 6);
+  EXPECT_NEAR(e4.rms_scaled, 1.0, 0.15);
+  EXPECT_NEAR(e16.rms_scaled, 1.0, 0.15);
+  EXPECT_LT(e4.rms, sigma / std::sqrt(4.0) * 1.1);
+  EXPECT_NEAR(e16.rms / e4.rms, 0.5, 0.1);
+}
+
+// A flying pixel: a column between a near wall (2 m, left half) and a far wall (4 m, right
+// half) at 3 m, as a Kinect blends the two surfaces. No surfel may stay between the walls.
+TEST(SurfelMap, FlyingPixelBetweenTwoWallsIsNotKept) {
+  const CameraIntrinsics K = SmallCamera();
+  PointMapOptions o = FusedOptions(0.002);
+  SurfelMap map(o);
+  const int edge = K.width / 2;
+  auto scene = [&](int u, int v) {
+    const double x = u < edge ? 2.0 : (u == edge ? 3.0 : 4.0);
+    return x / K.UnitRay(u, v).x();
+  };
+  for (int f = 0; f < 30; ++f)
+    map.InsertFrame(Frame(K, scene, 0.002, 7, uint64_t(f)), Eigen::Isometry3d::Identity(), K);
+  size_t near = 0, far = 0;
+  for (const SurfelValue& s : map.Surfels(true)) {
+    EXPECT_FALSE(s.position.x() > 2.1 && s.position.x() < 3.9) << s.position.transpose();
+    near += s.position.x() < 2.1;
+    far += s.position.x() > 3.9;
+  }
+  EXPECT_GT(near, 20u);
+  EXPECT_GT(far, 20u);
+}
+
+// The same flying pixel in a single frame only: its surfel (if any) is never confirmed and
+// has gone after timeout_frames.
+TEST(SurfelMap, OnceSeenSurfelDisappearsAfterTheTimeout) {
+  const CameraIntrinsics K = SmallCamera();
+  PointMapOptions o = FusedOptions(0.002);
+  o.fused.timeout_frames = 5;
+  SurfelMap map(o);
+  map.InsertFrame(Frame(K, Plane(K, 2.0), 0.002, 3, 0), Eigen::Isometry3d::Identity(), K);
+  const size_t created = map.NumSurfels();
+  EXPECT_GT(created, 50u);
+  EXPECT_EQ(map.NumConfirmed(), 0u);  // seen once: not part of the map yet
+  for (int f = 1; f < 5; ++f) {
+    map.InsertFrame({}, Eigen::Isometry3d::Identity(), K);
+    EXPECT_EQ(map.NumSurfels(), created) << "frame " << f;
+  }
+  map.InsertFrame({}, Eigen::Isometry3d::Identity(), K);  // frame 5 = created + timeout
+  EXPECT_EQ(map.NumSurfels(), 0u);
+
+  // Seen twice, the plane is confirmed and stays.
+  SurfelMap twice(o);
+  for (int f = 0; f < 2; ++f)
+    twice.InsertFrame(Frame(K, Plane(K, 2.0), 0.002, 3, uint64_t(f)), Eigen::Isometry3d::Identity(),
+                      K);
+  const size_t confirmed = twice.NumConfirmed();
+  EXPECT_GT(confirmed, 50u);
+  for (int f = 0; f < 20; ++f) twice.InsertFrame({}, Eigen::Isometry3d::Identity(), K);
+  EXPECT_EQ(twice.NumConfirmed(), confirmed);
+}
+
+// A confirmed wall at 2 m that has gone (an opened door): the wall at 4 m behind it is seen
+// through its surfels, which lose a confirmation a frame and are removed.
+TEST(SurfelMap, SurfelsSeenThroughAreRemoved) {
+  const CameraIntrinsics K = SmallCamera();
+  SurfelMap map(FusedOptions(0.002));
+  for (int f = 0; f < 4; ++f)
+    map.InsertFrame(Frame(K, Plane(K, 2.0), 0.002, 5, uint64_t(f)), Eigen::Isometry3d::Identity(),
+                    K);
+  ASSERT_GT(map.NumConfirmed(), 50u);
+  for (int f = 4; f < 12; ++f)
+    map.InsertFrame(Frame(K, Plane(K, 4.0), 0.002, 5, uint64_t(f)), Eigen::Isometry3d::Identity(),
+                    K);
+  for (const SurfelValue& s : map.Surfels(true)) EXPECT_GT(s.position.x(), 3.9);
+  EXPECT_GT(map.NumConfirmed(), 20u);
+}
+
+// Non-finite ranges insert nothing: the frame gives the same map as the frame without them.
+TEST(SurfelMap, NonFiniteRangesInsertNothing) {
+  const CameraIntrinsics K = SmallCamera();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  PointMap with(FusedOptions(0.002)), without(FusedOptions(0.002));
+  size_t bad = 0;
+  for (int f = 0; f < 3; ++f) {
+    const std::vector<Vector3d> pts = Frame(K, Plane(K, 2.0), 0.002, 9, uint64_t(f));
+    std::vector<Vector3d> corrupted, kept;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (i % 7 == 3) {
+        corrupted.push_back(pts[i] * (i % 2 ? nan : inf));
+        ++bad;
+        continue;
+      }
+      if (i % 11 == 5) corrupted.push_back(Vector3d(nan, pts[i].y(), pts[i].z()));
+      corrupted.push_back(pts[i]);
+      kept.push_back(pts[i]);
+    }
+    const InsertStats st = with.InsertFrame(corrupted, Eigen::Isometry3d::Identity(), K);
+    without.InsertFrame(kept, Eigen::Isometry3d::Identity(), K);
+    EXPECT_EQ(st.invalid, corrupted.size() - kept.size());
+  }
+  EXPECT_GT(bad, 0u);
+  const std::vector<MapPoint> a = with.Points(), b = without.Points();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 50u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].position, b[i].position);
+    EXPECT_EQ(a[i].normal, b[i].normal);
+  }
+  for (const MapPoint& p : a) EXPECT_TRUE(p.position.allFinite());
+}
+
+// The surfels' normals face the camera and are those of the plane, radius <= r.
+TEST(SurfelMap, NormalsAndRadiusOfAPlane) {
+  const CameraIntrinsics K = SmallCamera();
+  PointMap map(FusedOptions(0.002));
+  for (int f = 0; f < 3; ++f)
+    map.InsertFrame(Frame(K, Plane(K, 2.0), 0.002, 11, uint64_t(f)), Eigen::Isometry3d::Identity(),
+                    K);
+  const PointCloud cloud = map.ToCloud();
+  ASSERT_GT(cloud.points.size(), 50u);
+  ASSERT_EQ(cloud.normals.size(), cloud.points.size());
+  ASSERT_EQ(cloud.radii.size(), cloud.points.size());
+  for (size_t i = 0; i < cloud.points.size(); ++i) {
+    EXPECT_GT(-cloud.normals[i].x(), std::cos(5.0 * 3.14159265358979323846 / 180.0));
+    EXPECT_LE(cloud.radii[i], map.options().threshold * 1.004f);
+    EXPECT_GE(cloud.radii[i], 0.6f * map.options().threshold * 0.996f);
+    EXPECT_GE(cloud.confidences[i], 2.0f);
+  }
+}
+
+// A rotated, translated pose gives the same surfels moved by that pose (to the 15 um grid).
+TEST(SurfelMap, WorldPoseMovesTheSurfels) {
+  const CameraIntrinsics K = SmallCamera();
+  SurfelMap a(FusedOptions(0.002)), b(FusedOptions(0.002));
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.7, Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Vector3d(1.25, -0.5, 1.0);
+  for (int f = 0; f < 3; ++f) {
+    const std::vector<Vector3d> pts = Frame(K, Plane(K, 2.0), 0.002, 13, uint64_t(f));
+    a.InsertFrame(pts, Eigen::Isometry3d::Identity(), K);
+    b.InsertFrame(pts, T, K);
+  }
+  const std::vector<SurfelValue> sa = a.Surfels(), sb = b.Surfels();
+  ASSERT_GT(sa.size(), 50u);
+  // Different block layouts, so compare the sets: mean position and count.
+  EXPECT_NEAR(double(sb.size()), double(sa.size()), 0.1 * double(sa.size()));
+  Vector3d ma = Vector3d::Zero(), mb = Vector3d::Zero();
+  for (const SurfelValue& s : sa) ma += s.position;
+  for (const SurfelValue& s : sb) mb += s.position;
+  ma /= double(sa.size());
+  mb /= double(sb.size());
+  EXPECT_NEAR((T * ma - mb).norm(), 0.0, 0.02);
+  for (const SurfelValue& s : sb) EXPECT_NEAR((T.inverse() * s.position).x(), 2.0, 0.01);
+}
+
+}  // namespace
+}  // namespace ceilsim
