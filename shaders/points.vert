@@ -5,7 +5,8 @@ layout(location = 1) in float count;
 layout(location = 2) in vec3 normal;
 
 uniform mat4 mvp;
-uniform int color_mode;      // 0 height, 1 normal, 2 observation count, 3 uniform colour
+uniform int color_mode;      // 0 height, 1 normal, 2 observation count, 3 uniform colour,
+                             // 4 confidence (in `count`, 0 .. 1)
 uniform vec2 height_range;   // metres: z mapped to the ends of the ramp
 uniform float max_count;     // count mapped to the top of the ramp (log scale)
 uniform vec3 uniform_color;
@@ -29,6 +30,8 @@ void main() {
     v_color = 0.5 + 0.5 * normalize(normal + vec3(1e-9));
   } else if (color_mode == 2) {
     v_color = Ramp(log(max(count, 1.0)) / log(max(max_count, 2.0)));
+  } else if (color_mode == 4) {
+    v_color = Ramp(count);
   } else {
     v_color = uniform_color;
   }

@@ -215,9 +215,15 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
               double(stats.bytes) / 1e6);
   std::printf("  map accuracy    mean %.4f m, max %.4f m; completeness %.1f %%\n",
               score.accuracy_mean, score.accuracy_max, 100.0 * score.completeness);
+  std::printf("                  p95 %.4f m, p99 %.4f m (map.method %s)\n", score.accuracy_p95,
+              score.accuracy_p99, ToString(scenario.map.method));
+  for (const Simulation::MapScore::Band& b : score.bands)
+    std::printf("    range %g-%g m  mean %.4f m, p95 %.4f m, %zu points\n", b.lo, b.hi, b.mean,
+                b.p95, b.points);
   std::printf(
       "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
       fig.render_ms, fig.backproject_ms, fig.localize_ms, fig.insert_ms);
+  std::printf("                  of which the map %.2f ms\n", fig.map_insert_ms);
   PrintRunReport(sim);
   for (const RelocalizationEvent& e : loop.events())
     std::printf(

@@ -66,13 +66,14 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 RunFigures MeasureRun(const Simulation& sim) {
-  std::vector<double> render, backproject, localize, insert, total_ms;
+  std::vector<double> render, backproject, localize, insert, total_ms, map_insert;
   RunFigures f;
   for (const FrameRecord& r : sim.frames()) {
     render.push_back(r.timings.render);
     backproject.push_back(r.timings.backproject);
     localize.push_back(r.timings.localize);
     insert.push_back(r.timings.insert);
+    map_insert.push_back(r.timings.map_insert);
     total_ms.push_back(r.timings.total);
     f.refused += r.localization.attempted && !r.localization.accepted;
   }
@@ -80,6 +81,7 @@ RunFigures MeasureRun(const Simulation& sim) {
   f.backproject_ms = Median(backproject);
   f.localize_ms = Median(localize);
   f.insert_ms = Median(insert);
+  f.map_insert_ms = Median(map_insert);
   f.step_ms = Median(total_ms);
   f.score = sim.ScoreMap();
   f.stats = sim.map().Statistics();
@@ -100,16 +102,26 @@ JsonObject RunMetricsHead(const Simulation& sim, const RunFigures& f, double wal
       .Add("map.bytes", f.stats.bytes)
       .Add("map.accuracy_mean_m", f.score.accuracy_mean)
       .Add("map.accuracy_max_m", f.score.accuracy_max)
+      .Add("map.accuracy_p95_m", f.score.accuracy_p95)
+      .Add("map.accuracy_p99_m", f.score.accuracy_p99)
+      .Add("map.method", ToString(scenario.map.method))
       .Add("map.completeness", f.score.completeness)
       .Add("timing_ms.render", f.render_ms)
       .Add("timing_ms.backproject", f.backproject_ms)
       .Add("timing_ms.localize", f.localize_ms)
       .Add("timing_ms.insert", f.insert_ms)
+      .Add("timing_ms.map_insert", f.map_insert_ms)
       .Add("timing_ms.step", f.step_ms)
       .Add("localization.mode", ToString(scenario.localization.mode))
       .Add("localization.refused", f.refused)
       .Add("wall_time_s", wall_s)
       .Add("interrupted", interrupted);
+  for (const Simulation::MapScore::Band& b : f.score.bands) {
+    const std::string band = std::to_string(int(b.lo)) + "_" + std::to_string(int(b.hi));
+    m.Add("map.accuracy_band_" + band + "_m", b.mean)
+        .Add("map.accuracy_p95_band_" + band + "_m", b.p95)
+        .Add("map.points_band_" + band, b.points);
+  }
   return m;
 }
 

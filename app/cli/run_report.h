@@ -11,6 +11,7 @@ struct RunFigures {
   Simulation::MapScore score;
   MapStatistics stats;
   double render_ms = 0, backproject_ms = 0, localize_ms = 0, insert_ms = 0, step_ms = 0;  // medians
+  double map_insert_ms = 0;  // median: the robot map's share of insert_ms
   int refused = 0;  // registrations the guard refused
 };
 RunFigures MeasureRun(const Simulation& sim);

@@ -19,6 +19,11 @@ double PointHash(const Eigen::Vector3d& p) {
 
 bool KeepPoint(const Eigen::Vector3d& p, double fraction) { return fraction >= 1.0 || PointHash(p) < fraction; }
 
+float SigmaConfidence(double sigma) {
+  if (!(sigma > 0)) return 0.0f;
+  return float(std::clamp(std::log(0.03 / sigma) / std::log(30.0), 0.0, 1.0));
+}
+
 DisplayPoints MakeDisplayPoints(const std::vector<MapPoint>& points, size_t max_points,
                                 bool with_normals, double normal_radius) {
   DisplayPoints d;
@@ -26,9 +31,14 @@ DisplayPoints MakeDisplayPoints(const std::vector<MapPoint>& points, size_t max_
   const double fraction = points.size() <= max_points ? 1.0 : double(max_points) / points.size();
   d.xyz.reserve(std::min(points.size(), max_points + max_points / 8) * 3);
   float zmin = 1e30f, zmax = -1e30f;
+  std::vector<float> own;  // the points' own normals (zero: none)
+  bool all_own = true;
   for (const MapPoint& m : points) {
     if (!KeepPoint(m.position, fraction)) continue;
     for (int k = 0; k < 3; ++k) d.xyz.push_back(float(m.position[k]));
+    for (int k = 0; k < 3; ++k) own.push_back(float(m.normal[k]));
+    all_own = all_own && m.normal.squaredNorm() > 0;
+    d.confidence.push_back(SigmaConfidence(m.sigma));
     d.count.push_back(float(m.count));
     d.max_count = std::max(d.max_count, m.count);
     zmin = std::min(zmin, float(m.position.z()));
@@ -39,6 +49,10 @@ DisplayPoints MakeDisplayPoints(const std::vector<MapPoint>& points, size_t max_
     d.z_max = std::max(zmax, zmin + 0.01f);
   }
   d.normal.assign(d.xyz.size(), 0.0f);
+  if (with_normals && all_own) {
+    d.normal = std::move(own);
+    return d;
+  }
   if (!with_normals || d.size() < 3) return d;
   // Neighbours through a hash grid of side normal_radius.
   const double inv = 1.0 / normal_radius;
@@ -76,6 +90,10 @@ DisplayPoints MakeDisplayPoints(const std::vector<MapPoint>& points, size_t max_
             ++n;
           }
         }
+    if (own[i * 3] != 0 || own[i * 3 + 1] != 0 || own[i * 3 + 2] != 0) {
+      for (int k = 0; k < 3; ++k) d.normal[i * 3 + k] = own[i * 3 + k];
+      continue;
+    }
     if (n < 3) continue;
     const Eigen::Vector3d mean = sum / n;
     const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();

@@ -161,11 +161,15 @@ MapView::~MapView() {
   if (depth_) glDeleteRenderbuffers(1, &depth_);
 }
 
-void MapView::SetPoints(const DisplayPoints& d) {
+void MapView::SetPoints(const DisplayPoints& d, bool confidence) {
+  confidence_ = confidence;
   glBindBuffer(GL_ARRAY_BUFFER, points_vbo_[0]);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(d.xyz.size() * sizeof(float)), d.xyz.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, points_vbo_[1]);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(d.count.size() * sizeof(float)), d.count.data(), GL_STATIC_DRAW);
+  // The scalar attribute: observation counts, or the confidence when the view colours by it.
+  const std::vector<float>& scalar =
+      confidence_ && d.confidence.size() == d.count.size() ? d.confidence : d.count;
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(scalar.size() * sizeof(float)), scalar.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, points_vbo_[2]);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(d.normal.size() * sizeof(float)), d.normal.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, 0);

@@ -29,7 +29,9 @@ struct OrbitCamera {
   bool Project(const Eigen::Vector3f& p, int width, int height, Eigen::Vector2f* pixel) const;
 };
 
-enum class ColorMode { kHeight = 0, kNormal = 1, kCount = 2 };
+// kConfidence: the surfels' confidence (DisplayPoints::confidence); the shader's mode 3 is the
+// uniform colour of the frame's points.
+enum class ColorMode { kHeight = 0, kNormal = 1, kCount = 2, kConfidence = 4 };
 
 struct MapViewStyle {
   ColorMode color = ColorMode::kHeight;
@@ -56,7 +58,9 @@ class MapView {
   MapView(const MapView&) = delete;
   MapView& operator=(const MapView&) = delete;
 
-  void SetPoints(const DisplayPoints& points);
+  // Uploads the points; with `confidence` the scalar attribute is their confidence (for
+  // ColorMode::kConfidence), else their counts.
+  void SetPoints(const DisplayPoints& points, bool confidence = false);
   void SetFramePoints(const std::vector<Eigen::Vector3f>& points);
   // Lines: trajectories and robot markers, replaced as a whole.
   void SetLines(const std::vector<Trajectory3d>& strips, const std::vector<Trajectory3d>& segments);
@@ -77,6 +81,7 @@ class MapView {
   size_t num_points_ = 0, num_frame_ = 0;
   std::vector<std::pair<int, int>> strips_, segments_;  // (first, count) in the line buffer
   float z_min_ = 0, z_max_ = 1, max_count_ = 1;
+  bool confidence_ = false;  // SetPoints uploads the confidence instead of the counts
 };
 
 // Compiles and links a program from the embedded shaders/<vert> and shaders/<frag>; throws

@@ -161,7 +161,7 @@ class UiApp {
   std::unique_ptr<MapView> map_view;
   OrbitCamera orbit;
   MapViewStyle style;
-  bool orbit_fitted = false, uploaded_normals = false;
+  bool orbit_fitted = false, uploaded_normals = false, uploaded_confidence = false;
   int map_version = 0, map_uploaded_version = -1, view_version = 0, view_drawn_version = -1;
   int drawn_width = 0, drawn_height = 0;
   double last_redraw_ms = 0.0;

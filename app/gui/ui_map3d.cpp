@@ -56,10 +56,12 @@ void DrawMap3dPanel(UiApp& app) {
 
   // Upload what changed.
   const bool need_normals = app.style.color == ColorMode::kNormal;
-  if (app.map_uploaded_version != app.map_version || (need_normals && !app.uploaded_normals)) {
+  const bool confidence = app.style.color == ColorMode::kConfidence;
+  if (app.map_uploaded_version != app.map_version || (need_normals && !app.uploaded_normals) ||
+      confidence != app.uploaded_confidence) {
     const std::vector<MapPoint> pts = app.sim->map().Points();
     const DisplayPoints d = MakeDisplayPoints(pts, app.max_display_points, need_normals);
-    app.map_view->SetPoints(d);
+    app.map_view->SetPoints(d, confidence);
     app.map_view->SetFramePoints(Decimate(app.sim->last_points_world(), app.max_display_points / 4));
     const double hgt = app.sim->robot().SensorHeight();
     std::vector<Trajectory3d> strips = {{Trail(app.sim->true_trail(), hgt), ToVec(kTrueColor)},
@@ -70,6 +72,7 @@ void DrawMap3dPanel(UiApp& app) {
     app.map_view->SetLines(strips, marks);
     app.map_uploaded_version = app.map_version;
     app.uploaded_normals = need_normals;
+    app.uploaded_confidence = confidence;
     ++app.view_version;
   }
 
@@ -107,10 +110,15 @@ void DrawMap3dPanel(UiApp& app) {
 
   // Controls over the image, top-left.
   ImGui::SetCursorScreenPos(ImVec2(p0.x + 6, p0.y + 4));
-  int color = int(app.style.color);
+  // The combo's items in ColorMode order (kConfidence = 4 follows kCount = 2).
+  const ColorMode modes[] = {ColorMode::kHeight, ColorMode::kNormal, ColorMode::kCount,
+                             ColorMode::kConfidence};
+  int color = 0;
+  for (int i = 0; i < 4; ++i)
+    if (modes[i] == app.style.color) color = i;
   ImGui::SetNextItemWidth(90);
-  if (ImGui::Combo("##color", &color, "height\0normal\0count\0")) {
-    app.style.color = ColorMode(color);
+  if (ImGui::Combo("##color", &color, "height\0normal\0count\0confidence\0")) {
+    app.style.color = modes[color];
     ++app.view_version;
   }
   app.Track("Colour by");

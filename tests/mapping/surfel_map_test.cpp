@@ -33,6 +33,7 @@ PointMapOptions FusedOptions(double sigma) {
   o.method = MapMethod::kFused;
   o.fused.sensor = SensorBelief{sigma, 0.0, 0.0, 0.0, 0.0, 0.0};
   o.fused.sensor_from_camera = false;
+  o.fused.surfel_size = 0.02;  // the figures below are worked out for 2 cm surfels
   return o;
 }
 
@@ -101,7 +102,7 @@ PlaneError PooledPlaneError(const PointMapOptions& o, double d, double sigma, in
 }
 
 // A plane at 4 m seen N times from the same pose with range noise sigma = 1 cm. There a
-// pixel's footprint (4.4 cm) exceeds a surfel's diameter (2r = 4 cm), so each surfel sees one
+// pixel's footprint (4.4 cm) exceeds a surfel's diameter (4 cm), so each surfel sees one
 // pixel, the same every frame: its position is the mean of N measurements on one ray, whose
 // error along the normal (x) is sigma * ray.x / sqrt(N). The gate is 5 sigma so that no
 // measurement (p < 1e-6) falls outside it and starts a second surfel.
@@ -257,8 +258,8 @@ TEST(SurfelMap, NormalsAndRadiusOfAPlane) {
   ASSERT_EQ(cloud.radii.size(), cloud.points.size());
   for (size_t i = 0; i < cloud.points.size(); ++i) {
     EXPECT_GT(-cloud.normals[i].x(), std::cos(5.0 * 3.14159265358979323846 / 180.0));
-    EXPECT_LE(cloud.radii[i], map.options().threshold * 1.004f);
-    EXPECT_GE(cloud.radii[i], 0.6f * map.options().threshold * 0.996f);
+    EXPECT_LE(cloud.radii[i], map.options().fused.surfel_size * 1.004f);
+    EXPECT_GE(cloud.radii[i], 0.6f * map.options().fused.surfel_size * 0.996f);
     EXPECT_GE(cloud.confidences[i], 2.0f);
   }
 }

@@ -163,6 +163,60 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
   EXPECT_THROW(s.Validate(), InputError);
 }
 
+// The fused map's keys: out of range or inconsistent values name the key and the value.
+TEST(ScenarioTest, FusedMapOptionsOutOfRangeAreRefusedWithTheKey) {
+  EXPECT_EQ(DefaultScenario().map.method, MapMethod::kFused);
+  EXPECT_NE(ErrorOf("map: {method: tsdf}\n").find("method = 'tsdf'"), std::string::npos);
+  std::string e = ErrorOf("map: {gate_sigmas: -1}\n");
+  EXPECT_NE(e.find("bad.yaml.map.gate_sigmas = -1"), std::string::npos) << e;
+  e = ErrorOf("map: {gate_sigmas: 0}\n");
+  EXPECT_NE(e.find("gate_sigmas = 0"), std::string::npos) << e;
+  e = ErrorOf("map: {surfel_size: 0.2, cell_size: 0.1}\n");  // larger than the cell
+  EXPECT_NE(e.find("surfel_size = 0.2"), std::string::npos) << e;
+  EXPECT_NE(e.find("cell_size"), std::string::npos) << e;
+  e = ErrorOf("map: {confirm_frames: 0}\n");
+  EXPECT_NE(e.find("confirm_frames = 0"), std::string::npos) << e;
+  e = ErrorOf("map: {timeout_frames: -3}\n");
+  EXPECT_NE(e.find("timeout_frames = -3"), std::string::npos) << e;
+  e = ErrorOf("map: {max_incidence_deg: 90}\n");
+  EXPECT_NE(e.find("max_incidence_deg = 90"), std::string::npos) << e;
+  e = ErrorOf("map: {sensor: {axial_a: -0.001}}\n");  // a negative weight's sigma
+  EXPECT_NE(e.find("map.sensor.axial_a = -0.001"), std::string::npos) << e;
+  e = ErrorOf("map: {sensor: {axial_a: 0, axial_b: 0, lateral_px: 0, quant_coefficient: 0, "
+              "min_sigma: 0}}\n");  // every weight infinite
+  EXPECT_NE(e.find("sensor.min_sigma = 0"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("map: {sensor: {axial: 1}}\n").find("unknown key 'axial'"),
+            std::string::npos);
+}
+
+TEST(ScenarioTest, FusedMapOptionsRoundTripAndTheBeliefFollowsTheCamera) {
+  const Scenario a = ParseScenario(
+      "map: {method: fused, surfel_size: 0.025, gate_sigmas: 2.5, confirm_frames: 3, "
+      "timeout_frames: 9, max_normal_angle_deg: 45, max_incidence_deg: 70, normal_stride: 1}\n",
+      "a.yaml");
+  const Scenario b = ParseScenario(ScenarioToYaml(a), "b.yaml");
+  EXPECT_EQ(b.map.method, MapMethod::kFused);
+  EXPECT_DOUBLE_EQ(b.map.fused.surfel_size, 0.025);
+  EXPECT_DOUBLE_EQ(b.map.fused.gate_sigmas, 2.5);
+  EXPECT_EQ(b.map.fused.confirm_frames, 3);
+  EXPECT_EQ(b.map.fused.timeout_frames, 9);
+  EXPECT_NEAR(b.map.fused.max_normal_angle, 45 * kPi / 180, 1e-12);
+  EXPECT_NEAR(b.map.fused.max_incidence, 70 * kPi / 180, 1e-12);
+  EXPECT_EQ(b.map.fused.normal_stride, 1);
+  // The belief is the camera's noise model unless map.sensor is given.
+  const PointMapOptions r = ResolvedMapOptions(b);
+  EXPECT_DOUBLE_EQ(r.fused.sensor.axial_a, b.camera.noise.axial_a);
+  EXPECT_DOUBLE_EQ(r.fused.sensor.lateral_px, b.camera.noise.lateral_sigma_px);
+  const Scenario quiet = ParseScenario("noise: none\n", "q.yaml");
+  EXPECT_EQ(ResolvedMapOptions(quiet).fused.sensor.axial_a, 0.0);
+  EXPECT_GT(ResolvedMapOptions(quiet).fused.sensor.min_sigma, 0.0);
+  const Scenario given = ParseScenario("map: {sensor: {axial_a: 0.003, axial_b: 0}}\n", "g.yaml");
+  EXPECT_DOUBLE_EQ(ResolvedMapOptions(given).fused.sensor.axial_a, 0.003);
+  EXPECT_DOUBLE_EQ(ResolvedMapOptions(given).fused.sensor.axial_b, 0.0);
+  const Scenario back = ParseScenario(ScenarioToYaml(given), "h.yaml");
+  EXPECT_DOUBLE_EQ(ResolvedMapOptions(back).fused.sensor.axial_a, 0.003);
+}
+
 TEST(ScenarioTest, SplitMotionsKeepsTotals) {
   const auto m =
       SplitMotions({{Motion::Kind::kDrive, 0.35, {}}, {Motion::Kind::kTurn, -0.5, {}}}, 0.1, 0.2);

@@ -149,6 +149,37 @@ TEST(SimulationTest, SameSeedSameTrajectoryAndMapWithOneOrTwoThreads) {
   for (size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i].position, pb[i].position);
 }
 
+// The same for both map methods, with the fused map's normals and sigmas: the fused map is
+// sequential in pixel order, so the render's thread count cannot reach it.
+TEST(SimulationTest, BothMapMethodsAreTheSameBytesWithOneOrThreeThreads) {
+  for (const MapMethod method : {MapMethod::kReport, MapMethod::kFused}) {
+    Scenario s = DefaultScenario();
+    s.camera.intrinsics.width = 80;
+    s.camera.intrinsics.height = 60;
+    s.tour = false;
+    s.map.method = method;
+    s.motions = {{Motion::Kind::kDrive, 0.3, {}}, {Motion::Kind::kTurn, 0.3, {}}};
+    std::vector<std::vector<MapPoint>> maps;
+    for (const int threads : {1, 3}) {
+      s.camera.threads = threads;
+      Simulation sim(s);
+      while (sim.StepScript()) {
+      }
+      maps.push_back(sim.map().Points());
+    }
+    ASSERT_GT(maps[0].size(), 100u) << ToString(method);
+    ASSERT_EQ(maps[0].size(), maps[1].size());
+    for (size_t i = 0; i < maps[0].size(); ++i) {
+      ASSERT_EQ(maps[0][i].position, maps[1][i].position);
+      ASSERT_EQ(maps[0][i].normal, maps[1][i].normal);
+      ASSERT_EQ(maps[0][i].sigma, maps[1][i].sigma);
+      ASSERT_EQ(maps[0][i].count, maps[1][i].count);
+    }
+    if (method == MapMethod::kFused)
+      for (const MapPoint& p : maps[0]) ASSERT_NEAR(p.normal.norm(), 1.0, 1e-6);
+  }
+}
+
 double MaxMapX(const Simulation& sim) {
   double x = -1e9;
   for (const MapPoint& p : sim.map().Points()) x = std::max(x, p.position.x());

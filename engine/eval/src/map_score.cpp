@@ -19,25 +19,59 @@ struct KeyEq {
 };
 
 Eigen::Vector3i KeyOf(const Eigen::Vector3d& p, double side) {
-  return {int(std::floor(p.x() / side)), int(std::floor(p.y() / side)), int(std::floor(p.z() / side))};
+  return {int(std::floor(p.x() / side)), int(std::floor(p.y() / side)),
+          int(std::floor(p.z() / side))};
 }
 
 }  // namespace
 
-MapAccuracyResult MapAccuracy(const World& world, const std::vector<Eigen::Vector3d>& points, double max_search) {
+std::vector<double> SurfaceDistances(const World& world, const std::vector<Eigen::Vector3d>& points,
+                                     double max_search) {
+  std::vector<double> d(points.size());
+  for (size_t i = 0; i < points.size(); ++i) d[i] = world.SurfaceDistance(points[i], max_search);
+  return d;
+}
+
+MapAccuracyResult SummarizeDistances(std::vector<double> distances) {
   MapAccuracyResult r;
-  r.count = points.size();
-  if (points.empty()) return r;
+  r.count = distances.size();
+  if (distances.empty()) return r;
   double sum = 0.0, sum2 = 0.0;
-  for (const Eigen::Vector3d& p : points) {
-    const double d = world.SurfaceDistance(p, max_search);
+  for (const double d : distances) {
     sum += d;
     sum2 += d * d;
     r.max = std::max(r.max, d);
   }
-  r.mean = sum / double(points.size());
-  r.rmse = std::sqrt(sum2 / double(points.size()));
+  r.mean = sum / double(distances.size());
+  r.rmse = std::sqrt(sum2 / double(distances.size()));
+  std::sort(distances.begin(), distances.end());
+  auto rank = [&](double p) {
+    const size_t k = size_t(std::ceil(p * double(distances.size())));
+    return distances[std::clamp<size_t>(k, 1, distances.size()) - 1];
+  };
+  r.p95 = rank(0.95);
+  r.p99 = rank(0.99);
   return r;
+}
+
+MapAccuracyResult MapAccuracy(const World& world, const std::vector<Eigen::Vector3d>& points,
+                              double max_search) {
+  return SummarizeDistances(SurfaceDistances(world, points, max_search));
+}
+
+std::vector<RangeBandAccuracy> AccuracyByRange(const std::vector<double>& distances,
+                                               const std::vector<double>& ranges,
+                                               const std::vector<double>& edges) {
+  assert(distances.size() == ranges.size() && edges.size() >= 2);
+  std::vector<RangeBandAccuracy> out;
+  for (size_t b = 0; b + 1 < edges.size(); ++b) {
+    const bool last = b + 2 == edges.size();
+    std::vector<double> in;
+    for (size_t i = 0; i < ranges.size(); ++i)
+      if (ranges[i] >= edges[b] && (ranges[i] < edges[b + 1] || last)) in.push_back(distances[i]);
+    out.push_back({edges[b], edges[b + 1], SummarizeDistances(std::move(in))});
+  }
+  return out;
 }
 
 double Completeness(const std::vector<Eigen::Vector3d>& truth_samples,

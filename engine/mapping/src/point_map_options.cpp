@@ -43,6 +43,10 @@ void PointMapOptions::Validate(const std::string& what) const {
   if (method != MapMethod::kReport && method != MapMethod::kFused)
     fail("method", std::to_string(int(method)), "report or fused");
   const FusedMapOptions& f = fused;
+  if (!(f.surfel_size > 0.0) || !std::isfinite(f.surfel_size))
+    fail("surfel_size", Num(f.surfel_size), "finite and > 0 m");
+  if (f.surfel_size > cell_size)
+    fail("surfel_size", Num(f.surfel_size), "<= cell_size = " + Num(cell_size) + " m");
   if (!(f.gate_sigmas > 0.0) || !std::isfinite(f.gate_sigmas) || f.gate_sigmas > 100.0)
     fail("gate_sigmas", Num(f.gate_sigmas), "> 0 and <= 100");
   if (!(f.max_normal_angle >= 0.0 && f.max_normal_angle <= 3.14159265358979323846))

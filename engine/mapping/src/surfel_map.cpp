@@ -50,6 +50,16 @@ inline void EncodeNormal(const Eigen::Vector3d& n, int16_t out[2]) {
   out[0] = int16_t(std::lround(std::clamp(x, -1.0, 1.0) * 32767.0));
   out[1] = int16_t(std::lround(std::clamp(y, -1.0, 1.0) * 32767.0));
 }
+inline Eigen::Vector3f DecodeNormalUnnormalized(const int16_t in[2]) {
+  float x = float(in[0]) * (1.0f / 32767.0f), y = float(in[1]) * (1.0f / 32767.0f);
+  const float z = 1.0f - std::abs(x) - std::abs(y);
+  if (z < 0) {
+    const float ox = x, oy = y;
+    x = (1.0f - std::abs(oy)) * (ox >= 0 ? 1.0f : -1.0f);
+    y = (1.0f - std::abs(ox)) * (oy >= 0 ? 1.0f : -1.0f);
+  }
+  return Eigen::Vector3f(x, y, z);
+}
 inline Eigen::Vector3f DecodeNormal(const int16_t in[2]) {
   float x = float(in[0]) * (1.0f / 32767.0f), y = float(in[1]) * (1.0f / 32767.0f);
   const float z = 1.0f - std::abs(x) - std::abs(y);
@@ -68,8 +78,9 @@ inline uint8_t RangeCode(double range) {
 }  // namespace
 
 SurfelMap::SurfelMap(const PointMapOptions& options) : options_(options) {
-  assert(options.threshold > 0);
-  inv_bin_ = 1.0 / options_.threshold;
+  assert(options.fused.surfel_size > 0);
+  size_ = options_.fused.surfel_size;
+  inv_bin_ = 1.0 / size_;
 }
 
 void SurfelMap::Clear() {
@@ -149,7 +160,7 @@ void SurfelMap::Splat(const Eigen::Isometry3d& camera_from_world, const CameraIn
   const Eigen::Matrix3f R = camera_from_world.linear().cast<float>();
   const Eigen::Vector3d cam = camera_from_world.inverse().translation();
   // A block's bounding sphere, with the quarter block its surfels may drift out.
-  const double rho = 0.75 * kBlockSide * std::sqrt(3.0) + options_.threshold;
+  const double rho = 0.75 * kBlockSide * std::sqrt(3.0) + size_;
   const double tan_h = (W / 2.0) / double(f), tan_v = (H / 2.0) / double(f);
   const double sec_h = std::sqrt(1 + tan_h * tan_h), sec_v = std::sqrt(1 + tan_v * tan_v);
   const double far = K.max_range + rho;
@@ -175,7 +186,7 @@ void SurfelMap::Splat(const Eigen::Isometry3d& camera_from_world, const CameraIn
                                   step * (float(s.p[2]) - 16384.0f));
       const Eigen::Vector3f pc = o + R * local;
       if (pc.x() < 0.05f) continue;
-      const Eigen::Vector3f n = DecodeNormal(s.n);
+      const Eigen::Vector3f n = DecodeNormalUnnormalized(s.n);
       if (n.dot(eye - local) <= 0.0f) continue;  // seen from behind
       const float inv = 1.0f / pc.x();
       const float uf = cx - f * pc.y() * inv - 0.5f, vf = cy - f * pc.z() * inv - 0.5f;
@@ -197,14 +208,14 @@ void SurfelMap::Splat(const Eigen::Isometry3d& camera_from_world, const CameraIn
           if (index_[k] != kNoSurfel) {
             // Surfels of one surface (depths within their sigmas) share the pixels by nearness
             // to their centres, so none of them starves; otherwise the nearer one wins.
-            const uint32_t other = index_[k];
-            const float so = FromBf16(blocks_[other >> kSlotBits].s[other & (kMaxSlots - 1)].sigma);
+            const float so = zsig_[k];
             const float tol = 2.0f * std::sqrt(sigma * sigma + so * so) + 0.001f;
             if (pc.x() > zbuf_[k] + tol) continue;
             if (pc.x() >= zbuf_[k] - tol && d2 >= dist_[k]) continue;
           }
           zbuf_[k] = pc.x();
           dist_[k] = d2;
+          zsig_[k] = sigma;
           index_[k] = id;
         }
     }
@@ -242,6 +253,7 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   // 2. The index map of the surfels in view.
   zbuf_.assign(npix, std::numeric_limits<float>::infinity());
   dist_.assign(npix, 0.0f);
+  zsig_.assign(npix, 0.0f);
   index_.assign(npix, kNoSurfel);
   const Eigen::Isometry3d camera_from_world = world_from_body.inverse();
   Splat(camera_from_world, K);
@@ -255,11 +267,20 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   const double cos_normal = std::cos(fo.max_normal_angle);
   const double lateral_angle = sb.lateral_px / f;
   const double k_gate = fo.gate_sigmas;
-  auto ray_of = [&](int u, int v) {
-    return Eigen::Vector3d(f, cx - (u + 0.5), cy - (v + 0.5)).normalized();
+  if (rays_.size() != npix || rays_k_.width != W || rays_k_.height != H || rays_k_.hfov != K.hfov) {
+    rays_.resize(npix);
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u)
+        rays_[size_t(v) * size_t(W) + size_t(u)] =
+            Eigen::Vector3d(f, cx - (u + 0.5), cy - (v + 0.5)).normalized().cast<float>();
+    rays_k_ = K;
+  }
+  auto ray_of = [&](int u, int v) -> Eigen::Vector3d {
+    return rays_[size_t(v) * size_t(W) + size_t(u)].cast<double>();
   };
   fresh_.clear();
   fresh_index_.Clear();
+  fresh_origin_ = t;
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
       const double r0 = range_[size_t(v) * size_t(W) + size_t(u)];
@@ -311,8 +332,7 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
       // Weight from the sigma along the normal, the error the map is scored by.
       const double w = 1.0 / (sigma_ray2 * cos_i * cos_i);
       const Eigen::Vector3d pw = R * P + t, nw = R * nb, dw = R * ray;
-      const double radius =
-          std::clamp(1.5 * r0 / (f * cos_i), 0.6 * options_.threshold, options_.threshold);
+      const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
 
       const uint32_t id = index_[size_t(v) * size_t(W) + size_t(u)];
       if (id != kNoSurfel) {
@@ -354,18 +374,20 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
       bool inserted = false;
       const uint32_t fi =
           fresh_index_.FindOrInsert(PackCellKey(key), uint32_t(fresh_.size()), &inserted);
+      const Eigen::Vector3f pl = (pw - t).cast<float>();
       if (inserted) {
         fresh_.emplace_back();
-        fresh_.back().p0 = pw;
-        fresh_.back().radius = radius;
-        fresh_.back().range = r0;
+        fresh_.back().p0 = pl;
+        fresh_.back().radius = float(radius);
+        fresh_.back().range = float(r0);
       }
       NewSurfel& ns = fresh_[fi];
-      ns.sum_wd += w * (pw - ns.p0);
-      ns.sum_wn += w * nw;
-      ns.sum_w += w;
-      ns.radius = std::min(ns.radius, radius);
-      ns.range = std::min(ns.range, r0);
+      const float wf = float(w);
+      ns.sum_wd += wf * (pl - ns.p0);
+      ns.sum_wn += wf * nw.cast<float>();
+      ns.sum_w += wf;
+      ns.radius = std::min(ns.radius, float(radius));
+      ns.range = std::min(ns.range, float(r0));
     }
   }
   EndFrame(&st);
@@ -401,15 +423,15 @@ void SurfelMap::EndFrame(SurfelFrameStats* st) {
   touched_.clear();
   // New surfels.
   for (const NewSurfel& n : fresh_) {
-    const Eigen::Vector3d p = n.p0 + n.sum_wd / n.sum_w;
+    const Eigen::Vector3d p = fresh_origin_ + (n.p0 + n.sum_wd / n.sum_w).cast<double>();
     const uint32_t bi = BlockOf(p);
     Block& b = blocks_[bi];
     if (b.s.size() >= kMaxSlots) continue;  // a full block (never on a 0.5 m block at r >= 1 mm)
     Packed s{};
     Encode(b, p, &s);
-    EncodeNormal(n.sum_wn.normalized(), s.n);
-    s.radius = ToBf16(float(n.radius));
-    s.sigma = ToBf16(float(1.0 / std::sqrt(n.sum_w)));
+    EncodeNormal(n.sum_wn.cast<double>().normalized(), s.n);
+    s.radius = ToBf16(n.radius);
+    s.sigma = ToBf16(float(1.0 / std::sqrt(double(n.sum_w))));
     s.first = s.last = uint16_t(frame_);
     s.count = 1;
     s.range = RangeCode(n.range);
@@ -458,7 +480,8 @@ size_t SurfelMap::Bytes() const {
   for (const Block& b : blocks_)
     if (b.s.capacity() > 0) bytes += b.s.capacity() * sizeof(Packed) + kHeapBlockOverhead;
   bytes += range_.capacity() * sizeof(float) + zbuf_.capacity() * sizeof(float) +
-           dist_.capacity() * sizeof(float) + index_.capacity() * sizeof(uint32_t) +
+           dist_.capacity() * sizeof(float) + zsig_.capacity() * sizeof(float) +
+           rays_.capacity() * sizeof(Eigen::Vector3f) + index_.capacity() * sizeof(uint32_t) +
            touched_.capacity() * sizeof(uint32_t) + fresh_.capacity() * sizeof(NewSurfel) +
            6 * kHeapBlockOverhead;
   return bytes;

@@ -223,6 +223,7 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
       s.map.method = ParseMapMethod(v, m.Sub("method"));
     }
     FusedMapOptions& fo = s.map.fused;
+    m.Number("surfel_size", &fo.surfel_size, 0, 10);
     m.Number("gate_sigmas", &fo.gate_sigmas, 0, 100);
     m.Number("max_normal_angle_deg", &fo.max_normal_angle, 0, 180, kPi / 180.0);
     m.Number("max_incidence_deg", &fo.max_incidence, 0, 90, kPi / 180.0);
@@ -527,7 +528,8 @@ std::string ScenarioToYaml(const Scenario& s) {
     << "merge_across_borders" << YAML::Value << s.map.merge_across_borders << YAML::Key << "remerge"
     << YAML::Value << s.map.remerge << YAML::Key << "near_filter" << YAML::Value
     << ToString(s.map.near_filter) << YAML::Key << "method" << YAML::Value
-    << ToString(s.map.method) << YAML::Key << "gate_sigmas" << YAML::Value
+    << ToString(s.map.method) << YAML::Key << "surfel_size" << YAML::Value
+    << s.map.fused.surfel_size << YAML::Key << "gate_sigmas" << YAML::Value
     << s.map.fused.gate_sigmas << YAML::Key << "max_normal_angle_deg" << YAML::Value
     << Rad2Deg(s.map.fused.max_normal_angle) << YAML::Key << "max_incidence_deg" << YAML::Value
     << Rad2Deg(s.map.fused.max_incidence) << YAML::Key << "normal_stride" << YAML::Value

@@ -227,8 +227,11 @@ const FrameRecord& Simulation::Measure() {
       rec.localization.message += step.message;
     }
   }
+  double map_ms = 0.0;
   if (!mapping_paused_ && !external) {
+    const auto m0 = Clock::now();
     map_->InsertFrame(body, T, last_.intrinsics);
+    map_ms = Ms(m0, Clock::now());
     localizer_->AddToMap(registration_points, T);
   }
   localizer_->EndFrame(T);
@@ -243,7 +246,7 @@ const FrameRecord& Simulation::Measure() {
   if (landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0)
     ScoreLandmarks(true_pose, exact, T);
   ++frame_counter_;
-  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t0, t4)};
+  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t0, t4), map_ms};
   rec.truth = true_pose;
   rec.estimate = robot_.EstimatedCameraPose();
   rec.online = rec.estimate;
@@ -489,10 +492,20 @@ void Simulation::SetLocalization(const LocalizationSettings& l) {
 Simulation::MapScore Simulation::ScoreMap() const {
   MapScore s;
   std::vector<Eigen::Vector3d> pts;
-  for (const MapPoint& p : map_->Points()) pts.push_back(p.position);
-  const eval::MapAccuracyResult a = eval::MapAccuracy(*world_, pts, 0.5);
+  std::vector<double> ranges;
+  for (const MapPoint& p : map_->Points()) {
+    pts.push_back(p.position);
+    ranges.push_back(p.range);
+  }
+  const std::vector<double> d = eval::SurfaceDistances(*world_, pts, 0.5);
+  const eval::MapAccuracyResult a = eval::SummarizeDistances(d);
   s.accuracy_mean = a.mean;
   s.accuracy_max = a.max;
+  s.accuracy_p95 = a.p95;
+  s.accuracy_p99 = a.p99;
+  if (map_->fused())
+    for (const eval::RangeBandAccuracy& b : eval::AccuracyByRange(d, ranges, {0, 2, 4, 6, 8}))
+      s.bands.push_back({b.lo, b.hi, b.accuracy.mean, b.accuracy.p95, b.accuracy.count});
   std::vector<Eigen::Vector3d> seen;
   seen.reserve(impl_->seen_order.size());
   for (const Eigen::Vector3i& key : impl_->seen_order) seen.push_back(impl_->seen_surface.at(key));

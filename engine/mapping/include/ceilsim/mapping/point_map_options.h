@@ -35,6 +35,9 @@ struct SensorBelief {
 
 // The fused map's options (map.method: fused).
 struct FusedMapOptions {
+  // Side of the grid new surfels are binned on (one new surfel per voxel per frame), and the
+  // largest surfel radius: 0 < surfel_size <= cell_size.
+  double surfel_size = 0.03;  // m
   // A measurement merges into the surfel it projects on when their ranges along the ray differ
   // by at most gate_sigmas times the combined sigma and their normals by max_normal_angle.
   double gate_sigmas = 3.0;
@@ -66,8 +69,7 @@ struct PointMapOptions {
   // Search voxels per cell edge: each cell is split into n^3 voxels of side L/n for the
   // neighbour search (1 = scan whole cells, as the report does; 0 = automatic).
   int search_subdivision = 0;
-  // map.method: fused. The fused map bins new surfels on a grid of side `threshold` and keeps
-  // their radius <= threshold; cell_size is its statistics grid.
+  // map.method: fused (cell_size is its statistics grid; threshold is not used by it).
   FusedMapOptions fused;
 
   // The seed's plain behaviour: unweighted average, each cell on its own, no re-merge,

@@ -15,7 +15,8 @@
 //     1/sigma^2 of SensorBelief (depth- and incidence-dependent). A measurement far behind the
 //     surfel it sees has seen through it (a free-space violation): a surfel violated and not
 //     confirmed in the same frame loses a confirmation, an unconfirmed one is removed;
-//  4. the pixels that merged nowhere become new surfels, one per grid voxel of side r.
+//  4. the pixels that merged nowhere become new surfels, one per grid voxel of side
+//     surfel_size.
 // Surfels not confirmed within timeout_frames are removed. Everything is sequential in pixel
 // order: the result does not depend on a thread count.
 #include <Eigen/Core>
@@ -99,13 +100,13 @@ class SurfelMap {
     uint32_t dead = 0;
     std::vector<Packed> s;
   };
-  struct NewSurfel {  // a new surfel's measurements of this frame
-    Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
-    Eigen::Vector3d sum_wd = Eigen::Vector3d::Zero();  // sum of w (p - p0)
-    Eigen::Vector3d sum_wn = Eigen::Vector3d::Zero();  // sum of w n
-    double sum_w = 0.0;
-    double radius = 0.0;
-    double range = 0.0;
+  struct NewSurfel {  // a new surfel's measurements of this frame (offsets from p0)
+    Eigen::Vector3f p0 = Eigen::Vector3f::Zero();      // first measurement, relative to origin_
+    Eigen::Vector3f sum_wd = Eigen::Vector3f::Zero();  // sum of w (p - p0)
+    Eigen::Vector3f sum_wn = Eigen::Vector3f::Zero();  // sum of w n
+    float sum_w = 0.0f;
+    float radius = 0.0f;
+    float range = 0.0f;
   };
 
   void Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const;
@@ -119,20 +120,25 @@ class SurfelMap {
   void Sweep(SurfelFrameStats* st);
 
   PointMapOptions options_;
-  double inv_bin_ = 0.0;  // 1 / threshold: the new-surfel grid
+  double size_ = 0.0;     // surfel_size
+  double inv_bin_ = 0.0;  // 1 / surfel_size: the new-surfel grid
   std::vector<Block> blocks_;
   CellHashTable block_index_;  // block key -> index into blocks_
   size_t num_surfels_ = 0, num_confirmed_ = 0;
   uint32_t frame_ = 0;
 
   // Scratch reused across frames.
-  std::vector<float> range_;     // the frame's range image, 0 = none
-  std::vector<float> zbuf_;      // depth of the surfel splatted in each pixel
-  std::vector<float> dist_;      // its centre's squared distance to the pixel, pixels^2
+  std::vector<float> range_;           // the frame's range image, 0 = none
+  std::vector<float> zbuf_;            // depth of the surfel splatted in each pixel
+  std::vector<float> dist_;            // its centre's squared distance to the pixel, pixels^2
+  std::vector<float> zsig_;            // its sigma
+  std::vector<Eigen::Vector3f> rays_;  // unit ray of each pixel, for rays_k_
+  CameraIntrinsics rays_k_;
   std::vector<uint32_t> index_;  // surfel id (block << 15 | slot) per pixel
   std::vector<uint32_t> touched_;
   std::vector<NewSurfel> fresh_;
-  CellHashTable fresh_index_;  // grid voxel -> index into fresh_
+  CellHashTable fresh_index_;                               // grid voxel -> index into fresh_
+  Eigen::Vector3d fresh_origin_ = Eigen::Vector3d::Zero();  // the frame's camera position
 };
 
 }  // namespace ceilsim

@@ -23,6 +23,7 @@ class Localizer;
 
 struct StepTimings {  // milliseconds
   double render = 0, backproject = 0, localize = 0, insert = 0, total = 0;
+  double map_insert = 0;  // of `insert`: the robot's map alone (the rest is the ICP target)
 };
 
 struct LocalizationReport {
@@ -149,6 +150,14 @@ class Simulation {
   // Ground-truth scoring of the current map (simulator only).
   struct MapScore {
     double accuracy_mean = 0, accuracy_max = 0, completeness = 0;
+    double accuracy_p95 = 0, accuracy_p99 = 0;
+    // By the range of the measurement that made each point (0-2, 2-4, 4-6, 6-8 m; 8 m and
+    // beyond count in the last band); empty when the map keeps no ranges (map.method: report).
+    struct Band {
+      double lo = 0, hi = 0, mean = 0, p95 = 0;
+      size_t points = 0;
+    };
+    std::vector<Band> bands;
   };
   MapScore ScoreMap() const;
   // Trajectories in TUM form (camera optical frame).
