@@ -175,8 +175,9 @@ TEST(SimulationTest, BothMapMethodsAreTheSameBytesWithOneOrThreeThreads) {
       ASSERT_EQ(maps[0][i].sigma, maps[1][i].sigma);
       ASSERT_EQ(maps[0][i].count, maps[1][i].count);
     }
-    if (method == MapMethod::kFused)
+    if (method == MapMethod::kFused) {
       for (const MapPoint& p : maps[0]) ASSERT_NEAR(p.normal.norm(), 1.0, 1e-6);
+    }
   }
 }
 
