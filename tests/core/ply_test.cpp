@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -245,6 +246,40 @@ TEST(PlyTest, WrittenFileReadsBackExactly) {
   ExpectPoint(b, 0, 0.25, -8, double(1e-3f));
   ExpectNormal(b, 1, 1, 0, 0);
   EXPECT_EQ(b.counts, c.counts);
+}
+
+// A fused map's surfels: normals plus float radius, confidence and sigma after x y z nx ny nz,
+// in this order, 36 bytes a vertex; the reader takes the points and normals and skips the rest.
+TEST(PlyTest, SurfelPropertiesAreWrittenAfterTheNormals) {
+  PointCloud c;
+  c.points = {{1, 2, 3}, {4, 5, 6}};
+  c.normals = {{0, 0, 1}, {0, 1, 0}};
+  c.radii = {0.02f, 0.03f};
+  c.confidences = {2.0f, 7.0f};
+  c.sigmas = {0.004f, 0.001f};
+  WritePly(Tmp("surfels.ply"), c);
+  std::ifstream in(Tmp("surfels.ply"), std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t end = text.find("end_header\n");
+  ASSERT_NE(end, std::string::npos);
+  const std::string head = text.substr(0, end);
+  EXPECT_NE(head.find("property float nz\nproperty float radius\nproperty float confidence\n"
+                      "property float sigma\n"),
+            std::string::npos)
+      << head;
+  ASSERT_EQ(text.size() - (end + 11), 2u * 36u);
+  float v[9];
+  std::memcpy(v, text.data() + end + 11 + 36, sizeof(v));
+  EXPECT_EQ(v[0], 4.0f);
+  EXPECT_EQ(v[4], 1.0f);
+  EXPECT_EQ(v[6], 0.03f);
+  EXPECT_EQ(v[7], 7.0f);
+  EXPECT_EQ(v[8], 0.001f);
+  const PointCloud b = ReadPly(Tmp("surfels.ply"));
+  ExpectPoint(b, 1, 4, 5, 6);
+  ExpectNormal(b, 1, 0, 1, 0);
+  c.sigmas.pop_back();
+  EXPECT_THROW(WritePly(Tmp("bad_surfels.ply"), c), InputError);
 }
 
 bool Has(const std::string& message, const std::string& part) {

@@ -469,6 +469,9 @@ void SurfelMap::Sweep(SurfelFrameStats* st) {
       b.s[out++] = s;
     }
     b.s.resize(out);
+    // Removed surfels give their memory back (a block that held many unconfirmed ones would
+    // otherwise keep its peak capacity).
+    if (b.s.capacity() > out + out / 4 + 16) b.s.shrink_to_fit();
     b.dead = 0;
   }
 }
