@@ -23,7 +23,7 @@ def box_scenario(box_world, **extra):
     """The box, no noise anywhere, camera 32 x 24 at (2.5, 2.5, 0.6) looking east."""
     s = {"world": str(box_world), "camera.width": 32, "camera.height": 24, "noise": "none",
          "odometry": "none", "localization.mode": "external", "robot.start": [2.5, 2.5, 0],
-         "trajectory": [{"drive": 0.1}]}
+         "trajectory": [{"drive": 0.1}], "map.method": "report"}  # one frame makes points
     s.update(extra)
     return s
 

@@ -22,6 +22,9 @@ Scenario Quiet() {
   s.camera.noise = SensorNoise{};
   s.odometry = OdometryNoise{};
   s.localization.mode = LocalizationMode::kOdometry;
+  // The report's map: one frame makes points (the fused map confirms a surfel in its second
+  // frame), at the exact positions these tests work out.
+  s.map.method = MapMethod::kReport;
   s.start = {1.0, 1.0, 0.0};
   return s;
 }

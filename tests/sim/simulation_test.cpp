@@ -36,6 +36,9 @@ Scenario Quiet() {
   s.camera.noise = SensorNoise{};
   s.odometry = OdometryNoise{};
   s.localization.mode = LocalizationMode::kOdometry;
+  // The report's map: one frame makes points (the fused map confirms a surfel in its second
+  // frame), at the exact positions these tests work out.
+  s.map.method = MapMethod::kReport;
   s.start = {2.5, 2.5, 0.0};
   return s;
 }
