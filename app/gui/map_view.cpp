@@ -169,7 +169,8 @@ void MapView::SetPoints(const DisplayPoints& d, bool confidence) {
   // The scalar attribute: observation counts, or the confidence when the view colours by it.
   const std::vector<float>& scalar =
       confidence_ && d.confidence.size() == d.count.size() ? d.confidence : d.count;
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(scalar.size() * sizeof(float)), scalar.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(scalar.size() * sizeof(float)), scalar.data(),
+               GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, points_vbo_[2]);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(d.normal.size() * sizeof(float)), d.normal.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, 0);

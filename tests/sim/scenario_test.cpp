@@ -182,11 +182,11 @@ TEST(ScenarioTest, FusedMapOptionsOutOfRangeAreRefusedWithTheKey) {
   EXPECT_NE(e.find("max_incidence_deg = 90"), std::string::npos) << e;
   e = ErrorOf("map: {sensor: {axial_a: -0.001}}\n");  // a negative weight's sigma
   EXPECT_NE(e.find("map.sensor.axial_a = -0.001"), std::string::npos) << e;
-  e = ErrorOf("map: {sensor: {axial_a: 0, axial_b: 0, lateral_px: 0, quant_coefficient: 0, "
-              "min_sigma: 0}}\n");  // every weight infinite
+  e = ErrorOf(
+      "map: {sensor: {axial_a: 0, axial_b: 0, lateral_px: 0, quant_coefficient: 0, "
+      "min_sigma: 0}}\n");  // every weight infinite
   EXPECT_NE(e.find("sensor.min_sigma = 0"), std::string::npos) << e;
-  EXPECT_NE(ErrorOf("map: {sensor: {axial: 1}}\n").find("unknown key 'axial'"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf("map: {sensor: {axial: 1}}\n").find("unknown key 'axial'"), std::string::npos);
 }
 
 TEST(ScenarioTest, FusedMapOptionsRoundTripAndTheBeliefFollowsTheCamera) {

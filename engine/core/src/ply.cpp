@@ -32,8 +32,8 @@ void WritePly(const std::string& path, const PointCloud& cloud) {
   if (has_s) out << "property float sigma\n";
   out << "end_header\n";
   std::vector<char> buf;
-  const size_t stride = 12 + (has_n ? 12 : 0) + (has_c ? 4 : 0) + (has_r ? 4 : 0) +
-                        (has_f ? 4 : 0) + (has_s ? 4 : 0);
+  const size_t stride =
+      12 + (has_n ? 12 : 0) + (has_c ? 4 : 0) + (has_r ? 4 : 0) + (has_f ? 4 : 0) + (has_s ? 4 : 0);
   buf.resize(stride * cloud.points.size());
   char* p = buf.data();
   for (size_t i = 0; i < cloud.points.size(); ++i) {

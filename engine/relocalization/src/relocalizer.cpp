@@ -127,7 +127,8 @@ void RelocalizerOptions::Validate() const {
 
 Relocalizer::Relocalizer(const std::vector<Eigen::Vector3d>& map_points, double sensor_height,
                          double sensor_pitch, const RelocalizerOptions& options)
-    : Relocalizer(PointCloud{map_points, {}, {}, {}, {}, {}}, sensor_height, sensor_pitch, options) {}
+    : Relocalizer(PointCloud{map_points, {}, {}, {}, {}, {}}, sensor_height, sensor_pitch,
+                  options) {}
 
 Relocalizer::Relocalizer(const PointCloud& map, double sensor_height, double sensor_pitch,
                          const RelocalizerOptions& options)

@@ -527,23 +527,21 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Key << "weighted" << YAML::Value << s.map.weighted << YAML::Key
     << "merge_across_borders" << YAML::Value << s.map.merge_across_borders << YAML::Key << "remerge"
     << YAML::Value << s.map.remerge << YAML::Key << "near_filter" << YAML::Value
-    << ToString(s.map.near_filter) << YAML::Key << "method" << YAML::Value
-    << ToString(s.map.method) << YAML::Key << "surfel_size" << YAML::Value
-    << s.map.fused.surfel_size << YAML::Key << "gate_sigmas" << YAML::Value
-    << s.map.fused.gate_sigmas << YAML::Key << "max_normal_angle_deg" << YAML::Value
-    << Rad2Deg(s.map.fused.max_normal_angle) << YAML::Key << "max_incidence_deg" << YAML::Value
-    << Rad2Deg(s.map.fused.max_incidence) << YAML::Key << "normal_stride" << YAML::Value
-    << s.map.fused.normal_stride << YAML::Key << "confirm_frames" << YAML::Value
-    << s.map.fused.confirm_frames << YAML::Key << "timeout_frames" << YAML::Value
+    << ToString(s.map.near_filter) << YAML::Key << "method" << YAML::Value << ToString(s.map.method)
+    << YAML::Key << "surfel_size" << YAML::Value << s.map.fused.surfel_size << YAML::Key
+    << "gate_sigmas" << YAML::Value << s.map.fused.gate_sigmas << YAML::Key
+    << "max_normal_angle_deg" << YAML::Value << Rad2Deg(s.map.fused.max_normal_angle) << YAML::Key
+    << "max_incidence_deg" << YAML::Value << Rad2Deg(s.map.fused.max_incidence) << YAML::Key
+    << "normal_stride" << YAML::Value << s.map.fused.normal_stride << YAML::Key << "confirm_frames"
+    << YAML::Value << s.map.fused.confirm_frames << YAML::Key << "timeout_frames" << YAML::Value
     << s.map.fused.timeout_frames;
   if (!s.map.fused.sensor_from_camera) {
     const SensorBelief& b = s.map.fused.sensor;
     e << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap << YAML::Key << "axial_a"
-      << YAML::Value << b.axial_a << YAML::Key << "axial_b" << YAML::Value << b.axial_b
-      << YAML::Key << "axial_c" << YAML::Value << b.axial_c << YAML::Key << "lateral_px"
-      << YAML::Value << b.lateral_px << YAML::Key << "quant_coefficient" << YAML::Value
-      << b.quant_coefficient << YAML::Key << "min_sigma" << YAML::Value << b.min_sigma
-      << YAML::EndMap;
+      << YAML::Value << b.axial_a << YAML::Key << "axial_b" << YAML::Value << b.axial_b << YAML::Key
+      << "axial_c" << YAML::Value << b.axial_c << YAML::Key << "lateral_px" << YAML::Value
+      << b.lateral_px << YAML::Key << "quant_coefficient" << YAML::Value << b.quant_coefficient
+      << YAML::Key << "min_sigma" << YAML::Value << b.min_sigma << YAML::EndMap;
   }
   e << YAML::EndMap;
   e << YAML::Key << "localization" << YAML::Value << YAML::BeginMap << YAML::Key << "mode"
