@@ -64,7 +64,7 @@ void Simulation::Init() {
                      "," + std::to_string(scenario_.start.y) +
                      " is not free for a robot of radius " +
                      std::to_string(scenario_.robot_radius) + " m");
-  map_ = std::make_unique<PointMap>(scenario_.map);
+  map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   impl_ = std::make_unique<Impl>();
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
   impl_->corners = eval::ExtractTrueCorners(*world_);
@@ -228,11 +228,14 @@ const FrameRecord& Simulation::Measure() {
       rec.localization.message += step.message;
     }
   }
+  double map_ms = 0.0;
   if (!mapping_paused_ && !external) {
-    map_->InsertFrame(body, T, last_.intrinsics);
     const auto m0 = Clock::now();
+    map_->InsertFrame(body, T, last_.intrinsics);
+    const auto m1 = Clock::now();
+    map_ms = Ms(m0, m1);
     localizer_->AddToMap(registration_points, T);
-    target_ms = Ms(m0, Clock::now());
+    target_ms = Ms(m1, Clock::now());
   }
   localizer_->EndFrame(T);
   last_points_world_.resize(body.size());
@@ -246,8 +249,8 @@ const FrameRecord& Simulation::Measure() {
   if (landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0)
     ScoreLandmarks(true_pose, exact, T);
   ++frame_counter_;
-  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3),          Ms(t3, t4),
-                 Ms(t0, t4), target_ms,  Ms(t4, Clock::now())};
+  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3),         Ms(t3, t4),
+                 Ms(t0, t4), target_ms,  Ms(t4, Clock::now()), map_ms};
   rec.truth = true_pose;
   rec.estimate = robot_.EstimatedCameraPose();
   rec.online = rec.estimate;
@@ -433,7 +436,7 @@ int Simulation::loop_closures() const {
 }
 
 void Simulation::ResetMap() {
-  map_ = std::make_unique<PointMap>(scenario_.map);
+  map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   open_frame_ = false;
   open_body_.clear();
   mapping_paused_ = false;
@@ -512,10 +515,20 @@ void Simulation::SetLocalization(const LocalizationSettings& l) {
 Simulation::MapScore Simulation::ScoreMap() const {
   MapScore s;
   std::vector<Eigen::Vector3d> pts;
-  for (const MapPoint& p : map_->Points()) pts.push_back(p.position);
-  const eval::MapAccuracyResult a = eval::MapAccuracy(*world_, pts, 0.5);
+  std::vector<double> ranges;
+  for (const MapPoint& p : map_->Points()) {
+    pts.push_back(p.position);
+    ranges.push_back(p.range);
+  }
+  const std::vector<double> d = eval::SurfaceDistances(*world_, pts, 0.5);
+  const eval::MapAccuracyResult a = eval::SummarizeDistances(d);
   s.accuracy_mean = a.mean;
   s.accuracy_max = a.max;
+  s.accuracy_p95 = a.p95;
+  s.accuracy_p99 = a.p99;
+  if (map_->fused())
+    for (const eval::RangeBandAccuracy& b : eval::AccuracyByRange(d, ranges, {0, 2, 4, 6, 8}))
+      s.bands.push_back({b.lo, b.hi, b.accuracy.mean, b.accuracy.p95, b.accuracy.count});
   s.completeness = eval::Completeness(impl_->seen_points, pts, 2.0 * scenario_.map.threshold);
   return s;
 }
