@@ -249,7 +249,7 @@ const FrameRecord& Simulation::Measure() {
   if (landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0)
     ScoreLandmarks(true_pose, exact, T);
   ++frame_counter_;
-  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3),         Ms(t3, t4),
+  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3),           Ms(t3, t4),
                  Ms(t0, t4), target_ms,  Ms(t4, Clock::now()), map_ms};
   rec.truth = true_pose;
   rec.estimate = robot_.EstimatedCameraPose();

@@ -23,8 +23,8 @@ class Localizer;
 
 struct StepTimings {  // milliseconds
   double render = 0, backproject = 0, localize = 0, insert = 0, total = 0;
-  double target = 0;   // of insert: the ICP target's upkeep (Localizer::AddToMap)
-  double scoring = 0;  // after the step (not in total): ground-truth scoring of the frame
+  double target = 0;      // of insert: the ICP target's upkeep (Localizer::AddToMap)
+  double scoring = 0;     // after the step (not in total): ground-truth scoring of the frame
   double map_insert = 0;  // of `insert`: the robot's map alone (the rest is the ICP target)
 };
 
