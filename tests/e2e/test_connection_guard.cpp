@@ -286,7 +286,10 @@ TEST_F(GuardedServerUnderAttack, TwoHundredFiftySixIdleAndTricklingClientsDoNotD
 TEST_F(GuardedServerTest, OverTheCapIsRefusedAtOnce) {
   std::vector<int> idle;
   for (int i = 0; i < 16; ++i) idle.push_back(Connect("127.0.0.5"));
-  std::this_thread::sleep_for(50ms);  // all admitted, none old enough to evict
+  // All admitted (polled: a loaded or instrumented server accepts more slowly), none old
+  // enough to evict (< 250 ms).
+  for (int i = 0; i < 20 && server_->limiter().Waiting("127.0.0.5") < 16; ++i)
+    std::this_thread::sleep_for(10ms);
   EXPECT_EQ(server_->limiter().Waiting("127.0.0.5"), 16);
   const auto t = Clock::now();
   const int extra = Connect("127.0.0.5");
