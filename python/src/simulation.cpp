@@ -272,6 +272,42 @@ void BindSimulation(py::module_& m) {
           },
           "(N,) uint32 observations merged into each map point, same order as map_points()")
       .def(
+          "map_surfels",
+          [](PySimulation& s) {
+            const auto pts = Locked(s, [&] { return s.sim.map().Points(); });
+            const auto n = py::ssize_t(pts.size());
+            std::vector<Eigen::Vector3d> position, normal;
+            position.reserve(pts.size());
+            normal.reserve(pts.size());
+            py::array_t<double> radius(n), sigma(n), range(n);
+            py::array_t<uint32_t> confidence(n);
+            auto rr = radius.mutable_unchecked<1>(), rs = sigma.mutable_unchecked<1>(),
+                 rg = range.mutable_unchecked<1>();
+            auto rc = confidence.mutable_unchecked<1>();
+            for (py::ssize_t i = 0; i < n; ++i) {
+              const MapPoint& q = pts[size_t(i)];
+              position.push_back(q.position);
+              normal.push_back(q.normal);
+              rr(i) = q.radius;
+              rs(i) = q.sigma;
+              rg(i) = q.range;
+              rc(i) = q.count;
+            }
+            py::dict d;
+            d["position"] = PointsArray(position);
+            d["normal"] = PointsArray(normal);
+            d["radius"] = radius;
+            d["sigma"] = sigma;
+            d["confidence"] = confidence;
+            d["range"] = range;
+            return d;
+          },
+          "The map's points with what the fused map keeps of each (map.method: fused): a dict of "
+          "'position' (N, 3), 'normal' (N, 3) unit towards the sensor that saw it, 'radius' (N,) "
+          "m, 'sigma' (N,) m (1/sqrt of the merged weights), 'confidence' (N,) uint32 frames "
+          "merged, 'range' (N,) m of the nearest measurement merged; rows as map_points(). "
+          "map.method: report has zero normals, radius, sigma and range")
+      .def(
           "map_normals",
           [](PySimulation& s, int k) {
             const auto normals = Locked(s, [&] {

@@ -115,6 +115,34 @@ def test_set_estimate_changes_the_map_and_not_the_truth(box_world):
     np.testing.assert_allclose(np.abs(n[wall, 0]), 1.0, atol=1e-6)
 
 
+def test_map_surfels_hold_the_fused_maps_fields(box_world):
+    # Fused, no noise, true poses: three frames of the east wall (x = 4.975) from 2.375-2.475 m.
+    sim = run_python(box_scenario(box_world, **{"map.method": "fused", "localization.mode": "odometry",
+                                                "trajectory": [{"drive": 0.05}] * 3}))
+    sf = sim.map_surfels()
+    n = len(sf["position"])
+    assert n > 50 and all(len(sf[k]) == n for k in ["normal", "radius", "sigma", "confidence", "range"])
+    np.testing.assert_array_equal(sf["position"], sim.map_points())
+    np.testing.assert_array_equal(sf["confidence"], sim.map_weights())
+    assert sf["confidence"].dtype == np.uint32 and sf["confidence"].min() >= 2  # confirm_frames 2
+    wall = (sf["position"][:, 0] > 4.9) & (sf["position"][:, 2] > 0.3)
+    assert np.count_nonzero(wall) > 20
+    np.testing.assert_allclose(sf["position"][wall, 0], 4.975, atol=1e-4)
+    # Normals towards the sensor: the east wall's is -x.
+    np.testing.assert_allclose(sf["normal"][wall], np.tile([-1.0, 0.0, 0.0], (np.count_nonzero(wall), 1)),
+                               atol=1e-2)
+    # Radius 1.5 r / (f cos i) clamped to [0.6, 1] x surfel_size 0.03 m: at 32 px over 60 deg a
+    # pixel spans r / 27.7, far more than 0.03 m / 1.5 at 2.4 m, so every wall surfel is 0.03 m.
+    np.testing.assert_allclose(sf["radius"][wall], 0.03, rtol=1e-2)
+    wall_range = sf["range"][wall]
+    assert wall_range.min() >= 2.3 and wall_range.max() <= 3.0  # 2.375 m ahead at the last frame
+    assert (sf["sigma"][wall] > 0).all() and (sf["sigma"][wall] < 0.02).all()
+    # The report's map keeps none of them.
+    rep = run_python(box_scenario(box_world))
+    rs = rep.map_surfels()
+    assert len(rs["position"]) > 0 and not rs["normal"].any() and not rs["radius"].any()
+
+
 def test_a_frame_holds_what_the_robot_got(box_world):
     sim = ceilsim.Simulation(box_scenario(box_world))
     first = sim.measure()
