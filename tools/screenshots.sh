@@ -38,6 +38,22 @@ wait 2
 SCRIPT
 "$bin" snapshot --size 800x600 --steps "$steps" --panel map3d --script "$tmp/normal.txt" --out "$out/map3d_normal.png"
 
+# The same view of both maps (docs/mapping.md): the east wall (x = 10 m, its face at 9.975 m)
+# edge-on from 6 m along it, after 300 steps of the tour; the report's threshold averaging
+# against the fused surfels (map.method), with the same poses (the ICP target does not depend
+# on the map method). The wall's thickness is the spread left and right of its face.
+cat > "$tmp/edge.txt" <<'SCRIPT'
+click Frame
+wait 1
+click Paths
+wait 1
+view3d 90 0 6 9.975 3 1.25
+wait 2
+SCRIPT
+printf 'map:\n  method: report\n' > "$tmp/report.yaml"
+"$bin" snapshot --size 800x600 --scenario "$tmp/report.yaml" --steps 300 --panel map3d --script "$tmp/edge.txt" --out "$out/map_report_edge.png"
+"$bin" snapshot --size 800x600 --steps 300 --panel map3d --script "$tmp/edge.txt" --out "$out/map_fused_edge.png"
+
 for f in "$out"/*.png; do
   size=$(stat -c %s "$f")
   printf '%-40s %7d bytes\n' "${f#$root/}" "$size"
