@@ -1,9 +1,5 @@
 #include "ceilsim/sweep/sweep_plot.h"
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#include <stb_easy_font.h>
-#pragma GCC diagnostic pop
 #include <stb_image_write.h>
 
 #include <algorithm>
@@ -12,54 +8,6 @@
 
 namespace ceilsim::sweep {
 namespace {
-
-struct Canvas {
-  Image<Rgb>& img;
-  void Put(int x, int y, Rgb c) {
-    if (x >= 0 && y >= 0 && x < img.width && y < img.height) img.at(x, y) = c;
-  }
-  void Rect(int x0, int y0, int x1, int y1, Rgb c) {  // [x0, x1) x [y0, y1)
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) Put(x, y, c);
-  }
-  void Line(int x0, int y0, int x1, int y1, Rgb c, int thick = 1) {  // Bresenham
-    const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1, dy = -std::abs(y1 - y0),
-              sy = y0 < y1 ? 1 : -1;
-    for (int err = dx + dy;;) {
-      Rect(x0 - thick / 2, y0 - thick / 2, x0 - thick / 2 + thick, y0 - thick / 2 + thick, c);
-      if (x0 == x1 && y0 == y1) break;
-      const int e2 = 2 * err;
-      if (e2 >= dy) err += dy, x0 += sx;
-      if (e2 <= dx) err += dx, y0 += sy;
-    }
-  }
-  void Dot(int x, int y, Rgb c) {  // a disc of radius 3
-    for (int v = -3; v <= 3; ++v)
-      for (int u = -3; u <= 3; ++u)
-        if (u * u + v * v <= 10) Put(x + u, y + v, c);
-  }
-  // stb_easy_font emits axis-aligned quads: 4 vertices of (x, y, z float, colour bytes).
-  void Text(int x, int y, const std::string& s, Rgb c) {
-    static char buf[60000];
-    std::string t = s;
-    const int quads = stb_easy_font_print(float(x), float(y), t.data(), nullptr, buf, sizeof buf);
-    for (int q = 0; q < quads; ++q) {
-      const float* v = reinterpret_cast<const float*>(buf + q * 64);
-      Rect(int(v[0]), int(v[1]), int(v[8]), int(v[9]), c);
-    }
-  }
-  static int Width(const std::string& s) {
-    std::string t = s;
-    return stb_easy_font_width(t.data());
-  }
-};
-
-double NiceStep(double range, int ticks) {
-  const double raw = range / ticks, mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) return m * mag;
-  return 10 * mag;
-}
 
 void Range(double lo, double hi, double* a, double* b) {
   if (!(lo <= hi)) lo = 0, hi = 1;  // no finite data
@@ -113,7 +61,7 @@ Rgb SeriesColor(size_t i) {
 
 Image<Rgb> DrawPlot(const PlotData& d, int width, int height) {
   Image<Rgb> img(width, height, Rgb{255, 255, 255});
-  Canvas cv{img};
+  Canvas cv(img);
   const Rgb black{0, 0, 0}, grid{225, 225, 225};
   const PlotFrame f = FrameOf(d, width, height);
   // y ticks and grid lines
@@ -122,7 +70,7 @@ Image<Rgb> DrawPlot(const PlotData& d, int width, int height) {
     const int py = f.Y(y);
     cv.Line(f.left, py, f.right, py, grid);
     cv.Line(f.left - 4, py, f.left, py, black);
-    cv.Text(f.left - 8 - Canvas::Width(Tick(y)), py - 3, Tick(y), black);
+    cv.Text(f.left - 8 - Canvas::TextWidth(Tick(y)), py - 3, Tick(y), black);
   }
   // x ticks: one per category, or nice steps
   std::vector<std::pair<double, std::string>> xt;
@@ -137,11 +85,11 @@ Image<Rgb> DrawPlot(const PlotData& d, int width, int height) {
     const int px = f.X(x);
     cv.Line(px, f.top, px, f.bottom, grid);
     cv.Line(px, f.bottom, px, f.bottom + 4, black);
-    cv.Text(px - Canvas::Width(label) / 2, f.bottom + 8, label, black);
+    cv.Text(px - Canvas::TextWidth(label) / 2, f.bottom + 8, label, black);
   }
   cv.Line(f.left, f.top, f.left, f.bottom, black);
   cv.Line(f.left, f.bottom, f.right, f.bottom, black);
-  cv.Text((f.left + f.right - Canvas::Width(d.x_label)) / 2, f.bottom + 24, d.x_label, black);
+  cv.Text((f.left + f.right - Canvas::TextWidth(d.x_label)) / 2, f.bottom + 24, d.x_label, black);
   cv.Text(8, 8, d.title, black);
   cv.Text(8, 24, d.y_label, black);
   for (size_t i = 0; i < d.series.size(); ++i) {

@@ -4,14 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "ceilsim/core/canvas.h"
 #include "ceilsim/core/image.h"
 #include "ceilsim/explore/exploration_run.h"
 
 namespace ceilsim {
-
-struct Rgb {
-  unsigned char r = 0, g = 0, b = 0;
-};
 
 // Draws the plot (width x height pixels). Needs at least one sample.
 Image<Rgb> DrawCoveragePlot(const std::vector<CoverageSample>& samples, const std::string& title,

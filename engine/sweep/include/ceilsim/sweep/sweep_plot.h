@@ -4,14 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "ceilsim/core/canvas.h"
 #include "ceilsim/core/image.h"
 
 namespace ceilsim::sweep {
 
-struct Rgb {
-  unsigned char r = 255, g = 255, b = 255;
-  bool operator==(const Rgb& o) const { return r == o.r && g == o.g && b == o.b; }
-};
+using ceilsim::Rgb;
 
 struct PlotSeries {
   std::string label;
