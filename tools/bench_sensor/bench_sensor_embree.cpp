@@ -2,6 +2,9 @@
 // (docs/sensor.md "Against Embree"). Benchmark only: ceilsim never links Embree; this target
 // is built only when CMake finds it (Debian: libembree-dev, `bash tools/deps.sh --bench`).
 //   bench_sensor_embree [--world FILE|default] [--threads N] [--size WxH]
+//                       [--scene world|box] [--poses level|tilted] [--side exact|embree] [--reps N]
+// --scene, --poses and --side keep one row or one renderer (for `perf stat -e instructions`
+// of each side: the scene is built either way), --reps N renders each pose N times (default 1).
 // For the world (default: the built-in apartment) and a plain 10 x 7.5 m box plan, level and
 // tilted (pitch +-30, roll +-10 degrees), 20 poses each, one run: each pose rendered once by
 // the exact caster and once by Embree (rtcIntersect16 packets of 4 x 4 pixels, the same
@@ -212,25 +215,48 @@ struct EmbreeScene {
 
 int main(int argc, char** argv) {
   std::string world_arg = "default";
-  int threads = 2, width = 640, height = 480;
+  std::string only_scene, only_poses, only_side;
+  int threads = 2, width = 640, height = 480, reps = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--world") && i + 1 < argc)
       world_arg = argv[++i];
+    else if (!std::strcmp(argv[i], "--scene") && i + 1 < argc)
+      only_scene = argv[++i];
+    else if (!std::strcmp(argv[i], "--poses") && i + 1 < argc)
+      only_poses = argv[++i];
+    else if (!std::strcmp(argv[i], "--side") && i + 1 < argc)
+      only_side = argv[++i];
+    else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
+      reps = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
       threads = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--size") && i + 1 < argc &&
              std::sscanf(argv[i + 1], "%dx%d", &width, &height) == 2)
       ++i;
     else {
-      std::fprintf(
-          stderr, "usage: bench_sensor_embree [--world FILE|default] [--threads N] [--size WxH]\n");
+      std::fprintf(stderr,
+                   "usage: bench_sensor_embree [--world FILE|default] [--threads N] [--size WxH] "
+                   "[--scene world|box] [--poses level|tilted] [--side exact|embree] [--reps N]\n");
       return 2;
     }
   }
-  if (threads < 1 || width < 1 || height < 1 || width > 8192 || height > 8192) {
-    std::fprintf(stderr, "bench_sensor_embree: --threads >= 1 and --size 1..8192 x 1..8192\n");
+  if (threads < 1 || width < 1 || height < 1 || width > 8192 || height > 8192 || reps < 1 ||
+      reps > 1000) {
+    std::fprintf(stderr,
+                 "bench_sensor_embree: --threads >= 1, --size 1..8192 x 1..8192, --reps 1..1000\n");
     return 2;
   }
+  auto one_of = [](const std::string& v, const char* flag, const char* a, const char* b) {
+    if (v.empty() || v == a || v == b) return true;
+    std::fprintf(stderr, "bench_sensor_embree: %s: '%s' is not one of %s, %s\n", flag, v.c_str(), a,
+                 b);
+    return false;
+  };
+  if (!one_of(only_scene, "--scene", "world", "box") ||
+      !one_of(only_poses, "--poses", "level", "tilted") ||
+      !one_of(only_side, "--side", "exact", "embree"))
+    return 2;
+  const bool run_exact = only_side != "embree", run_embree = only_side != "exact";
   World world;
   try {
     world = LoadWorldOrDefault(world_arg);
@@ -242,42 +268,48 @@ int main(int argc, char** argv) {
   std::printf("Embree %d.%d.%d; %dx%d, %d threads, 20 poses a row, one run\n", RTC_VERSION_MAJOR,
               RTC_VERSION_MINOR, RTC_VERSION_PATCH, width, height, threads);
   for (const char* scene : {"world", "box"}) {
+    if (!only_scene.empty() && only_scene != scene) continue;
     const World& w = std::strcmp(scene, "box") ? world : box;
     const EmbreeScene embree(w, threads);
     for (bool tilted : {false, true}) {
+      if (!only_poses.empty() && only_poses != (tilted ? "tilted" : "level")) continue;
       CameraOptions o;
       o.intrinsics.width = width, o.intrinsics.height = height;
       o.intrinsics.min_range = 0.0;
       o.threads = threads;
       const std::vector<Pose> poses = FixedPoses(w, tilted);
-      (void)RenderRangeExact(w, poses[0], o);  // warm-up of both
-      (void)embree.Render(poses[0], o.intrinsics, threads);
+      if (run_exact) (void)RenderRangeExact(w, poses[0], o);  // warm-up of both
+      if (run_embree) (void)embree.Render(poses[0], o.intrinsics, threads);
       std::vector<double> exact_ms, embree_ms;
       double exact_cpu = 0, embree_cpu = 0;  // process CPU ms, summed over threads
       auto cpu_ms = [] { return 1000.0 * double(std::clock()) / CLOCKS_PER_SEC; };
       long agree = 0, valid = 0;
-      for (const Pose& p : poses) {
-        ImageF a, b;
-        const double c0 = cpu_ms();
-        exact_ms.push_back(Millis([&] { a = RenderRangeExact(w, p, o); }));
-        const double c1 = cpu_ms();
-        embree_ms.push_back(Millis([&] { b = embree.Render(p, o.intrinsics, threads); }));
-        embree_cpu += cpu_ms() - c1, exact_cpu += c1 - c0;
-        for (size_t i = 0; i < a.data.size(); ++i) {
-          if (a.data[i] == 0.0f && b.data[i] == 0.0f) continue;
-          ++valid;
-          agree += std::abs(a.data[i] - b.data[i]) < 1e-3f;
+      for (int rep = 0; rep < reps; ++rep)
+        for (const Pose& p : poses) {
+          ImageF a, b;
+          const double c0 = cpu_ms();
+          if (run_exact) exact_ms.push_back(Millis([&] { a = RenderRangeExact(w, p, o); }));
+          const double c1 = cpu_ms();
+          if (run_embree)
+            embree_ms.push_back(Millis([&] { b = embree.Render(p, o.intrinsics, threads); }));
+          embree_cpu += cpu_ms() - c1, exact_cpu += c1 - c0;
+          if (!run_exact || !run_embree) continue;
+          for (size_t i = 0; i < a.data.size(); ++i) {
+            if (a.data[i] == 0.0f && b.data[i] == 0.0f) continue;
+            ++valid;
+            agree += std::abs(a.data[i] - b.data[i]) < 1e-3f;
+          }
         }
-      }
       double sum_exact = 0, sum_embree = 0, worst = 0;
-      for (size_t k = 0; k < poses.size(); ++k) {
-        sum_exact += exact_ms[k], sum_embree += embree_ms[k];
+      for (double ms : exact_ms) sum_exact += ms;
+      for (double ms : embree_ms) sum_embree += ms;
+      for (size_t k = 0; k < std::min(exact_ms.size(), embree_ms.size()); ++k)
         worst = std::max(worst, exact_ms[k] / embree_ms[k]);
-      }
       std::printf(
           "%-5s %-6s (%zu quads)  exact median %7.3f ms, total %8.2f ms | embree median %7.3f ms, "
           "total %8.2f ms"
-          " | exact/embree total %.2f, worst pose %.2f, cpu %.2f | %.3f%% of pixels agree to 1 mm\n",
+          " | exact/embree total %.2f, worst pose %.2f, cpu %.2f | %.3f%% of pixels agree to 1 "
+          "mm\n",
           scene, tilted ? "tilted" : "level", embree.quads, Median(exact_ms), sum_exact,
           Median(embree_ms), sum_embree, sum_exact / sum_embree, worst, exact_cpu / embree_cpu,
           100.0 * double(agree) / double(std::max(1L, valid)));

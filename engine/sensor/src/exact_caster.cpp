@@ -5,8 +5,19 @@
 
 namespace ceilsim {
 
+namespace {
+
+// int(std::floor(x)) for |x| < 2^31, without the rounding-mode dance SSE2 needs for floor:
+// truncation, minus one where that rounded up (x negative with a fraction).
+inline int FloorInt(double x) {
+  const int i = int(x);
+  return i - (double(i) > x);
+}
+
+}  // namespace
+
 ExactCaster::ExactCaster(const World& world, bool accelerate_floor)
-    : w_(world), flat_(world.floor_min == world.floor_max) {
+    : w_(world), flat_(world.floor_min == world.floor_max), inv_scale_(1.0 / world.scale) {
   // World::Finalize computed the flat-floor clearance (Chebyshev distance from the cells whose
   // floor differs from World::floor, walls and the outside counting as flat).
   if (accelerate_floor && !flat_ && world.flat_floor_clearance.size() == world.wall.size())
@@ -21,7 +32,7 @@ bool ExactCaster::StartsFilled(const Eigen::Vector3d& o) const {
 
 WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, double t_max) const {
   const double s = w_.scale, gx = w_.origin.x(), gy = w_.origin.y();
-  int ix = int(std::floor((ox - gx) / s)), iy = int(std::floor((oy - gy) / s));
+  int ix = FloorInt((ox - gx) / s), iy = FloorInt((oy - gy) / s);
   if (w_.IsWall(ix, iy)) return {0.0, 2, 0.0, ix, iy, false};
   const int sx = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
   const int sy = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
@@ -46,11 +57,11 @@ WallHit ExactCaster::TraceWalls(double ox, double oy, double dx, double dy, doub
     if (tx < ty) {
       h = {tx, 0, bx, 0, 0, false};
       ix += sx * (r + 1);
-      if (r > 0) iy = std::clamp(int(std::floor((oy + tx * dy - gy) / s)), iy - r, iy + r);
+      if (r > 0) iy = std::clamp(FloorInt((oy + tx * dy - gy) / s), iy - r, iy + r);
     } else if (ty < tx) {
       h = {ty, 1, by, 0, 0, false};
       iy += sy * (r + 1);
-      if (r > 0) ix = std::clamp(int(std::floor((ox + ty * dx - gx) / s)), ix - r, ix + r);
+      if (r > 0) ix = std::clamp(FloorInt((ox + ty * dx - gx) / s), ix - r, ix + r);
     } else {
       // Through the square's corner exactly: the corner belongs to all four cells around it,
       // so either side cell being wall stops the ray there (closed walls).
@@ -80,12 +91,44 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
     if (dz >= 0.0) return kNoHit;
     t0 = (w_.floor_max - oz) / dz;
   }
+  const double s = w_.scale, gx = w_.origin.x(), gy = w_.origin.y();
+  if (dz < 0.0) {
+    // The common case in one step, with two divisions instead of seven: a descending ray whose
+    // floor hit lies in the flat square around its band-entry cell. It returns what the walk
+    // below returns, bit for bit (docs/sensor.md "Floor hit in one step"):
+    // * t1 = min(t_max, (floor_min - oz) / dz) and every (f - oz) / dz with f >= floor_min is
+    //   at most (floor_min - oz) / dz (a correctly rounded division is monotone), so the walk's
+    //   tests against t1 are tests against t_max;
+    // * the entry cell is the walk's own floor((px - gx) / s) whenever the cell coordinate,
+    //   here taken with a multiplication, is more than 1e-9 cells from an integer;
+    // * the walk's first square exit t_out is at least tf when the hit point lies inside the
+    //   square by 1e-9 cells (1e-11 m; rounding is below 1e-13 m), so it returns tf there.
+    // Anything else (near a cell boundary, a wall cell, the hit outside the square) takes the walk.
+    // (oz < floor_min only for an origin under every floor: the walk gives t1 < 0 = t0.)
+    if (t0 > t_max || oz < w_.floor_min) return kNoHit;
+    const double px = o.x() + t0 * d.x(), py = o.y() + t0 * d.y();
+    const double qx = (px - gx) * inv_scale_, qy = (py - gy) * inv_scale_;
+    const int ix = FloorInt(qx), iy = FloorInt(qy);
+    constexpr double kEps = 1e-9;
+    if (qx - ix > kEps && qx - ix < 1.0 - kEps && qy - iy > kEps && qy - iy < 1.0 - kEps &&
+        !w_.IsWall(ix, iy)) {
+      const double f = w_.FloorAt(ix, iy);
+      if (oz + t0 * dz <= f) return t0;
+      const int r =
+          flat_clearance_ ? std::max(0, int(flat_clearance_[size_t(iy) * w_.cols + ix]) - 1) : 0;
+      const double tf = (f - oz) / dz;
+      const double ex = (o.x() + tf * d.x() - gx) * inv_scale_;
+      const double ey = (o.y() + tf * d.y() - gy) * inv_scale_;
+      if (ex > ix - r + kEps && ex < ix + r + 1 - kEps && ey > iy - r + kEps &&
+          ey < iy + r + 1 - kEps)
+        return tf <= t_max ? tf : kNoHit;
+    }
+  }
   if (dz < 0.0) t1 = std::min(t1, (w_.floor_min - oz) / dz);
   if (dz > 0.0) t1 = std::min(t1, (w_.floor_max - oz) / dz);
   if (t0 > t1) return kNoHit;
-  const double s = w_.scale, gx = w_.origin.x(), gy = w_.origin.y();
   const double px = o.x() + t0 * d.x(), py = o.y() + t0 * d.y();
-  int ix = int(std::floor((px - gx) / s)), iy = int(std::floor((py - gy) / s));
+  int ix = FloorInt((px - gx) / s), iy = FloorInt((py - gy) / s);
   const int sx = d.x() > 0.0 ? 1 : (d.x() < 0.0 ? -1 : 0);
   const int sy = d.y() > 0.0 ? 1 : (d.y() < 0.0 ? -1 : 0);
   const double inv_dx = 1.0 / d.x(), inv_dy = 1.0 / d.y();
@@ -108,10 +151,10 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
     t_in = std::max(t_in, t_out);
     if (tx < ty) {
       ix += sx * (r + 1);
-      if (r > 0) iy = std::clamp(int(std::floor((o.y() + tx * d.y() - gy) / s)), iy - r, iy + r);
+      if (r > 0) iy = std::clamp(FloorInt((o.y() + tx * d.y() - gy) / s), iy - r, iy + r);
     } else if (ty < tx) {
       iy += sy * (r + 1);
-      if (r > 0) ix = std::clamp(int(std::floor((o.x() + ty * d.x() - gx) / s)), ix - r, ix + r);
+      if (r > 0) ix = std::clamp(FloorInt((o.x() + ty * d.x() - gx) / s), ix - r, ix + r);
     } else {
       ix += sx * (r + 1), iy += sy * (r + 1);
     }

@@ -63,30 +63,61 @@ float Clip(double t, const CameraIntrinsics& K) {
   return (t <= K.max_range && t >= K.min_range && t > 0.0) ? float(t) : 0.0f;
 }
 
-// Where in the image voxel objects can be seen: for each object's box, the rectangle of
+// Where in the image voxel objects can be seen: for each object's box, a rectangle of
 // continuous image coordinates (uc, rc) (pixel (u, row)'s centre is (u + 0.5, row + 0.5))
-// that holds its 8 corners' projections, grown by a pixel for rounding. A ray whose image
-// point lies outside every rectangle misses every box, so CastObjects would return kNoHit for
-// it; skipping the call changes no pixel. When a corner is not in front of the camera the
-// box's projection is unbounded and every pixel tests it.
+// holding the image of every point of the box in front of the camera, grown by a pixel for
+// rounding. A ray whose image point lies outside every rectangle misses every box, so
+// CastObjects would return kNoHit for it; skipping the call changes no pixel.
+// Each side comes from a plane through the camera centre (docs/sensor.md "Objects behind the
+// camera"): in body coordinates q = (x forward, y left, z up), uc >= U for every point of the
+// box with x > 0 when (W/2 - U) x - f y >= 0 at its 8 corners (the box is convex), i.e. U is at
+// most uc(q) of each corner in front and at least the same expression of each corner behind.
+// The tightest such U is the least uc over the front corners, when that is not below the
+// greatest over the corners behind; otherwise that side is unbounded. The same for the other
+// three sides. A box with every corner behind the camera is never hit; one with a corner on
+// the camera plane (|x| <= 1e-6 |q|) is tested at every pixel.
 class ObjectWindow {
  public:
   ObjectWindow(const World& world, const Pose& pose, const PixelRays& rays,
                const CameraIntrinsics& K) {
     const Eigen::Matrix3d Rt = rays.R().transpose();
+    const double f = rays.focal();
     for (const VoxelObject& ob : world.objects) {
-      double u0 = kNoHit, u1 = -kNoHit, r0 = kNoHit, r1 = -kNoHit;
+      // Per side: [least over front corners, greatest over corners behind].
+      double u_front_lo = kNoHit, u_front_hi = -kNoHit, u_back_lo = kNoHit, u_back_hi = -kNoHit;
+      double r_front_lo = kNoHit, r_front_hi = -kNoHit, r_back_lo = kNoHit, r_back_hi = -kNoHit;
+      bool front = false, on_plane = false;
       const Eigen::Vector3d lo = ob.position, hi = ob.Max();
       for (int c = 0; c < 8; ++c) {
         const Eigen::Vector3d corner(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
                                      c & 4 ? hi.z() : lo.z());
         const Eigen::Vector3d q = Rt * (corner - pose.position);  // body frame: x forward
-        if (!(q.x() > 1e-6 * q.norm())) everywhere_ = true;
-        const double uc = K.width / 2.0 - rays.focal() * q.y() / q.x();
-        const double rc = K.height / 2.0 - rays.focal() * q.z() / q.x();
-        u0 = std::min(u0, uc), u1 = std::max(u1, uc), r0 = std::min(r0, rc), r1 = std::max(r1, rc);
+        if (std::abs(q.x()) <= 1e-6 * q.norm()) {
+          on_plane = true;
+          continue;
+        }
+        const double uc = K.width / 2.0 - f * q.y() / q.x();
+        const double rc = K.height / 2.0 - f * q.z() / q.x();
+        if (q.x() > 0.0) {
+          front = true;
+          u_front_lo = std::min(u_front_lo, uc), u_front_hi = std::max(u_front_hi, uc);
+          r_front_lo = std::min(r_front_lo, rc), r_front_hi = std::max(r_front_hi, rc);
+        } else {
+          u_back_lo = std::min(u_back_lo, uc), u_back_hi = std::max(u_back_hi, uc);
+          r_back_lo = std::min(r_back_lo, rc), r_back_hi = std::max(r_back_hi, rc);
+        }
       }
-      rects_.push_back({u0 - 1.0, u1 + 1.0, r0 - 1.0, r1 + 1.0});
+      if (on_plane) {
+        everywhere_ = true;
+        continue;
+      }
+      if (!front) continue;  // wholly behind the camera: no pixel ray meets it
+      // Lower side: U = least front value, valid when >= every value behind (none: valid).
+      const double u0 = u_front_lo >= u_back_hi ? u_front_lo - 1.0 : -kNoHit;
+      const double u1 = u_front_hi <= u_back_lo ? u_front_hi + 1.0 : kNoHit;
+      const double r0 = r_front_lo >= r_back_hi ? r_front_lo - 1.0 : -kNoHit;
+      const double r1 = r_front_hi <= r_back_lo ? r_front_hi + 1.0 : kNoHit;
+      rects_.push_back({u0, u1, r0, r1});
     }
   }
   // Whether a ray through image point (uc, rc) may meet an object's box.
@@ -96,6 +127,7 @@ class ObjectWindow {
       if (uc >= q.u0 && uc <= q.u1 && rc >= q.r0 && rc <= q.r1) return true;
     return false;
   }
+  bool Empty() const { return !everywhere_ && rects_.empty(); }
 
  private:
   struct Rect {
@@ -152,61 +184,6 @@ void RenderLevelExact(const World& world, const Pose& pose, const CameraIntrinsi
   });
 }
 
-// Any pose: the pixels of one image column have horizontal directions on one 2-D line, so
-// their azimuths are monotone down the column. Trace the end rows; where two traced rows
-// stop at the same face of the same cell, every row between them does too (WallHit::SameFace)
-// and only takes its distance to that face; elsewhere trace the middle row and recurse.
-void RenderColumnsBisect(const World& world, const Pose& pose, const CameraIntrinsics& K, int threads,
-                         ImageF* out) {
-  const ExactCaster caster(world, /*accelerate_floor=*/true);
-  const PixelRays rays(pose, K);
-  const Eigen::Vector3d o = pose.position;
-  if (caster.StartsFilled(o)) return;
-  const int W = K.width, H = K.height;
-  const ObjectWindow objects(world, pose, rays, K);
-  ParallelFor(W, threads, [&](int u) {
-    // Per-thread buffers, kept between columns and frames (no allocation per column).
-    thread_local std::vector<WallHit> hit;
-    thread_local std::vector<Eigen::Vector3d> dir;
-    thread_local std::vector<std::pair<int, int>> spans;
-    hit.resize(size_t(H));
-    dir.resize(size_t(H));
-    for (int row = 0; row < H; ++row) dir[size_t(row)] = rays.Dir(u, row);
-    auto trace = [&](int row) {
-      const Eigen::Vector3d& d = dir[size_t(row)];
-      hit[size_t(row)] = caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
-    };
-    trace(0);
-    if (H > 1) trace(H - 1);
-    spans.assign(1, {0, H - 1});
-    while (!spans.empty()) {
-      const auto [r0, r1] = spans.back();
-      spans.pop_back();
-      if (r1 - r0 <= 1) continue;
-      if (hit[size_t(r0)].SameFace(hit[size_t(r1)]) ||
-          hit[size_t(r0)].SameFaceLine(hit[size_t(r1)], world.scale)) {
-        for (int r = r0 + 1; r < r1; ++r) hit[size_t(r)] = hit[size_t(r0)];
-        continue;
-      }
-      const int m = (r0 + r1) / 2;
-      trace(m);
-      spans.push_back({r0, m});
-      spans.push_back({m, r1});
-    }
-    for (int row = 0; row < H; ++row) {
-      const Eigen::Vector3d& d = dir[size_t(row)];
-      double best = caster.Planes(o, d);
-      if (objects.Contains(u + 0.5, row + 0.5))
-        best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
-      const WallHit& h = hit[size_t(row)];
-      if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
-      if (!caster.FlatFloor())
-        best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
-      out->data[size_t(row) * W + u] = Clip(best, K);
-    }
-  });
-}
-
 // Diamond angle of the 2-D vector (x, y) != 0: a number in [0, 4) that grows with the angle
 // from +x counter-clockwise, one unit a quadrant (monotone like atan2, without the cost).
 double DiamondAngle(double x, double y) {
@@ -229,95 +206,248 @@ Eigen::Vector2d DiamondDirection(double p) {
   }
 }
 
+// The wall faces of every 2-D ray an image can cast, by azimuth (docs/sensor.md "Sharing
+// work", lateral noise and "Tilted frames by azimuth"). A ray's wall face depends only on its
+// horizontal direction. A ray's key is the diamond angle of that direction turned so that the
+// camera's backward azimuth is 0 (the keys of an image do not wrap round). The key range the
+// image, grown by `margin` pixels, can reach is cut into buckets narrower than 180 degrees, a
+// 2-D ray is traced at each bucket boundary, and a bucket whose boundary rays stop at
+// different faces is halved (one more 2-D trace) down to about a pixel's width. By the
+// shared-face lemma, every ray whose key lies in a piece whose two boundary rays stop at the
+// same face of the same cell (or on the same face line, WallHit::SameFaceLine) stops at that
+// face too; a ray in an unresolved piece, or outside the range, is traced on its own.
+class AzimuthFaces {
+ public:
+  struct Piece {
+    double end;  // keys up to `end` (from the previous piece's end)
+    bool shared;
+    WallHit face;
+  };
+
+  AzimuthFaces(const World& world, const ExactCaster& caster, const Eigen::Vector3d& o,
+               const PixelRays& rays, const CameraIntrinsics& K, double margin, int threads)
+      : caster_(caster), o_(o) {
+    const Eigen::Matrix3d& R = rays.R();
+    const int W = K.width, H = K.height;
+    const double forward = std::atan2(R(1, 0), R(0, 0));
+    c_ = std::cos(forward), s_ = std::sin(forward);
+    // Over a rectangle of the image plane the azimuth is extreme at a corner unless the
+    // rectangle holds the zenith's or the nadir's image, when every azimuth occurs.
+    const double half_w = W / 2.0 + margin, half_h = H / 2.0 + margin, f = rays.focal();
+    bool all_round = false;
+    for (double up : {1.0, -1.0}) {
+      const Eigen::Vector3d v = R.transpose() * Eigen::Vector3d(0.0, 0.0, up);  // body axes
+      all_round = all_round || (v.x() > 0.0 && std::abs(f * v.y() / v.x()) <= half_w &&
+                                std::abs(f * v.z() / v.x()) <= half_h);
+    }
+    kmin_ = 0.0, kmax_ = 4.0;
+    if (!all_round) {
+      kmin_ = 4.0, kmax_ = 0.0;
+      for (double a : {-half_w, half_w})
+        for (double b : {-half_h, half_h}) {
+          const double k = Key(R * Eigen::Vector3d(f, a, b));
+          kmin_ = std::min(kmin_, k), kmax_ = std::max(kmax_, k);
+        }
+    }
+    // At least 3 buckets: each at most 4/3 key units wide, under 180 degrees (2 units).
+    buckets_ = int(std::min(4096.0, W + 2.0 * margin));
+    width_ = (kmax_ - kmin_) / buckets_;
+    inv_width_ = width_ > 0.0 ? 1.0 / width_ : 0.0;
+    bound_.resize(size_t(buckets_) + 1);
+    for (int j = 0; j <= buckets_; ++j) bound_[size_t(j)] = kmin_ + width_ * j;
+    bound_[size_t(buckets_)] = kmax_;
+    std::vector<WallHit> bound_hit(bound_.size());
+    ParallelFor(int(bound_.size()), threads,
+                [&](int j) { bound_hit[size_t(j)] = TraceKey(bound_[size_t(j)]); });
+    const int depth = int(std::ceil(std::log2(std::max(2, H)))) + 1;  // down to ~ a pixel
+    pieces_.resize(size_t(buckets_));
+    std::function<void(double, double, const WallHit&, const WallHit&, int, std::vector<Piece>*)>
+        split = [&](double k0, double k1, const WallHit& h0, const WallHit& h1, int left,
+                    std::vector<Piece>* list) {
+          if (h0.SameFace(h1) || h0.SameFaceLine(h1, world.scale))
+            return list->push_back({k1, true, h0});
+          const double km = 0.5 * (k0 + k1);
+          if (left == 0 || !(km > k0 && km < k1)) return list->push_back({k1, false, WallHit{}});
+          const WallHit hm = TraceKey(km);
+          split(k0, km, h0, hm, left - 1, list);
+          split(km, k1, hm, h1, left - 1, list);
+        };
+    ParallelFor(buckets_, threads, [&](int j) {
+      split(bound_[size_t(j)], bound_[size_t(j) + 1], bound_hit[size_t(j)],
+            bound_hit[size_t(j) + 1], depth, &pieces_[size_t(j)]);
+    });
+  }
+
+  // The shared piece holding the 3-D ray d's key, or nullptr (vertical ray, outside the key
+  // range, or an unresolved piece: trace the ray on its own).
+  const Piece* Find(const Eigen::Vector3d& d) const {
+    if (d.x() == 0.0 && d.y() == 0.0) return nullptr;
+    const double k = Key(d);
+    if (!(k >= kmin_ && k <= kmax_ && width_ > 0.0)) return nullptr;
+    int j = std::min(buckets_ - 1, int((k - kmin_) * inv_width_));
+    while (j > 0 && k < bound_[size_t(j)]) --j;  // now bound[j] <= k <= bound[j + 1]
+    while (j + 1 < buckets_ && k > bound_[size_t(j) + 1]) ++j;
+    const std::vector<Piece>& list = pieces_[size_t(j)];
+    const Piece* piece =
+        list.data();  // most buckets are one piece; else the first ending at or past k
+    if (list.size() > 1)
+      piece = &*std::lower_bound(list.begin(), list.end() - 1, k,
+                                 [](const Piece& q, double key) { return q.end < key; });
+    return piece->shared ? piece : nullptr;
+  }
+
+ private:
+  double Key(const Eigen::Vector3d& d) const {  // d not vertical
+    return DiamondAngle(-(c_ * d.x() + s_ * d.y()), -(c_ * d.y() - s_ * d.x()));
+  }
+  WallHit TraceKey(double k) const {  // the 2-D ray whose key is k
+    const Eigen::Vector2d e = DiamondDirection(k);
+    return caster_.TraceWalls(o_.x(), o_.y(), -(c_ * e.x() - s_ * e.y()),
+                              -(s_ * e.x() + c_ * e.y()), kNoHit);
+  }
+
+  const ExactCaster& caster_;
+  Eigen::Vector3d o_;
+  double c_ = 1.0, s_ = 0.0;
+  double kmin_ = 0.0, kmax_ = 0.0, width_ = 0.0, inv_width_ = 0.0;
+  int buckets_ = 1;
+  std::vector<double> bound_;
+  std::vector<std::vector<Piece>> pieces_;
+};
+
+// Any pose but a level one (docs/sensor.md "Tilted frames by azimuth"). Each pixel takes its
+// wall face from the frame's AzimuthFaces. Down an image column the rays lie in one plane
+// through the camera, so their horizontal directions are monotone: where two rows of a column
+// fall in the same shared piece, every row between them does too (one key look-up each for a
+// bisection of the rows, not one a row). Rows that cannot reach a wall before the ceiling or
+// the lowest floor take no face at all ("Rows that need no wall"): the camera's cell has
+// clearance c, so the (2c - 1)-cell square around it holds no wall, and a ray whose 2-D
+// footprint up to that bound (the ceiling plane going up, the floor_min plane going down:
+// every floor is hit by then) stays inside the square meets a wall face only beyond a nearer
+// hit, which min() keeps. Then planes, objects, the face distance and the floor walk per
+// pixel with ExactCaster::Cast's own formulas: the bytes of casting every ray with Cast.
+// Columns go in blocks of kBlock (one cache line of each row per work item).
+void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrinsics& K, int threads,
+                       ImageF* out) {
+  const ExactCaster caster(world, /*accelerate_floor=*/true);
+  const PixelRays rays(pose, K);
+  const Eigen::Vector3d o = pose.position;
+  if (caster.StartsFilled(o)) return;
+  const int W = K.width, H = K.height;
+  const AzimuthFaces faces(world, caster, o, rays, K, /*margin=*/1.0, threads);
+  const ObjectWindow objects(world, pose, rays, K);
+  const bool any_objects = !objects.Empty();
+  // The free square around the camera's cell, shrunk by a margin far above rounding.
+  const Eigen::Vector2i cell = world.CellOf(o.x(), o.y());
+  const int c = world.clearance[size_t(cell.y()) * world.cols + cell.x()];  // >= 1: o is free
+  const double margin = 1e-6 * world.scale;
+  const double x_lo = world.origin.x() + double(cell.x() - (c - 1)) * world.scale + margin;
+  const double x_hi = world.origin.x() + double(cell.x() + c) * world.scale - margin;
+  const double y_lo = world.origin.y() + double(cell.y() - (c - 1)) * world.scale + margin;
+  double y_hi = world.origin.y() + double(cell.y() + c) * world.scale - margin;
+  if (!(o.x() > x_lo && o.x() < x_hi && o.y() > y_lo && o.y() < y_hi)) y_hi = y_lo;  // no skip
+  const double floor_gap = world.floor_min - o.z(), ceiling_gap = world.ceiling - o.z();
+  const bool flat = caster.FlatFloor();
+  constexpr int kBlock = 16;  // 64 bytes of a row
+  ParallelFor((W + kBlock - 1) / kBlock, threads, [&](int block) {
+    // Per-thread buffers, kept between blocks and frames (no allocation per column).
+    thread_local std::vector<Eigen::Vector3d> dir_buffer;
+    thread_local std::vector<double> plane_buffer;
+    thread_local std::vector<const WallHit*> face_buffer;  // nullptr: no wall needed or none
+    thread_local std::vector<WallHit> own_buffer;          // rows traced on their own
+    thread_local std::vector<int> need_buffer;             // rows that may reach a wall
+    thread_local std::vector<const AzimuthFaces::Piece*> piece_buffer;
+    thread_local std::vector<std::pair<int, int>> spans;
+    std::vector<Eigen::Vector3d>& dir = dir_buffer;
+    std::vector<double>& plane = plane_buffer;
+    std::vector<const WallHit*>& face = face_buffer;
+    std::vector<WallHit>& own = own_buffer;
+    std::vector<int>& need = need_buffer;
+    std::vector<const AzimuthFaces::Piece*>& piece = piece_buffer;
+    dir.resize(size_t(H));
+    plane.resize(size_t(H));
+    face.resize(size_t(H));
+    own.resize(size_t(H));
+    need.resize(size_t(H));
+    piece.resize(size_t(H));
+    const int u0 = block * kBlock, u1 = std::min(W, u0 + kBlock);
+    for (int u = u0; u < u1; ++u) {
+      int n = 0;
+      for (int row = 0; row < H; ++row) {
+        const Eigen::Vector3d d = rays.Dir(u, row);
+        dir[size_t(row)] = d;
+        const double inv_dz = 1.0 / d.z();
+        // ExactCaster::Planes, and the bound of the floor band (the same for a flat floor).
+        const double up = ceiling_gap * inv_dz, down = floor_gap * inv_dz;
+        plane[size_t(row)] = d.z() > 0.0 ? up : (flat && d.z() < 0.0 ? down : kNoHit);
+        const double bound = d.z() > 0.0 ? up : (d.z() < 0.0 ? down : kNoHit);
+        face[size_t(row)] = nullptr;
+        const double px = o.x() + bound * d.x(), py = o.y() + bound * d.y();
+        need[size_t(n)] = row;
+        n += !(px > x_lo && px < x_hi && py > y_lo && py < y_hi);
+      }
+      // Key look-ups by bisection of the needed rows.
+      auto look = [&](int k) { piece[size_t(k)] = faces.Find(dir[size_t(need[size_t(k)])]); };
+      if (n > 0) look(0);
+      if (n > 1) look(n - 1);
+      spans.assign(1, {0, n - 1});
+      while (n > 2 && !spans.empty()) {
+        const auto [k0, k1] = spans.back();
+        spans.pop_back();
+        if (k1 - k0 <= 1) continue;
+        if (piece[size_t(k0)] && piece[size_t(k0)] == piece[size_t(k1)]) {
+          for (int k = k0 + 1; k < k1; ++k) piece[size_t(k)] = piece[size_t(k0)];
+          continue;
+        }
+        const int m = (k0 + k1) / 2;
+        look(m);
+        spans.push_back({k0, m});
+        spans.push_back({m, k1});
+      }
+      for (int k = 0; k < n; ++k) {
+        const int row = need[size_t(k)];
+        if (piece[size_t(k)]) {
+          face[size_t(row)] = &piece[size_t(k)]->face;
+        } else {
+          const Eigen::Vector3d& d = dir[size_t(row)];
+          own[size_t(row)] = caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
+          face[size_t(row)] = &own[size_t(row)];
+        }
+      }
+      for (int row = 0; row < H; ++row) {
+        const Eigen::Vector3d& d = dir[size_t(row)];
+        double best = plane[size_t(row)];
+        if (any_objects && objects.Contains(u + 0.5, row + 0.5))
+          best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
+        const WallHit* h = face[size_t(row)];
+        if (h && h->t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(*h, o, d));
+        if (!flat) best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
+        out->data[size_t(row) * W + u] = Clip(best, K);
+      }
+    }
+  });
+}
+
 // Lateral noise with the exact caster (docs/sensor.md "Sharing work", lateral noise). Each
 // pixel casts its own jittered ray, so pixels share no column, but a ray's wall face depends
-// only on its horizontal direction. A ray's key is the diamond angle of that direction turned
-// so that the camera's backward azimuth is 0 (the keys of an image do not wrap round). The
-// key range the image can reach is cut into buckets narrower than 180 degrees, a 2-D ray is
-// traced at each bucket boundary, and a bucket whose boundary rays stop at different faces is
-// halved (one more 2-D trace) down to about a pixel's width. By the shared-face lemma, every
-// ray whose key lies in a piece whose two boundary rays stop at the same face of the same
-// cell stops at that face too; a ray in an unresolved piece, or outside the range, is traced
-// on its own. Each pixel then takes its planes, objects, distance to its face and floor walk
-// as ExactCaster::Cast does, with the same formulas: the bytes of casting every jittered ray
-// with Cast (RangeCamera.JitteredSharedFacesEqualPerPixel).
+// only on its horizontal direction: AzimuthFaces over the image grown by the jitter (rarely
+// more than 4 sigma). Each pixel then takes its planes, objects, distance to its face and
+// floor walk as ExactCaster::Cast does, with the same formulas: the bytes of casting every
+// jittered ray with Cast (RangeCamera.JitteredSharedFacesEqualPerPixel).
 void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntrinsics& K,
                          const SensorNoise& noise, uint64_t frame, int threads, ImageF* out) {
   const ExactCaster caster(world, /*accelerate_floor=*/true);
   const Eigen::Vector3d o = pose.position;
   if (caster.StartsFilled(o)) return;
   const PixelRays rays(pose, K);
-  const Eigen::Matrix3d& R = rays.R();
   const int W = K.width, H = K.height;
-  const double forward = std::atan2(R(1, 0), R(0, 0));
-  const double c = std::cos(forward), s = std::sin(forward);
-  auto key_of = [&](const Eigen::Vector3d& d) {  // d not vertical
-    return DiamondAngle(-(c * d.x() + s * d.y()), -(c * d.y() - s * d.x()));
-  };
-  auto trace_key = [&](double k) {  // the 2-D ray whose key is k
-    const Eigen::Vector2d e = DiamondDirection(k);
-    return caster.TraceWalls(o.x(), o.y(), -(c * e.x() - s * e.y()), -(s * e.x() + c * e.y()),
-                             kNoHit);
-  };
-
-  // The key range: jitter rarely moves a ray more than 4 sigma, so the image grown by that
-  // margin. Over a rectangle of the image plane the azimuth is extreme at a corner unless the
-  // rectangle holds the zenith's or the nadir's image, when every azimuth occurs.
   const double margin = std::ceil(4.0 * noise.lateral_sigma_px) + 1.0;
-  const double half_w = W / 2.0 + margin, half_h = H / 2.0 + margin, f = rays.focal();
-  bool all_round = false;
-  for (double up : {1.0, -1.0}) {
-    const Eigen::Vector3d v = R.transpose() * Eigen::Vector3d(0.0, 0.0, up);  // body axes
-    all_round = all_round || (v.x() > 0.0 && std::abs(f * v.y() / v.x()) <= half_w &&
-                              std::abs(f * v.z() / v.x()) <= half_h);
-  }
-  double kmin = 0.0, kmax = 4.0;
-  if (!all_round) {
-    kmin = 4.0, kmax = 0.0;
-    for (double a : {-half_w, half_w})
-      for (double b : {-half_h, half_h}) {
-        const double k = key_of(R * Eigen::Vector3d(f, a, b));
-        kmin = std::min(kmin, k), kmax = std::max(kmax, k);
-      }
-  }
-  // At least 3 buckets: each at most 4/3 key units wide, under 180 degrees (2 units).
-  const int buckets = int(std::min(4096.0, W + 2.0 * margin));
-  const double width = (kmax - kmin) / buckets;
-  std::vector<double> bound(size_t(buckets) + 1);
-  for (int j = 0; j <= buckets; ++j) bound[size_t(j)] = kmin + width * j;
-  bound[size_t(buckets)] = kmax;
-  std::vector<WallHit> bound_hit(bound.size());
-  ParallelFor(int(bound.size()), threads,
-              [&](int j) { bound_hit[size_t(j)] = trace_key(bound[size_t(j)]); });
-  // Pieces of each bucket in key order: keys up to `end` (from the previous piece's end) stop
-  // at `face` when `shared`, else each ray there is traced on its own.
-  struct Piece {
-    double end;
-    bool shared;
-    WallHit face;
-  };
-  const int depth = int(std::ceil(std::log2(std::max(2, H)))) + 1;  // down to ~ a pixel
-  std::vector<std::vector<Piece>> pieces(static_cast<size_t>(buckets));
-  std::function<void(double, double, const WallHit&, const WallHit&, int, std::vector<Piece>*)>
-      split = [&](double k0, double k1, const WallHit& h0, const WallHit& h1, int left,
-                  std::vector<Piece>* list) {
-        if (h0.SameFace(h1) || h0.SameFaceLine(h1, world.scale))
-          return list->push_back({k1, true, h0});
-        const double km = 0.5 * (k0 + k1);
-        if (left == 0 || !(km > k0 && km < k1)) return list->push_back({k1, false, WallHit{}});
-        const WallHit hm = trace_key(km);
-        split(k0, km, h0, hm, left - 1, list);
-        split(km, k1, hm, h1, left - 1, list);
-      };
-  ParallelFor(buckets, threads, [&](int j) {
-    split(bound[size_t(j)], bound[size_t(j) + 1], bound_hit[size_t(j)], bound_hit[size_t(j) + 1],
-          depth, &pieces[size_t(j)]);
-  });
+  const AzimuthFaces faces(world, caster, o, rays, K, margin, threads);
+  using Piece = AzimuthFaces::Piece;
 
   const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
   const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
   const ObjectWindow objects(world, pose, rays, K);
-  const double inv_width = width > 0.0 ? 1.0 / width : 0.0;
   // Each row in three passes (the jittered rays; their faces; their distances), so that the
   // long chains of each pixel (hash, square root, divisions) overlap with their neighbours'.
   ParallelFor(H, threads, [&](int row) {
@@ -334,24 +464,7 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
       dir[size_t(u)] = rays.Dir(u + du, row + dv);
       at[size_t(u)] = {u + du + 0.5, row + dv + 0.5};
     }
-    for (int u = 0; u < W; ++u) {
-      const Eigen::Vector3d& d = dir[size_t(u)];
-      const Piece* piece = nullptr;
-      if (d.x() != 0.0 || d.y() != 0.0) {
-        const double k = key_of(d);
-        if (k >= kmin && k <= kmax && width > 0.0) {
-          int j = std::min(buckets - 1, int((k - kmin) * inv_width));
-          while (j > 0 && k < bound[size_t(j)]) --j;  // now bound[j] <= k <= bound[j + 1]
-          while (j + 1 < buckets && k > bound[size_t(j) + 1]) ++j;
-          const std::vector<Piece>& list = pieces[size_t(j)];
-          piece = list.data();  // most buckets are one piece; else the first ending at or past k
-          if (list.size() > 1)
-            piece = &*std::lower_bound(list.begin(), list.end() - 1, k,
-                                       [](const Piece& q, double key) { return q.end < key; });
-        }
-      }
-      piece_of[size_t(u)] = piece && piece->shared ? piece : nullptr;
-    }
+    for (int u = 0; u < W; ++u) piece_of[size_t(u)] = faces.Find(dir[size_t(u)]);
     for (int u = 0; u < W; ++u) {
       const Eigen::Vector3d& d = dir[size_t(u)];
       const Piece* piece = piece_of[size_t(u)];
@@ -396,7 +509,7 @@ ImageF RenderRangeExact(const World& world, const Pose& pose, const CameraOption
   if (options.method == CastMethod::kExact) {
     ImageF out(K.width, K.height, 0.0f);
     if (PixelRays(pose, K).Level()) RenderLevelExact(world, pose, K, options.threads, &out);
-    else RenderColumnsBisect(world, pose, K, options.threads, &out);
+    else RenderTiltedExact(world, pose, K, options.threads, &out);
     return out;
   }
   return RenderRangePerPixel(world, pose, options);

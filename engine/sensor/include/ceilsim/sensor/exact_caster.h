@@ -104,6 +104,7 @@ class ExactCaster {
  private:
   const World& w_;
   bool flat_;
+  double inv_scale_;  // 1 / World::scale, for decisions with a margin only (never a distance)
   const uint16_t* flat_clearance_ = nullptr;  // World::flat_floor_clearance, or none
 };
 
