@@ -268,5 +268,47 @@ TEST(ExactCaster, MatchesCellByCellReference) {
   }
 }
 
+// WalkFloor takes a descending ray whose floor hit lies in the flat square around its band
+// entry in one step; WalkFloorCells always walks. Bit for bit the same, on humps, pits, a
+// step, the default apartment's smooth hump and pit, with and without the flat-floor
+// clearance, for rays of every slope, rays starting in the band, rays aimed at cell
+// boundaries and corners (the one-step case refuses them) and every limit t_max.
+TEST(ExactCaster, OneStepFloorIsTheWalk) {
+  World box = test::BoxWithPillar();
+  test::SetFloor(box, 20, 20, 60, 60, 0.15f);
+  test::SetFloor(box, 150, 20, 180, 180, -0.05f);
+  test::SetFloor(box, 90, 90, 92, 130, 0.02f);
+  box.Finalize();
+  const World apartment = LoadWorldOrDefault("default");
+  long one_step = 0, total = 0;
+  for (const World* w : {static_cast<const World*>(&box), &apartment}) {
+    const Vector3d extent(w->Extent().x(), w->Extent().y(), 0.0);
+    for (bool accelerate : {false, true}) {
+      const ExactCaster caster(*w, accelerate);
+      Rng rng(accelerate ? 21 : 22);
+      for (int i = 0; i < 200000; ++i) {
+        Vector3d o(w->origin.x() + extent.x() * rng.Uniform(), w->origin.y() + extent.y() * rng.Uniform(),
+                   0.0);
+        const Eigen::Vector2i c = w->CellOf(o.x(), o.y());
+        if (w->IsWall(c.x(), c.y())) continue;
+        // Heights from inside the floor band to well above it.
+        const double f = w->FloorAt(c.x(), c.y());
+        o.z() = i % 4 == 0 ? f + 0.1 * rng.Uniform() : f + 2.0 * rng.Uniform() + 1e-6;
+        if (i % 7 == 0) o.x() = w->origin.x() + w->scale * std::round((o.x() - w->origin.x()) / w->scale);
+        Vector3d d(rng.Normal(), rng.Normal(), -std::abs(rng.Normal()) * (i % 3 == 0 ? 0.05 : 1.0));
+        if (i % 11 == 0) d.y() = 0.0;  // along a grid row
+        if (i % 13 == 0) d.z() = 0.0;  // horizontal
+        d.normalize();
+        const double t_max = i % 5 == 0 ? 0.5 * rng.Uniform() : 20.0;
+        const double a = caster.WalkFloor(o, d, t_max), b = caster.WalkFloorCells(o, d, t_max);
+        ASSERT_EQ(a, b) << i << " o " << o.transpose() << " d " << d.transpose();
+        ++total;
+        one_step += a != kNoHit;
+      }
+    }
+  }
+  EXPECT_GT(one_step, total / 4);  // most descending rays hit a floor
+}
+
 }  // namespace
 }  // namespace ceilsim

@@ -9,7 +9,9 @@
 #include <cstring>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/random.h"
 #include "ceilsim/sensor/exact_caster.h"
+#include "ceilsim/world/world_loader.h"
 #include "test_worlds.h"
 
 namespace ceilsim {
@@ -193,6 +195,87 @@ TEST(RangeCamera, JitteredSharedFacesEqualPerPixel) {
   // Starting inside a wall: nothing at all, as Cast gives.
   const ImageF inside = RenderRange(w, At(3.1, 2.5, 1.0, 0), o, 5);
   for (float v : inside.data) ASSERT_EQ(v, 0.0f);
+}
+
+// PixelRays::Dir writes out the operations of Eigen's `R * (v * inv_norm)` (which it was) so
+// the column renderers can take the same numbers two rays at a time: the same bits, for whole
+// and fractional (jittered) pixel positions and any rotation.
+TEST(RangeCamera, PixelRaysAreEigensProduct) {
+  Rng rng(5);
+  long compared = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Pose p = At(0, 0, 0, 360 * rng.Uniform() - 180, 180 * rng.Uniform() - 90, 360 * rng.Uniform() - 180);
+    CameraIntrinsics K = Options(320 + k, 240 + k).intrinsics;
+    K.hfov = Deg2Rad(20.0 + 3.0 * k);
+    const PixelRays rays(p, K);
+    const Eigen::Matrix3d R = p.Rotation();
+    for (int i = 0; i < 2000; ++i) {
+      const double u = i % 2 ? double(i % K.width) : K.width * rng.Uniform();
+      const double row = i % 2 ? double(i % K.height) : K.height * rng.Uniform();
+      const Vector3d v(K.Focal(), K.width / 2.0 - (u + 0.5), K.height / 2.0 - (row + 0.5));
+      const double inv_norm = 1.0 / std::sqrt(v.squaredNorm());
+      const Vector3d eigen = R * (v * inv_norm);
+      double inv;
+      const Vector3d d = rays.Dir(u, row, &inv);
+      ASSERT_EQ(inv, inv_norm);
+      ASSERT_EQ(d.x(), eigen.x()) << k << " " << i;
+      ASSERT_EQ(d.y(), eigen.y()) << k << " " << i;
+      ASSERT_EQ(d.z(), eigen.z()) << k << " " << i;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 80000);
+}
+
+// Tilted frames (faces by azimuth, a key bisection down each column, rows that need no wall,
+// two rays at a time, the object window with boxes beside and behind the camera) against
+// casting every pixel with ExactCaster::Cast: the same bytes, for 1 to 3 threads, odd and
+// even image sizes, on the cluttered box and the default apartment; random poses with pitch
+// +-30 and roll +-10 degrees (the benchmark's) and extreme ones.
+TEST(RangeCamera, TiltedFramesAreThePerPixelBytes) {
+  const World cluttered = Cluttered();
+  const World apartment = LoadWorldOrDefault("default");
+  Rng rng(17);
+  long valid = 0, compared = 0;
+  for (const World* w : {&cluttered, &apartment}) {
+    std::vector<Pose> poses;
+    if (w == &cluttered)  // beside, inside and behind the voxel object's box ([1.5, 1.9] x [3.0, 3.3] x [0, 0.6])
+      for (const Pose& p : {At(1.45, 3.1, 0.3, 0, 10, 5), At(1.7, 2.9, 0.3, -90, 20, -8),
+                            At(1.7, 3.4, 0.7, 90, -30, 3), At(2.0, 3.15, 0.2, 180, 5, 10),
+                            At(1.72, 3.13, 0.31, 30, -12, 4), At(2.5, 2.5, 1.0, 0, -89, 0),
+                            At(2.5, 1.0, 1.2, 45, 60, 90),
+                            // close to a wall or the pillar, looking at it and down: floor hits
+                            // just in front of the face, walls just beyond the free square
+                            At(4.85, 2.0, 0.3, 0, -40, 5), At(4.9, 4.9, 0.25, 45, -30, -8),
+                            At(2.9, 2.5, 0.2, 0, -35, 2), At(3.1, 2.33, 0.15, 90, -25, -6),
+                            At(0.12, 1.0, 0.4, 180, -50, 9)})
+        poses.push_back(p);
+    while (poses.size() < 19) {
+      const Eigen::Vector2d e = w->Extent();
+      Pose p = At(w->origin.x() + e.x() * rng.Uniform(), w->origin.y() + e.y() * rng.Uniform(), 0,
+                  360 * rng.Uniform() - 180, 60 * rng.Uniform() - 30, 20 * rng.Uniform() - 10);
+      const Eigen::Vector2i c = w->CellOf(p.position.x(), p.position.y());
+      if (w->IsWall(c.x(), c.y())) continue;
+      p.position.z() = w->FloorAt(c.x(), c.y()) + 0.05 + 2.0 * rng.Uniform();
+      poses.push_back(p);
+    }
+    for (size_t k = 0; k < poses.size(); ++k) {
+      CameraOptions o = Options(k % 2 ? 97 : 120, k % 2 ? 73 : 90);
+      if (PixelRays(poses[k], o.intrinsics).Level()) continue;
+      const ImageF slow = RenderRangePerPixel(*w, poses[k], o);
+      for (int threads : {1, 2, 3}) {
+        o.threads = threads;
+        const ImageF fast = RenderRangeExact(*w, poses[k], o);
+        ASSERT_EQ(fast.data.size(), slow.data.size());
+        for (size_t i = 0; i < fast.data.size(); ++i)
+          ASSERT_EQ(fast.data[i], slow.data[i]) << FormatPose(poses[k]) << " threads " << threads << " pixel " << i;
+      }
+      for (float v : slow.data) valid += v > 0.0f;
+      compared += long(slow.data.size());
+    }
+  }
+  EXPECT_GT(valid, compared * 8 / 10);
+  EXPECT_GT(compared, 20 * 97 * 73);
 }
 
 TEST(RangeCamera, SameBytesForAnyThreadCount) {

@@ -86,16 +86,16 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
   // The part of the ray inside the band [floor_min, floor_max]: outside it no floor is hit
   // (above) or every floor is (below).
   const double oz = o.z(), dz = d.z();
-  double t0 = 0.0, t1 = t_max;
+  double t0 = 0.0;
   if (oz > w_.floor_max) {
     if (dz >= 0.0) return kNoHit;
     t0 = (w_.floor_max - oz) / dz;
   }
-  const double s = w_.scale, gx = w_.origin.x(), gy = w_.origin.y();
+  const double gx = w_.origin.x(), gy = w_.origin.y();
   if (dz < 0.0) {
     // The common case in one step, with two divisions instead of seven: a descending ray whose
     // floor hit lies in the flat square around its band-entry cell. It returns what the walk
-    // below returns, bit for bit (docs/sensor.md "Floor hit in one step"):
+    // (WalkFloorCells) returns, bit for bit (docs/sensor.md "Floor hit in one step"):
     // * t1 = min(t_max, (floor_min - oz) / dz) and every (f - oz) / dz with f >= floor_min is
     //   at most (floor_min - oz) / dz (a correctly rounded division is monotone), so the walk's
     //   tests against t1 are tests against t_max;
@@ -124,6 +124,17 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
         return tf <= t_max ? tf : kNoHit;
     }
   }
+  return WalkFloorCells(o, d, t_max);
+}
+
+double ExactCaster::WalkFloorCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
+  const double oz = o.z(), dz = d.z();
+  double t0 = 0.0, t1 = t_max;
+  if (oz > w_.floor_max) {
+    if (dz >= 0.0) return kNoHit;
+    t0 = (w_.floor_max - oz) / dz;
+  }
+  const double s = w_.scale, gx = w_.origin.x(), gy = w_.origin.y();
   if (dz < 0.0) t1 = std::min(t1, (w_.floor_min - oz) / dz);
   if (dz > 0.0) t1 = std::min(t1, (w_.floor_max - oz) / dz);
   if (t0 > t1) return kNoHit;

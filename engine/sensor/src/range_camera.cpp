@@ -10,6 +10,10 @@
 #include "ceilsim/sensor/exact_caster.h"
 #include "ceilsim/sensor/march_caster.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace ceilsim {
 
 CastMethod ParseCastMethod(const std::string& text, const std::string& what) {
@@ -315,6 +319,132 @@ class AzimuthFaces {
   std::vector<std::vector<Piece>> pieces_;
 };
 
+// One image column of a tilted camera, two rows at a time where SSE2 is there (any x86-64):
+// the same IEEE operations in the same order as the scalar code (PixelRays::Dir,
+// ExactCaster::Planes, ExactCaster::FaceDistance; SSE2 has no fused multiply-add to contract
+// into), so the numbers are the scalar ones bit for bit, two divisions and square roots for
+// the price of one.
+class TiltedColumn {
+ public:
+  struct Frame {
+    const PixelRays* rays;
+    Eigen::Vector3d o;
+    double ceiling_gap, floor_gap;          // ceiling - oz, floor_min - oz
+    double x_lo, x_hi, y_lo, y_hi;          // the free square around the camera, shrunk
+    bool flat;                              // flat floor: Planes includes the floor
+  };
+  void Resize(int H) {
+    for (std::vector<double>* v : {&dx_, &dy_, &dz_, &plane_, &num_, &den_}) v->resize(size_t(H) + 1);
+    free_.resize(size_t(H) + 1);
+    has_.resize(size_t(H) + 1);
+  }
+  // The column's rays, their plane distances, and which may reach a wall before the ceiling or
+  // the lowest floor (docs/sensor.md "Rows that need no wall").
+  void Rays(const Frame& fr, int u, int H) {
+    const PixelRays& rays = *fr.rays;
+    const double f = rays.focal(), a = rays.half_width() - (u + 0.5), ffaa = f * f + a * a;
+    const double hh = rays.half_height();
+    int row = 0;
+#if defined(__SSE2__)
+    const Eigen::Matrix3d& R = rays.R();
+    const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(kNoHit);
+    const __m128d vf = _mm_set1_pd(f), va = _mm_set1_pd(a), vffaa = _mm_set1_pd(ffaa);
+    const __m128d vhh = _mm_set1_pd(hh), half = _mm_set1_pd(0.5);
+    const __m128d cg = _mm_set1_pd(fr.ceiling_gap), fg = _mm_set1_pd(fr.floor_gap);
+    const __m128d ox = _mm_set1_pd(fr.o.x()), oy = _mm_set1_pd(fr.o.y());
+    const __m128d xlo = _mm_set1_pd(fr.x_lo), xhi = _mm_set1_pd(fr.x_hi);
+    const __m128d ylo = _mm_set1_pd(fr.y_lo), yhi = _mm_set1_pd(fr.y_hi);
+    const __m128d flat = fr.flat ? _mm_castsi128_pd(_mm_set1_epi32(-1)) : zero;
+    __m128d r[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) r[i][k] = _mm_set1_pd(R(i, k));
+    for (; row + 1 < H; row += 2) {
+      const __m128d b =
+          _mm_sub_pd(vhh, _mm_add_pd(_mm_set_pd(double(row + 1), double(row)), half));
+      const __m128d inv = _mm_div_pd(one, _mm_sqrt_pd(_mm_add_pd(vffaa, _mm_mul_pd(b, b))));
+      const __m128d x = _mm_mul_pd(vf, inv), y = _mm_mul_pd(va, inv), z = _mm_mul_pd(b, inv);
+      auto first = [&](int i) {  // (R(i,0) x + R(i,1) y) + R(i,2) z
+        return _mm_add_pd(_mm_add_pd(_mm_mul_pd(r[i][0], x), _mm_mul_pd(r[i][1], y)),
+                          _mm_mul_pd(r[i][2], z));
+      };
+      const __m128d dx = first(0), dy = first(1);
+      const __m128d dz = _mm_add_pd(_mm_mul_pd(r[2][0], x),
+                                    _mm_add_pd(_mm_mul_pd(r[2][1], y), _mm_mul_pd(r[2][2], z)));
+      const __m128d inv_dz = _mm_div_pd(one, dz);
+      const __m128d up = _mm_mul_pd(cg, inv_dz), down = _mm_mul_pd(fg, inv_dz);
+      const __m128d gt = _mm_cmpgt_pd(dz, zero), lt = _mm_cmplt_pd(dz, zero);
+      auto select = [](__m128d mask, __m128d a_, __m128d b_) {
+        return _mm_or_pd(_mm_and_pd(mask, a_), _mm_andnot_pd(mask, b_));
+      };
+      const __m128d plane = select(gt, up, select(_mm_and_pd(flat, lt), down, inf));
+      const __m128d bound = select(gt, up, select(lt, down, inf));
+      const __m128d px = _mm_add_pd(ox, _mm_mul_pd(bound, dx));
+      const __m128d py = _mm_add_pd(oy, _mm_mul_pd(bound, dy));
+      const __m128d in = _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(px, xlo), _mm_cmplt_pd(px, xhi)),
+                                    _mm_and_pd(_mm_cmpgt_pd(py, ylo), _mm_cmplt_pd(py, yhi)));
+      _mm_storeu_pd(&dx_[size_t(row)], dx);
+      _mm_storeu_pd(&dy_[size_t(row)], dy);
+      _mm_storeu_pd(&dz_[size_t(row)], dz);
+      _mm_storeu_pd(&plane_[size_t(row)], plane);
+      const int m = _mm_movemask_pd(in);
+      free_[size_t(row)] = uint8_t(m & 1);
+      free_[size_t(row) + 1] = uint8_t(m >> 1);
+    }
+#endif
+    for (; row < H; ++row) {
+      const double b = hh - (row + 0.5);
+      const double inv = 1.0 / std::sqrt(ffaa + b * b);
+      const Eigen::Vector3d d(rays.Row(0, f * inv, a * inv, b * inv),
+                              rays.Row(1, f * inv, a * inv, b * inv),
+                              rays.Row(2, f * inv, a * inv, b * inv));
+      dx_[size_t(row)] = d.x(), dy_[size_t(row)] = d.y(), dz_[size_t(row)] = d.z();
+      const double inv_dz = 1.0 / d.z();
+      const double up = fr.ceiling_gap * inv_dz, down = fr.floor_gap * inv_dz;
+      plane_[size_t(row)] = d.z() > 0.0 ? up : (fr.flat && d.z() < 0.0 ? down : kNoHit);
+      const double bound = d.z() > 0.0 ? up : (d.z() < 0.0 ? down : kNoHit);
+      const double px = fr.o.x() + bound * d.x(), py = fr.o.y() + bound * d.y();
+      free_[size_t(row)] = px > fr.x_lo && px < fr.x_hi && py > fr.y_lo && py < fr.y_hi;
+    }
+  }
+  Eigen::Vector3d Dir(int row) const {
+    return {dx_[size_t(row)], dy_[size_t(row)], dz_[size_t(row)]};
+  }
+  bool Free(int row) const { return free_[size_t(row)] != 0; }
+  // Row `row` stops at face h (nullptr: no face or none needed).
+  void SetFace(int row, const WallHit* h, const Eigen::Vector3d& o) {
+    const bool has = h && h->t != kNoHit;
+    has_[size_t(row)] = has;
+    // ExactCaster::FaceDistance = (coord - o[axis]) * (1 / d[axis]), 0 for axis 2.
+    num_[size_t(row)] = has && h->axis != 2 ? h->coord - o[h->axis] : 0.0;
+    den_[size_t(row)] = has && h->axis != 2 ? (h->axis == 0 ? dx_[size_t(row)] : dy_[size_t(row)]) : 1.0;
+  }
+  // best = min(plane, face distance) of each row, into best[row].
+  void PlanesAndFaces(int H, double* best) const {
+    int row = 0;
+#if defined(__SSE2__)
+    const __m128d one = _mm_set1_pd(1.0), inf = _mm_set1_pd(kNoHit);
+    for (; row + 1 < H; row += 2) {
+      const __m128d t = _mm_mul_pd(_mm_loadu_pd(&num_[size_t(row)]),
+                                   _mm_div_pd(one, _mm_loadu_pd(&den_[size_t(row)])));
+      const __m128d has = _mm_castsi128_pd(
+          _mm_set_epi64x(has_[size_t(row) + 1] ? -1 : 0, has_[size_t(row)] ? -1 : 0));
+      const __m128d face = _mm_or_pd(_mm_and_pd(has, t), _mm_andnot_pd(has, inf));
+      // std::min(plane, face) = face < plane ? face : plane = minpd(face, plane)
+      _mm_storeu_pd(&best[row], _mm_min_pd(face, _mm_loadu_pd(&plane_[size_t(row)])));
+    }
+#endif
+    for (; row < H; ++row) {
+      best[row] = plane_[size_t(row)];
+      if (has_[size_t(row)])
+        best[row] = std::min(best[row], num_[size_t(row)] * (1.0 / den_[size_t(row)]));
+    }
+  }
+
+ private:
+  std::vector<double> dx_, dy_, dz_, plane_, num_, den_;
+  std::vector<uint8_t> free_, has_;
+};
+
 // Any pose but a level one (docs/sensor.md "Tilted frames by azimuth"). Each pixel takes its
 // wall face from the frame's AzimuthFaces. Down an image column the rays lie in one plane
 // through the camera, so their horizontal directions are monotone: where two rows of a column
@@ -324,9 +454,10 @@ class AzimuthFaces {
 // clearance c, so the (2c - 1)-cell square around it holds no wall, and a ray whose 2-D
 // footprint up to that bound (the ceiling plane going up, the floor_min plane going down:
 // every floor is hit by then) stays inside the square meets a wall face only beyond a nearer
-// hit, which min() keeps. Then planes, objects, the face distance and the floor walk per
-// pixel with ExactCaster::Cast's own formulas: the bytes of casting every ray with Cast.
-// Columns go in blocks of kBlock (one cache line of each row per work item).
+// hit, which min() keeps. Then planes, the face distance (TiltedColumn), objects and the
+// floor walk per pixel with ExactCaster::Cast's own formulas: the bytes of casting every ray
+// with Cast (min() of the same candidates; each part's limit only drops hits min() would not
+// take). Columns go in blocks of kBlock (a cache line of each row per work item).
 void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrinsics& K, int threads,
                        ImageF* out) {
   const ExactCaster caster(world, /*accelerate_floor=*/true);
@@ -338,56 +469,50 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
   const ObjectWindow objects(world, pose, rays, K);
   const bool any_objects = !objects.Empty();
   // The free square around the camera's cell, shrunk by a margin far above rounding.
+  TiltedColumn::Frame fr;
+  fr.rays = &rays;
+  fr.o = o;
   const Eigen::Vector2i cell = world.CellOf(o.x(), o.y());
   const int c = world.clearance[size_t(cell.y()) * world.cols + cell.x()];  // >= 1: o is free
   const double margin = 1e-6 * world.scale;
-  const double x_lo = world.origin.x() + double(cell.x() - (c - 1)) * world.scale + margin;
-  const double x_hi = world.origin.x() + double(cell.x() + c) * world.scale - margin;
-  const double y_lo = world.origin.y() + double(cell.y() - (c - 1)) * world.scale + margin;
-  double y_hi = world.origin.y() + double(cell.y() + c) * world.scale - margin;
-  if (!(o.x() > x_lo && o.x() < x_hi && o.y() > y_lo && o.y() < y_hi)) y_hi = y_lo;  // no skip
-  const double floor_gap = world.floor_min - o.z(), ceiling_gap = world.ceiling - o.z();
-  const bool flat = caster.FlatFloor();
+  fr.x_lo = world.origin.x() + double(cell.x() - (c - 1)) * world.scale + margin;
+  fr.x_hi = world.origin.x() + double(cell.x() + c) * world.scale - margin;
+  fr.y_lo = world.origin.y() + double(cell.y() - (c - 1)) * world.scale + margin;
+  fr.y_hi = world.origin.y() + double(cell.y() + c) * world.scale - margin;
+  if (!(o.x() > fr.x_lo && o.x() < fr.x_hi && o.y() > fr.y_lo && o.y() < fr.y_hi))
+    fr.y_hi = fr.y_lo;  // no row skips its wall
+  fr.floor_gap = world.floor_min - o.z(), fr.ceiling_gap = world.ceiling - o.z();
+  fr.flat = caster.FlatFloor();
   constexpr int kBlock = 16;  // 64 bytes of a row
   ParallelFor((W + kBlock - 1) / kBlock, threads, [&](int block) {
     // Per-thread buffers, kept between blocks and frames (no allocation per column).
-    thread_local std::vector<Eigen::Vector3d> dir_buffer;
-    thread_local std::vector<double> plane_buffer;
-    thread_local std::vector<const WallHit*> face_buffer;  // nullptr: no wall needed or none
-    thread_local std::vector<WallHit> own_buffer;          // rows traced on their own
-    thread_local std::vector<int> need_buffer;             // rows that may reach a wall
+    thread_local TiltedColumn column_buffer;
+    thread_local std::vector<WallHit> own_buffer;  // rows traced on their own
+    thread_local std::vector<int> need_buffer;     // rows that may reach a wall
     thread_local std::vector<const AzimuthFaces::Piece*> piece_buffer;
+    thread_local std::vector<double> best_buffer;
     thread_local std::vector<std::pair<int, int>> spans;
-    std::vector<Eigen::Vector3d>& dir = dir_buffer;
-    std::vector<double>& plane = plane_buffer;
-    std::vector<const WallHit*>& face = face_buffer;
+    TiltedColumn& column = column_buffer;
     std::vector<WallHit>& own = own_buffer;
     std::vector<int>& need = need_buffer;
     std::vector<const AzimuthFaces::Piece*>& piece = piece_buffer;
-    dir.resize(size_t(H));
-    plane.resize(size_t(H));
-    face.resize(size_t(H));
+    std::vector<double>& best = best_buffer;
+    column.Resize(H);
     own.resize(size_t(H));
     need.resize(size_t(H));
     piece.resize(size_t(H));
+    best.resize(size_t(H));
     const int u0 = block * kBlock, u1 = std::min(W, u0 + kBlock);
     for (int u = u0; u < u1; ++u) {
+      column.Rays(fr, u, H);
       int n = 0;
       for (int row = 0; row < H; ++row) {
-        const Eigen::Vector3d d = rays.Dir(u, row);
-        dir[size_t(row)] = d;
-        const double inv_dz = 1.0 / d.z();
-        // ExactCaster::Planes, and the bound of the floor band (the same for a flat floor).
-        const double up = ceiling_gap * inv_dz, down = floor_gap * inv_dz;
-        plane[size_t(row)] = d.z() > 0.0 ? up : (flat && d.z() < 0.0 ? down : kNoHit);
-        const double bound = d.z() > 0.0 ? up : (d.z() < 0.0 ? down : kNoHit);
-        face[size_t(row)] = nullptr;
-        const double px = o.x() + bound * d.x(), py = o.y() + bound * d.y();
+        column.SetFace(row, nullptr, o);
         need[size_t(n)] = row;
-        n += !(px > x_lo && px < x_hi && py > y_lo && py < y_hi);
+        n += !column.Free(row);
       }
       // Key look-ups by bisection of the needed rows.
-      auto look = [&](int k) { piece[size_t(k)] = faces.Find(dir[size_t(need[size_t(k)])]); };
+      auto look = [&](int k) { piece[size_t(k)] = faces.Find(column.Dir(need[size_t(k)])); };
       if (n > 0) look(0);
       if (n > 1) look(n - 1);
       spans.assign(1, {0, n - 1});
@@ -407,22 +532,20 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
       for (int k = 0; k < n; ++k) {
         const int row = need[size_t(k)];
         if (piece[size_t(k)]) {
-          face[size_t(row)] = &piece[size_t(k)]->face;
+          column.SetFace(row, &piece[size_t(k)]->face, o);
         } else {
-          const Eigen::Vector3d& d = dir[size_t(row)];
+          const Eigen::Vector3d d = column.Dir(row);
           own[size_t(row)] = caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
-          face[size_t(row)] = &own[size_t(row)];
+          column.SetFace(row, &own[size_t(row)], o);
         }
       }
+      column.PlanesAndFaces(H, best.data());
       for (int row = 0; row < H; ++row) {
-        const Eigen::Vector3d& d = dir[size_t(row)];
-        double best = plane[size_t(row)];
+        double t = best[size_t(row)];
         if (any_objects && objects.Contains(u + 0.5, row + 0.5))
-          best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
-        const WallHit* h = face[size_t(row)];
-        if (h && h->t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(*h, o, d));
-        if (!flat) best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
-        out->data[size_t(row) * W + u] = Clip(best, K);
+          t = std::min(t, caster.CastObjects(o, column.Dir(row), std::min(t, K.max_range)));
+        if (!fr.flat) t = std::min(t, caster.WalkFloor(o, column.Dir(row), std::min(t, K.max_range)));
+        out->data[size_t(row) * W + u] = Clip(t, K);
       }
     }
   });

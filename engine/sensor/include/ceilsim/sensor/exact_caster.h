@@ -82,6 +82,10 @@ class ExactCaster {
   }
   // Height-map floor (only when !FlatFloor()): first floor surface hit in [0, t_max].
   double WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
+  // The same, always by the cell walk: WalkFloor takes a descending ray whose hit lies in the
+  // flat square around its band entry in one step and this walk otherwise; the tests compare
+  // the two bit for bit (ExactCaster.OneStepFloorIsTheWalk).
+  double WalkFloorCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
   // The floor along one 2-D ray, cut into runs of cells of equal floor height, so that every
   // ray in the same vertical plane can take its floor hit from the runs (same result as
   // WalkFloor: run entries are the same faces, t = (coord - o) * (1 / d)).

@@ -58,12 +58,23 @@ class PixelRays {
   }
   // Also returns 1 / |(f, W/2 - (u + 0.5), H/2 - (row + 0.5))|.
   Eigen::Vector3d Dir(double u, double row, double* inv_norm) const {
-    const Eigen::Vector3d v(f_, half_w_ - (u + 0.5), half_h_ - (row + 0.5));
-    *inv_norm = 1.0 / std::sqrt(v.squaredNorm());
-    return R_ * (v * *inv_norm);  // one division, not three
+    const double a = half_w_ - (u + 0.5), b = half_h_ - (row + 0.5);
+    *inv_norm = 1.0 / std::sqrt((f_ * f_ + a * a) + b * b);  // one division, not three
+    const double x = f_ * *inv_norm, y = a * *inv_norm, z = b * *inv_norm;
+    return {Row(0, x, y, z), Row(1, x, y, z), Row(2, x, y, z)};
+  }
+  // Component i of R (x, y, z), with the operations in the order Eigen 3.4's R * v takes for
+  // these types (so the rays, and the images, are those of `R * (v * inv_norm)` bit for bit:
+  // RangeCamera.PixelRaysAreEigensProduct); written out so that the renderers can compute
+  // the same numbers two rays at a time (range_camera.cpp, TiltedColumn).
+  double Row(int i, double x, double y, double z) const {
+    return i < 2 ? (R_(i, 0) * x + R_(i, 1) * y) + R_(i, 2) * z
+                 : R_(i, 0) * x + (R_(i, 1) * y + R_(i, 2) * z);
   }
   const Eigen::Matrix3d& R() const { return R_; }
   double focal() const { return f_; }
+  double half_width() const { return half_w_; }
+  double half_height() const { return half_h_; }
   // Pitch 0 and roll 0: every pixel of an image column lies in one vertical plane.
   bool Level() const { return R_(0, 2) == 0.0 && R_(1, 2) == 0.0 && R_(2, 0) == 0.0 && R_(2, 1) == 0.0; }
 
