@@ -238,6 +238,45 @@ TEST(SensorNoise, QuantisationOnDisparitySteps) {
   EXPECT_GT(std::abs(z - 2.475), 1e-4);  // it really moved: the step is c z^2 = 17 mm here
 }
 
+// The quantisation stage rounds 1/z to disparity steps without libm's round; the result is
+// the formula's with std::round bit for bit: ranges from 1 cm (1/z beyond the 4096-entry
+// table of 1/n) to 8 m, at every pixel of a 320 x 240 image (each its own axis cosine), and
+// ranges near half steps, 1/z = (n + 1/2) c (up to the float image's rounding: an exact tie
+// cannot be made through a float range; round's half-away-from-zero is kept for it anyway).
+TEST(SensorNoise, QuantisationIsTheRoundedFormula) {
+  SensorNoise n;
+  n.quantize = true;
+  CameraIntrinsics K;
+  K.width = 320, K.height = 240, K.min_range = 0.0, K.max_range = 20.0;
+  ImageF range(K.width, K.height, 0.0f);
+  Rng rng(9);
+  const double c = n.quant_coefficient, f = K.Focal();
+  for (size_t i = 0; i < range.data.size(); ++i) {
+    const int u = int(i % K.width), row = int(i / K.width);
+    const double a = K.width / 2.0 - (u + 0.5), b = K.height / 2.0 - (row + 0.5);
+    const double cos_axis = f / std::sqrt(f * f + a * a + b * b);
+    double t = i % 3 == 0 ? 0.01 + 0.2 * rng.Uniform() : 0.2 + 7.8 * rng.Uniform();
+    if (i % 5 == 0) t = 1.0 / ((double(1 + i % 4000) + 0.5) * c) / cos_axis;  // near half steps
+    range.data[i] = float(t);
+  }
+  ImageF noisy = range;
+  ApplyImageNoise(K, n, 0, &noisy, 2);
+  long moved = 0;
+  for (size_t i = 0; i < range.data.size(); ++i) {
+    const int u = int(i % K.width), row = int(i / K.width);
+    const double a = K.width / 2.0 - (u + 0.5), b = K.height / 2.0 - (row + 0.5);
+    const double norm = std::sqrt(f * f + a * a + b * b);
+    const double z = double(range.data[i]) * (f / norm);
+    const double steps = std::round((1.0 / z) * (1.0 / c));
+    double t = 0.0;
+    if (steps > 0.0) t = (norm / f) * (1.0 / c) * (steps < 4096.0 ? 1.0 / double(size_t(steps)) : 1.0 / steps);
+    const float expect = (t > 0.0 && t <= K.max_range) ? float(t) : 0.0f;
+    ASSERT_EQ(noisy.data[i], expect) << i << " range " << range.data[i];
+    moved += noisy.data[i] != range.data[i];
+  }
+  EXPECT_GT(moved, long(range.data.size()) * 9 / 10);
+}
+
 TEST(SensorNoise, EdgesMissingOrFlying) {
   SensorNoise n;
   n.edges = true;

@@ -319,12 +319,13 @@ class AzimuthFaces {
   std::vector<std::vector<Piece>> pieces_;
 };
 
-// One image column of a tilted camera, two rows at a time where SSE2 is there (any x86-64):
+// A batch of pixel rays (one image column of a tilted camera, or one row of jittered rays),
+// two rays at a time where SSE2 is there (any x86-64):
 // the same IEEE operations in the same order as the scalar code (PixelRays::Dir,
 // ExactCaster::Planes, ExactCaster::FaceDistance; SSE2 has no fused multiply-add to contract
 // into), so the numbers are the scalar ones bit for bit, two divisions and square roots for
 // the price of one.
-class TiltedColumn {
+class RayBatch {
  public:
   struct Frame {
     const PixelRays* rays;
@@ -333,10 +334,10 @@ class TiltedColumn {
     double x_lo, x_hi, y_lo, y_hi;          // the free square around the camera, shrunk
     bool flat;                              // flat floor: Planes includes the floor
   };
-  void Resize(int H) {
-    for (std::vector<double>* v : {&dx_, &dy_, &dz_, &plane_, &num_, &den_}) v->resize(size_t(H) + 1);
-    free_.resize(size_t(H) + 1);
-    has_.resize(size_t(H) + 1);
+  void Resize(int n) {
+    for (std::vector<double>* v : {&dx_, &dy_, &dz_, &plane_, &num_, &den_}) v->resize(size_t(n) + 1);
+    free_.resize(size_t(n) + 1);
+    has_.resize(size_t(n) + 1);
   }
   // The column's rays, their plane distances, and which may reach a wall before the ceiling or
   // the lowest floor (docs/sensor.md "Rows that need no wall").
@@ -406,6 +407,56 @@ class TiltedColumn {
       free_[size_t(row)] = px > fr.x_lo && px < fr.x_hi && py > fr.y_lo && py < fr.y_hi;
     }
   }
+  // The jittered rays of image row `row`: pixel u's ray is PixelRays::Dir(u + du[u], row +
+  // dv[u]), its plane distance ExactCaster::Planes (no free flags).
+  void Jittered(const Frame& fr, int row, int W, const double* du, const double* dv) {
+    const PixelRays& rays = *fr.rays;
+    const double f = rays.focal(), hw = rays.half_width(), hh = rays.half_height();
+    int u = 0;
+#if defined(__SSE2__)
+    const Eigen::Matrix3d& R = rays.R();
+    const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(kNoHit);
+    const __m128d vf = _mm_set1_pd(f), vhw = _mm_set1_pd(hw), vhh = _mm_set1_pd(hh);
+    const __m128d half = _mm_set1_pd(0.5), vrow = _mm_set1_pd(double(row));
+    const __m128d cg = _mm_set1_pd(fr.ceiling_gap), fg = _mm_set1_pd(fr.floor_gap);
+    const __m128d flat = fr.flat ? _mm_castsi128_pd(_mm_set1_epi32(-1)) : zero;
+    __m128d r[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) r[i][k] = _mm_set1_pd(R(i, k));
+    for (; u + 1 < W; u += 2) {
+      const __m128d pu = _mm_add_pd(_mm_set_pd(double(u + 1), double(u)), _mm_loadu_pd(du + u));
+      const __m128d pr = _mm_add_pd(vrow, _mm_loadu_pd(dv + u));
+      const __m128d a = _mm_sub_pd(vhw, _mm_add_pd(pu, half));
+      const __m128d b = _mm_sub_pd(vhh, _mm_add_pd(pr, half));
+      const __m128d n2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(vf, vf), _mm_mul_pd(a, a)), _mm_mul_pd(b, b));
+      const __m128d inv = _mm_div_pd(one, _mm_sqrt_pd(n2));
+      const __m128d x = _mm_mul_pd(vf, inv), y = _mm_mul_pd(a, inv), z = _mm_mul_pd(b, inv);
+      auto first = [&](int i) {
+        return _mm_add_pd(_mm_add_pd(_mm_mul_pd(r[i][0], x), _mm_mul_pd(r[i][1], y)),
+                          _mm_mul_pd(r[i][2], z));
+      };
+      const __m128d dx = first(0), dy = first(1);
+      const __m128d dz = _mm_add_pd(_mm_mul_pd(r[2][0], x),
+                                    _mm_add_pd(_mm_mul_pd(r[2][1], y), _mm_mul_pd(r[2][2], z)));
+      const __m128d inv_dz = _mm_div_pd(one, dz);
+      const __m128d gt = _mm_cmpgt_pd(dz, zero), lt = _mm_and_pd(flat, _mm_cmplt_pd(dz, zero));
+      const __m128d plane = _mm_or_pd(
+          _mm_and_pd(gt, _mm_mul_pd(cg, inv_dz)),
+          _mm_andnot_pd(gt, _mm_or_pd(_mm_and_pd(lt, _mm_mul_pd(fg, inv_dz)), _mm_andnot_pd(lt, inf))));
+      _mm_storeu_pd(&dx_[size_t(u)], dx);
+      _mm_storeu_pd(&dy_[size_t(u)], dy);
+      _mm_storeu_pd(&dz_[size_t(u)], dz);
+      _mm_storeu_pd(&plane_[size_t(u)], plane);
+    }
+#endif
+    for (; u < W; ++u) {
+      const Eigen::Vector3d d = rays.Dir(u + du[u], row + dv[u]);
+      dx_[size_t(u)] = d.x(), dy_[size_t(u)] = d.y(), dz_[size_t(u)] = d.z();
+      const double inv_dz = 1.0 / d.z();
+      plane_[size_t(u)] = d.z() > 0.0 ? fr.ceiling_gap * inv_dz
+                                      : (fr.flat && d.z() < 0.0 ? fr.floor_gap * inv_dz : kNoHit);
+    }
+  }
   Eigen::Vector3d Dir(int row) const {
     return {dx_[size_t(row)], dy_[size_t(row)], dz_[size_t(row)]};
   }
@@ -469,7 +520,7 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
   const ObjectWindow objects(world, pose, rays, K);
   const bool any_objects = !objects.Empty();
   // The free square around the camera's cell, shrunk by a margin far above rounding.
-  TiltedColumn::Frame fr;
+  RayBatch::Frame fr;
   fr.rays = &rays;
   fr.o = o;
   const Eigen::Vector2i cell = world.CellOf(o.x(), o.y());
@@ -486,13 +537,13 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
   constexpr int kBlock = 16;  // 64 bytes of a row
   ParallelFor((W + kBlock - 1) / kBlock, threads, [&](int block) {
     // Per-thread buffers, kept between blocks and frames (no allocation per column).
-    thread_local TiltedColumn column_buffer;
+    thread_local RayBatch column_buffer;
     thread_local std::vector<WallHit> own_buffer;  // rows traced on their own
     thread_local std::vector<int> need_buffer;     // rows that may reach a wall
     thread_local std::vector<const AzimuthFaces::Piece*> piece_buffer;
     thread_local std::vector<double> best_buffer;
     thread_local std::vector<std::pair<int, int>> spans;
-    TiltedColumn& column = column_buffer;
+    RayBatch& column = column_buffer;
     std::vector<WallHit>& own = own_buffer;
     std::vector<int>& need = need_buffer;
     std::vector<const AzimuthFaces::Piece*>& piece = piece_buffer;
@@ -571,34 +622,54 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
   const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
   const NoiseStream gv(noise, frame, NoiseStage::kLateralV);
   const ObjectWindow objects(world, pose, rays, K);
-  // Each row in three passes (the jittered rays; their faces; their distances), so that the
-  // long chains of each pixel (hash, square root, divisions) overlap with their neighbours'.
+  const bool any_objects = !objects.Empty();
+  RayBatch::Frame fr;
+  fr.rays = &rays;
+  fr.o = o;
+  fr.floor_gap = world.floor_min - o.z(), fr.ceiling_gap = world.ceiling - o.z();
+  fr.flat = caster.FlatFloor();
+  // Each row in passes (the jitter; the jittered rays, two at a time; their faces; their
+  // distances), so that the long chains of each pixel (hash, square root, divisions) overlap
+  // with their neighbours'.
   ParallelFor(H, threads, [&](int row) {
-    thread_local std::vector<Eigen::Vector3d> dir;
-    thread_local std::vector<Eigen::Vector2d> at;  // the jittered image point (uc, rc)
-    thread_local std::vector<const Piece*> piece_of;
-    dir.resize(size_t(W));
-    at.resize(size_t(W));
-    piece_of.resize(size_t(W));
+    thread_local RayBatch batch_buffer;
+    thread_local std::vector<double> jitter_buffer;  // du for u in [0, W), then dv
+    thread_local std::vector<WallHit> own_buffer;
+    thread_local std::vector<double> best_buffer;
+    RayBatch& batch = batch_buffer;
+    std::vector<double>& jitter = jitter_buffer;
+    std::vector<WallHit>& own = own_buffer;
+    std::vector<double>& best = best_buffer;
+    batch.Resize(W);
+    jitter.resize(2 * size_t(W));
+    own.resize(size_t(W));
+    best.resize(size_t(W));
+    double* du = jitter.data();
+    double* dv = jitter.data() + W;
     const size_t row0 = size_t(row) * W;
     for (int u = 0; u < W; ++u) {
-      const double du = noise.lateral_sigma_px * gu.Gaussian(row0 + u);
-      const double dv = noise.lateral_sigma_px * gv.Gaussian(row0 + u);
-      dir[size_t(u)] = rays.Dir(u + du, row + dv);
-      at[size_t(u)] = {u + du + 0.5, row + dv + 0.5};
+      du[u] = noise.lateral_sigma_px * gu.Gaussian(row0 + u);
+      dv[u] = noise.lateral_sigma_px * gv.Gaussian(row0 + u);
     }
-    for (int u = 0; u < W; ++u) piece_of[size_t(u)] = faces.Find(dir[size_t(u)]);
+    batch.Jittered(fr, row, W, du, dv);
     for (int u = 0; u < W; ++u) {
-      const Eigen::Vector3d& d = dir[size_t(u)];
-      const Piece* piece = piece_of[size_t(u)];
-      const WallHit h = piece ? piece->face : caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
-      double best = caster.Planes(o, d);
-      if (objects.Contains(at[size_t(u)].x(), at[size_t(u)].y()))
-        best = std::min(best, caster.CastObjects(o, d, std::min(best, K.max_range)));
-      if (h.t != kNoHit) best = std::min(best, ExactCaster::FaceDistance(h, o, d));
-      if (!caster.FlatFloor())
-        best = std::min(best, caster.WalkFloor(o, d, std::min(best, K.max_range)));
-      out->data[row0 + u] = Clip(best, K);
+      const Eigen::Vector3d d = batch.Dir(u);
+      const Piece* piece = faces.Find(d);
+      if (piece) {
+        batch.SetFace(u, &piece->face, o);
+      } else {
+        own[size_t(u)] = caster.TraceWalls(o.x(), o.y(), d.x(), d.y(), kNoHit);
+        batch.SetFace(u, &own[size_t(u)], o);
+      }
+    }
+    batch.PlanesAndFaces(W, best.data());
+    for (int u = 0; u < W; ++u) {
+      double t = best[size_t(u)];
+      // The jittered image point (uc, rc) = (u + du + 0.5, row + dv + 0.5).
+      if (any_objects && objects.Contains(u + du[u] + 0.5, row + dv[u] + 0.5))
+        t = std::min(t, caster.CastObjects(o, batch.Dir(u), std::min(t, K.max_range)));
+      if (!fr.flat) t = std::min(t, caster.WalkFloor(o, batch.Dir(u), std::min(t, K.max_range)));
+      out->data[row0 + u] = Clip(t, K);
     }
   });
 }

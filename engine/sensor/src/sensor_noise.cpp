@@ -240,8 +240,16 @@ void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64
         if (noise.quantize && inv_c > 0.0) {
           // Disparity is proportional to 1/z and comes in fixed steps (Khoshelham & Elberink
           // 2012): 1/z rounded to a multiple n c gives depth steps of about c z^2, z = 1/(n c).
-          const double n = std::round((1.0 / z) * inv_c);
-          if (n > 0.0) t = sec_axis[i] * inv_c * (n < 4096.0 ? inverse[size_t(n)] : 1.0 / n);
+          const double q = (1.0 / z) * inv_c;
+          if (q < 4095.5) {
+            // std::round(q) for 0 < q < 4096 without the libm call: the integer part, plus
+            // one where the fraction (exact: q - trunc(q) loses nothing) is at least a half.
+            const int n = int(q) + (q - double(int(q)) >= 0.5);
+            if (n > 0) t = sec_axis[i] * inv_c * inverse[size_t(n)];
+          } else {
+            const double n = std::round(q);
+            t = sec_axis[i] * inv_c * (n < 4096.0 ? inverse[size_t(n)] : 1.0 / n);
+          }
         } else if (noise.quantize) {
           t = std::round(z * inv_step) * noise.quant_step * sec_axis[i];
         } else {
