@@ -287,14 +287,15 @@ TEST(ExactCaster, OneStepFloorIsTheWalk) {
       const ExactCaster caster(*w, accelerate);
       Rng rng(accelerate ? 21 : 22);
       for (int i = 0; i < 200000; ++i) {
-        Vector3d o(w->origin.x() + extent.x() * rng.Uniform(), w->origin.y() + extent.y() * rng.Uniform(),
-                   0.0);
+        Vector3d o(w->origin.x() + extent.x() * rng.Uniform(),
+                   w->origin.y() + extent.y() * rng.Uniform(), 0.0);
         const Eigen::Vector2i c = w->CellOf(o.x(), o.y());
         if (w->IsWall(c.x(), c.y())) continue;
         // Heights from inside the floor band to well above it.
         const double f = w->FloorAt(c.x(), c.y());
         o.z() = i % 4 == 0 ? f + 0.1 * rng.Uniform() : f + 2.0 * rng.Uniform() + 1e-6;
-        if (i % 7 == 0) o.x() = w->origin.x() + w->scale * std::round((o.x() - w->origin.x()) / w->scale);
+        if (i % 7 == 0)
+          o.x() = w->origin.x() + w->scale * std::round((o.x() - w->origin.x()) / w->scale);
         Vector3d d(rng.Normal(), rng.Normal(), -std::abs(rng.Normal()) * (i % 3 == 0 ? 0.05 : 1.0));
         if (i % 11 == 0) d.y() = 0.0;  // along a grid row
         if (i % 13 == 0) d.z() = 0.0;  // horizontal

@@ -204,7 +204,8 @@ TEST(RangeCamera, PixelRaysAreEigensProduct) {
   Rng rng(5);
   long compared = 0;
   for (int k = 0; k < 40; ++k) {
-    const Pose p = At(0, 0, 0, 360 * rng.Uniform() - 180, 180 * rng.Uniform() - 90, 360 * rng.Uniform() - 180);
+    const Pose p =
+        At(0, 0, 0, 360 * rng.Uniform() - 180, 180 * rng.Uniform() - 90, 360 * rng.Uniform() - 180);
     CameraIntrinsics K = Options(320 + k, 240 + k).intrinsics;
     K.hfov = Deg2Rad(20.0 + 3.0 * k);
     const PixelRays rays(p, K);
@@ -239,7 +240,8 @@ TEST(RangeCamera, TiltedFramesAreThePerPixelBytes) {
   long valid = 0, compared = 0;
   for (const World* w : {&cluttered, &apartment}) {
     std::vector<Pose> poses;
-    if (w == &cluttered)  // beside, inside and behind the voxel object's box ([1.5, 1.9] x [3.0, 3.3] x [0, 0.6])
+    if (w == &cluttered)  // beside, inside and behind the voxel object's box ([1.5, 1.9] x
+                          // [3.0, 3.3] x [0, 0.6])
       for (const Pose& p : {At(1.45, 3.1, 0.3, 0, 10, 5), At(1.7, 2.9, 0.3, -90, 20, -8),
                             At(1.7, 3.4, 0.7, 90, -30, 3), At(2.0, 3.15, 0.2, 180, 5, 10),
                             At(1.72, 3.13, 0.31, 30, -12, 4), At(2.5, 2.5, 1.0, 0, -89, 0),
@@ -268,7 +270,8 @@ TEST(RangeCamera, TiltedFramesAreThePerPixelBytes) {
         const ImageF fast = RenderRangeExact(*w, poses[k], o);
         ASSERT_EQ(fast.data.size(), slow.data.size());
         for (size_t i = 0; i < fast.data.size(); ++i)
-          ASSERT_EQ(fast.data[i], slow.data[i]) << FormatPose(poses[k]) << " threads " << threads << " pixel " << i;
+          ASSERT_EQ(fast.data[i], slow.data[i])
+              << FormatPose(poses[k]) << " threads " << threads << " pixel " << i;
       }
       for (float v : slow.data) valid += v > 0.0f;
       compared += long(slow.data.size());

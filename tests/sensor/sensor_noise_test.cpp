@@ -269,7 +269,8 @@ TEST(SensorNoise, QuantisationIsTheRoundedFormula) {
     const double z = double(range.data[i]) * (f / norm);
     const double steps = std::round((1.0 / z) * (1.0 / c));
     double t = 0.0;
-    if (steps > 0.0) t = (norm / f) * (1.0 / c) * (steps < 4096.0 ? 1.0 / double(size_t(steps)) : 1.0 / steps);
+    if (steps > 0.0)
+      t = (norm / f) * (1.0 / c) * (steps < 4096.0 ? 1.0 / double(size_t(steps)) : 1.0 / steps);
     const float expect = (t > 0.0 && t <= K.max_range) ? float(t) : 0.0f;
     ASSERT_EQ(noisy.data[i], expect) << i << " range " << range.data[i];
     moved += noisy.data[i] != range.data[i];

@@ -127,7 +127,8 @@ double ExactCaster::WalkFloor(const Eigen::Vector3d& o, const Eigen::Vector3d& d
   return WalkFloorCells(o, d, t_max);
 }
 
-double ExactCaster::WalkFloorCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
+double ExactCaster::WalkFloorCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                   double t_max) const {
   const double oz = o.z(), dz = d.z();
   double t0 = 0.0, t1 = t_max;
   if (oz > w_.floor_max) {

@@ -330,12 +330,13 @@ class RayBatch {
   struct Frame {
     const PixelRays* rays;
     Eigen::Vector3d o;
-    double ceiling_gap, floor_gap;          // ceiling - oz, floor_min - oz
-    double x_lo, x_hi, y_lo, y_hi;          // the free square around the camera, shrunk
-    bool flat;                              // flat floor: Planes includes the floor
+    double ceiling_gap, floor_gap;  // ceiling - oz, floor_min - oz
+    double x_lo, x_hi, y_lo, y_hi;  // the free square around the camera, shrunk
+    bool flat;                      // flat floor: Planes includes the floor
   };
   void Resize(int n) {
-    for (std::vector<double>* v : {&dx_, &dy_, &dz_, &plane_, &num_, &den_}) v->resize(size_t(n) + 1);
+    for (std::vector<double>* v : {&dx_, &dy_, &dz_, &plane_, &num_, &den_})
+      v->resize(size_t(n) + 1);
     free_.resize(size_t(n) + 1);
     has_.resize(size_t(n) + 1);
   }
@@ -360,8 +361,7 @@ class RayBatch {
     for (int i = 0; i < 3; ++i)
       for (int k = 0; k < 3; ++k) r[i][k] = _mm_set1_pd(R(i, k));
     for (; row + 1 < H; row += 2) {
-      const __m128d b =
-          _mm_sub_pd(vhh, _mm_add_pd(_mm_set_pd(double(row + 1), double(row)), half));
+      const __m128d b = _mm_sub_pd(vhh, _mm_add_pd(_mm_set_pd(double(row + 1), double(row)), half));
       const __m128d inv = _mm_div_pd(one, _mm_sqrt_pd(_mm_add_pd(vffaa, _mm_mul_pd(b, b))));
       const __m128d x = _mm_mul_pd(vf, inv), y = _mm_mul_pd(va, inv), z = _mm_mul_pd(b, inv);
       auto first = [&](int i) {  // (R(i,0) x + R(i,1) y) + R(i,2) z
@@ -428,7 +428,8 @@ class RayBatch {
       const __m128d pr = _mm_add_pd(vrow, _mm_loadu_pd(dv + u));
       const __m128d a = _mm_sub_pd(vhw, _mm_add_pd(pu, half));
       const __m128d b = _mm_sub_pd(vhh, _mm_add_pd(pr, half));
-      const __m128d n2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(vf, vf), _mm_mul_pd(a, a)), _mm_mul_pd(b, b));
+      const __m128d n2 =
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(vf, vf), _mm_mul_pd(a, a)), _mm_mul_pd(b, b));
       const __m128d inv = _mm_div_pd(one, _mm_sqrt_pd(n2));
       const __m128d x = _mm_mul_pd(vf, inv), y = _mm_mul_pd(a, inv), z = _mm_mul_pd(b, inv);
       auto first = [&](int i) {
@@ -442,7 +443,8 @@ class RayBatch {
       const __m128d gt = _mm_cmpgt_pd(dz, zero), lt = _mm_and_pd(flat, _mm_cmplt_pd(dz, zero));
       const __m128d plane = _mm_or_pd(
           _mm_and_pd(gt, _mm_mul_pd(cg, inv_dz)),
-          _mm_andnot_pd(gt, _mm_or_pd(_mm_and_pd(lt, _mm_mul_pd(fg, inv_dz)), _mm_andnot_pd(lt, inf))));
+          _mm_andnot_pd(gt,
+                        _mm_or_pd(_mm_and_pd(lt, _mm_mul_pd(fg, inv_dz)), _mm_andnot_pd(lt, inf))));
       _mm_storeu_pd(&dx_[size_t(u)], dx);
       _mm_storeu_pd(&dy_[size_t(u)], dy);
       _mm_storeu_pd(&dz_[size_t(u)], dz);
@@ -467,7 +469,8 @@ class RayBatch {
     has_[size_t(row)] = has;
     // ExactCaster::FaceDistance = (coord - o[axis]) * (1 / d[axis]), 0 for axis 2.
     num_[size_t(row)] = has && h->axis != 2 ? h->coord - o[h->axis] : 0.0;
-    den_[size_t(row)] = has && h->axis != 2 ? (h->axis == 0 ? dx_[size_t(row)] : dy_[size_t(row)]) : 1.0;
+    den_[size_t(row)] =
+        has && h->axis != 2 ? (h->axis == 0 ? dx_[size_t(row)] : dy_[size_t(row)]) : 1.0;
   }
   // best = min(plane, face distance) of each row, into best[row].
   void PlanesAndFaces(int H, double* best) const {
@@ -595,7 +598,8 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
         double t = best[size_t(row)];
         if (any_objects && objects.Contains(u + 0.5, row + 0.5))
           t = std::min(t, caster.CastObjects(o, column.Dir(row), std::min(t, K.max_range)));
-        if (!fr.flat) t = std::min(t, caster.WalkFloor(o, column.Dir(row), std::min(t, K.max_range)));
+        if (!fr.flat)
+          t = std::min(t, caster.WalkFloor(o, column.Dir(row), std::min(t, K.max_range)));
         out->data[size_t(row) * W + u] = Clip(t, K);
       }
     }
@@ -703,7 +707,8 @@ ImageF RenderRangeExact(const World& world, const Pose& pose, const CameraOption
   if (options.method == CastMethod::kExact) {
     ImageF out(K.width, K.height, 0.0f);
     if (PixelRays(pose, K).Level()) RenderLevelExact(world, pose, K, options.threads, &out);
-    else RenderTiltedExact(world, pose, K, options.threads, &out);
+    else
+      RenderTiltedExact(world, pose, K, options.threads, &out);
     return out;
   }
   return RenderRangePerPixel(world, pose, options);
