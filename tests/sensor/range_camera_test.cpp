@@ -168,10 +168,12 @@ TEST(RangeCamera, JitteredSharedFacesEqualPerPixel) {
   const World w = Cluttered();
   CameraOptions o = Options(160, 120);
   o.noise.lateral = true;
-  const Pose poses[] = {At(2.5, 2.5, 1.0, 10),          At(0.6, 0.7, 0.4, 37),
-                        At(4.2, 0.8, 0.1, 135),         At(1.0, 4.0, 2.2, -80, -90, 0),
-                        At(2.0, 3.5, 0.3, 200, 60, 90), At(1.7, 2.9, 1.0, 0, -50, 3),
-                        At(2.5, 2.5, 1.2, 180, 90, 0),  At(3.5, 2.5, 1.2, 180, 8, -4)};
+  const Pose poses[] = {At(2.5, 2.5, 1.0, 10), At(0.6, 0.7, 0.4, 37), At(4.2, 0.8, 0.1, 135),
+                        At(1.0, 4.0, 2.2, -80, -90, 0), At(2.0, 3.5, 0.3, 200, 60, 90),
+                        At(1.7, 2.9, 1.0, 0, -50, 3), At(2.5, 2.5, 1.2, 180, 90, 0),
+                        At(3.5, 2.5, 1.2, 180, 8, -4),
+                        // the pit x in [3.75, 4.5) just beyond the camera's flat square
+                        At(3.5, 1.0, 0.5, 0, -30, 0), At(3.6, 1.0, 0.5, 0)};
   int valid = 0;
   for (int variant = 0; variant < 4; ++variant) {
     o.noise.seed = 7 + variant;
@@ -191,7 +193,7 @@ TEST(RangeCamera, JitteredSharedFacesEqualPerPixel) {
       for (float v : slow.data) valid += v > 0.0f;
     }
   }
-  EXPECT_GT(valid, 4 * 8 * 160 * 120 * 8 / 10);  // most pixels hit something
+  EXPECT_GT(valid, 4 * 10 * 160 * 120 * 8 / 10);  // most pixels hit something
   // Starting inside a wall: nothing at all, as Cast gives.
   const ImageF inside = RenderRange(w, At(3.1, 2.5, 1.0, 0), o, 5);
   for (float v : inside.data) ASSERT_EQ(v, 0.0f);

@@ -229,7 +229,7 @@ class AzimuthFaces {
   };
 
   AzimuthFaces(const World& world, const ExactCaster& caster, const Eigen::Vector3d& o,
-               const PixelRays& rays, const CameraIntrinsics& K, double margin, int threads)
+               const PixelRays& rays, const CameraIntrinsics& K, double margin)
       : caster_(caster), o_(o) {
     const Eigen::Matrix3d& R = rays.R();
     const int W = K.width, H = K.height;
@@ -260,27 +260,17 @@ class AzimuthFaces {
     bound_.resize(size_t(buckets_) + 1);
     for (int j = 0; j <= buckets_; ++j) bound_[size_t(j)] = kmin_ + width_ * j;
     bound_[size_t(buckets_)] = kmax_;
-    std::vector<WallHit> bound_hit(bound_.size());
-    ParallelFor(int(bound_.size()), threads,
-                [&](int j) { bound_hit[size_t(j)] = TraceKey(bound_[size_t(j)]); });
-    const int depth = int(std::ceil(std::log2(std::max(2, H)))) + 1;  // down to ~ a pixel
-    pieces_.resize(size_t(buckets_));
-    std::function<void(double, double, const WallHit&, const WallHit&, int, std::vector<Piece>*)>
-        split = [&](double k0, double k1, const WallHit& h0, const WallHit& h1, int left,
-                    std::vector<Piece>* list) {
-          if (h0.SameFace(h1) || h0.SameFaceLine(h1, world.scale))
-            return list->push_back({k1, true, h0});
-          const double km = 0.5 * (k0 + k1);
-          if (left == 0 || !(km > k0 && km < k1)) return list->push_back({k1, false, WallHit{}});
-          const WallHit hm = TraceKey(km);
-          split(k0, km, h0, hm, left - 1, list);
-          split(km, k1, hm, h1, left - 1, list);
-        };
-    ParallelFor(buckets_, threads, [&](int j) {
-      split(bound_[size_t(j)], bound_[size_t(j) + 1], bound_hit[size_t(j)],
-            bound_hit[size_t(j) + 1], depth, &pieces_[size_t(j)]);
-    });
+    depth_ = int(std::ceil(std::log2(std::max(2, H)))) + 1;  // down to ~ a pixel
+    scale_ = world.scale;
+    // Buckets are cut into pieces when a ray first needs them, by whichever thread gets there
+    // first (the others wait): a bucket's pieces are a pure function of its two boundary keys,
+    // so the image does not depend on who built them, and the frame needs no parallel phase
+    // of its own. Buckets no ray falls in are never traced.
+    pieces_ = std::vector<std::vector<Piece>>(size_t(buckets_));
+    state_ = std::vector<std::atomic<int>>(size_t(buckets_));
   }
+  AzimuthFaces(const AzimuthFaces&) = delete;
+  AzimuthFaces& operator=(const AzimuthFaces&) = delete;
 
   // The shared piece holding the 3-D ray d's key, or nullptr (vertical ray, outside the key
   // range, or an unresolved piece: trace the ray on its own).
@@ -291,9 +281,9 @@ class AzimuthFaces {
     int j = std::min(buckets_ - 1, int((k - kmin_) * inv_width_));
     while (j > 0 && k < bound_[size_t(j)]) --j;  // now bound[j] <= k <= bound[j + 1]
     while (j + 1 < buckets_ && k > bound_[size_t(j) + 1]) ++j;
-    const std::vector<Piece>& list = pieces_[size_t(j)];
-    const Piece* piece =
-        list.data();  // most buckets are one piece; else the first ending at or past k
+    const std::vector<Piece>& list = Bucket(j);
+    // Most buckets are one piece; else the first ending at or past k.
+    const Piece* piece = list.data();
     if (list.size() > 1)
       piece = &*std::lower_bound(list.begin(), list.end() - 1, k,
                                  [](const Piece& q, double key) { return q.end < key; });
@@ -310,13 +300,41 @@ class AzimuthFaces {
                               -(s_ * e.x() + c_ * e.y()), kNoHit);
   }
 
+  // Bucket j's pieces in key order: a 2-D ray traced at each boundary, a bucket whose
+  // boundary rays stop at different faces halved (one more trace) down to depth_ halvings.
+  const std::vector<Piece>& Bucket(int j) const {
+    std::atomic<int>& state = state_[size_t(j)];
+    if (state.load(std::memory_order_acquire) == 2) return pieces_[size_t(j)];
+    int idle = 0;
+    if (state.compare_exchange_strong(idle, 1, std::memory_order_acq_rel)) {
+      std::vector<Piece>& list = pieces_[size_t(j)];
+      Split(bound_[size_t(j)], bound_[size_t(j) + 1], TraceKey(bound_[size_t(j)]),
+            TraceKey(bound_[size_t(j) + 1]), depth_, &list);
+      state.store(2, std::memory_order_release);
+      return list;
+    }
+    while (state.load(std::memory_order_acquire) != 2) std::this_thread::yield();
+    return pieces_[size_t(j)];
+  }
+  void Split(double k0, double k1, const WallHit& h0, const WallHit& h1, int left,
+             std::vector<Piece>* list) const {
+    if (h0.SameFace(h1) || h0.SameFaceLine(h1, scale_)) return list->push_back({k1, true, h0});
+    const double km = 0.5 * (k0 + k1);
+    if (left == 0 || !(km > k0 && km < k1)) return list->push_back({k1, false, WallHit{}});
+    const WallHit hm = TraceKey(km);
+    Split(k0, km, h0, hm, left - 1, list);
+    Split(km, k1, hm, h1, left - 1, list);
+  }
+
   const ExactCaster& caster_;
   Eigen::Vector3d o_;
   double c_ = 1.0, s_ = 0.0;
   double kmin_ = 0.0, kmax_ = 0.0, width_ = 0.0, inv_width_ = 0.0;
-  int buckets_ = 1;
+  int buckets_ = 1, depth_ = 1;
+  double scale_ = 1.0;
   std::vector<double> bound_;
-  std::vector<std::vector<Piece>> pieces_;
+  mutable std::vector<std::vector<Piece>> pieces_;
+  mutable std::vector<std::atomic<int>> state_;  // per bucket: 0 not built, 1 building, 2 built
 };
 
 // A batch of pixel rays (one image column of a tilted camera, or one row of jittered rays),
@@ -333,12 +351,17 @@ class RayBatch {
     double ceiling_gap, floor_gap;  // ceiling - oz, floor_min - oz
     double x_lo, x_hi, y_lo, y_hi;  // the free square around the camera, shrunk
     bool flat;                      // flat floor: Planes includes the floor
+    // Height-map floor: the square around the camera's cell where every cell's floor is
+    // World::floor (or a wall), shrunk (empty: none), World::floor - oz, oz > floor_max.
+    double fx_lo = 0.0, fx_hi = 0.0, fy_lo = 0.0, fy_hi = 0.0, floor_gap0 = 0.0;
+    bool above_band = false;
   };
   void Resize(int n) {
-    for (std::vector<double>* v : {&dx_, &dy_, &dz_, &plane_, &num_, &den_})
+    for (std::vector<double>* v : {&dx_, &dy_, &dz_, &plane_, &num_, &den_, &floor_})
       v->resize(size_t(n) + 1);
     free_.resize(size_t(n) + 1);
     has_.resize(size_t(n) + 1);
+    floor_done_.resize(size_t(n) + 1);
   }
   // The column's rays, their plane distances, and which may reach a wall before the ceiling or
   // the lowest floor (docs/sensor.md "Rows that need no wall").
@@ -472,8 +495,50 @@ class RayBatch {
     den_[size_t(row)] =
         has && h->axis != 2 ? (h->axis == 0 ? dx_[size_t(row)] : dy_[size_t(row)]) : 1.0;
   }
-  // best = min(plane, face distance) of each row, into best[row].
-  void PlanesAndFaces(int H, double* best) const {
+  // Height-map floor, for rays 0..n-1 of the batch: the floor hit WalkFloor returns, where it
+  // can be had without the walk (docs/sensor.md "Floor hits near the camera"): a descending
+  // ray whose hit of the plane z = World::floor lies in the flat square around the camera
+  // (shrunk by a margin) crosses only flat cells (or walls, whose faces are nearer) from the
+  // camera to that point, so WalkFloor returns (floor - oz) / dz for it (from the one-step case
+  // or the walk, the same division); a rising ray above the floor band returns kNoHit at once.
+  // FloorDone(i) says whether ray i's floor is settled; Floor(i) is then its candidate.
+  void FlatFloorNearCamera(const Frame& fr, int n) {
+    int i = 0;
+#if defined(__SSE2__)
+    const __m128d zero = _mm_setzero_pd(), inf = _mm_set1_pd(kNoHit);
+    const __m128d gap = _mm_set1_pd(fr.floor_gap0);
+    const __m128d ox = _mm_set1_pd(fr.o.x()), oy = _mm_set1_pd(fr.o.y());
+    const __m128d xlo = _mm_set1_pd(fr.fx_lo), xhi = _mm_set1_pd(fr.fx_hi);
+    const __m128d ylo = _mm_set1_pd(fr.fy_lo), yhi = _mm_set1_pd(fr.fy_hi);
+    const __m128d above = fr.above_band ? _mm_castsi128_pd(_mm_set1_epi32(-1)) : zero;
+    for (; i + 1 < n; i += 2) {
+      const __m128d dz = _mm_loadu_pd(&dz_[size_t(i)]);
+      const __m128d t = _mm_div_pd(gap, dz);
+      const __m128d px = _mm_add_pd(ox, _mm_mul_pd(t, _mm_loadu_pd(&dx_[size_t(i)])));
+      const __m128d py = _mm_add_pd(oy, _mm_mul_pd(t, _mm_loadu_pd(&dy_[size_t(i)])));
+      const __m128d in =
+          _mm_and_pd(_mm_cmplt_pd(dz, zero),
+                     _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(px, xlo), _mm_cmplt_pd(px, xhi)),
+                                _mm_and_pd(_mm_cmpgt_pd(py, ylo), _mm_cmplt_pd(py, yhi))));
+      const __m128d rising = _mm_and_pd(above, _mm_cmpge_pd(dz, zero));
+      _mm_storeu_pd(&floor_[size_t(i)], _mm_or_pd(_mm_and_pd(in, t), _mm_andnot_pd(in, inf)));
+      const int m = _mm_movemask_pd(_mm_or_pd(in, rising));
+      floor_done_[size_t(i)] = uint8_t(m & 1);
+      floor_done_[size_t(i) + 1] = uint8_t(m >> 1);
+    }
+#endif
+    for (; i < n; ++i) {
+      const double dz = dz_[size_t(i)], t = fr.floor_gap0 / dz;
+      const double px = fr.o.x() + t * dx_[size_t(i)], py = fr.o.y() + t * dy_[size_t(i)];
+      const bool in = dz < 0.0 && px > fr.fx_lo && px < fr.fx_hi && py > fr.fy_lo && py < fr.fy_hi;
+      floor_[size_t(i)] = in ? t : kNoHit;
+      floor_done_[size_t(i)] = in || (fr.above_band && dz >= 0.0);
+    }
+  }
+  bool FloorDone(int i) const { return floor_done_[size_t(i)] != 0; }
+  // best = min(plane, face distance) of each row, into best[row]; with `floors`, also the
+  // settled floor candidates of FlatFloorNearCamera (kNoHit where not settled).
+  void PlanesAndFaces(int H, double* best, bool floors = false) const {
     int row = 0;
 #if defined(__SSE2__)
     const __m128d one = _mm_set1_pd(1.0), inf = _mm_set1_pd(kNoHit);
@@ -484,20 +549,41 @@ class RayBatch {
           _mm_set_epi64x(has_[size_t(row) + 1] ? -1 : 0, has_[size_t(row)] ? -1 : 0));
       const __m128d face = _mm_or_pd(_mm_and_pd(has, t), _mm_andnot_pd(has, inf));
       // std::min(plane, face) = face < plane ? face : plane = minpd(face, plane)
-      _mm_storeu_pd(&best[row], _mm_min_pd(face, _mm_loadu_pd(&plane_[size_t(row)])));
+      __m128d b = _mm_min_pd(face, _mm_loadu_pd(&plane_[size_t(row)]));
+      if (floors) b = _mm_min_pd(_mm_loadu_pd(&floor_[size_t(row)]), b);
+      _mm_storeu_pd(&best[row], b);
     }
 #endif
     for (; row < H; ++row) {
       best[row] = plane_[size_t(row)];
       if (has_[size_t(row)])
         best[row] = std::min(best[row], num_[size_t(row)] * (1.0 / den_[size_t(row)]));
+      if (floors) best[row] = std::min(best[row], floor_[size_t(row)]);
     }
   }
 
  private:
-  std::vector<double> dx_, dy_, dz_, plane_, num_, den_;
-  std::vector<uint8_t> free_, has_;
+  std::vector<double> dx_, dy_, dz_, plane_, num_, den_, floor_;
+  std::vector<uint8_t> free_, has_, floor_done_;
 };
+
+// The flat square around the camera for RayBatch::FlatFloorNearCamera (height-map floors).
+void FlatSquare(const World& world, const Eigen::Vector3d& o, RayBatch::Frame* fr) {
+  fr->floor_gap0 = world.floor - o.z();
+  fr->above_band = o.z() > world.floor_max;
+  fr->fx_lo = fr->fx_hi = fr->fy_lo = fr->fy_hi = 0.0;  // empty
+  if (world.flat_floor_clearance.size() != world.wall.size()) return;
+  const Eigen::Vector2i cell = world.CellOf(o.x(), o.y());
+  const int c = world.flat_floor_clearance[size_t(cell.y()) * world.cols + cell.x()];
+  if (c < 1) return;  // the camera's own cell is not flat
+  const double margin = 1e-6 * world.scale;
+  const double x_lo = world.origin.x() + double(cell.x() - (c - 1)) * world.scale + margin;
+  const double x_hi = world.origin.x() + double(cell.x() + c) * world.scale - margin;
+  const double y_lo = world.origin.y() + double(cell.y() - (c - 1)) * world.scale + margin;
+  const double y_hi = world.origin.y() + double(cell.y() + c) * world.scale - margin;
+  if (!(o.x() > x_lo && o.x() < x_hi && o.y() > y_lo && o.y() < y_hi)) return;
+  fr->fx_lo = x_lo, fr->fx_hi = x_hi, fr->fy_lo = y_lo, fr->fy_hi = y_hi;
+}
 
 // Any pose but a level one (docs/sensor.md "Tilted frames by azimuth"). Each pixel takes its
 // wall face from the frame's AzimuthFaces. Down an image column the rays lie in one plane
@@ -519,7 +605,7 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
   const Eigen::Vector3d o = pose.position;
   if (caster.StartsFilled(o)) return;
   const int W = K.width, H = K.height;
-  const AzimuthFaces faces(world, caster, o, rays, K, /*margin=*/1.0, threads);
+  const AzimuthFaces faces(world, caster, o, rays, K, /*margin=*/1.0);
   const ObjectWindow objects(world, pose, rays, K);
   const bool any_objects = !objects.Empty();
   // The free square around the camera's cell, shrunk by a margin far above rounding.
@@ -537,6 +623,7 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
     fr.y_hi = fr.y_lo;  // no row skips its wall
   fr.floor_gap = world.floor_min - o.z(), fr.ceiling_gap = world.ceiling - o.z();
   fr.flat = caster.FlatFloor();
+  if (!fr.flat) FlatSquare(world, o, &fr);
   constexpr int kBlock = 16;  // 64 bytes of a row
   ParallelFor((W + kBlock - 1) / kBlock, threads, [&](int block) {
     // Per-thread buffers, kept between blocks and frames (no allocation per column).
@@ -593,12 +680,13 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
           column.SetFace(row, &own[size_t(row)], o);
         }
       }
-      column.PlanesAndFaces(H, best.data());
+      if (!fr.flat) column.FlatFloorNearCamera(fr, H);
+      column.PlanesAndFaces(H, best.data(), !fr.flat);
       for (int row = 0; row < H; ++row) {
         double t = best[size_t(row)];
         if (any_objects && objects.Contains(u + 0.5, row + 0.5))
           t = std::min(t, caster.CastObjects(o, column.Dir(row), std::min(t, K.max_range)));
-        if (!fr.flat)
+        if (!fr.flat && !column.FloorDone(row))
           t = std::min(t, caster.WalkFloor(o, column.Dir(row), std::min(t, K.max_range)));
         out->data[size_t(row) * W + u] = Clip(t, K);
       }
@@ -620,7 +708,7 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
   const PixelRays rays(pose, K);
   const int W = K.width, H = K.height;
   const double margin = std::ceil(4.0 * noise.lateral_sigma_px) + 1.0;
-  const AzimuthFaces faces(world, caster, o, rays, K, margin, threads);
+  const AzimuthFaces faces(world, caster, o, rays, K, margin);
   using Piece = AzimuthFaces::Piece;
 
   const NoiseStream gu(noise, frame, NoiseStage::kLateralU);
@@ -632,6 +720,7 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
   fr.o = o;
   fr.floor_gap = world.floor_min - o.z(), fr.ceiling_gap = world.ceiling - o.z();
   fr.flat = caster.FlatFloor();
+  if (!fr.flat) FlatSquare(world, o, &fr);
   // Each row in passes (the jitter; the jittered rays, two at a time; their faces; their
   // distances), so that the long chains of each pixel (hash, square root, divisions) overlap
   // with their neighbours'.
@@ -666,13 +755,15 @@ void RenderJitteredExact(const World& world, const Pose& pose, const CameraIntri
         batch.SetFace(u, &own[size_t(u)], o);
       }
     }
-    batch.PlanesAndFaces(W, best.data());
+    if (!fr.flat) batch.FlatFloorNearCamera(fr, W);
+    batch.PlanesAndFaces(W, best.data(), !fr.flat);
     for (int u = 0; u < W; ++u) {
       double t = best[size_t(u)];
       // The jittered image point (uc, rc) = (u + du + 0.5, row + dv + 0.5).
       if (any_objects && objects.Contains(u + du[u] + 0.5, row + dv[u] + 0.5))
         t = std::min(t, caster.CastObjects(o, batch.Dir(u), std::min(t, K.max_range)));
-      if (!fr.flat) t = std::min(t, caster.WalkFloor(o, batch.Dir(u), std::min(t, K.max_range)));
+      if (!fr.flat && !batch.FloorDone(u))
+        t = std::min(t, caster.WalkFloor(o, batch.Dir(u), std::min(t, K.max_range)));
       out->data[row0 + u] = Clip(t, K);
     }
   });
