@@ -132,6 +132,21 @@ class ObjectWindow {
     return false;
   }
   bool Empty() const { return !everywhere_ && rects_.empty(); }
+  // The rows [*row0, *row1) of pixel column u whose centres (u + 0.5, row + 0.5) Contains
+  // may accept (a superset: the union's bounding interval), for an image of H rows.
+  void ColumnRows(int u, int H, int* row0, int* row1) const {
+    if (everywhere_) {
+      *row0 = 0, *row1 = H;
+      return;
+    }
+    double lo = kNoHit, hi = -kNoHit;
+    const double uc = u + 0.5;
+    for (const Rect& q : rects_)
+      if (uc >= q.u0 && uc <= q.u1) lo = std::min(lo, q.r0), hi = std::max(hi, q.r1);
+    // rc = row + 0.5 in [lo, hi]  <=>  row in [lo - 0.5, hi - 0.5]
+    *row0 = lo > hi ? 0 : int(std::max(0.0, std::floor(lo - 0.5)));
+    *row1 = lo > hi ? 0 : int(std::min(double(H), std::floor(hi - 0.5) + 1.0));
+  }
 
  private:
   struct Rect {
@@ -310,6 +325,20 @@ class AzimuthFaces {
       std::vector<Piece>& list = pieces_[size_t(j)];
       Split(bound_[size_t(j)], bound_[size_t(j) + 1], TraceKey(bound_[size_t(j)]),
             TraceKey(bound_[size_t(j) + 1]), depth_, &list);
+      // Neighbouring shared pieces on one face line become one: ExactCaster::FaceDistance
+      // reads only the line (axis, coordinate), so every ray gets the distance it had, and a
+      // column's bisection finds more of its rows in one piece.
+      size_t kept = 0;
+      for (size_t i = 1; i < list.size(); ++i) {
+        Piece& last = list[kept];
+        const Piece& next = list[i];
+        if (last.shared && next.shared && last.face.axis != 2 && next.face.axis == last.face.axis &&
+            next.face.coord == last.face.coord)
+          last.end = next.end;
+        else
+          list[++kept] = next;
+      }
+      if (!list.empty()) list.resize(kept + 1);
       state.store(2, std::memory_order_release);
       return list;
     }
@@ -682,9 +711,11 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
       }
       if (!fr.flat) column.FlatFloorNearCamera(fr, H);
       column.PlanesAndFaces(H, best.data(), !fr.flat);
+      int object_row0 = 0, object_row1 = 0;
+      if (any_objects) objects.ColumnRows(u, H, &object_row0, &object_row1);
       for (int row = 0; row < H; ++row) {
         double t = best[size_t(row)];
-        if (any_objects && objects.Contains(u + 0.5, row + 0.5))
+        if (row >= object_row0 && row < object_row1 && objects.Contains(u + 0.5, row + 0.5))
           t = std::min(t, caster.CastObjects(o, column.Dir(row), std::min(t, K.max_range)));
         if (!fr.flat && !column.FloorDone(row))
           t = std::min(t, caster.WalkFloor(o, column.Dir(row), std::min(t, K.max_range)));
