@@ -241,6 +241,8 @@ class AzimuthFaces {
     double end;  // keys up to `end` (from the previous piece's end)
     bool shared;
     WallHit face;
+    int bucket = 0;                    // set when the bucket is built
+    bool first = false, last = false;  // the bucket's first / last piece
   };
 
   AzimuthFaces(const World& world, const ExactCaster& caster, const Eigen::Vector3d& o,
@@ -286,6 +288,27 @@ class AzimuthFaces {
   }
   AzimuthFaces(const AzimuthFaces&) = delete;
   AzimuthFaces& operator=(const AzimuthFaces&) = delete;
+
+  // Whether every key from piece a's to piece b's lies in a shared piece on one face line
+  // (then every ray between stops on that line, at ExactCaster::FaceDistance): the same
+  // piece, or a the last piece of its bucket, b the first of its, and each bucket between
+  // one shared piece on the line.
+  bool SameLine(const Piece* a, const Piece* b) const {
+    if (!a || !b) return false;
+    if (a == b) return true;
+    if (!a->shared || !b->shared || a->face.axis == 2 || a->face.axis != b->face.axis ||
+        a->face.coord != b->face.coord)
+      return false;
+    if (a->bucket > b->bucket) std::swap(a, b);
+    if (a->bucket == b->bucket || !a->last || !b->first) return false;
+    for (int j = a->bucket + 1; j < b->bucket; ++j) {
+      const std::vector<Piece>& list = Bucket(j);
+      if (list.size() != 1 || !list[0].shared || list[0].face.axis != a->face.axis ||
+          list[0].face.coord != a->face.coord)
+        return false;
+    }
+    return true;
+  }
 
   // The shared piece holding the 3-D ray d's key, or nullptr (vertical ray, outside the key
   // range, or an unresolved piece: trace the ray on its own).
@@ -339,6 +362,8 @@ class AzimuthFaces {
           list[++kept] = next;
       }
       if (!list.empty()) list.resize(kept + 1);
+      for (size_t i = 0; i < list.size(); ++i)
+        list[i].bucket = j, list[i].first = i == 0, list[i].last = i + 1 == list.size();
       state.store(2, std::memory_order_release);
       return list;
     }
@@ -690,7 +715,7 @@ void RenderTiltedExact(const World& world, const Pose& pose, const CameraIntrins
         const auto [k0, k1] = spans.back();
         spans.pop_back();
         if (k1 - k0 <= 1) continue;
-        if (piece[size_t(k0)] && piece[size_t(k0)] == piece[size_t(k1)]) {
+        if (faces.SameLine(piece[size_t(k0)], piece[size_t(k1)])) {
           for (int k = k0 + 1; k < k1; ++k) piece[size_t(k)] = piece[size_t(k0)];
           continue;
         }
