@@ -641,9 +641,9 @@ void FlatSquare(const World& world, const Eigen::Vector3d& o, RayBatch::Frame* f
 
 // Any pose but a level one (docs/sensor.md "Tilted frames by azimuth"). Each pixel takes its
 // wall face from the frame's AzimuthFaces. Down an image column the rays lie in one plane
-// through the camera, so their horizontal directions are monotone: where two rows of a column
-// fall in the same shared piece, every row between them does too (one key look-up each for a
-// bisection of the rows, not one a row). Rows that cannot reach a wall before the ceiling or
+// through the camera, so their horizontal directions are monotone: where the pieces of two
+// rows of a column lie on one face line (AzimuthFaces::SameLine), every row between them stops
+// on that line (one key look-up each for a bisection of the rows, not one a row). Rows that cannot reach a wall before the ceiling or
 // the lowest floor take no face at all ("Rows that need no wall"): the camera's cell has
 // clearance c, so the (2c - 1)-cell square around it holds no wall, and a ray whose 2-D
 // footprint up to that bound (the ceiling plane going up, the floor_min plane going down:
