@@ -6,14 +6,29 @@ if(NOT NODE_EXECUTABLE)
   message(STATUS "e2e tests: node not found, skipped")
   return()
 endif()
+# A sanitizer's build serves 5-15x slower (TSan) or 2-3x (ASan): the tests' waits, deadlines and
+# latency bounds are multiplied by CEILSIM_TIME_FACTOR (lib/harness.js). The normal build runs
+# them at 1, where every bound is the promise of docs/reliability.md itself. The server's own
+# limits are never scaled.
+if(CEILSIM_TSAN)
+  set(CEILSIM_E2E_TIME_FACTOR 10 CACHE STRING "Time factor of the e2e tests' bounds (TSan build)")
+elseif(CEILSIM_SANITIZE)
+  set(CEILSIM_E2E_TIME_FACTOR 3 CACHE STRING "Time factor of the e2e tests' bounds (ASan build)")
+else()
+  set(CEILSIM_E2E_TIME_FACTOR 1 CACHE STRING "Time factor of the e2e tests' bounds")
+endif()
+if(NOT CEILSIM_E2E_TIME_FACTOR MATCHES "^[1-9][0-9]?$")
+  message(FATAL_ERROR "CEILSIM_E2E_TIME_FACTOR must be a whole number from 1 to 99, not '${CEILSIM_E2E_TIME_FACTOR}'")
+endif()
+math(EXPR CEILSIM_E2E_TIMEOUT "180 * ${CEILSIM_E2E_TIME_FACTOR}")
 file(GLOB CEILSIM_E2E_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.test.js)
 foreach(f ${CEILSIM_E2E_TESTS})
   string(REPLACE ".test.js" "" name ${f})
   add_test(NAME e2e.${name} COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run.js ${f}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(e2e.${name} PROPERTIES
-    ENVIRONMENT "CEILSIM_BINARY=$<TARGET_FILE:ceilsim>"
-    TIMEOUT 180 LABELS e2e
+    ENVIRONMENT "CEILSIM_BINARY=$<TARGET_FILE:ceilsim>;CEILSIM_TIME_FACTOR=${CEILSIM_E2E_TIME_FACTOR}"
+    TIMEOUT ${CEILSIM_E2E_TIMEOUT} LABELS e2e
     # Timed browser checks (frames after a hover, latency bounds) flaked once when run beside
     # other tests on 2 cores: they run alone.
     RUN_SERIAL TRUE)

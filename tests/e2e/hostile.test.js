@@ -48,7 +48,7 @@ test(
       });
       // A viewer's stream, read throughout.
       const ctl = new AbortController();
-      const stream = await fetch(
+      const stream = await h.fetchOrSay(
           `${server.url}/stream`,
           {headers: {Authorization: `Bearer ${TOKEN}`}, signal: ctl.signal});
       assert.equal(stream.status, 200);
@@ -73,7 +73,10 @@ test(
             server.port, '127.0.0.1', i % 2 ? 'GET /api/state HTTP/1.1\r\n' : '',
             i % 2 ? 1000 : 0));
       assert.equal(clients.length, 256);
-      await sleep(400);
+      // The server admits them a little after the kernel accepted them; 400 ms on, those of our
+      // own address are older than the eviction age (250 ms), so the good request's connection
+      // makes room by evicting one (a sanitizer's build admits more slowly: scaled).
+      await sleep(h.scaled(400));
 
       const times = [];
       for (let k = 0; k < 6; ++k) {
@@ -85,20 +88,28 @@ test(
         assert.equal(r.body.ui, 'probe');
         await sleep(300);
       }
-      assert.ok(Math.max(...times) <= 1000, `answer times ${times.join(', ')} ms`);
+      // The target of docs/reliability.md: 1 s (at time factor 1, the normal build).
+      assert.ok(
+          Math.max(...times) <= h.scaled(1000),
+          `answer times ${times.join(', ')} ms (time factor ${h.TIME_FACTOR})`);
 
-      // The header deadline (4 s) ends every slow connection, idle or trickling, and the stream
-      // went on meanwhile (a part at least every 2 s: frames or keep-alive pings).
+      // The header deadline (4 s, the server's own: not scaled) ends every slow connection, idle
+      // or trickling, and the stream went on meanwhile (a part at least every 2 s: frames or
+      // keep-alive pings). The 2.5 s beyond the deadline are the time to connect and admit 256
+      // clients (scaled).
       await h.until(
           () => clients.every(c => c.closedAt !== null),
           {timeoutMs: 8000, what: 'all slow clients closed'});
       const latest = Math.max(...clients.map(c => c.closedAt - start));
-      assert.ok(latest <= 6500, `the last slow client was closed after ${latest} ms`);
+      assert.ok(
+          latest <= 4000 + h.scaled(2500), `the last slow client was closed after ${latest} ms`);
       const during = arrivals.filter(a => a >= start);
       assert.ok(during.length >= 2, `stream parts during the attack: ${during.length}`);
       for (let i = 1; i < during.length; ++i)
-        assert.ok(during[i] - during[i - 1] <= 3000, 'the stream paused');
-      assert.ok(Date.now() - arrivals[arrivals.length - 1] <= 3000, 'the stream stopped');
+        assert.ok(
+            during[i] - during[i - 1] <= h.scaled(3000),
+            `the stream paused for ${during[i] - during[i - 1]} ms`);
+      assert.ok(Date.now() - arrivals[arrivals.length - 1] <= h.scaled(3000), 'the stream stopped');
     });
 
 test(
@@ -125,7 +136,7 @@ test(
         s.on('error', () => {});
       });
       assert.match(reply.got, /^HTTP\/1\.1 401/);
-      assert.ok(reply.ms < 1000, `${reply.ms} ms`);
+      assert.ok(reply.ms < h.scaled(1000), `${reply.ms} ms`);
 
       // 2 of 8 may wait for their header: the third fresh one is refused with 503 at once.
       const idle = [
@@ -133,6 +144,8 @@ test(
         await slowClient(server.port, '127.0.0.3', '', 0)
       ];
       t.after(() => idle.forEach(c => c.socket.destroy()));
+      // Both admitted, and younger than the eviction age (250 ms) when the third comes: it finds
+      // no room (not scaled: a longer wait would let it evict one).
       await sleep(50);
       const refused = await new Promise(resolve => {
         const t0 = Date.now();
@@ -144,7 +157,7 @@ test(
       });
       assert.match(refused.got, /^HTTP\/1\.1 503/);
       assert.match(refused.got, /too many connections from your address/);
-      assert.ok(refused.ms < 500, `${refused.ms} ms`);
+      assert.ok(refused.ms < h.scaled(500), `${refused.ms} ms`);
       // Another address is served as before.
       assert.equal((await h.getJson(`${server.url}/api/state?token=${TOKEN}`)).status, 200);
     });
@@ -204,7 +217,7 @@ test(
       t.after(() => guarded.stop());
       const m = /\?token=([0-9a-f]{32})\b/.exec(guarded.stdout);
       assert.ok(m, `no token in the printed address: ${guarded.stdout}`);
-      assert.equal((await fetch(`${guarded.url}/api/state`)).status, 401);
+      assert.equal((await h.fetchOrSay(`${guarded.url}/api/state`)).status, 401);
       assert.equal((await h.getJson(`${guarded.url}/api/state?token=${m[1]}`)).status, 200);
       const other = await h.startServer(['--ui', 'probe', '--host', '0.0.0.0']);
       const m2 = /\?token=([0-9a-f]{32})\b/.exec(other.stdout);

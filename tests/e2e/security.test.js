@@ -14,13 +14,13 @@ test("token", async t => {
   await t.test("every route without the token gets 401", async () => {
     for (const [method, path] of [["GET", "/"], ["GET", "/stream"], ["POST", "/input"], ["GET", "/api/state"],
                                   ["POST", "/api/command"], ["GET", "/api/range.png"], ["GET", "/nope"]]) {
-      const r = await fetch(server.url + path, { method, body: method === "POST" ? "[]" : undefined });
+      const r = await h.fetchOrSay(server.url + path, { method, body: method === "POST" ? "[]" : undefined });
       assert.equal(r.status, 401, `${method} ${path}`);
       await r.text();
     }
-    const wrong = await fetch(`${server.url}/api/state`, { headers: { Authorization: `Bearer ${TOKEN}x` } });
+    const wrong = await h.fetchOrSay(`${server.url}/api/state`, { headers: { Authorization: `Bearer ${TOKEN}x` } });
     assert.equal(wrong.status, 401);
-    const wrong2 = await fetch(`${server.url}/api/state?token=${TOKEN.slice(0, -1)}`);
+    const wrong2 = await h.fetchOrSay(`${server.url}/api/state?token=${TOKEN.slice(0, -1)}`);
     assert.equal(wrong2.status, 401);
   });
 
@@ -58,7 +58,7 @@ test("--viewers caps the viewers with a clear page", async t => {
   assert.equal(res.status(), 503);
   assert.match(await extra.textContent("body"), /already has 1 viewer/);
   assert.match(await extra.textContent("body"), /--viewers 1/);
-  const stream = await fetch(`${server.url}/stream`);
+  const stream = await h.fetchOrSay(`${server.url}/stream`);
   assert.equal(stream.status, 503);
   assert.match((await stream.json()).error, /--viewers/);
 });
@@ -66,7 +66,7 @@ test("--viewers caps the viewers with a clear page", async t => {
 test("a second serve on the same port fails with a clear message", async t => {
   const first = await h.startServer(["--ui", "probe"]);
   t.after(() => first.stop());
-  const r = spawnSync(h.BINARY, ["serve", "--ui", "probe", "--port", String(first.port)], { encoding: "utf8", timeout: 20000 });
+  const r = spawnSync(h.BINARY, ["serve", "--ui", "probe", "--port", String(first.port)], { encoding: "utf8", timeout: h.scaled(20000) });
   assert.equal(r.status, 2, r.stderr);
   assert.match(r.stderr, new RegExp(`127\\.0\\.0\\.1:${first.port}.*already in use`));
   assert.equal((await h.getJson(`${first.url}/api/state`)).status, 200, "the first server still answers");
@@ -75,7 +75,7 @@ test("a second serve on the same port fails with a clear message", async t => {
 test("bad options exit with 2 and name the option", () => {
   for (const [args, re] of [[["--port", "70000"], /--port/], [["--viewers", "0"], /--viewers/],
                             [["--token", "short"], /--token/], [["--ui", "tv"], /--ui/]]) {
-    const r = spawnSync(h.BINARY, ["serve", ...args], { encoding: "utf8", timeout: 20000 });
+    const r = spawnSync(h.BINARY, ["serve", ...args], { encoding: "utf8", timeout: h.scaled(20000) });
     assert.equal(r.status, 2, `${args}: ${r.stderr}`);
     assert.match(r.stderr, re);
   }

@@ -6,7 +6,7 @@ const { spawnSync } = require("node:child_process");
 const h = require("./lib/harness");
 
 // A binary built without engine/sim or the UI says so; these tests then have nothing to test.
-const probe = spawnSync(h.BINARY, ["serve", "--port", "1", "--host", "256.0.0.1"], { encoding: "utf8", timeout: 20000 });
+const probe = spawnSync(h.BINARY, ["serve", "--port", "1", "--host", "256.0.0.1"], { encoding: "utf8", timeout: h.scaled(20000) });
 const noSim = /built without the simulator's UI/.test(probe.stderr);
 
 const near = (a, b, tol, what) => assert.ok(Math.abs(a - b) <= tol, `${what}: ${a} vs ${b} (tol ${tol})`);
@@ -35,7 +35,7 @@ test("simulator UI in the browser", { skip: noSim && "ceilsim built without the 
     await h.postJson(`${server.url}/api/command`, { turn: 90 });
     const reset = await h.postJson(`${server.url}/api/command`, { reset: "robot" });
     assert.equal(reset.body.counts.measurements, (await state()).counts.measurements);
-    await new Promise(res => setTimeout(res, 400));
+    await new Promise(res => setTimeout(res, h.scaled(400)));
     const old = await h.canvasPixels(page, rect);
     const m = await h.widgetCentre(server.url, "Measure");
     await page.mouse.click(m.x, m.y);
@@ -97,15 +97,15 @@ test("simulator UI in the browser", { skip: noSim && "ceilsim built without the 
     assert.equal(measured.body.counts.measurements, driven.body.counts.measurements + 1);
     assert.ok(measured.body.timings_ms.render > 0);
 
-    const pfm = Buffer.from(await (await fetch(`${server.url}/api/range.pfm`)).arrayBuffer());
+    const pfm = Buffer.from(await (await h.fetchOrSay(`${server.url}/api/range.pfm`)).arrayBuffer());
     const header = pfm.subarray(0, 20).toString("latin1");
     const m = /^Pf\n(\d+) (\d+)\n-1/.exec(header);
     assert.ok(m, `PFM header ${JSON.stringify(header)}`);
-    const png = Buffer.from(await (await fetch(`${server.url}/api/range.png`)).arrayBuffer());
+    const png = Buffer.from(await (await h.fetchOrSay(`${server.url}/api/range.png`)).arrayBuffer());
     assert.equal(png.subarray(1, 4).toString(), "PNG");
     assert.equal(png.readUInt32BE(16), +m[1]);  // IHDR width
     assert.equal(png[24], 16, "bit depth");
-    const ply = Buffer.from(await (await fetch(`${server.url}/api/map.ply`)).arrayBuffer());
+    const ply = Buffer.from(await (await h.fetchOrSay(`${server.url}/api/map.ply`)).arrayBuffer());
     const vertices = +/element vertex (\d+)/.exec(ply.toString("latin1", 0, 400))[1];
     assert.equal(vertices, measured.body.counts.map_points);
 
@@ -146,7 +146,7 @@ test("simulator UI in the browser", { skip: noSim && "ceilsim built without the 
     await page.mouse.down();
     for (let i = 1; i <= 20; i++) {
       await page.mouse.move(s.rect[0] + 4 + i * (s.rect[2] - s.rect[0] - 8) / 20, s.y);
-      await new Promise(r => setTimeout(r, 40));
+      await new Promise(r => setTimeout(r, h.scaled(40)));
     }
     await page.mouse.up();
     await settled([page]);

@@ -39,7 +39,7 @@ test("probe UI in the browser", async t => {
     assert.equal(r.status, 204);
     await h.until(async () => (await h.getJson(`${server.url}/api/state`)).body.clicks === 8,
                   { what: "8 clicks", timeoutMs: 10000 });
-    await new Promise(r => setTimeout(r, 300));
+    await new Promise(r => setTimeout(r, h.scaled(300)));  // and no ninth
     assert.equal((await h.getJson(`${server.url}/api/state`)).body.clicks, 8);
   });
 
@@ -135,17 +135,25 @@ test("probe UI in the browser", async t => {
     stuck.pause();  // never reads: its socket buffers fill after a few frames
     try {
       // Make many different frames (hover on and off the button) and check the page gets them.
+      // Each move waits for its frame (up to 2 s): moves sent faster than the server draws fold
+      // into one frame's input, and on then off the button draws nothing new.
       const b = await h.widgetCentre(server.url, "Click me");
-      const before = await page.evaluate(() => window.ceilsim.frames);
-      for (let i = 0; i < 20; i++) {
-        await page.mouse.move(b.x, b.y);
-        await page.mouse.move(600, 500);
+      const frames = () => page.evaluate(() => window.ceilsim.frames);
+      const before = await frames();
+      const end = Date.now() + h.scaled(20000);
+      for (let i = 0; i < 20 && (await frames()) < before + 10 && Date.now() < end; i++) {
+        for (const [x, y] of [[b.x, b.y], [600, 500]]) {
+          const n = await frames();
+          await page.mouse.move(x, y);
+          const wait = Date.now() + h.scaled(2000);
+          while ((await frames()) <= n && Date.now() < wait) await new Promise(r => setTimeout(r, 20));
+        }
       }
-      await h.until(() => page.evaluate(n => window.ceilsim.frames >= n + 10, before),
-                    { what: "frames while a viewer is stuck", timeoutMs: 20000 });
+      const got = (await frames()) - before;
+      assert.ok(got >= 10, `${got} frames while a viewer is stuck`);
       const t0 = Date.now();
       assert.equal((await h.getJson(`${server.url}/api/state`)).status, 200);
-      assert.ok(Date.now() - t0 < 5000, "the API answered slowly");
+      assert.ok(Date.now() - t0 < h.scaled(5000), "the API answered slowly");
     } finally {
       stuck.destroy();
     }
