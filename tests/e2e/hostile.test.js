@@ -73,10 +73,17 @@ test(
             server.port, '127.0.0.1', i % 2 ? 'GET /api/state HTTP/1.1\r\n' : '',
             i % 2 ? 1000 : 0));
       assert.equal(clients.length, 256);
-      // The server admits them a little after the kernel accepted them; 400 ms on, those of our
-      // own address are older than the eviction age (250 ms), so the good request's connection
-      // makes room by evicting one (a sanitizer's build admits more slowly: scaled).
-      await sleep(h.scaled(400));
+      // The server admits connections after the kernel accepted them, in order: ours come last.
+      // Of our 64, 16 may wait for their header; each one beyond closes one (refused with 503,
+      // or the longest-waiting evicted), so 48 closed means all 64 admitted. An optimised build
+      // has done so by now; under TSan a new thread costs milliseconds and admitting 256 takes
+      // seconds. 400 ms later the 16 waiting are older than the eviction age (250 ms): the good
+      // request's connection makes room by evicting one.
+      const ours = clients.slice(192);
+      await h.until(
+          () => ours.filter(c => c.closedAt !== null).length >= 48,
+          {timeoutMs: 2000, what: 'the server to admit our 64 slow connections'});
+      await sleep(400);
 
       const times = [];
       for (let k = 0; k < 6; ++k) {
