@@ -1,49 +1,24 @@
 // `ceilsim run --world` (a planned tour) on a hand-made ROS map, and `explore` /
 // `relocalize-bench --world` on a building of the corpus (short runs: they work, not how well).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "../common/cli_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path Dir() {
-  const fs::path d =
-      fs::temp_directory_path() / ("ceilsim_corpus_cli_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-int Ceilsim(const std::string& args, std::string* out = nullptr) {
-  const std::string file = (Dir() / "stdout.txt").string();
-  const int rc = std::system(
-      (std::string(CEILSIM_BINARY) + " " + args + " >" + file + " 2>" + file + ".err").c_str());
-  if (out) {
-    std::ifstream in(file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *out = ss.str();
-  }
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ceilsim::testing::Ceilsim;
+using ceilsim::testing::Slurp;
+using ceilsim::testing::TestDir;
 
 // A small camera and no noise: these tests check the verbs work, quickly.
 fs::path SmallScenario(const std::string& name) {
-  const fs::path p = Dir() / (name + ".yaml");
+  const fs::path p = TestDir() / (name + ".yaml");
   std::ofstream(p) << "camera:\n  width: 32\n  height: 24\nnoise: none\nodometry: none\n"
                    << "localization:\n  mode: odometry\n";
   return p;
@@ -60,21 +35,21 @@ fs::path TwoRoomMap() {
                         (i == 60 && !(iy >= 20 && iy < 40));
       if (wall) px[size_t(j) * cols + i] = 0;
     }
-  std::ofstream(Dir() / "rooms.pgm", std::ios::binary) << "P5\n"
-                                                       << cols << " " << rows << "\n255\n"
-                                                       << px;
-  const fs::path y = Dir() / "rooms.yaml";
+  std::ofstream(TestDir() / "rooms.pgm", std::ios::binary) << "P5\n"
+                                                           << cols << " " << rows << "\n255\n"
+                                                           << px;
+  const fs::path y = TestDir() / "rooms.yaml";
   std::ofstream(y) << "image: rooms.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
                    << "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
   return y;
 }
 
 TEST(CorpusCliTest, RunWorldDrivesAPlannedTourThroughBothRoomsAndBack) {
-  const fs::path out = Dir() / "run";
+  const fs::path out = TestDir() / "run";
   std::string log;
   ASSERT_EQ(Ceilsim("run --world " + TwoRoomMap().string() + " --scenario " +
                         SmallScenario("small").string() + " --out " + out.string(),
-                    &log),
+                    nullptr, &log),
             0)
       << log;
   EXPECT_NE(log.find("tour            planned on the true map: 2 waypoints"), std::string::npos)
@@ -103,31 +78,31 @@ TEST(CorpusCliTest, RunWorldDrivesAPlannedTourThroughBothRoomsAndBack) {
   EXPECT_LT(min_x, 2.5);
   EXPECT_GT(max_x, 3.6);
   // A start in the wall is a clear error (exit 2) naming the pose.
-  std::ofstream(Dir() / "inwall.yaml") << "world: " << TwoRoomMap().string()
-                                       << "\nrobot:\n  start: [3.02, 0.5, 0]\ntrajectory: []\n";
-  EXPECT_EQ(Ceilsim("run --scenario " + (Dir() / "inwall.yaml").string() + " --out " +
-                        (Dir() / "bad").string(),
-                    &log),
+  std::ofstream(TestDir() / "inwall.yaml") << "world: " << TwoRoomMap().string()
+                                           << "\nrobot:\n  start: [3.02, 0.5, 0]\ntrajectory: []\n";
+  EXPECT_EQ(Ceilsim("run --scenario " + (TestDir() / "inwall.yaml").string() + " --out " +
+                        (TestDir() / "bad").string(),
+                    nullptr, &log),
             2);
 }
 
 TEST(CorpusCliTest, ExploreAndRelocalizeBenchRunOnACorpusBuilding) {
   const std::string house = std::string(CEILSIM_SOURCE_DIR) + "/assets/corpus/house.yaml";
   std::string log;
-  const fs::path ex = Dir() / "explore";
+  const fs::path ex = TestDir() / "explore";
   ASSERT_EQ(
       Ceilsim("explore --world " + house + " --camera 32x24 --max-steps 40 --out " + ex.string(),
-              &log),
+              nullptr, &log),
       0)
       << log;
   const std::string m = Slurp(ex / "metrics.json");
   for (const char* key : {"\"stop_reason\": \"max_steps\"", "\"grid_cells\"", "\"frontiers_left\"",
                           "\"goals_abandoned\""})
     EXPECT_NE(m.find(key), std::string::npos) << key << " in " << m;
-  const fs::path rb = Dir() / "reloc";
+  const fs::path rb = TestDir() / "reloc";
   ASSERT_EQ(Ceilsim("relocalize-bench --world " + house + " --scenario " +
                         SmallScenario("reloc").string() + " --trials 2 --out " + rb.string(),
-                    &log),
+                    nullptr, &log),
             0)
       << log;
   EXPECT_NE(Slurp(rb / "metrics.json").find("\"trials\": 2"), std::string::npos);

@@ -2,47 +2,21 @@
 // bad input -> exit code 2 with the value in the message.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <csignal>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+
+#include "../common/cli_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path Dir() {
-  const fs::path d =
-      fs::temp_directory_path() / ("ceilsim_explore_cli_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-int Ceilsim(const std::string& args, std::string* err = nullptr) {
-  const std::string errfile = (Dir() / "stderr.txt").string();
-  const int rc =
-      std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
-  if (err) {
-    std::ifstream in(errfile);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *err = ss.str();
-  }
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ceilsim::testing::Ceilsim;
+using ceilsim::testing::Slurp;
+using ceilsim::testing::TestDir;
 
 TEST(ExploreCliTest, ShortRunWritesMetricsCsvAndPlot) {
-  const fs::path out = Dir() / "short";
+  const fs::path out = TestDir() / "short";
   fs::remove_all(out);
   ASSERT_EQ(Ceilsim("explore --camera 64x48 --max-steps 12 --out " + out.string()), 0);
   const std::string m = Slurp(out / "metrics.json");
@@ -64,40 +38,47 @@ TEST(ExploreCliTest, ShortRunWritesMetricsCsvAndPlot) {
 TEST(ExploreCliTest, BadInputExitsWithCodeTwo) {
   std::string err;
   EXPECT_EQ(
-      Ceilsim("explore --world /nonexistent/world.yaml --out " + (Dir() / "x").string(), &err), 2);
+      Ceilsim("explore --world /nonexistent/world.yaml --out " + (TestDir() / "x").string(), &err),
+      2);
   EXPECT_NE(err.find("/nonexistent/world.yaml"), std::string::npos) << err;
-  EXPECT_EQ(Ceilsim("explore --radius -0.2 --out " + (Dir() / "x").string(), &err), 2);
+  EXPECT_EQ(Ceilsim("explore --radius -0.2 --out " + (TestDir() / "x").string(), &err), 2);
   EXPECT_NE(err.find("--radius -0.2"), std::string::npos) << err;
-  EXPECT_EQ(Ceilsim("explore --max-steps -1 --out " + (Dir() / "x").string(), &err), 2);
-  EXPECT_EQ(Ceilsim("explore --camera 0x0 --out " + (Dir() / "x").string(), &err), 2);
+  EXPECT_EQ(Ceilsim("explore --max-steps -1 --out " + (TestDir() / "x").string(), &err), 2);
+  EXPECT_EQ(Ceilsim("explore --camera 0x0 --out " + (TestDir() / "x").string(), &err), 2);
 }
 
 TEST(ExploreCliTest, SigtermWritesWhatIsDone) {
-  const fs::path out = Dir() / "interrupted";
+  const fs::path out = TestDir() / "interrupted", log = TestDir() / "progress.txt";
   fs::remove_all(out);
-  const std::string dir = out.string();
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::freopen("/dev/null", "w", stdout);
-    ::freopen("/dev/null", "w", stderr);
-    ::execl(CEILSIM_BINARY, CEILSIM_BINARY, "explore", "--camera", "64x48", "--out", dir.c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  // The out folder is made after the handlers are in place; then let it run a little.
-  for (int i = 0; i < 600 && !fs::exists(out); ++i) ::usleep(50000);
-  ::usleep(1500000);
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  fs::remove(log);
+  const pid_t pid = ceilsim::testing::StartCeilsim(
+      {"explore", "--camera", "64x48", "--progress", "--out", out.string()}, "/dev/null",
+      log.string());
+  ASSERT_GT(pid, 0);
+  // The signal goes after two progress lines (--progress: a line at every 50th step, from
+  // step 0): the handlers are in place and at least 50 steps are done, however loaded the
+  // machine.
+  const auto lines = [&] {
+    const std::string text = Slurp(log.string());
+    int n = text.rfind("step ", 0) == 0;
+    for (size_t at = text.find("\nstep "); at != std::string::npos;
+         at = text.find("\nstep ", at + 1))
+      ++n;
+    return n;
+  };
+  const bool started =
+      ceilsim::testing::WaitUntil([&] { return lines() >= 2; }, std::chrono::minutes(2));
+  const int status = ceilsim::testing::SignalAndWait(pid, SIGTERM);
+  ASSERT_TRUE(started) << "not two progress lines in 2 minutes: " << Slurp(log.string());
   ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << Slurp(log.string());
   const std::string m = Slurp(out / "metrics.json");
   EXPECT_NE(m.find("\"interrupted\": true"), std::string::npos) << m;
   const size_t at = m.find("\"steps\": ");
   ASSERT_NE(at, std::string::npos) << m;
-  EXPECT_LT(std::stol(m.substr(at + 9)), 6000);
+  const long steps = std::stol(m.substr(at + 9));
+  EXPECT_GE(steps, 50);
+  EXPECT_LT(steps, 6000);
   for (const char* f : {"coverage.csv", "coverage.png", "grid.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
 }

@@ -3,44 +3,19 @@
 // `ceilsim relocalize-bench`: bad values exit with 2 before the (long) mapping.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <csignal>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+
+#include "../common/cli_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path Dir() {
-  const fs::path d =
-      fs::temp_directory_path() / ("ceilsim_reloc_cli_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-int Ceilsim(const std::string& args, std::string* err = nullptr) {
-  const std::string errfile = (Dir() / "stderr.txt").string();
-  const int rc =
-      std::system((std::string(CEILSIM_BINARY) + " " + args + " >/dev/null 2>" + errfile).c_str());
-  if (err) {
-    std::ifstream in(errfile);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *err = ss.str();
-  }
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ceilsim::testing::Ceilsim;
+using ceilsim::testing::Slurp;
+using ceilsim::testing::TestDir;
 
 // Three motions at 64 x 48 in the default world (start 1.5, 2.8), split into 7 script steps
 // (0.1 m, 10 deg each).
@@ -49,7 +24,7 @@ const char* kScenario =
     "trajectory:\n  - {drive: 0.3}\n  - {turn: 20}\n  - {drive: 0.2}\n";
 
 std::string Scenario() {
-  const fs::path p = Dir() / "s.yaml";
+  const fs::path p = TestDir() / "s.yaml";
   std::ofstream(p) << kScenario;
   return p.string();
 }
@@ -57,25 +32,25 @@ std::string Scenario() {
 TEST(RunRelocalizationCliTest, ToldLostFromTheCommandLine) {
   // Kidnapped after step 1 (0.3 m away, the robot not told), told lost after step 2: one
   // episode, with recovery frames (turns in place) after step 3's frame.
-  ASSERT_EQ(Ceilsim("run --scenario " + Scenario() + " --out " + (Dir() / "a").string() +
+  ASSERT_EQ(Ceilsim("run --scenario " + Scenario() + " --out " + (TestDir() / "a").string() +
                     " --kidnap 1:1.8,3.0,10 --lost 2"),
             0);
-  const std::string m = Slurp(Dir() / "a" / "metrics.json");
+  const std::string m = Slurp(TestDir() / "a" / "metrics.json");
   EXPECT_NE(m.find("\"relocalization.enabled\": true"), std::string::npos) << m;
   EXPECT_NE(m.find("\"relocalization.lost_events\": 1"), std::string::npos) << m;
   EXPECT_NE(m.find("\"relocalization.recovery_frames\""), std::string::npos);
   EXPECT_NE(m.find("\"relocalization.state\""), std::string::npos);
   // Off: the same kidnap, no episode, 1 + 7 frames.
-  ASSERT_EQ(Ceilsim("run --scenario " + Scenario() + " --out " + (Dir() / "b").string() +
+  ASSERT_EQ(Ceilsim("run --scenario " + Scenario() + " --out " + (TestDir() / "b").string() +
                     " --kidnap 1:1.8,3.0,10 --lost 2 --no-relocalize"),
             0);
-  const std::string off = Slurp(Dir() / "b" / "metrics.json");
+  const std::string off = Slurp(TestDir() / "b" / "metrics.json");
   EXPECT_NE(off.find("\"relocalization.lost_events\": 0"), std::string::npos) << off;
   EXPECT_NE(off.find("\"frames\": 8"), std::string::npos) << off;
 }
 
 TEST(RunRelocalizationCliTest, BadValuesExitWith2NamingTheOption) {
-  const std::string base = "run --scenario " + Scenario() + " --out " + (Dir() / "c").string();
+  const std::string base = "run --scenario " + Scenario() + " --out " + (TestDir() / "c").string();
   struct Case {
     const char* args;
     const char* message;
@@ -118,28 +93,22 @@ TEST(RelocalizeBenchCliTest, BadValuesExitWith2BeforeMapping) {
 
 TEST(RelocalizeBenchCliTest, SigtermAfterTwoTrialsWritesTheirSummary) {
   // 80 x 60 camera: the map is built in a few seconds of CPU, each trial takes well under one.
-  const fs::path scenario = Dir() / "small.yaml", out = Dir() / "bench_interrupted",
-                 log = Dir() / "bench_stdout.txt";
+  const fs::path scenario = TestDir() / "small.yaml", out = TestDir() / "bench_interrupted",
+                 log = TestDir() / "bench_stdout.txt";
   std::ofstream(scenario) << "camera: {width: 80, height: 60}\n";
   fs::remove_all(out);
   fs::remove(log);
-  const std::string sc = scenario.string(), dir = out.string(), lg = log.string();
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::freopen(lg.c_str(), "w", stdout);
-    ::freopen("/dev/null", "w", stderr);
-    ::execl(CEILSIM_BINARY, CEILSIM_BINARY, "relocalize-bench", "--scenario", sc.c_str(),
-            "--trials", "1000", "--out", dir.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid =
+      ceilsim::testing::StartCeilsim({"relocalize-bench", "--scenario", scenario.string(),
+                                      "--trials", "1000", "--out", out.string()},
+                                     log.string(), "/dev/null");
+  ASSERT_GT(pid, 0);
   // Each trial's line is flushed as it ends: wait for the second (trial 1), at most 5 minutes.
-  for (int i = 0; i < 3000 && Slurp(log).find("  trial   1 ") == std::string::npos; ++i)
-    ::usleep(100000);
-  ASSERT_NE(Slurp(log).find("  trial   1 "), std::string::npos) << Slurp(log);
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const bool two = ceilsim::testing::WaitUntil(
+      [&] { return Slurp(log.string()).find("  trial   1 ") != std::string::npos; },
+      std::chrono::minutes(5));
+  const int status = ceilsim::testing::SignalAndWait(pid, SIGTERM);
+  ASSERT_TRUE(two) << Slurp(log.string());
   ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
   const std::string m = Slurp(out / "metrics.json");
