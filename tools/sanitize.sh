@@ -5,7 +5,10 @@
 #                                 # the web server and its guard, the relocalizer's threads
 #   bash tools/sanitize.sh        # both
 # A finding fails the test that made it (halt_on_error / exitcode), so ctest's summary is the
-# result. Extra arguments go to ctest (e.g. -R Pattern).
+# result; a `ceilsim serve` of the e2e tests that a finding ends is reported with its stderr by
+# tests/e2e/lib/harness.js. The e2e tests' time bounds are scaled in a sanitizer's build
+# (CEILSIM_E2E_TIME_FACTOR: 10 under TSan, 3 under ASan; tests/e2e/CMakeLists.txt), never the
+# server's own limits. Extra arguments go to ctest (e.g. -R Pattern).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/deps.sh --test
