@@ -22,6 +22,16 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
+// A sanitizer's build (tests/e2e/CMakeLists.txt: 10 under TSan, where a new thread costs
+// milliseconds and 256 admissions take seconds) stretches the real server's limits and the
+// tests' bounds alike; the normal build runs them at 1. The limiter's own tests use explicit
+// time points and are never scaled.
+#ifndef CEILSIM_TEST_TIME_FACTOR
+#define CEILSIM_TEST_TIME_FACTOR 1
+#endif
+constexpr int kTimeFactor = CEILSIM_TEST_TIME_FACTOR;
+constexpr std::chrono::milliseconds Scaled(std::chrono::milliseconds d) { return d * kTimeFactor; }
+
 GuardOptions Small() {
   GuardOptions o;
   o.max_per_client = 4;
@@ -96,8 +106,9 @@ class GuardedServerTest : public ::testing::Test {
  protected:
   virtual GuardOptions Options() const {
     GuardOptions o;
-    o.header_timeout = 400ms;
-    o.body_timeout = 400ms;
+    o.header_timeout = Scaled(400ms);
+    o.body_timeout = Scaled(400ms);
+    o.evict_after = Scaled(250ms);
     o.max_per_client = 64;
     o.max_waiting_per_client = 16;
     return o;
@@ -173,7 +184,7 @@ class GuardedServerTest : public ::testing::Test {
     const int fd = Connect();
     Send(fd, "GET /hi HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
     bool closed = false;
-    const std::string answer = ReadAll(fd, 3000ms, &closed);
+    const std::string answer = ReadAll(fd, Scaled(3000ms), &closed);
     EXPECT_NE(answer.find("200 OK"), std::string::npos)
         << answer << " (waiting from 127.0.0.1: " << server_->limiter().Waiting("127.0.0.1") << ")";
     EXPECT_NE(answer.find("\r\n\r\nhi"), std::string::npos) << answer;
@@ -190,18 +201,22 @@ class GuardedServerTest : public ::testing::Test {
 // The default header deadline (4 s): the attackers are still held while the good requests run.
 class GuardedServerUnderAttack : public GuardedServerTest {
  protected:
-  GuardOptions Options() const override { return GuardOptions(); }
+  GuardOptions Options() const override {
+    GuardOptions o;
+    o.header_timeout *= kTimeFactor;
+    return o;
+  }
 };
 
 TEST_F(GuardedServerTest, AnswersAndKeepsAlive) {
   const int fd = Connect();
   Send(fd, "GET /hi HTTP/1.1\r\nHost: x\r\n\r\n");
-  std::string a = ReadAll(fd, 2000ms);
+  std::string a = ReadAll(fd, Scaled(2000ms));
   EXPECT_NE(a.find("200 OK"), std::string::npos) << a;
   // A pipelined POST with its body in the same packet as the header.
   Send(fd, "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\nConnection: close\r\n\r\nhello");
   bool closed = false;
-  a = ReadAll(fd, 2000ms, &closed);
+  a = ReadAll(fd, Scaled(2000ms), &closed);
   EXPECT_NE(a.find("\r\n\r\nhello"), std::string::npos) << a;
   EXPECT_TRUE(closed);
 }
@@ -218,11 +233,11 @@ TEST_F(GuardedServerTest, AnUnreadBodyEndsTheConnection) {
   const auto t = Clock::now();
   Send(fd, "POST /refuse HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\n\r\n[]");
   bool closed = false;
-  const std::string a = ReadAll(fd, 2000ms, &closed);
+  const std::string a = ReadAll(fd, Scaled(2000ms), &closed);
   EXPECT_NE(a.find("401"), std::string::npos) << a;
   EXPECT_EQ(a.find("408"), std::string::npos) << "'[]' was read as the next request: " << a;
   EXPECT_TRUE(closed);
-  EXPECT_LE(Clock::now() - t, 200ms);  // at once, not at the header deadline (400 ms)
+  EXPECT_LE(Clock::now() - t, Scaled(200ms));  // at once, not at the header deadline
   // A body that was read keeps the connection (AnswersAndKeepsAlive).
 }
 
@@ -239,12 +254,12 @@ TEST_F(GuardedServerTest, TricklingHeaderIsCutAtTheDeadline) {
     if (poll(&p, 1, 50) > 0) break;
   }
   bool closed = false;
-  answer = ReadAll(fd, 3000ms, &closed);
+  answer = ReadAll(fd, Scaled(3000ms), &closed);
   const auto took = Clock::now() - t;
   EXPECT_NE(answer.find("408"), std::string::npos) << answer;
   EXPECT_TRUE(closed);
-  EXPECT_GE(took, 350ms);
-  EXPECT_LE(took, 1500ms);
+  EXPECT_GE(took, Scaled(350ms));
+  EXPECT_LE(took, Scaled(1500ms));
 }
 
 TEST_F(GuardedServerTest, SlowBodyIsCutAtTheDeadline) {
@@ -252,9 +267,9 @@ TEST_F(GuardedServerTest, SlowBodyIsCutAtTheDeadline) {
   const auto t = Clock::now();
   Send(fd, "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n0123456789");
   bool closed = false;
-  ReadAll(fd, 3000ms, &closed);
+  ReadAll(fd, Scaled(3000ms), &closed);
   EXPECT_TRUE(closed);
-  EXPECT_LE(Clock::now() - t, 1500ms);
+  EXPECT_LE(Clock::now() - t, Scaled(1500ms));
 }
 
 TEST_F(GuardedServerUnderAttack, TwoHundredFiftySixIdleAndTricklingClientsDoNotDelayAGoodRequest) {
@@ -270,12 +285,16 @@ TEST_F(GuardedServerUnderAttack, TwoHundredFiftySixIdleAndTricklingClientsDoNotD
   for (int i = 0; i < 64; ++i) Connect();
   // They hold their connections (a burst of fresh ones is refused until its oldest has waited
   // 250 ms; from then on the longest-waiting one of an address makes room for a newcomer).
-  for (int i = 0; i < 200 && server_->limiter().Waiting("127.0.0.1") < 16; ++i)
-    std::this_thread::sleep_for(10ms);  // accepted (on a loaded machine that takes a while)
+  // Each one beyond an address's 16 waiting is refused or evicts one: 8 x 16 + 48 = 176 once
+  // all are admitted (on a loaded machine, or under TSan, that takes a while). Then the 16 of
+  // our address get older than the eviction age.
+  for (int i = 0; i < 2000 && server_->limiter().refused() + server_->limiter().evicted() < 176;
+       ++i)
+    std::this_thread::sleep_for(10ms);
   std::this_thread::sleep_for(300ms);
   for (int k = 0; k < 5; ++k) {
     SCOPED_TRACE("good request " + std::to_string(k));
-    EXPECT_LE(TimeGoodRequest(), 1000ms) << "request " << k;
+    EXPECT_LE(TimeGoodRequest(), Scaled(1000ms)) << "request " << k;
     std::this_thread::sleep_for(100ms);
   }
   // Each address holds at most 16 waiting connections; the rest were refused or evicted.
@@ -287,23 +306,23 @@ TEST_F(GuardedServerTest, OverTheCapIsRefusedAtOnce) {
   std::vector<int> idle;
   for (int i = 0; i < 16; ++i) idle.push_back(Connect("127.0.0.5"));
   // All admitted (polled: a loaded or instrumented server accepts more slowly), none old
-  // enough to evict (< 250 ms).
-  for (int i = 0; i < 20 && server_->limiter().Waiting("127.0.0.5") < 16; ++i)
+  // enough to evict (the eviction age: 250 ms, scaled).
+  for (int i = 0; i < 20 * kTimeFactor && server_->limiter().Waiting("127.0.0.5") < 16; ++i)
     std::this_thread::sleep_for(10ms);
   EXPECT_EQ(server_->limiter().Waiting("127.0.0.5"), 16);
   const auto t = Clock::now();
   const int extra = Connect("127.0.0.5");
   bool closed = false;
-  const std::string answer = ReadAll(extra, 2000ms, &closed);
+  const std::string answer = ReadAll(extra, Scaled(2000ms), &closed);
   EXPECT_NE(answer.find("503"), std::string::npos) << answer;
   EXPECT_TRUE(closed);
-  EXPECT_LE(Clock::now() - t, 200ms);
+  EXPECT_LE(Clock::now() - t, Scaled(200ms));
   // Once they have waited 250 ms, a newcomer takes the oldest one's place.
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(Scaled(300ms));
   const int newcomer = Connect("127.0.0.5");
   Send(newcomer, "GET /hi HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
-  EXPECT_NE(ReadAll(newcomer, 2000ms).find("200 OK"), std::string::npos);
-  ReadAll(idle[0], 1000ms, &closed);
+  EXPECT_NE(ReadAll(newcomer, Scaled(2000ms)).find("200 OK"), std::string::npos);
+  ReadAll(idle[0], Scaled(1000ms), &closed);
   EXPECT_TRUE(closed) << "the oldest idle connection was not closed";
 }
 
@@ -312,7 +331,7 @@ TEST_F(GuardedServerTest, StopReturnsWhileClientsHoldConnections) {
   std::this_thread::sleep_for(50ms);
   const auto t = Clock::now();
   Stop();
-  EXPECT_LE(Clock::now() - t, 1000ms);
+  EXPECT_LE(Clock::now() - t, Scaled(1000ms));
 }
 
 }  // namespace
