@@ -55,8 +55,15 @@ class ConnectionLimiter {
   int Count(const std::string& address) const;
   int Waiting(const std::string& address) const;
   int Total() const;
-  uint64_t refused() const { return refused_; }
-  uint64_t evicted() const { return evicted_; }
+  // Under the mutex: Admit changes them on the connections' threads.
+  uint64_t refused() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return refused_;
+  }
+  uint64_t evicted() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return evicted_;
+  }
 
  private:
   bool EvictOldestWaiting(const std::string* address, Clock::time_point now);  // under mutex_
