@@ -32,7 +32,8 @@ struct ExploreArgs {
   std::string camera = "160x120";
   double radius = -1;  // < 0 with no option given: the scenario's
   bool radius_given = false;
-  bool progress = false;  // a progress line every 50 steps on stderr even when it is no terminal
+  bool progress = false;   // a progress line every 50 steps on stderr even when it is no terminal
+  bool relocalize = true;  // --no-relocalize: no lost detection nor relocalization
 };
 
 // The scenario when none is given: the default one (Kinect noise, odometry noise, ICP) with the
@@ -93,6 +94,8 @@ int Explore(const ExploreArgs& a) {
 
   ExploreOptions o;
   o.max_steps = a.max_steps;
+  o.relocalize = a.relocalize;
+  o.relocalization.relocalizer.seed = s.seed;  // as ceilsim run's loop
   const bool tty = isatty(STDERR_FILENO);
   // On a terminal a bar redrawn in place; otherwise a plain line at each tenth of the step cap
   // (exploration usually ends before it), or every 50 steps with --progress.
@@ -163,6 +166,11 @@ int Explore(const ExploreArgs& a) {
       .Add("grid_cells", std::to_string(r.grid_cols) + "x" + std::to_string(r.grid_rows))
       .Add("grid_growths", r.grid_growths)
       .Add("final_position_error_m", r.final_position_error_m)
+      .Add("worst_position_error_m", r.worst_position_error_m)
+      .Add("relocalization.enabled", a.relocalize)
+      .Add("relocalization.lost_episodes", r.lost_episodes())
+      .Add("relocalization.relocalized", r.relocalized())
+      .Add("relocalization.recovery_turns", r.motions.relocalize)
       .Add("interrupted", interrupted);
   WriteFileAtomically(a.out + "/metrics.json", m.Dump() + "\n");  // last: the proof it finished
   std::printf("ceilsim explore: %s (seed %llu, camera %dx%d, %s localization)\n",
@@ -184,6 +192,23 @@ int Explore(const ExploreArgs& a) {
         "  bump            step %d at %.3f, %.3f m, %.1f deg (estimate %.3f, %.3f m, %.1f deg)\n",
         b.step, b.truth.x, b.truth.y, Rad2Deg(b.truth.yaw), b.estimate.x, b.estimate.y,
         Rad2Deg(b.estimate.yaw));
+  if (!a.relocalize)
+    std::printf("  lost            not checked (--no-relocalize)\n");
+  else if (r.lost_log.empty())
+    std::printf("  lost            never\n");
+  for (const ExploreResult::Lost& l : r.lost_log) {
+    const ExploreLostEpisode& e = l.episode;
+    if (e.found)
+      std::printf(
+          "  lost            step %d (%s; true error %.3f m): relocalized at step %d after %d "
+          "frames to %.3f, %.3f m, %.1f deg (true error %.3f m, %.1f deg)\n",
+          e.step, e.cause.c_str(), l.error_at_lost_m, e.found_step, e.frames, e.found_pose.x,
+          e.found_pose.y, Rad2Deg(e.found_pose.yaw), l.error_after_m, l.yaw_error_after_deg);
+    else
+      std::printf(
+          "  lost            step %d (%s; true error %.3f m): NOT relocalized (%d frames)\n",
+          e.step, e.cause.c_str(), l.error_at_lost_m, e.frames);
+  }
   std::printf(
       "  goals           %d chosen, %d abandoned, %d reached already seen (no facing turn)\n",
       mo.goals, mo.goals_abandoned, mo.faces_skipped);
@@ -191,9 +216,9 @@ int Explore(const ExploreArgs& a) {
               r.grid_growths);
   std::printf(
       "  stopped         %s after %.1f s (%d frontiers, %zu cells left unreached); final "
-      "position error %.3f m\n",
+      "position error %.3f m (worst %.3f m)\n",
       r.stop_reason.c_str(), r.time_s, r.frontiers_left, r.frontier_cells_left,
-      r.final_position_error_m);
+      r.final_position_error_m, r.worst_position_error_m);
   std::printf(
       "  wrote           %s/{metrics.json, coverage.csv, coverage.png, grid.png, "
       "coverage_miss.png}\n",
@@ -217,6 +242,9 @@ const VerbRegistration kExplore{
        sub.add_option("--camera", a->camera, "Camera size WxH used for exploration")
            ->capture_default_str();
        sub.add_flag("--progress", a->progress, "Print a progress line every 50 steps on stderr");
+       sub.add_flag_callback(
+           "--no-relocalize", [a] { a->relocalize = false; },
+           "Do not detect being lost nor relocalize (docs/navigation.md)");
        sub.add_option_function<double>(
            "--radius", [a](double r) { a->radius = r, a->radius_given = true; },
            "Robot radius in metres");

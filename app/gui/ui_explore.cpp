@@ -17,7 +17,11 @@ namespace {
 bool EnsureExplorer(UiApp& app) {
   if (app.explorer) return true;
   try {
-    app.explorer = std::make_unique<Explorer>(*app.sim, ExploreOptions{});  // measures once
+    // With the window's relocalization loop, which the explorer then judges its frames with
+    // (the window runs the recovery frames itself, before anything else moves).
+    ExploreOptions o;
+    o.relocalize = app.relocalize && app.reloc_loop != nullptr;
+    app.explorer = std::make_unique<Explorer>(*app.sim, o, app.reloc_loop.get());  // measures once
   } catch (const std::exception& e) {
     app.status = std::string("Explore: ") + e.what();
     app.status_is_error = true;

@@ -4,6 +4,7 @@ ceilsim_test(NAME navigation_tests
 ceilsim_test(NAME explore_tests
   SOURCES explore_test.cpp coverage_test.cpp explore_scale_test.cpp
   DEPS ceilsim_explore)
+ceilsim_test(NAME explore_lost_tests SOURCES explore_lost_test.cpp DEPS ceilsim_explore)
 ceilsim_test(NAME explore_cli_tests SOURCES explore_cli_test.cpp DEPS ceilsim_core)
 add_dependencies(explore_cli_tests ceilsim)
 ceilsim_test(NAME tour_tests SOURCES tour_planner_test.cpp DEPS ceilsim_explore)

@@ -1,5 +1,6 @@
 #include "ceilsim/explore/exploration_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -7,6 +8,12 @@
 #include "ceilsim/sim/simulation.h"
 
 namespace ceilsim {
+
+int ExploreResult::relocalized() const {
+  int n = 0;
+  for (const Lost& l : lost_log) n += l.episode.found ? 1 : 0;
+  return n;
+}
 
 ExploreResult RunExploration(
     Simulation& sim, const ExploreOptions& options, int sample_every,
@@ -32,16 +39,40 @@ ExploreResult RunExploration(
     r.samples.push_back(s);
     if (progress) progress(s);
   };
+  const auto error = [&] {
+    const PlanarPose e = sim.robot().Estimate(), t = sim.true_pose();
+    return std::hypot(e.x - t.x, e.y - t.y);
+  };
+  // The explorer's lost episodes as they happen, with the true errors then.
+  const auto follow_lost = [&] {
+    const std::vector<ExploreLostEpisode>& eps = ex.lost_episodes();
+    for (size_t i = r.lost_log.size(); i < eps.size(); ++i)
+      r.lost_log.push_back({eps[i], error(), -1.0, -1.0});
+    for (size_t i = 0; i < eps.size(); ++i) {
+      ExploreResult::Lost& l = r.lost_log[i];
+      if (eps[i].found && !l.episode.found) {
+        l.error_after_m = error();
+        l.yaw_error_after_deg =
+            std::abs(Rad2Deg(WrapAngle(sim.robot().Estimate().yaw - sim.true_pose().yaw)));
+      }
+      l.episode = eps[i];
+    }
+  };
   sample();
+  follow_lost();
+  r.worst_position_error_m = error();
   int bumps = sim.bumps();
   bool interrupted = false;
   while (!(interrupted = stop && stop()) && ex.Step()) {
+    follow_lost();
+    r.worst_position_error_m = std::max(r.worst_position_error_m, error());
     if (sim.bumps() != bumps) {
       bumps = sim.bumps();
       r.bump_log.push_back({ex.steps(), sim.true_pose(), sim.robot().Estimate()});
     }
     if (ex.steps() % sample_every == 0) sample();
   }
+  follow_lost();  // a search that gave up ends the run
   if (r.samples.back().step != ex.steps()) sample();
   r.coverage = r.samples.back().coverage;
   r.bumps = sim.bumps();

@@ -60,9 +60,10 @@ void ExploreOptions::Validate(const std::string& what) const {
   need(progress_distance >= 0, "progress_distance", progress_distance, ">= 0 m");
   need(stuck_turns >= 1, "stuck_turns", stuck_turns, ">= 1");
   need(max_frontier_tries >= 1, "max_frontier_tries", max_frontier_tries, ">= 1");
+  relocalization.Validate();
 }
 
-Explorer::Explorer(Simulation& sim, const ExploreOptions& options)
+Explorer::Explorer(Simulation& sim, const ExploreOptions& options, RelocalizationLoop* loop)
     : sim_(sim),
       options_(options),
       grid_((options_.Validate(), options_.grid),
@@ -70,9 +71,99 @@ Explorer::Explorer(Simulation& sim, const ExploreOptions& options)
   options_.planner.robot_radius = sim.scenario().robot_radius;
   trace_ = std::getenv("CEILSIM_EXPLORE_TRACE") != nullptr;
   options_.Validate();
+  if (options_.relocalize) {
+    if (!loop) {
+      own_loop_ = std::make_unique<RelocalizationLoop>(options_.relocalization);
+      loop = own_loop_.get();
+    }
+    loop_ = loop;
+    events_base_ = loop_->events().size();
+  }
   sim_.Measure();
-  Observe();
+  if (JudgeFrame()) Observe();
   spin_left_ = options_.initial_spin ? int(std::ceil(2 * kPi / options_.step_turn - 1e-9)) : 0;
+}
+
+Explorer::~Explorer() = default;
+
+bool Explorer::JudgeFrame() {
+  if (!loop_) return true;
+  const size_t episodes = lost_.size();
+  loop_->Observe(sim_);
+  SyncLost();
+  return lost_.size() == episodes && loop_->state() == LoopState::kTracking;
+}
+
+void Explorer::SyncLost() {
+  const std::vector<RelocalizationEvent>& ev = loop_->events();
+  while (events_base_ + lost_.size() < ev.size()) {  // a new episode: this frame made it lost
+    ExploreLostEpisode ep;
+    ep.step = steps_;
+    ep.cause = ev[events_base_ + lost_.size()].cause;
+    lost_.push_back(ep);
+    OnLost();
+  }
+  if (!lost_.empty() && events_base_ + lost_.size() == ev.size()) {
+    ExploreLostEpisode& ep = lost_.back();
+    const RelocalizationEvent& e = ev.back();
+    ep.frames = e.frames;
+    if (e.found && !ep.found) {
+      ep.found = true;
+      ep.found_step = steps_;
+      ep.found_pose = e.pose;
+      OnRelocalized();
+    }
+  }
+  if (loop_->state() == LoopState::kGaveUp && !finished_) {
+    finished_ = true;
+    stop_reason_ = "lost";
+  }
+}
+
+void Explorer::OnLost() {
+  // Nothing planned on the map made while lost: no goal, no path, and the recent obstacle
+  // points (placed where the wrong estimate put them) forgotten.
+  if (trace_) std::fprintf(stderr, "explore %d lost: %s\n", steps_, lost_.back().cause.c_str());
+  has_goal_ = false;
+  facing_ = false;
+  path_ = Path{};
+  path_pos_ = 0;
+  blocked_ = 0;
+  stuck_in_row_ = 0;
+  recent_.clear();
+  recent_frames_.clear();
+}
+
+void Explorer::OnRelocalized() {
+  const ExploreLostEpisode& ep = lost_.back();
+  if (trace_)
+    std::fprintf(stderr, "explore %d relocalized at %.3f %.3f %.1f after %d frames\n", steps_,
+                 ep.found_pose.x, ep.found_pose.y, Rad2Deg(ep.found_pose.yaw), ep.frames);
+  // The last frame's points were placed at the estimate before the correction: not in the grid.
+  // One more measurement at the found pose goes into it before the next plan.
+  recent_.clear();
+  recent_frames_.clear();
+  since_plan_ = options_.replan_every;
+  has_goal_ = false;
+  measure_after_found_ = true;
+}
+
+void Explorer::Relocalize() {
+  // Stop and relocalize: a turn in place (the loop's recovery_turn) and a measurement a step,
+  // nothing of it in the grid.
+  ++motions_.relocalize;
+  motions_.turned += options_.relocalization.recovery_turn;
+  loop_->Recover(sim_);
+  if (trace_) {
+    const relocalization::RelocalizationStep& r = loop_->last_step();
+    std::fprintf(stderr,
+                 "explore %d relocalize: best %.3f %.3f %.1f score %.3f runner-up %.3f, view %.0f "
+                 "deg, %s\n",
+                 steps_, r.estimate.x, r.estimate.y, Rad2Deg(r.estimate.yaw), r.best_score,
+                 r.runner_up_score, Rad2Deg(r.view), r.message.c_str());
+  }
+  ++steps_;
+  SyncLost();
 }
 
 void Explorer::Observe() {
@@ -170,6 +261,8 @@ void Explorer::Abandon() {
 }
 
 void Explorer::Resync() {
+  if (loop_) SyncLost();  // the caller's loop may have found the robot lost, or found it
+  if (relocalizing() || measure_after_found_) return;  // those frames stay out of the grid
   Observe();
   since_plan_ = options_.replan_every;
   facing_ = false;
@@ -218,7 +311,7 @@ void Explorer::Move(bool drive, double amount, int ExploreMotions::*reason) {
     sim_.Turn(amount);
   }
   sim_.Measure();
-  Observe();
+  if (JudgeFrame()) Observe();
   ++steps_;
   ++since_plan_;
 }
@@ -492,6 +585,25 @@ bool Explorer::Step() {
     finished_ = true;
     stop_reason_ = "stuck";
     return false;
+  }
+  if (loop_) SyncLost();
+  if (finished_) return false;  // the loop gave up
+  if (loop_ && loop_->state() == LoopState::kGaveUp) {
+    finished_ = true;
+    stop_reason_ = "lost";
+    return false;
+  }
+  if (relocalizing()) {
+    SyncLost();  // an episode the caller's loop started (the UI's measure)
+    Relocalize();
+    return true;
+  }
+  if (measure_after_found_) {  // relocalized: the first view at the found pose, then plan
+    measure_after_found_ = false;
+    sim_.Measure();
+    if (JudgeFrame()) Observe();
+    ++steps_;
+    return true;
   }
   if (spin_left_ > 0) {
     --spin_left_;

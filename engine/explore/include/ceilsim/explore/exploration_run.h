@@ -37,6 +37,17 @@ struct ExploreResult {
   int grid_cols = 0, grid_rows = 0, grid_growths = 0;
   double reachable_area_m2 = 0.0;
   double final_position_error_m = 0.0;  // |estimate - truth| at the end (scoring only)
+  double worst_position_error_m = 0.0;  // the largest |estimate - truth| after any step
+  // Lost while exploring (Explorer::lost_episodes), with the true error when it became lost
+  // and after it relocalized (scoring only).
+  struct Lost {
+    ExploreLostEpisode episode;
+    double error_at_lost_m = 0.0;
+    double error_after_m = -1.0, yaw_error_after_deg = -1.0;  // -1: not relocalized
+  };
+  std::vector<Lost> lost_log;
+  int lost_episodes() const { return int(lost_log.size()); }
+  int relocalized() const;
   // The reachable floor the grid misses at the end: never seen, or marked occupied.
   double missed_unknown_m2 = 0.0, missed_occupied_m2 = 0.0;
   // Where each bump happened: the step, the true pose and the estimate then (scoring only).

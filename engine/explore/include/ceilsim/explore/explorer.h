@@ -8,6 +8,7 @@
 // the bump count. It never reads true_pose() or world().
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "ceilsim/navigation/frontier.h"
 #include "ceilsim/navigation/occupancy_grid.h"
 #include "ceilsim/robot/robot.h"
+#include "ceilsim/sim/relocalization_loop.h"
 
 namespace ceilsim {
 
@@ -76,6 +78,16 @@ struct ExploreOptions {
   // front of it (about 2.5 % of the default world's floor); the measured points are the same
   // surfaces, with their rays.
   bool obstacles_from_map = false;
+  // Being lost (docs/navigation.md "Lost while exploring"): after every frame the explorer's
+  // RelocalizationLoop judges it (weak registration whose scan contradicts the map, 3 collapsed
+  // registrations in a row, or told lost). While lost the robot does not plan nor drive: the
+  // frame that made it lost and every frame of the search stay out of the grid (and, paused by
+  // the loop, out of the map), it turns in place and relocalizes against the map it built so
+  // far; once found it drops its goal, its recent obstacle points (placed at the wrong
+  // estimate) and re-plans from the found pose. A search that gives up stops exploration with
+  // stop_reason "lost". Off: the explorer never checks (as before issue 13 item 3).
+  bool relocalize = true;
+  RelocalizationLoopOptions relocalization;  // ceilsim explore sets relocalizer.seed to the seed
   // Throws InputError naming `what`, the field and the value.
   void Validate(const std::string& what = "explore") const;
 };
@@ -86,17 +98,32 @@ struct ExploreMotions {
   // Turn steps: the first spin, facing a frontier on arrival, turning onto the path, no safe move.
   int spin = 0, face = 0, pursuit = 0, stuck = 0;
   double turned = 0.0;  // rad, the sum of |turn|
-  int turns() const { return spin + face + pursuit + stuck; }
+  int turns() const { return spin + face + pursuit + stuck + relocalize; }
   int goals = 0;                      // goals chosen
   int goals_abandoned = 0;            // given up: blocked, or no progress (progress_steps)
   int faces_skipped = 0;              // arrivals whose frontier was already seen: no facing turn
   size_t frontier_cells_dropped = 0;  // at the last plan: cells tried max_frontier_tries times
+  int relocalize = 0;                 // recovery turns in place while lost
+};
+
+// One time the explorer was lost: the step it became lost at (its frame stayed out of the grid),
+// why, and how the search went.
+struct ExploreLostEpisode {
+  int step = 0;        // explorer step whose frame made it lost
+  std::string cause;   // the loop's reason ("scan contradicts the map: ...", "told lost", ...)
+  int frames = 0;      // recovery frames (turns in place plus measurement) of the search
+  bool found = false;  // relocalized (false: the loop gave up, exploration stopped "lost")
+  int found_step = -1;
+  PlanarPose found_pose;  // the estimate after relocalizing
 };
 
 class Explorer {
  public:
-  // Measures once (the first view). Throws InputError on bad options.
-  Explorer(Simulation& sim, const ExploreOptions& options);
+  // Measures once (the first view). Throws InputError on bad options. With
+  // options.relocalize the explorer judges every frame with `loop` (the caller's, e.g. the UI's,
+  // which then must not run Recover itself while the explorer steps) or, when null, its own.
+  Explorer(Simulation& sim, const ExploreOptions& options, RelocalizationLoop* loop = nullptr);
+  ~Explorer();
 
   // Plans if needed and applies one motion (followed by a measurement). Returns false when
   // exploration has finished (no reachable frontier, or max_steps) without moving.
@@ -121,6 +148,10 @@ class Explorer {
   bool has_goal() const { return has_goal_; }
   GridCell goal() const { return goal_; }
   const ExploreOptions& options() const { return options_; }
+  // Lost while exploring: every episode so far, and whether it is lost now (relocalizing).
+  const std::vector<ExploreLostEpisode>& lost_episodes() const { return lost_; }
+  bool relocalizing() const { return loop_ && loop_->state() == LoopState::kLost; }
+  const RelocalizationLoop* relocalization_loop() const { return loop_; }
 
  private:
   void Observe();
@@ -141,6 +172,14 @@ class Explorer {
   // After the grid grew: moves every stored cell index by the grid's shift.
   void FollowGridShift();
   void Abandon();
+  // The loop's verdict on the frame just measured: false when it made the robot lost (the frame
+  // must not enter the grid).
+  bool JudgeFrame();
+  // Follows the loop's episodes (new ones, found, given up) into lost_.
+  void SyncLost();
+  void OnLost();
+  void OnRelocalized();
+  void Relocalize();  // one recovery frame
 
   // Band points of the last recent_frames frames, in cells of kRecentCell: how many frames saw
   // each cell.
@@ -180,6 +219,11 @@ class Explorer {
   std::string stop_reason_;
   ExploreMotions motions_;
   bool trace_ = false;
+  std::unique_ptr<RelocalizationLoop> own_loop_;
+  RelocalizationLoop* loop_ = nullptr;
+  std::vector<ExploreLostEpisode> lost_;
+  size_t events_base_ = 0;  // the loop's episodes from before this explorer
+  bool measure_after_found_ = false;
 };
 
 }  // namespace ceilsim
