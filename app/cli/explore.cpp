@@ -170,6 +170,7 @@ int Explore(const ExploreArgs& a) {
       .Add("relocalization.enabled", a.relocalize)
       .Add("relocalization.lost_episodes", r.lost_episodes())
       .Add("relocalization.relocalized", r.relocalized())
+      .Add("relocalization.resumed", r.resumed())
       .Add("relocalization.recovery_turns", r.motions.relocalize)
       .Add("interrupted", interrupted);
   WriteFileAtomically(a.out + "/metrics.json", m.Dump() + "\n");  // last: the proof it finished
@@ -206,8 +207,9 @@ int Explore(const ExploreArgs& a) {
           e.found_pose.y, Rad2Deg(e.found_pose.yaw), l.error_after_m, l.yaw_error_after_deg);
     else
       std::printf(
-          "  lost            step %d (%s; true error %.3f m): NOT relocalized (%d frames)\n",
-          e.step, e.cause.c_str(), l.error_at_lost_m, e.frames);
+          "  lost            step %d (%s; true error %.3f m): NOT relocalized (%d frames)%s\n",
+          e.step, e.cause.c_str(), l.error_at_lost_m, e.frames,
+          e.resumed ? "; the frame then registered well: resumed from the estimate" : "");
   }
   std::printf(
       "  goals           %d chosen, %d abandoned, %d reached already seen (no facing turn)\n",

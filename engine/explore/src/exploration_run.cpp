@@ -15,6 +15,12 @@ int ExploreResult::relocalized() const {
   return n;
 }
 
+int ExploreResult::resumed() const {
+  int n = 0;
+  for (const Lost& l : lost_log) n += l.episode.resumed ? 1 : 0;
+  return n;
+}
+
 ExploreResult RunExploration(
     Simulation& sim, const ExploreOptions& options, int sample_every,
     const std::function<void(const CoverageSample&)>& progress,

@@ -114,16 +114,41 @@ void Explorer::SyncLost() {
       OnRelocalized();
     }
   }
-  if (loop_->state() == LoopState::kGaveUp && !finished_) {
-    finished_ = true;
-    stop_reason_ = "lost";
+  if (loop_->state() == LoopState::kGaveUp && !finished_ && !lost_.empty()) {
+    // The search found no place its map explains well enough (the map is partial while
+    // exploring). When the current frame registers well at the estimate (ICP accepted it with
+    // a fitness the loop would not even check, inlier RMSE within the detector's limit), the
+    // alarm is not confirmed: exploration resumes from the estimate. Else it stops "lost".
+    const LocalizationReport& l = sim_.frames().back().localization;
+    const RelocalizationLoopOptions& lo = options_.relocalization;
+    if (l.attempted && l.accepted && l.fitness >= lo.suspect_fitness &&
+        l.rmse <= lo.detector.max_rmse) {
+      lost_.back().resumed = true;
+      if (trace_)
+        std::fprintf(stderr, "explore %d not relocalized; resumes (fitness %.2f, rmse %.3f)\n",
+                     steps_, l.fitness, l.rmse);
+      loop_->Reset();
+      recent_.clear();
+      recent_frames_.clear();
+      since_plan_ = options_.replan_every;
+      has_goal_ = false;
+      measure_after_found_ = true;
+    } else {
+      finished_ = true;
+      stop_reason_ = "lost";
+    }
   }
 }
 
 void Explorer::OnLost() {
   // Nothing planned on the map made while lost: no goal, no path, and the recent obstacle
   // points (placed where the wrong estimate put them) forgotten.
-  if (trace_) std::fprintf(stderr, "explore %d lost: %s\n", steps_, lost_.back().cause.c_str());
+  if (trace_) {
+    const LocalizationReport& l = sim_.frames().back().localization;
+    std::fprintf(stderr, "explore %d lost: %s (registration: fitness %.2f, rmse %.3f%s%s)\n",
+                 steps_, lost_.back().cause.c_str(), l.fitness, l.rmse,
+                 l.message.empty() ? "" : ", ", l.message.c_str());
+  }
   has_goal_ = false;
   facing_ = false;
   path_ = Path{};

@@ -87,12 +87,17 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
     return state_;
   }
   const LocalizationReport& l = sim.frames().back().localization;
-  verdict_ = detector_.Update(l.attempted, l.fitness, l.rmse);
+  // A frame the localizer could not register at all (too few points within its range: a view
+  // down a corridor or across a hall longer than max_range) says nothing about being lost. Its
+  // report has attempted set and fitness 0; counted as a collapsed registration, three such
+  // frames in a row made an explorer "lost" 2.6 cm from the truth (docs/navigation.md).
+  const bool registered = l.attempted && l.message.rfind("too few points", 0) != 0;
+  verdict_ = detector_.Update(registered, l.fitness, l.rmse);
   if (verdict_.lost) {
     StartSearch(sim, "registration collapsed: " + verdict_.reason);
     return state_;
   }
-  const bool suspect = l.attempted && (verdict_.bad_frame || l.fitness < options_.suspect_fitness);
+  const bool suspect = registered && (verdict_.bad_frame || l.fitness < options_.suspect_fitness);
   if (suspect) {
     check_ = CheckAgainstMap(sim);
     ++checks_;

@@ -48,6 +48,7 @@ struct ExploreResult {
   std::vector<Lost> lost_log;
   int lost_episodes() const { return int(lost_log.size()); }
   int relocalized() const;
+  int resumed() const;  // episodes not relocalized after which exploration resumed
   // The reachable floor the grid misses at the end: never seen, or marked occupied.
   double missed_unknown_m2 = 0.0, missed_occupied_m2 = 0.0;
   // Where each bump happened: the step, the true pose and the estimate then (scoring only).

@@ -85,7 +85,8 @@ struct ExploreOptions {
   // the loop, out of the map), it turns in place and relocalizes against the map it built so
   // far; once found it drops its goal, its recent obstacle points (placed at the wrong
   // estimate) and re-plans from the found pose. A search that gives up stops exploration with
-  // stop_reason "lost". Off: the explorer never checks (as before issue 13 item 3).
+  // stop_reason "lost", unless the search's last frame registers well at the estimate (the
+  // alarm not confirmed: it resumes from there). Off: the explorer never checks (as before).
   bool relocalize = true;
   RelocalizationLoopOptions relocalization;  // ceilsim explore sets relocalizer.seed to the seed
   // Throws InputError naming `what`, the field and the value.
@@ -112,7 +113,10 @@ struct ExploreLostEpisode {
   int step = 0;        // explorer step whose frame made it lost
   std::string cause;   // the loop's reason ("scan contradicts the map: ...", "told lost", ...)
   int frames = 0;      // recovery frames (turns in place plus measurement) of the search
-  bool found = false;  // relocalized (false: the loop gave up, exploration stopped "lost")
+  bool found = false;  // relocalized
+  // Not relocalized, but the frame at the end of the search registered well at the estimate:
+  // exploration resumed from it (neither found nor resumed: it stopped with "lost").
+  bool resumed = false;
   int found_step = -1;
   PlanarPose found_pose;  // the estimate after relocalizing
 };
