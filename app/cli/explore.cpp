@@ -209,7 +209,7 @@ int Explore(const ExploreArgs& a) {
       std::printf(
           "  lost            step %d (%s; true error %.3f m): NOT relocalized (%d frames)%s\n",
           e.step, e.cause.c_str(), l.error_at_lost_m, e.frames,
-          e.resumed ? "; the frame then registered well: resumed from the estimate" : "");
+          e.resumed ? "; resumed from the estimate" : "; stopped");
   }
   std::printf(
       "  goals           %d chosen, %d abandoned, %d reached already seen (no facing turn)\n",

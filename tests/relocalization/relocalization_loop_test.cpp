@@ -175,6 +175,36 @@ TEST(RelocalizationLoopUnmappedTest, EnteringUnmappedSpaceIsNotLost) {
   EXPECT_LT(PositionError(sim), 0.05);
 }
 
+TEST(RelocalizationLoopUnmappedTest, FramesWithTooFewPointsInRangeAreNotCollapsedRegistrations) {
+  // Registration range 1 m (localization.max_range): at (0.6, 2.0) facing west the wall is 0.5 m
+  // away and its frame registers; facing east the nearest wall in view is 3.5 m away and the
+  // floor enters the 45 deg tall view only 1.45 m out (sensor 0.6 m high, level), so no point is
+  // within 1 m: "too few points within 1 m to register", reported as attempted with fitness 0.
+  // Such frames say nothing about being lost: 5 in a row are not 3 collapsed registrations.
+  Scenario s = IcpQuiet();
+  s.localization.max_range = 1.0;
+  Simulation sim(s, relocalization::LRoom());
+  Place(sim, {0.6, 2.0, kPi});
+  sim.Measure();
+  sim.Measure();  // the first frame built the target; this one registers against it
+  ASSERT_TRUE(sim.frames().back().localization.attempted);
+  ASSERT_GT(sim.frames().back().localization.fitness, 0.9);
+  RelocalizationLoop loop(Small());
+  ASSERT_EQ(loop.Observe(sim), LoopState::kTracking);
+  sim.Step(Motion{Motion::Kind::kTurn, kPi, {}});  // face east
+  for (int k = 0; k < 5; ++k) {
+    if (k > 0) sim.Step(Motion{Motion::Kind::kMeasure, 0, {}});
+    const LocalizationReport& l = sim.frames().back().localization;
+    ASSERT_TRUE(l.attempted);
+    EXPECT_EQ(l.fitness, 0.0);
+    EXPECT_EQ(l.message.rfind("too few points within", 0), 0u) << l.message;
+    ASSERT_EQ(loop.AfterStep(sim), 0) << "frame " << k << ": " << loop.events().back().cause;
+  }
+  EXPECT_TRUE(loop.events().empty());
+  EXPECT_EQ(loop.last_verdict().streak, 0);
+  EXPECT_EQ(loop.checks(), 0);  // not suspect either: nothing was registered to judge
+}
+
 TEST(RelocalizationLoopOptionsTest, BadValuesNameTheField) {
   auto message = [](RelocalizationLoopOptions o) -> std::string {
     try {

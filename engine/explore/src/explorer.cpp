@@ -61,6 +61,7 @@ void ExploreOptions::Validate(const std::string& what) const {
   need(stuck_turns >= 1, "stuck_turns", stuck_turns, ">= 1");
   need(max_frontier_tries >= 1, "max_frontier_tries", max_frontier_tries, ">= 1");
   relocalization.Validate();
+  need(max_unrelocalized >= 1, "max_unrelocalized", max_unrelocalized, ">= 1");
 }
 
 Explorer::Explorer(Simulation& sim, const ExploreOptions& options, RelocalizationLoop* loop)
@@ -116,27 +117,25 @@ void Explorer::SyncLost() {
   }
   if (loop_->state() == LoopState::kGaveUp && !finished_ && !lost_.empty()) {
     // The search found no place its map explains well enough (the map is partial while
-    // exploring). When the current frame registers well at the estimate (ICP accepted it with
-    // a fitness the loop would not even check, inlier RMSE within the detector's limit), the
-    // alarm is not confirmed: exploration resumes from the estimate. Else it stops "lost".
-    const LocalizationReport& l = sim_.frames().back().localization;
-    const RelocalizationLoopOptions& lo = options_.relocalization;
-    if (l.attempted && l.accepted && l.fitness >= lo.suspect_fitness &&
-        l.rmse <= lo.detector.max_rmse) {
-      lost_.back().resumed = true;
-      if (trace_)
-        std::fprintf(stderr, "explore %d not relocalized; resumes (fitness %.2f, rmse %.3f)\n",
-                     steps_, l.fitness, l.rmse);
-      loop_->Reset();
-      recent_.clear();
-      recent_frames_.clear();
-      since_plan_ = options_.replan_every;
-      has_goal_ = false;
-      measure_after_found_ = true;
-    } else {
+    // exploring: what the robot sees at its frontier is not in it). The estimate (odometry and
+    // ICP through the search) is the best pose it has: exploration resumes from it, unless
+    // max_unrelocalized episodes have already ended so; then it stops "lost".
+    lost_.back().resumed = true;
+    int unresolved = 0;
+    for (const ExploreLostEpisode& e : lost_) unresolved += e.found ? 0 : 1;
+    if (unresolved >= options_.max_unrelocalized) {
+      lost_.back().resumed = false;
       finished_ = true;
       stop_reason_ = "lost";
+      return;
     }
+    if (trace_) std::fprintf(stderr, "explore %d not relocalized; resumes\n", steps_);
+    loop_->Reset();
+    recent_.clear();
+    recent_frames_.clear();
+    since_plan_ = options_.replan_every;
+    has_goal_ = false;
+    measure_after_found_ = true;
   }
 }
 

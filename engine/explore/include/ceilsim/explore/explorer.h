@@ -84,11 +84,19 @@ struct ExploreOptions {
   // frame that made it lost and every frame of the search stay out of the grid (and, paused by
   // the loop, out of the map), it turns in place and relocalizes against the map it built so
   // far; once found it drops its goal, its recent obstacle points (placed at the wrong
-  // estimate) and re-plans from the found pose. A search that gives up stops exploration with
-  // stop_reason "lost", unless the search's last frame registers well at the estimate (the
-  // alarm not confirmed: it resumes from there). Off: the explorer never checks (as before).
+  // estimate) and re-plans from the found pose. A search that finds nothing (the map is
+  // partial) resumes from the estimate; the max_unrelocalized-th such episode stops
+  // exploration with stop_reason "lost". Off: the explorer never checks (as before).
   bool relocalize = true;
-  RelocalizationLoopOptions relocalization;  // ceilsim explore sets relocalizer.seed to the seed
+  // The loop's options; one search of 20 frames (not 3) an episode: the searches that failed
+  // while exploring failed on what the partial map lacks, which another seed does not change.
+  // ceilsim explore sets relocalizer.seed to its --seed.
+  RelocalizationLoopOptions relocalization = [] {
+    RelocalizationLoopOptions o;
+    o.max_searches = 1;
+    return o;
+  }();
+  int max_unrelocalized = 3;
   // Throws InputError naming `what`, the field and the value.
   void Validate(const std::string& what = "explore") const;
 };
@@ -114,8 +122,8 @@ struct ExploreLostEpisode {
   std::string cause;   // the loop's reason ("scan contradicts the map: ...", "told lost", ...)
   int frames = 0;      // recovery frames (turns in place plus measurement) of the search
   bool found = false;  // relocalized
-  // Not relocalized, but the frame at the end of the search registered well at the estimate:
-  // exploration resumed from it (neither found nor resumed: it stopped with "lost").
+  // Not relocalized: exploration resumed from the estimate (neither found nor resumed: it
+  // stopped with "lost", the max_unrelocalized-th such episode).
   bool resumed = false;
   int found_step = -1;
   PlanarPose found_pose;  // the estimate after relocalizing
