@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 #include "ceilsim/core/error.h"
 
 namespace ceilsim::localization {
@@ -58,6 +62,68 @@ TEST(RangeSmoothing, ColumnsToo) {
   EXPECT_NEAR(out.at(0, 2), 2.015, 1e-6);
   o.radius_px = 0;  // off: a copy
   EXPECT_EQ(SmoothRange(in, o).data, in.data);
+}
+
+// The filter as first written (one pixel at a time through Image::at, one thread): the
+// definition the threaded, pointer-walking SmoothRange must reproduce bit for bit.
+ImageF ReferencePass(const ImageF& src, const ImageF& range, int R, bool rows,
+                     const RangeSmoothingOptions& o) {
+  auto tolerance = [&](float r) {
+    const double d = std::max(double(r), 0.0) - o.sigma_c;
+    const double sigma = o.sigma_a + o.sigma_b * d * d;
+    return float(o.tolerance_steps * o.quant_coefficient * double(r) * double(r) + 3.0 * sigma);
+  };
+  ImageF out = src;
+  for (int v = 0; v < src.height; ++v)
+    for (int u = 0; u < src.width; ++u) {
+      if (!(range.at(u, v) > 0.0f)) continue;
+      const float c = src.at(u, v), tol = tolerance(c);
+      const int at = rows ? u : v, last = rows ? src.width - 1 : src.height - 1;
+      double sum = 0.0;
+      int n = 0;
+      for (int d = std::max(0, at - R); d <= std::min(last, at + R); ++d) {
+        const float x = rows ? src.at(d, v) : src.at(u, d);
+        if ((rows ? range.at(d, v) : range.at(u, d)) > 0.0f && std::abs(x - c) <= tol)
+          sum += x, ++n;
+      }
+      out.at(u, v) = float(sum / n);
+    }
+  return out;
+}
+
+TEST(RangeSmoothing, SameBytesAsThePixelLoopForAnyThreadCount) {
+  // A 97 x 61 image (not a multiple of the 16-row chunks): quantised slopes at 1-6 m, holes
+  // (0) and a few NaN pixels, depth jumps between blocks.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> jitter(-0.01f, 0.01f);
+  ImageF in(97, 61);
+  for (int v = 0; v < in.height; ++v)
+    for (int u = 0; u < in.width; ++u) {
+      const float z = 1.0f + 0.05f * float(u) + (v > 30 ? 1.5f : 0.0f) + jitter(rng);
+      const float step = 0.00285f * z * z;
+      in.at(u, v) = step * std::round(z / step);
+      if ((u * 7 + v * 3) % 23 == 0) in.at(u, v) = 0.0f;
+    }
+  in.at(5, 5) = std::nanf("");
+  RangeSmoothingOptions o;
+  for (int R : {1, 3, 5}) {
+    o.radius_px = R;
+    const ImageF want = ReferencePass(ReferencePass(in, in, R, true, o), in, R, false, o);
+    for (int threads : {1, 2, 3}) {
+      o.threads = threads;
+      const ImageF got = SmoothRange(in, o);
+      ASSERT_EQ(got.data.size(), want.data.size());
+      for (size_t i = 0; i < want.data.size(); ++i) {
+        if (std::isnan(want.data[i])) {
+          EXPECT_TRUE(std::isnan(got.data[i])) << i;
+          continue;
+        }
+        ASSERT_EQ(got.data[i], want.data[i]) << "R " << R << " threads " << threads << " at " << i;
+      }
+    }
+  }
+  o.threads = 0;
+  EXPECT_THROW(o.Validate("localization"), InputError);
 }
 
 TEST(RangeSmoothing, BadOptionsAreNamed) {

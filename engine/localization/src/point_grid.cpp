@@ -147,19 +147,44 @@ int64_t PointGrid::Nearest(const Eigen::Vector3d& query, double max_distance,
   const Eigen::Vector3i a = CellOf(query - r).cwiseMax(lo_), b = CellOf(query + r).cwiseMin(hi_);
   double best = max_distance * max_distance;
   int64_t found = -1;
-  for (int x = a.x(); x <= b.x(); ++x)
-    for (int y = a.y(); y <= b.y(); ++y)
-      for (int z = a.z(); z <= b.z(); ++z) {
-        const Cell* c = Find({x, y, z});
-        if (!c) continue;
-        for (size_t i = 0; i < c->points.size(); ++i) {
-          const double d2 = (c->points[i] - query).squaredNorm();
-          if (d2 < best || (d2 == best && found >= 0 && c->slots[i] < uint32_t(found))) {
-            best = d2;
-            found = c->slots[i];
-          }
-        }
+  auto scan = [&](const Cell& c) {
+    for (size_t i = 0; i < c.points.size(); ++i) {
+      const double d2 = (c.points[i] - query).squaredNorm();
+      if (d2 < best || (d2 == best && found >= 0 && c.slots[i] < uint32_t(found))) {
+        best = d2;
+        found = c.slots[i];
       }
+    }
+  };
+  // The query's own cell first (it usually holds the answer), then every other cell of the
+  // box whose nearest face is not farther than the best so far. The result is the smallest
+  // (distance, slot) over all points in the ball whatever the order, so skipping a cell that
+  // cannot hold a point at <= best changes nothing. Cell bounds are widened by kSlack against
+  // rounding in CellOf; clamped edge cells (far points) are never skipped.
+  const Eigen::Vector3i home = CellOf(query);
+  const bool home_in = (home.array() >= a.array()).all() && (home.array() <= b.array()).all();
+  if (home_in)
+    if (const Cell* c = Find(home)) scan(*c);
+  constexpr double kSlack = 1e-7;  // m: far above the rounding of p / cell at any map size
+  auto gap = [&](int i, int axis) {
+    if (i <= -kLimit || i >= kLimit) return 0.0;
+    const double lo = i * cell_ - kSlack, hi = (i + 1) * cell_ + kSlack, q = query(axis);
+    return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
+  };
+  for (int x = a.x(); x <= b.x(); ++x) {
+    const double gx = gap(x, 0), gx2 = gx * gx;
+    if (gx2 > best) continue;
+    for (int y = a.y(); y <= b.y(); ++y) {
+      const double gy = gap(y, 1), gxy2 = gx2 + gy * gy;
+      if (gxy2 > best) continue;
+      for (int z = a.z(); z <= b.z(); ++z) {
+        if (home_in && x == home.x() && y == home.y() && z == home.z()) continue;
+        const double gz = gap(z, 2);
+        if (gxy2 + gz * gz > best) continue;
+        if (const Cell* c = Find({x, y, z})) scan(*c);
+      }
+    }
+  }
   if (found >= 0 && squared_distance) *squared_distance = best;
   return found;
 }
@@ -171,7 +196,19 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
   std::vector<std::pair<double, uint32_t>> best;
   best.reserve(want + 1);
   const Eigen::Vector3i c = CellOf(query);
+  constexpr double kSlack = 1e-7;  // m, as in Nearest
+  auto gap = [&](int i, int axis) {
+    if (i <= -kLimit || i >= kLimit) return 0.0;
+    const double lo = i * cell_ - kSlack, hi = (i + 1) * cell_ + kSlack, q = query(axis);
+    return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
+  };
   auto visit = [&](int x, int y, int z) {
+    // A full list rejects every point not nearer than its last: a cell wholly beyond that
+    // cannot change it (exact, as in Nearest).
+    if (best.size() == want) {
+      const double gx = gap(x, 0), gy = gap(y, 1), gz = gap(z, 2);
+      if (gx * gx + gy * gy + gz * gz > best.back().first) return;
+    }
     const Cell* cell = Find({x, y, z});
     if (!cell) return;
     for (size_t i = 0; i < cell->points.size(); ++i)

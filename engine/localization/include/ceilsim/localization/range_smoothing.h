@@ -18,6 +18,7 @@ struct RangeSmoothingOptions {
   double quant_coefficient = 0.00285;  // 1/m: a step is c r^2 (the sensor's, as the robot knows it)
   // ...plus 3 sigma of the axial noise sigma(r) = a + b (r - c)^2 (m, 1/m, m)
   double sigma_a = 0.0012, sigma_b = 0.0019, sigma_c = 0.4;
+  int threads = 2;  // rows split between threads; the result is the same for any count
   // Throws InputError naming `what`.field when a value is out of range.
   void Validate(const std::string& what) const;
 };
