@@ -169,6 +169,42 @@ TEST(VoxelTargetTest, RegistersAShiftedScanOfABox) {
   EXPECT_NEAR(Eigen::AngleAxisd(r.pose.linear()).angle(), 0.0, 1e-6);
 }
 
+TEST(VoxelTargetTest, SeenVoxelsTakeNewObservationsOnlyEveryUpdateEveryFrames) {
+  // update_every 3: frame 1 creates voxel 0 at x = 0.01 (new voxels enter at once); frame 2
+  // observes it at 0.02 (weight 3) and creates voxel 1; voxel 0 keeps 0.01 until frame 3, then
+  // moves to the weighted mean (0.01 + 3 * 0.02) / 4 = 0.0175. Frame 4 observes it at 0.0175
+  // again: unchanged until frame 6. One or two voxels have no plane (PcaNormal needs three), so
+  // each target point is its centroid.
+  VoxelTargetOptions o;
+  o.update_every = 3;
+  VoxelTarget t(o);
+  t.Integrate({Obs({0.01, 0.01, 0.01})});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t.points()[0].x(), 0.01);
+  t.Integrate({Obs({0.02, 0.01, 0.01}, 3.0), Obs({0.5, 0.01, 0.01})});
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t.points()[0].x(), 0.01);  // deferred
+  EXPECT_EQ(t.points()[1].x(), 0.5);   // new: at once
+  EXPECT_EQ(t.timing().touched, 1u);
+  double d2 = 0.0;
+  EXPECT_EQ(t.Nearest({0.01, 0.01, 0.01}, 0.001, &d2), 0);  // the search sees the old place
+  t.Integrate({});
+  EXPECT_NEAR(t.points()[0].x(), 0.0175, 1e-15);
+  EXPECT_EQ(t.timing().touched, 1u);
+  EXPECT_EQ(t.Nearest({0.0175, 0.01, 0.01}, 0.001, &d2), 0);
+  t.Integrate({Obs({0.0275, 0.01, 0.01}, 4.0)});  // frame 4
+  EXPECT_NEAR(t.points()[0].x(), 0.0175, 1e-15);
+  t.Integrate({});  // frame 5
+  EXPECT_NEAR(t.points()[0].x(), 0.0175, 1e-15);
+  t.Integrate({});  // frame 6: (0.07 + 4 * 0.0275) / 8 = 0.0225
+  EXPECT_NEAR(t.points()[0].x(), 0.0225, 1e-15);
+  // update_every 1: every frame.
+  VoxelTarget now;
+  now.Integrate({Obs({0.01, 0.01, 0.01})});
+  now.Integrate({Obs({0.02, 0.01, 0.01}, 3.0)});
+  EXPECT_NEAR(now.points()[0].x(), 0.0175, 1e-15);
+}
+
 TEST(VoxelTargetTest, BadOptionsNameTheField) {
   VoxelTargetOptions o;
   o.refresh_growth = 0.5;
@@ -181,6 +217,14 @@ TEST(VoxelTargetTest, BadOptionsNameTheField) {
   o = {};
   o.search_cell = 0.0;
   EXPECT_THROW(VoxelTarget{o}, InputError);
+  o = {};
+  o.update_every = 0;
+  try {
+    VoxelTarget t(o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("update_every: 0"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -92,6 +92,24 @@ TEST(LocalizationLoop, IcpHoldsThePoseWhereOdometryDrifts) {
   EXPECT_GT(degenerate, 10u);
 }
 
+TEST(LocalizationLoop, IcpAgainstTheFusedMapHoldsThePoseToo) {
+  // localization.icp_target: fused registers against the fused map's confirmed surfels near
+  // the robot (SurfelTarget) instead of the voxel target: the same loop must hold too.
+  Scenario s = Loop(LocalizationMode::kIcp);
+  s.localization.icp_target_fused = true;
+  Simulation icp(s, BoxWithPillar());
+  const double worst = WorstError(&icp);
+  size_t refused = 0, attempted = 0;
+  for (const FrameRecord& r : icp.frames()) {
+    attempted += r.localization.attempted;
+    refused += r.localization.attempted && !r.localization.accepted;
+  }
+  std::printf("fused-map target: worst %.4f m, %zu of %zu refused\n", worst, refused, attempted);
+  EXPECT_GT(attempted, 90u);  // every frame once the map holds confirmed surfels
+  EXPECT_EQ(refused, 0u);
+  EXPECT_LT(worst, 0.025);
+}
+
 TEST(LocalizationLoop, WithoutMotionPriorOrDegeneracyUpdateTheAlongWallDirectionSlides) {
   // The fixed one-point prior, no degeneracy update, no crease test: facing one wall, weak and
   // biased constraints slide the pose along it.

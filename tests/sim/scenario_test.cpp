@@ -38,6 +38,8 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   s.localization.scan_information_share = 0.2;
   s.localization.crease_noise_factor = 0.5;
   s.localization.target_refresh_growth = 1.5;
+  s.localization.target_update_every = 7;
+  s.localization.icp_target_fused = true;
   s.localization.pose_graph = true;
   s.localization.keyframe_distance = 0.5;
   s.localization.keyframe_turn = Deg2Rad(15.0);
@@ -71,6 +73,8 @@ TEST(ScenarioTest, SaveLoadRoundTrip) {
   EXPECT_DOUBLE_EQ(b.localization.scan_information_share, 0.2);
   EXPECT_DOUBLE_EQ(b.localization.crease_noise_factor, 0.5);
   EXPECT_DOUBLE_EQ(b.localization.target_refresh_growth, 1.5);
+  EXPECT_EQ(b.localization.target_update_every, 7);
+  EXPECT_TRUE(b.localization.icp_target_fused);
   EXPECT_TRUE(b.localization.pose_graph);
   EXPECT_DOUBLE_EQ(b.localization.keyframe_distance, 0.5);
   EXPECT_NEAR(b.localization.keyframe_turn, Deg2Rad(15.0), 1e-12);
@@ -119,6 +123,13 @@ TEST(ScenarioTest, BadInputNamesFileKeyAndValue) {
                 .find("motion_turn_sigma_deg_per_rad"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {target_refresh_growth: 0.5}\n").find("target_refresh_growth"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {target_update_every: 0}\n").find("target_update_every = 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("localization: {icp_target: surfels}\n").find("icp_target = 'surfels'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("map: {method: report}\nlocalization: {icp_target: fused}\n")
+                .find("icp_target = fused needs map.method fused"),
             std::string::npos);
   EXPECT_NE(ErrorOf("localization: {crease_noise_factor: -1}\n").find("crease_noise_factor"),
             std::string::npos);

@@ -7,6 +7,7 @@
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/localization/target_index.h"
+#include "flat_key_map.h"
 #include "parallel_chunks.h"
 
 namespace ceilsim::localization {
@@ -34,17 +35,29 @@ void VoxelTargetOptions::Validate() const {
   if (!(search_cell > 0.0) || !std::isfinite(search_cell))
     throw InputError("voxel_target.search_cell: " + std::to_string(search_cell) +
                      " m is not a length > 0");
+  if (update_every < 1 || update_every > 1000)
+    throw InputError("voxel_target.update_every: " + std::to_string(update_every) +
+                     " not in 1..1000");
   if (threads < 1 || threads > 256)
     throw InputError("voxel_target.threads: " + std::to_string(threads) + " not in 1..256");
 }
 
+struct VoxelTarget::KeyIndex : detail::FlatKeyMap {};
+
 VoxelTarget::VoxelTarget(const VoxelTargetOptions& options)
-    : options_(options), centroid_grid_(options.search_cell), point_grid_(options.search_cell) {
+    : options_(options),
+      slot_of_key_(std::make_unique<KeyIndex>()),
+      centroid_grid_(options.search_cell),
+      point_grid_(options.search_cell) {
   options_.Validate();
 }
+VoxelTarget::~VoxelTarget() = default;
+VoxelTarget::VoxelTarget(VoxelTarget&&) noexcept = default;
+VoxelTarget& VoxelTarget::operator=(VoxelTarget&&) noexcept = default;
 
 void VoxelTarget::Clear() {
-  slot_of_key_.clear();
+  slot_of_key_->Clear();
+  pending_.clear();
   voxels_.clear();
   centroids_.clear();
   points_.clear();
@@ -63,7 +76,8 @@ void VoxelTarget::Integrate(const std::vector<VoxelObservation>& observations) {
   touched.reserve(observations.size());
   for (const VoxelObservation& o : observations) {
     if (!(o.weight > 0.0) || !o.point.allFinite()) continue;
-    const auto [it, fresh] = slot_of_key_.emplace(o.key, uint32_t(voxels_.size()));
+    bool fresh = false;
+    const uint32_t slot = slot_of_key_->FindOrInsert(o.key, uint32_t(voxels_.size()), &fresh);
     if (fresh) {
       voxels_.emplace_back();
       centroids_.emplace_back();
@@ -72,15 +86,27 @@ void VoxelTarget::Integrate(const std::vector<VoxelObservation>& observations) {
       neighbours_.resize(neighbours_.size() + size_t(options_.normal_neighbours), kNoSlot);
       ++timing_.created;
     }
-    Voxel& v = voxels_[it->second];
+    Voxel& v = voxels_[slot];
     v.sum += o.weight * o.point;
     v.weight += o.weight;
     v.count += o.count;
     if (o.noise_variance > 0.0) v.inverse_variance += o.count / o.noise_variance;
     if (v.stamp != frame_) {
       v.stamp = frame_;
-      touched.push_back(it->second);
+      if (fresh || options_.update_every <= 1) {
+        touched.push_back(slot);
+      } else if (!v.pending) {
+        v.pending = true;
+        pending_.push_back(slot);
+      }
     }
+  }
+  if (options_.update_every > 1 && frame_ % uint64_t(options_.update_every) == 0) {
+    for (uint32_t s : pending_) {
+      voxels_[s].pending = false;
+      touched.push_back(s);
+    }
+    pending_.clear();
   }
   std::vector<uint32_t> refresh;
   for (uint32_t s : touched) {

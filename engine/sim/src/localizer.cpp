@@ -10,6 +10,7 @@
 #include "ceilsim/localization/range_smoothing.h"
 #include "ceilsim/localization/registration_guard.h"
 #include "ceilsim/localization/voxel_downsample.h"
+#include "ceilsim/sensor/range_camera.h"
 
 namespace ceilsim {
 
@@ -30,7 +31,8 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   weights->clear();
   if (normals) normals->clear();
   const bool shape = normals || settings_.max_source_variation > 0.0;
-  std::unordered_map<uint64_t, size_t> slot;
+  CellHashTable& slot = scratch_slots_;  // voxel key -> index, in the order first seen
+  slot.Clear();
   std::vector<Eigen::Vector3d> first, sum;
   std::vector<int> count;
   // Per voxel, the sum of (b - first)(b - first)^T: about the voxel's first point, which keeps
@@ -38,47 +40,59 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   std::vector<Eigen::Matrix3d> scatter;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range) || !b.allFinite()) continue;
-    const auto [it, fresh] =
-        slot.emplace(localization::PackedVoxelKey(b, settings_.downsample), first.size());
+    bool fresh = false;
+    const uint32_t at = slot.FindOrInsert(localization::PackedVoxelKey(b, settings_.downsample),
+                                          uint32_t(first.size()), &fresh);
     if (fresh) {
       first.push_back(b);
       sum.push_back(b);
       count.push_back(1);
       if (shape) scatter.push_back(Eigen::Matrix3d::Zero());
     } else {
-      sum[it->second] += b;
-      ++count[it->second];
+      sum[at] += b;
+      ++count[at];
       if (shape) {
-        const Eigen::Vector3d d = b - first[it->second];
-        scatter[it->second] += d * d.transpose();
+        const Eigen::Vector3d d = b - first[at];
+        scatter[at] += d * d.transpose();
       }
     }
   }
-  for (size_t i = 0; i < first.size(); ++i) {
-    const double n = double(count[i]);
-    const Eigen::Vector3d mean = sum[i] / n;
-    const Eigen::Vector3d p = settings_.source_centroids ? mean : first[i];
-    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    if (shape && count[i] >= 5) {
+  // Per voxel (independent of each other, so split between threads in fixed chunks: the same
+  // bytes for any thread count): its point, normal, and whether it is kept.
+  const size_t voxels = first.size();
+  std::vector<Eigen::Vector3d> point(voxels), normal(voxels, Eigen::Vector3d::Zero());
+  std::vector<uint8_t> keep(voxels, 1);
+  constexpr size_t kChunk = 512;
+  const int chunks = int((voxels + kChunk - 1) / kChunk);
+  ParallelFor(chunks, std::min(2, std::max(chunks, 1)), [&](int c) {
+    for (size_t i = size_t(c) * kChunk; i < std::min(voxels, size_t(c + 1) * kChunk); ++i) {
+      const double n = double(count[i]);
+      const Eigen::Vector3d mean = sum[i] / n;
+      point[i] = settings_.source_centroids ? mean : first[i];
+      if (!shape || count[i] < 5) continue;
       const Eigen::Vector3d m = mean - first[i];
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter[i] / n - m * m.transpose());
       const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);  // ascending
       const double total = l.sum();
-      if (total > 0.0) {
-        // Surface variation less what the sensor's noise alone spreads along the normal.
-        const double sigma = DepthSigma(mean.x());
-        const double variation = std::max(0.0, l(0) - sigma * sigma) / total;
-        if (settings_.max_source_variation > 0.0 && variation > settings_.max_source_variation)
-          continue;  // a crease or a corner: its centroid lies on no surface
-        // A normal only where the points clearly form a sheet. (Also asking for a spread in
-        // two directions, l1 > 0.05 l2, against lines of points: ATE 0.0107 m against
-        // 0.0102 m over six tour seeds, dropped.)
-        if (l(0) < 0.25 * l(1)) normal = es.eigenvectors().col(0);
+      if (!(total > 0.0)) continue;
+      // Surface variation less what the sensor's noise alone spreads along the normal.
+      const double sigma = DepthSigma(mean.x());
+      const double variation = std::max(0.0, l(0) - sigma * sigma) / total;
+      if (settings_.max_source_variation > 0.0 && variation > settings_.max_source_variation) {
+        keep[i] = 0;  // a crease or a corner: its centroid lies on no surface
+        continue;
       }
+      // A normal only where the points clearly form a sheet. (Also asking for a spread in
+      // two directions, l1 > 0.05 l2, against lines of points: ATE 0.0107 m against
+      // 0.0102 m over six tour seeds, dropped.)
+      if (l(0) < 0.25 * l(1)) normal[i] = es.eigenvectors().col(0);
     }
-    source->push_back(p);
-    weights->push_back(DepthWeight(p.x()));
-    if (normals) normals->push_back(normal);
+  });
+  for (size_t i = 0; i < voxels; ++i) {
+    if (!keep[i]) continue;
+    source->push_back(point[i]);
+    weights->push_back(DepthWeight(point[i].x()));
+    if (normals) normals->push_back(normal[i]);
   }
 }
 
@@ -102,13 +116,29 @@ std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m)
   std::vector<int> pixel;
   std::vector<Eigen::Vector3d> body;
   const localization::RangeSmoothingOptions smoothing = SmoothingOptions(m.intrinsics.Focal());
-  if (smoothing.radius_px > 0) {
-    Measurement smoothed;
-    smoothed.intrinsics = m.intrinsics;
-    smoothed.range = localization::SmoothRange(m.range, smoothing);
-    body = BackProject(smoothed, &pixel);
-  } else {
-    body = BackProject(m, &pixel);
+  const ImageF smoothed =
+      smoothing.radius_px > 0 ? localization::SmoothRange(m.range, smoothing) : ImageF();
+  const ImageF& range = smoothing.radius_px > 0 ? smoothed : m.range;
+  {
+    // BackProject with the unit rays kept for these intrinsics (the same vectors
+    // CameraIntrinsics::UnitRay gives, so the same points).
+    const CameraIntrinsics& K = m.intrinsics;
+    if (rays_.size() != size_t(range.width) * size_t(range.height) || rays_for_.width != K.width ||
+        rays_for_.height != K.height || rays_for_.hfov != K.hfov) {
+      rays_.resize(size_t(range.width) * size_t(range.height));
+      for (int row = 0; row < range.height; ++row)
+        for (int u = 0; u < range.width; ++u)
+          rays_[size_t(row) * size_t(range.width) + size_t(u)] = K.UnitRay(u, row);
+      rays_for_ = K;
+    }
+    body.reserve(range.data.size());
+    pixel.reserve(range.data.size());
+    for (size_t i = 0; i < range.data.size(); ++i) {
+      const float r = range.data[i];
+      if (!(r > 0.0f)) continue;
+      body.push_back(double(r) * rays_[i]);
+      pixel.push_back(int(i));
+    }
   }
   const int margin = settings_.edge_margin_px;
   if (margin < 0) return body;
@@ -157,6 +187,7 @@ Localizer::Localizer(const LocalizationSettings& settings)
         o.crease_noise_factor = settings.crease_noise_factor;
         o.search_cell = 3.0 * settings.map_voxel;
         o.refresh_growth = settings.target_refresh_growth;
+        o.update_every = settings.target_update_every;
         return o;
       }()) {
   if (settings_.frame_to_frame) {
@@ -244,7 +275,12 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     has_previous_ = true;
     return rep;
   }
-  if (target_.size() < 50) return rep;  // nothing to register against yet
+  const localization::RegistrationTarget* target = &target_;
+  if (fused_map_) {
+    surfel_target_.Update(*fused_map_, pose->translation(), settings_.max_range + 1.0);
+    target = &surfel_target_;
+  }
+  if (target->size() < 50) return rep;  // nothing to register against yet
   rep.attempted = true;
   if (!has_prediction_) {  // in mode "both" the landmark step recorded it
     last_prediction_ = *pose;
@@ -307,7 +343,7 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     o.prior_information(2, 2) = wt, o.prior_information(3, 3) = wr, o.prior_information(4, 4) = wr;
   }
   const localization::RegistrationResult r =
-      localization::Register(source, weights, normals, target_, *pose, o);
+      localization::Register(source, weights, normals, *target, *pose, o);
   localization::RegistrationGuardOptions g;
   g.min_fitness = settings_.min_fitness;
   g.max_inlier_rmse = RmseLimit(source);
@@ -473,20 +509,22 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
     rebuild_pending_ = false;
   }
   // The frame's points per map voxel, averaged first.
-  std::unordered_map<uint64_t, size_t> frame_slot;
+  CellHashTable& frame_slot = scratch_slots_;
+  frame_slot.Clear();
   FrameCells cells;
   std::vector<uint64_t> keys;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range)) continue;
     const uint64_t key = localization::PackedVoxelKey(T * b, settings_.map_voxel);
-    const auto [it, fresh] = frame_slot.emplace(key, cells.centroids.size());
+    bool fresh = false;
+    const uint32_t at = frame_slot.FindOrInsert(key, uint32_t(cells.centroids.size()), &fresh);
     if (fresh) {
       cells.centroids.emplace_back(Eigen::Vector3d::Zero());
       cells.counts.push_back(0);
       keys.push_back(key);
     }
-    cells.centroids[it->second] += b;
-    ++cells.counts[it->second];
+    cells.centroids[at] += b;
+    ++cells.counts[at];
   }
   for (size_t i = 0; i < cells.centroids.size(); ++i) cells.centroids[i] /= double(cells.counts[i]);
   Accumulate(cells, T, &keys);

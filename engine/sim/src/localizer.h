@@ -16,8 +16,11 @@
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
 #include "ceilsim/localization/voxel_target.h"
+#include "ceilsim/mapping/cell_hash_table.h"
+#include "ceilsim/mapping/surfel_map.h"
 #include "ceilsim/sim/scenario.h"
 #include "ceilsim/sim/simulation.h"
+#include "surfel_target.h"
 
 namespace ceilsim {
 
@@ -40,6 +43,9 @@ class Localizer {
   // Adds a frame inserted into the map with pose T to the registration target.
   void AddToMap(const std::vector<Eigen::Vector3d>& body_points, const Eigen::Isometry3d& T);
   size_t target_size() const { return target_.size(); }
+  // ICP against the fused map's surfels (localization.icp_target: fused) instead of the voxel
+  // target: `map` must outlive the localizer; nullptr = the voxel target.
+  void SetFusedMap(const SurfelMap* map) { fused_map_ = map; }
   // The pose graph back end (settings.pose_graph, ICP modes): offers the frame whose
   // registration points these are, at the front end's final pose. When the graph was
   // optimized the caller moves its estimate to the step's pose; when a keyframe moved more
@@ -63,6 +69,8 @@ class Localizer {
   // far, kept up incrementally. Averaging many observations puts the centroid on the surface
   // despite sensor noise.
   localization::VoxelTarget target_;
+  const SurfelMap* fused_map_ = nullptr;
+  SurfelTarget surfel_target_;
   double DepthSigma(double depth) const;  // sigma(z) of the robot's sensor model, m
   localization::RangeSmoothingOptions SmoothingOptions(double focal_px) const;
   localization::MotionNoiseBelief MotionBelief() const;  // the robot's belief of its odometry
@@ -77,6 +85,11 @@ class Localizer {
   void PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
                      std::vector<Eigen::Vector3d>* source, std::vector<double>* weights,
                      std::vector<Eigen::Vector3d>* normals = nullptr) const;
+  // Scratch of PrepareSource and AddToMap (voxel key -> index in first-seen order), reused.
+  mutable CellHashTable scratch_slots_;
+  // The camera's unit rays per pixel (row-major) for the intrinsics rays_for_ (RegistrationPoints).
+  mutable std::vector<Eigen::Vector3d> rays_;
+  mutable CameraIntrinsics rays_for_;
   std::unique_ptr<localization::FrameToFrame> f2f_;
   std::unique_ptr<localization::KeyframeGraph> graph_;
   // The odometry prediction of the current frame (yaw drift removed), for the graph.

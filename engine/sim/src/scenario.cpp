@@ -311,6 +311,22 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     l.Number("max_surface_variation", &s.localization.max_surface_variation, 0, 1);
     l.Number("crease_noise_factor", &s.localization.crease_noise_factor, 0, 100);
     l.Number("target_refresh_growth", &s.localization.target_refresh_growth, 1, 1000);
+    if (l.Has("icp_target")) {
+      std::string v;
+      l.Get("icp_target", &v);
+      if (v == "voxel")
+        s.localization.icp_target_fused = false;
+      else if (v == "fused")
+        s.localization.icp_target_fused = true;
+      else
+        throw InputError(l.Sub("icp_target") + " = '" + v + "' is not voxel or fused");
+    }
+    if (l.Has("target_update_every")) {
+      l.Get("target_update_every", &s.localization.target_update_every);
+      if (s.localization.target_update_every < 1 || s.localization.target_update_every > 1000)
+        throw InputError(l.Sub("target_update_every") + " = " +
+                         std::to_string(s.localization.target_update_every) + " not in 1..1000");
+    }
     if (l.Has("normal_neighbours")) {
       l.Get("normal_neighbours", &s.localization.normal_neighbours);
       if (s.localization.normal_neighbours < 3 || s.localization.normal_neighbours > 200)
@@ -415,6 +431,9 @@ void Scenario::Validate() const {
   if (!(localization.max_source_variation >= 0.0 && localization.max_source_variation <= 1.0))
     throw InputError(l + "max_source_variation = " +
                      std::to_string(localization.max_source_variation) + " not in [0, 1]");
+  if (localization.icp_target_fused && map.method != MapMethod::kFused)
+    throw InputError(l + "icp_target = fused needs map.method fused (it is '" +
+                     ToString(map.method) + "')");
   if (localization.depth_weighting && !(localization.depth_sigma_a > 0))
     throw InputError(source +
                      ".localization.depth_sigma_a = " + std::to_string(localization.depth_sigma_a) +
@@ -593,7 +612,10 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Value << s.localization.depth_weighting << YAML::Key << "depth_sigma_a" << YAML::Value
     << s.localization.depth_sigma_a << YAML::Key << "depth_sigma_b" << YAML::Value
     << s.localization.depth_sigma_b << YAML::Key << "depth_sigma_c" << YAML::Value
-    << s.localization.depth_sigma_c << YAML::EndMap;
+    << s.localization.depth_sigma_c;
+  e << YAML::Key << "target_update_every" << YAML::Value << s.localization.target_update_every
+    << YAML::Key << "icp_target" << YAML::Value
+    << (s.localization.icp_target_fused ? "fused" : "voxel") << YAML::EndMap;
   e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap << YAML::Key << "radius" << YAML::Value
     << s.robot_radius << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq
     << s.start.x << s.start.y << Rad2Deg(s.start.yaw) << YAML::EndSeq << YAML::Key

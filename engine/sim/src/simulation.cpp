@@ -33,6 +33,11 @@ struct Simulation::Impl {
   // index into seen_points, which keeps the order they were first seen in: deterministic).
   CellHashTable seen_surface;
   std::vector<Eigen::Vector3d> seen_points;
+  // Keys known to be in seen_surface, so most pixels need no lookup in the large table: a
+  // direct-mapped cache of recent keys (slot by the key's low bits mixed) and the previous
+  // image row's keys. Only ever holds keys already inserted: skipping them changes nothing.
+  std::vector<uint64_t> recent = std::vector<uint64_t>(size_t(1) << 16, CellHashTable::kEmpty);
+  std::vector<uint64_t> above;
   // The camera's unit rays, one per pixel (row-major), for the intrinsics they were made for.
   std::vector<Eigen::Vector3d> rays;
   CameraIntrinsics rays_for;
@@ -67,6 +72,7 @@ void Simulation::Init() {
   map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   impl_ = std::make_unique<Impl>();
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
+  if (scenario_.localization.icp_target_fused) localizer_->SetFusedMap(&map_->surfels());
   impl_->corners = eval::ExtractTrueCorners(*world_);
   truth_ = odometry_only_ = scenario_.start;
   robot_ = Robot(scenario_.start, scenario_.sensor_height, scenario_.sensor_pitch);
@@ -319,15 +325,30 @@ void Simulation::RecordSeenSurface(const Pose& true_pose, const ImageF& exact) {
     return int(std::clamp(std::floor(v / r), double(-kCellIndexLimit), double(kCellIndexLimit)));
   };
   uint64_t previous = CellHashTable::kEmpty;
+  std::vector<uint64_t>& above = impl_->above;
+  std::vector<uint64_t>& recent = impl_->recent;
+  above.assign(size_t(exact.width), CellHashTable::kEmpty);
+  const size_t mask = recent.size() - 1;
   for (int row = 0; row < exact.height; ++row)
     for (int u = 0; u < exact.width; ++u) {
       const float d = exact.at(u, row);
-      if (!(d > 0)) continue;
+      if (!(d > 0)) {
+        above[size_t(u)] = CellHashTable::kEmpty;
+        continue;
+      }
       const Eigen::Vector3d p =
           T * (double(d) * rays[size_t(row) * size_t(exact.width) + size_t(u)]);
       const uint64_t key = PackCellKey({index(p.x()), index(p.y()), index(p.z())});
-      if (key == previous) continue;  // the neighbouring pixel's voxel: already seen
+      const uint64_t up = above[size_t(u)];
+      above[size_t(u)] = key;
+      // The left or the upper neighbour's voxel, or one seen lately: already in the table.
+      if (key == previous) continue;
       previous = key;
+      if (key == up) continue;
+      const uint64_t mixed = (key ^ (key >> 21) ^ (key >> 42)) * 0x9E3779B97F4A7C15ull;
+      uint64_t& cached = recent[size_t(mixed >> 48) & mask];
+      if (cached == key) continue;
+      cached = key;
       bool inserted = false;
       impl_->seen_surface.FindOrInsert(key, uint32_t(impl_->seen_points.size()), &inserted);
       if (inserted) impl_->seen_points.push_back(p);
@@ -420,6 +441,7 @@ LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body
 
 void Simulation::ResetLocalizer() {
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
+  if (scenario_.localization.icp_target_fused) localizer_->SetFusedMap(&map_->surfels());
   graph_records_.clear();
 }
 
@@ -442,6 +464,7 @@ void Simulation::ResetMap() {
   mapping_paused_ = false;
   impl_->seen_surface.Clear();
   impl_->seen_points.clear();
+  std::fill(impl_->recent.begin(), impl_->recent.end(), CellHashTable::kEmpty);
   ResetLocalizer();
 }
 

@@ -5,10 +5,13 @@
 // touched): centroids are summed in place, two PointGrids follow the moved points, and a
 // voxel's plane (neighbours, normal, crease test) is estimated again only when it is new or its
 // observations have grown by refresh_growth since; in between, the plane's offset follows the
-// current centroids of the same neighbours. No global rebuild.
+// current centroids of the same neighbours. No global rebuild. A voxel that already exists takes
+// new observations into its centroid and target point only every update_every frames (a new
+// voxel at once): the scan then registers against a map whose old parts do not yet hold the last
+// few frames, with their pose errors (docs/localization.md "Target update lag").
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 #include "ceilsim/localization/point_grid.h"
@@ -29,6 +32,10 @@ struct VoxelTargetOptions {
   // A voxel's plane is estimated again when its observation count has grown by this factor
   // since the last estimate (so O(log n) estimates over n observations); >= 1.
   double refresh_growth = 2.0;
+  // Voxels seen before take a frame's observations into their centroid, plane and target point
+  // on every update_every-th frame only (their sums take them at once); new voxels enter at
+  // once. 1 = every frame. >= 1.
+  int update_every = 1;
   double search_cell = 0.09;  // m, cell of the neighbour-search grids
   int threads = 2;            // for the plane estimates (result independent of it)
   // Throws InputError naming the field when a value is out of range.
@@ -54,9 +61,14 @@ struct VoxelTargetTiming {
 class VoxelTarget : public RegistrationTarget {
  public:
   explicit VoxelTarget(const VoxelTargetOptions& options = {});
+  ~VoxelTarget() override;
+  VoxelTarget(VoxelTarget&&) noexcept;
+  VoxelTarget& operator=(VoxelTarget&&) noexcept;
 
   // Adds one frame's observations (at most one per voxel key, or they are summed in order).
-  // Deterministic: voxels are numbered in the order they first appear.
+  // Deterministic: voxels are numbered in the order they first appear. With update_every > 1,
+  // seen voxels' new observations show in points() on the next frame whose number (calls of
+  // Integrate since construction) is a multiple of update_every.
   void Integrate(const std::vector<VoxelObservation>& observations);
   void Clear();
 
@@ -78,19 +90,23 @@ class VoxelTarget : public RegistrationTarget {
     double count_at_plane = 0.0;    // count when the plane was last estimated (0: never)
     Eigen::Vector3d plane_point = Eigen::Vector3d::Zero();  // the neighbourhood's mean
     uint64_t stamp = 0;                                     // last frame that touched it
+    bool pending = false;  // observed since its last update (update_every > 1)
   };
   void EstimatePlanes(const std::vector<uint32_t>& slots);
   void UpdatePlanePoint(uint32_t slot);  // the stored neighbours' current mean
   Eigen::Vector3d Project(uint32_t slot) const;
 
   VoxelTargetOptions options_;
-  std::unordered_map<uint64_t, uint32_t> slot_of_key_;
+  // Voxel key -> slot: an open-addressing table (src/flat_key_map.h), opaque here.
+  struct KeyIndex;
+  std::unique_ptr<KeyIndex> slot_of_key_;
   std::vector<Voxel> voxels_;
   std::vector<Eigen::Vector3d> centroids_, points_, normals_;
   // Each voxel's neighbours at its last plane estimate (normal_neighbours slots per voxel,
   // kNoSlot-padded): between estimates the plane's offset follows their current centroids.
   std::vector<uint32_t> neighbours_;
   static constexpr uint32_t kNoSlot = 0xffffffffu;
+  std::vector<uint32_t> pending_;  // seen voxels waiting for their update, in order first seen
   PointGrid centroid_grid_, point_grid_;
   uint64_t frame_ = 0;
   VoxelTargetTiming timing_;

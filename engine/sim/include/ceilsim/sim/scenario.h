@@ -105,6 +105,16 @@ struct LocalizationSettings {
   // crease test, projection) is estimated again when its observed points have grown by this
   // factor since the last estimate; 1 = every frame that sees it.
   double target_refresh_growth = 2.0;
+  // Map voxels seen before take new observations into the ICP target only every this many
+  // frames (new voxels at once): the scan registers against a map whose old parts lag the last
+  // few frames and their pose errors (measured: tour ATE 0.0117 m at 1, 0.0106 m at 10, seed 1;
+  // docs/localization.md "Target update lag"). 1 = every frame.
+  int target_update_every = 10;
+  // What scan-to-map ICP aligns to: the incremental voxel target (false, the default) or the
+  // fused map's confirmed surfels near the robot (true: `icp_target: fused`, needs map.method
+  // fused; measured worse on the tour and rebuilt from the whole map each frame, so slow;
+  // docs/localization.md "ICP against the fused map").
+  bool icp_target_fused = false;
   // Range smoothing before registration and its target (an edge-aware box filter of radius
   // smooth_radius_deg in pixels of the camera, rows then columns): the sensor's disparity
   // quantisation lays sloping surfaces out as terraces of constant depth that move with the camera,
