@@ -104,6 +104,10 @@ JsonObject RunMetricsHead(const Simulation& sim, const RunFigures& f, double wal
       .Add("map.points", f.stats.points)
       .Add("map.cells", f.stats.cells)
       .Add("map.bytes", f.stats.bytes)
+      .Add("map.bytes_per_point",
+           f.stats.points ? double(f.stats.bytes) / double(f.stats.points) : 0.0)
+      .Add("map.bytes_scratch", f.stats.scratch_bytes)
+      .Add("map.unconfirmed", f.stats.unconfirmed)
       .Add("map.accuracy_mean_m", f.score.accuracy_mean)
       .Add("map.accuracy_max_m", f.score.accuracy_max)
       .Add("map.accuracy_p95_m", f.score.accuracy_p95)

@@ -11,6 +11,7 @@
 
 #include "ceilsim/core/random.h"
 #include "ceilsim/mapping/point_map.h"
+#include "synthetic_room.h"
 
 namespace ceilsim {
 namespace {
@@ -78,7 +79,7 @@ PlaneError ErrorOnPlane(const SurfelMap& map, double d) {
   return e;
 }
 
-TEST(SurfelMap, SurfelIsTwentyTwoBytes) { EXPECT_EQ(SurfelMap::kSurfelBytes, 22u); }
+TEST(SurfelMap, SurfelIsSixteenBytes) { EXPECT_EQ(SurfelMap::kSurfelBytes, 16u); }
 
 // Pooled over `trials` seeds: the plane x = d seen n times from the origin with range noise
 // sigma along the rays.
@@ -111,11 +112,12 @@ TEST(SurfelMap, PlaneErrorShrinksAsSigmaOverSqrtN) {
   const double d = 4.0, sigma = 0.01;
   PointMapOptions o = FusedOptions(sigma);
   o.fused.gate_sigmas = 5.0;
-  // RMS of ray.x over the pixels that get a normal (stride 2 from the border).
+  // RMS of ray.x over the pixels, all of which get a normal (at the image border from the
+  // pixel and the pixel 2 strides inside).
   double rx2 = 0.0;
   int pixels = 0;
-  for (int v = 2; v < K.height - 2; ++v)
-    for (int u = 2; u < K.width - 2; ++u) {
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
       rx2 += K.UnitRay(u, v).x() * K.UnitRay(u, v).x();
       ++pixels;
     }
@@ -123,7 +125,7 @@ TEST(SurfelMap, PlaneErrorShrinksAsSigmaOverSqrtN) {
   for (const int n : {2, 8, 32}) {
     const PlaneError e = PooledPlaneError(o, d, sigma, n, 6);
     EXPECT_EQ(e.surfels, size_t(6 * pixels)) << n;  // one surfel a pixel
-    // 6 x 560 surfels: the RMS is known to 1.2 % (1 / sqrt(2 * 3360)); 5 % tolerance.
+    // 6 x 768 surfels: the RMS is known to 1.2 % (1 / sqrt(2 * 4608)); 5 % tolerance.
     EXPECT_NEAR(e.rms / (sigma * ray_x / std::sqrt(double(n))), 1.0, 0.05) << n;
     EXPECT_NEAR(e.rms_scaled, 1.0, 0.05) << n;  // the stored sigma is the error's sigma
   }
@@ -165,12 +167,13 @@ TEST(SurfelMap, FlyingPixelBetweenTwoWallsIsNotKept) {
   EXPECT_GT(far, 20u);
 }
 
-// The same flying pixel in a single frame only: its surfel (if any) is never confirmed and
-// has gone after timeout_frames.
+// Without keep_novel, a plane seen in a single frame only is never confirmed and has gone
+// after timeout_frames.
 TEST(SurfelMap, OnceSeenSurfelDisappearsAfterTheTimeout) {
   const CameraIntrinsics K = SmallCamera();
   PointMapOptions o = FusedOptions(0.002);
   o.fused.timeout_frames = 5;
+  o.fused.keep_novel = false;
   SurfelMap map(o);
   map.InsertFrame(Frame(K, Plane(K, 2.0), 0.002, 3, 0), Eigen::Isometry3d::Identity(), K);
   const size_t created = map.NumSurfels();
@@ -287,6 +290,133 @@ TEST(SurfelMap, WorldPoseMovesTheSurfels) {
   mb /= double(sb.size());
   EXPECT_NEAR((T * ma - mb).norm(), 0.0, 0.02);
   for (const SurfelValue& s : sb) EXPECT_NEAR((T.inverse() * s.position).x(), 2.0, 0.01);
+}
+
+// keep_novel: a plane seen once is new surface that nothing contradicted. Each of its surfels
+// is the weighted mean of the k pixels of its 2 cm bin, sigma_s = sigma cos(i) / sqrt(k) <=
+// sigma = 2 mm (at 2 m a pixel is 2.2 cm wide, so k <= 4 and sigma_s >= 0.7 mm): with
+// keep_max_sigma 2.1 mm every one of them is kept (confirmed, count 1) at the timeout, with
+// 0.5 mm none.
+TEST(SurfelMap, OnceSeenNovelSurfaceIsKeptWhenItsSigmaIsSmall) {
+  const CameraIntrinsics K = SmallCamera();
+  for (const double keep : {0.0021, 0.0005}) {
+    PointMapOptions o = FusedOptions(0.002);
+    o.fused.timeout_frames = 5;
+    o.fused.keep_max_sigma = keep;
+    SurfelMap map(o);
+    map.InsertFrame(Frame(K, Plane(K, 2.0), 0.002, 3, 0), Eigen::Isometry3d::Identity(), K);
+    const size_t created = map.NumSurfels();
+    ASSERT_GT(created, 50u);
+    EXPECT_EQ(map.NumConfirmed(), 0u);
+    for (int f = 1; f < 5; ++f) map.InsertFrame({}, Eigen::Isometry3d::Identity(), K);
+    EXPECT_EQ(map.NumConfirmed(), 0u);                      // still waiting
+    map.InsertFrame({}, Eigen::Isometry3d::Identity(), K);  // frame 5: the timeout
+    if (keep > 0.002) {
+      EXPECT_EQ(map.NumSurfels(), created);
+      EXPECT_EQ(map.NumConfirmed(), created);
+      for (const SurfelValue& s : map.Surfels()) {
+        EXPECT_TRUE(s.kept);
+        EXPECT_EQ(s.count, 1u);
+        EXPECT_LE(s.sigma, 0.002 * 1.004);
+        EXPECT_NEAR(s.position.x(), 2.0, 5 * 0.002);
+      }
+    } else {
+      EXPECT_EQ(map.NumSurfels(), 0u);
+    }
+  }
+}
+
+// A second frame sees a plane 3 cm behind the first frame's plane: its measurements see
+// through the first plane's surfels (3 cm is outside the gate, 3 sqrt(2^2 + 2^2) mm = 8.5 mm),
+// which are unconfirmed and so removed at once; its own surfels lie within 2 surfel_size
+// (4 cm) of surfels its pixels met, so they are not novel and go at the timeout: nothing is
+// kept of either. 10 cm behind, the second plane is novel and kept.
+TEST(SurfelMap, ContradictedAndRedundantSurfelsAreNotKept) {
+  const CameraIntrinsics K = SmallCamera();
+  for (const double behind : {0.03, 0.10}) {
+    PointMapOptions o = FusedOptions(0.002);
+    o.fused.timeout_frames = 5;
+    SurfelMap map(o);
+    map.InsertFrame(Frame(K, Plane(K, 2.0), 0.002, 5, 0), Eigen::Isometry3d::Identity(), K);
+    const size_t first = map.NumSurfels();
+    const SurfelFrameStats st = map.InsertFrame(Frame(K, Plane(K, 2.0 + behind), 0.002, 5, 1),
+                                                Eigen::Isometry3d::Identity(), K);
+    EXPECT_EQ(st.merged, 0u) << behind;
+    EXPECT_GT(st.violations, 0u) << behind;
+    EXPECT_EQ(map.NumSurfels(), st.created) << behind;  // every surfel of the first plane gone
+    EXPECT_EQ(st.removed, first) << behind;
+    const size_t second = st.created;
+    for (int f = 2; f <= 6; ++f) map.InsertFrame({}, Eigen::Isometry3d::Identity(), K);
+    if (behind < 0.04) {
+      EXPECT_EQ(map.NumSurfels(), 0u);
+    } else {
+      EXPECT_EQ(map.NumConfirmed(), second);
+      for (const SurfelValue& s : map.Surfels()) EXPECT_NEAR(s.position.x(), 2.0 + behind, 0.01);
+    }
+  }
+}
+
+// A wall seen obliquely (65 deg from the optical axis, incidence 55-75 deg) projects each
+// surfel's disc to a thin ellipse; the splat covers only the pixels whose rays meet the disc,
+// so re-observing the wall from the same pose merges into the same surfels: ten frames hold
+// at most 5 % more surfels than the first made (measured: 620 -> 635; noisy measurements at
+// the gate's edge start the rest), 98 % of them confirmed, and at most 1 % was removed.
+TEST(SurfelMap, ObliqueWallSeenAgainIsNotDuplicated) {
+  const CameraIntrinsics K = SmallCamera();
+  const double a = 65.0 * 3.14159265358979323846 / 180.0;
+  const Vector3d n(-std::cos(a), std::sin(a), 0.0), p0(3.0, 0.0, 0.0);
+  auto wall = [&](int u, int v) {
+    const Vector3d d = K.UnitRay(u, v);
+    return n.dot(p0) / n.dot(d);
+  };
+  SurfelMap map(FusedOptions(0.002));
+  size_t first = 0, removed = 0;
+  for (int f = 0; f < 10; ++f) {
+    const SurfelFrameStats st =
+        map.InsertFrame(Frame(K, wall, 0.002, 21, uint64_t(f)), Eigen::Isometry3d::Identity(), K);
+    if (f == 0) first = st.created;
+    removed += st.removed;
+  }
+  ASSERT_GT(first, 100u);
+  EXPECT_LE(double(map.NumSurfels()), 1.05 * double(first));
+  EXPECT_GE(double(map.NumConfirmed()), 0.98 * double(map.NumSurfels()));
+  EXPECT_LE(double(removed), 0.01 * double(first));
+}
+
+// Same frames, same bytes, whatever the thread count: the synthetic furnished room, six poses.
+TEST(SurfelMap, SameSurfelsWithOneTwoOrThreeThreads) {
+  CameraIntrinsics K;
+  K.width = 160;
+  K.height = 120;
+  K.hfov = 60.0 * 3.14159265358979323846 / 180.0;
+  const testing::SyntheticRoom room;
+  std::vector<std::vector<Vector3d>> frames;
+  std::vector<Eigen::Isometry3d> poses;
+  for (const Pose& p : testing::WalkPoses(6)) {
+    frames.push_back(BackProject(room.Render(K, p)));
+    poses.push_back(p.ToIsometry());
+  }
+  std::vector<std::vector<SurfelValue>> maps;
+  for (const int threads : {1, 2, 3}) {
+    PointMapOptions o = FusedOptions(0.003);
+    o.fused.surfel_size = 0.03;
+    o.fused.threads = threads;
+    SurfelMap map(o);
+    for (size_t f = 0; f < frames.size(); ++f) map.InsertFrame(frames[f], poses[f], K);
+    maps.push_back(map.Surfels(true));
+    EXPECT_GE(map.Bytes(), map.NumSurfels() * SurfelMap::kSurfelBytes + map.ScratchBytes());
+  }
+  ASSERT_GT(maps[0].size(), 1000u);
+  for (size_t t = 1; t < maps.size(); ++t) {
+    ASSERT_EQ(maps[t].size(), maps[0].size());
+    for (size_t i = 0; i < maps[0].size(); ++i) {
+      EXPECT_EQ(maps[t][i].position, maps[0][i].position);
+      EXPECT_EQ(maps[t][i].normal, maps[0][i].normal);
+      EXPECT_EQ(maps[t][i].sigma, maps[0][i].sigma);
+      EXPECT_EQ(maps[t][i].radius, maps[0][i].radius);
+      EXPECT_EQ(maps[t][i].count, maps[0][i].count);
+    }
+  }
 }
 
 }  // namespace

@@ -325,6 +325,8 @@ MapStatistics PointMap::Statistics() const {
     s.points = surfels_.NumConfirmed();
     s.voxels = surfels_.NumBlocks();
     s.bytes = Bytes();
+    s.scratch_bytes = surfels_.ScratchBytes();
+    s.unconfirmed = surfels_.NumSurfels() - surfels_.NumConfirmed();
     CellHashTable cells;
     const double inv = 1.0 / options_.cell_size;
     for (const SurfelValue& v : surfels_.Surfels()) {

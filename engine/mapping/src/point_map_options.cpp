@@ -61,6 +61,10 @@ void PointMapOptions::Validate(const std::string& what) const {
     fail("confirm_frames", std::to_string(f.confirm_frames), "1 .. 255");
   if (f.timeout_frames < 1 || f.timeout_frames > 30000)
     fail("timeout_frames", std::to_string(f.timeout_frames), "1 .. 30000");
+  if (!(f.keep_max_sigma >= 0.0 && f.keep_max_sigma <= 1.0))
+    fail("keep_max_sigma", Num(f.keep_max_sigma), "0 .. 1 m");
+  if (f.threads < 0 || f.threads > 256)
+    fail("threads", std::to_string(f.threads), "0 (all cores) .. 256");
   const SensorBelief& b = f.sensor;
   auto belief = [&](const char* field, double v, double hi) {
     if (!(v >= 0.0 && v <= hi)) fail(std::string("sensor.") + field, Num(v), "0 .. " + Num(hi));

@@ -1,22 +1,45 @@
 #include "ceilsim/mapping/surfel_map.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
+#include "parallel_chunks.h"
+
 namespace ceilsim {
 
 namespace {
 
+using mapping_detail::ForEachChunk;
+
 constexpr double kStep = SurfelMap::kBlockSide / 32768.0;  // position quantum, 15 um
 constexpr uint32_t kSlotBits = 15;
 constexpr uint32_t kMaxSlots = 1u << kSlotBits;
-constexpr uint32_t kNoSurfel = 0xFFFFFFFFu;
 constexpr size_t kHeapBlockOverhead = 16;
+constexpr uint32_t kNever = std::numeric_limits<uint32_t>::max();
 
-enum Flag : uint8_t { kMerged = 1, kViolated = 2, kTouched = 4, kDead = 8 };
+// Packed::bits.
+constexpr uint8_t kRadiusMask = 0x3F;
+constexpr uint8_t kNovel = 0x40;  // made from measurements that met no surfel near them
+constexpr uint8_t kKept = 0x80;   // timed out novel and consistent: confirmed single-view
+
+// A pixel's code after the measurement pass (Slot::c): the type in bits 30-31, flags, and the
+// index into vis_ of the surfel it met in bits 0-23.
+constexpr uint32_t kTypeShift = 30;
+constexpr uint32_t kSkip = 0, kMergeType = 1, kNewType = 2;
+constexpr uint32_t kViolatedBit = 1u << 29;  // it saw through vis (a new surfel behind it)
+constexpr uint32_t kNearBit = 1u << 28;      // it met a surfel within 2 surfel_size in range
+constexpr uint32_t kVisMask = (1u << 24) - 1;
+constexpr uint32_t kNoVis = kVisMask;     // during the splat: no surfel in the pixel
+constexpr size_t kMaxVisible = kVisMask;  // surfels in view beyond this are not projected
+
+constexpr int kTile = 8;     // pixels: tiles of the measured depth's maximum
+constexpr int kCoarse = 32;  // pixels: coarse tiles, for blocks covering many tiles
+constexpr int kBandRows = 8;
+constexpr float kMaxSplat = 8.0f;  // pixels: a surfel nearer than r f / 8 covers a few only
 
 inline int FastFloor(double x) {
   const int i = int(x);
@@ -38,20 +61,19 @@ inline float FromBf16(uint16_t h) {
 }
 
 // Octahedral normal encoding (Cigolle et al. 2014, "A survey of efficient representations for
-// independent unit vectors", section 3.4).
-inline void EncodeNormal(const Eigen::Vector3d& n, int16_t out[2]) {
+// independent unit vectors", section 3.4), as two fields of `levels` steps (-1 .. 1, with 0
+// exact).
+inline void Octahedral(const Eigen::Vector3d& n, double* x, double* y) {
   const double l1 = std::abs(n.x()) + std::abs(n.y()) + std::abs(n.z());
-  double x = n.x() / l1, y = n.y() / l1;
+  *x = n.x() / l1;
+  *y = n.y() / l1;
   if (n.z() < 0) {
-    const double ox = x, oy = y;
-    x = (1.0 - std::abs(oy)) * (ox >= 0 ? 1.0 : -1.0);
-    y = (1.0 - std::abs(ox)) * (oy >= 0 ? 1.0 : -1.0);
+    const double ox = *x, oy = *y;
+    *x = (1.0 - std::abs(oy)) * (ox >= 0 ? 1.0 : -1.0);
+    *y = (1.0 - std::abs(ox)) * (oy >= 0 ? 1.0 : -1.0);
   }
-  out[0] = int16_t(std::lround(std::clamp(x, -1.0, 1.0) * 32767.0));
-  out[1] = int16_t(std::lround(std::clamp(y, -1.0, 1.0) * 32767.0));
 }
-inline Eigen::Vector3f DecodeNormalUnnormalized(const int16_t in[2]) {
-  float x = float(in[0]) * (1.0f / 32767.0f), y = float(in[1]) * (1.0f / 32767.0f);
+inline Eigen::Vector3f FromOctahedral(float x, float y) {
   const float z = 1.0f - std::abs(x) - std::abs(y);
   if (z < 0) {
     const float ox = x, oy = y;
@@ -60,15 +82,37 @@ inline Eigen::Vector3f DecodeNormalUnnormalized(const int16_t in[2]) {
   }
   return Eigen::Vector3f(x, y, z);
 }
-inline Eigen::Vector3f DecodeNormal(const int16_t in[2]) {
-  float x = float(in[0]) * (1.0f / 32767.0f), y = float(in[1]) * (1.0f / 32767.0f);
-  const float z = 1.0f - std::abs(x) - std::abs(y);
-  if (z < 0) {
-    const float ox = x, oy = y;
-    x = (1.0f - std::abs(oy)) * (ox >= 0 ? 1.0f : -1.0f);
-    y = (1.0f - std::abs(ox)) * (oy >= 0 ? 1.0f : -1.0f);
-  }
-  return Eigen::Vector3f(x, y, z).normalized();
+constexpr double kOct12 = 2047.0;  // 12-bit fields: 0 .. 4094
+inline void EncodeNormal12(const Eigen::Vector3d& n, uint8_t out[3]) {
+  double x, y;
+  Octahedral(n, &x, &y);
+  const uint32_t ix = uint32_t(std::lround(std::clamp(x, -1.0, 1.0) * kOct12 + kOct12));
+  const uint32_t iy = uint32_t(std::lround(std::clamp(y, -1.0, 1.0) * kOct12 + kOct12));
+  out[0] = uint8_t(ix & 0xFF);
+  out[1] = uint8_t((ix >> 8) | ((iy & 0xF) << 4));
+  out[2] = uint8_t(iy >> 4);
+}
+inline Eigen::Vector3f DecodeNormal12Unnormalized(const uint8_t in[3]) {
+  const uint32_t ix = uint32_t(in[0]) | (uint32_t(in[1] & 0xF) << 8);
+  const uint32_t iy = uint32_t(in[1] >> 4) | (uint32_t(in[2]) << 4);
+  return FromOctahedral(float((double(ix) - kOct12) / kOct12),
+                        float((double(iy) - kOct12) / kOct12));
+}
+inline Eigen::Vector3f DecodeNormal12(const uint8_t in[3]) {
+  return DecodeNormal12Unnormalized(in).normalized();
+}
+// A pixel's normal in 32 bits (two 16-bit octahedral fields).
+inline uint32_t EncodeNormal32(const Eigen::Vector3d& n) {
+  double x, y;
+  Octahedral(n, &x, &y);
+  const uint32_t ix = uint32_t(std::clamp(x, -1.0, 1.0) * 32767.0 + 32767.5);  // >= 0: rounds
+  const uint32_t iy = uint32_t(std::clamp(y, -1.0, 1.0) * 32767.0 + 32767.5);
+  return ix | (iy << 16);
+}
+inline Eigen::Vector3d DecodeNormal32(uint32_t c) {
+  const float x = float((double(c & 0xFFFF) - 32767.0) / 32767.0);
+  const float y = float((double(c >> 16) - 32767.0) / 32767.0);
+  return FromOctahedral(x, y).cast<double>().normalized();
 }
 
 inline uint8_t RangeCode(double range) {
@@ -81,6 +125,7 @@ SurfelMap::SurfelMap(const PointMapOptions& options) : options_(options) {
   assert(options.fused.surfel_size > 0);
   size_ = options_.fused.surfel_size;
   inv_bin_ = 1.0 / size_;
+  threads_ = mapping_detail::ResolveThreads(options_.fused.threads);
 }
 
 void SurfelMap::Clear() {
@@ -88,9 +133,14 @@ void SurfelMap::Clear() {
   block_index_.Clear();
   num_surfels_ = num_confirmed_ = 0;
   frame_ = 0;
-  touched_.clear();
+  vis_.clear();
+  acc_.clear();
   fresh_.clear();
   fresh_index_.Clear();
+}
+
+bool SurfelMap::Confirmed(const Packed& s) const {
+  return s.count >= uint32_t(options_.fused.confirm_frames) || (s.bits & kKept);
 }
 
 void SurfelMap::Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const {
@@ -99,10 +149,13 @@ void SurfelMap::Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) cons
                                         double(s.p[2]) - 16384.0);
 }
 
-void SurfelMap::Encode(const Block& b, const Eigen::Vector3d& p, Packed* s) const {
-  const Eigen::Vector3d q = (p - b.index.cast<double>() * kBlockSide) / kStep;
-  for (int a = 0; a < 3; ++a)  // a surfel may drift a quarter block out of its block
+void SurfelMap::Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const {
+  const Eigen::Vector3d q = (p - b->index.cast<double>() * kBlockSide) / kStep;
+  for (int a = 0; a < 3; ++a) {  // a surfel may drift a quarter block out of its block
     s->p[a] = uint16_t(std::clamp(std::lround(q[a]) + 16384L, 0L, 65535L));
+    b->lo[a] = std::min(b->lo[a], s->p[a]);
+    b->hi[a] = std::max(b->hi[a], s->p[a]);
+  }
 }
 
 uint32_t SurfelMap::BlockOf(const Eigen::Vector3d& p) {
@@ -113,358 +166,568 @@ uint32_t SurfelMap::BlockOf(const Eigen::Vector3d& p) {
       block_index_.FindOrInsert(PackCellKey(bi), uint32_t(blocks_.size()), &inserted);
   if (inserted) {
     blocks_.emplace_back();
-    blocks_.back().index = bi;
+    Block& b = blocks_.back();
+    b.index = bi;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = 65535;
+      b.hi[a] = 0;
+    }
+    b.expiry = kNever;
   }
   return index;
 }
 
-void SurfelMap::Touch(uint32_t id, uint8_t flag) {
-  Packed& s = blocks_[id >> kSlotBits].s[id & (kMaxSlots - 1)];
-  if (!(s.flags & kTouched)) touched_.push_back(id);
-  s.flags |= uint8_t(flag | kTouched);
-}
-
-// The weighted mean of the surfel and the measurement (ElasticFusion eq. 5-6, with the weight
-// 1/sigma^2 for their confidence): p' = (W p + w q) / (W + w), W = 1/sigma_s^2.
-void SurfelMap::Merge(uint32_t id, const Eigen::Vector3d& q, const Eigen::Vector3d& n, double w,
-                      double radius, double range) {
-  Block& b = blocks_[id >> kSlotBits];
-  Packed& s = b.s[id & (kMaxSlots - 1)];
-  Eigen::Vector3d p;
-  Decode(b, s, &p);
-  const double sigma = FromBf16(s.sigma);
-  const double W = 1.0 / (sigma * sigma), sum = W + w;
-  p += (q - p) * (w / sum);
-  Encode(b, p, &s);
-  const Eigen::Vector3d ns = DecodeNormal(s.n).cast<double>();
-  EncodeNormal((W * ns + w * n).normalized(), s.n);
-  s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
-  s.radius = ToBf16(std::min(FromBf16(s.radius), float(radius)));
-  s.range = std::min(s.range, RangeCode(range));
-  const uint16_t now = uint16_t(frame_);
-  if (s.last != now || s.count == 0) {
-    s.last = now;
-    const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
-    if (s.count < 255) ++s.count;
-    if (s.count == confirm) {
-      ++num_confirmed_;
-      --b.tentative;
-    }
-  }
-  Touch(id, kMerged);
-}
-
-void SurfelMap::Splat(const Eigen::Isometry3d& camera_from_world, const CameraIntrinsics& K) {
-  const int W = K.width, H = K.height;
-  const float f = float(K.Focal()), cx = float(W / 2.0), cy = float(H / 2.0);
-  const Eigen::Matrix3f R = camera_from_world.linear().cast<float>();
-  const Eigen::Vector3d cam = camera_from_world.inverse().translation();
-  // A block's bounding sphere, with the quarter block its surfels may drift out.
-  const double rho = 0.75 * kBlockSide * std::sqrt(3.0) + size_;
-  const double tan_h = (W / 2.0) / double(f), tan_v = (H / 2.0) / double(f);
-  const double sec_h = std::sqrt(1 + tan_h * tan_h), sec_v = std::sqrt(1 + tan_v * tan_v);
-  const double far = K.max_range + rho;
-  const float max_splat = 8.0f;  // pixels: a surfel nearer than r f / 8 covers a few only
-  for (uint32_t bi = 0; bi < blocks_.size(); ++bi) {
-    const Block& b = blocks_[bi];
-    const Eigen::Vector3d centre =
-        (b.index.cast<double>() + Eigen::Vector3d::Constant(0.5)) * kBlockSide;
-    const Eigen::Vector3d c = camera_from_world * centre;
-    if (c.x() < -rho || c.x() > far) continue;
-    if (std::abs(c.y()) > c.x() * tan_h + rho * sec_h) continue;
-    if (std::abs(c.z()) > c.x() * tan_v + rho * sec_v) continue;
-    // Block-relative arithmetic in float keeps the precision of the 15 um grid.
-    const Eigen::Vector3d origin = b.index.cast<double>() * kBlockSide;
-    const Eigen::Vector3f o = (camera_from_world * origin).cast<float>();
-    const Eigen::Vector3f eye = (cam - origin).cast<float>();
-    const float step = float(kStep);
-    for (uint32_t slot = 0; slot < b.s.size(); ++slot) {
-      const Packed& s = b.s[slot];
-      if (s.flags & kDead) continue;
-      const Eigen::Vector3f local(step * (float(s.p[0]) - 16384.0f),
-                                  step * (float(s.p[1]) - 16384.0f),
-                                  step * (float(s.p[2]) - 16384.0f));
-      const Eigen::Vector3f pc = o + R * local;
-      if (pc.x() < 0.05f) continue;
-      const Eigen::Vector3f n = DecodeNormalUnnormalized(s.n);
-      if (n.dot(eye - local) <= 0.0f) continue;  // seen from behind
-      const float inv = 1.0f / pc.x();
-      const float uf = cx - f * pc.y() * inv - 0.5f, vf = cy - f * pc.z() * inv - 0.5f;
-      const float rp = std::min(max_splat, FromBf16(s.radius) * f * inv);
-      int u0 = int(std::ceil(uf - rp)), u1 = int(std::floor(uf + rp));
-      int v0 = int(std::ceil(vf - rp)), v1 = int(std::floor(vf + rp));
-      if (u0 > u1) u0 = u1 = int(std::lround(uf));
-      if (v0 > v1) v0 = v1 = int(std::lround(vf));
-      u0 = std::max(u0, 0);
-      v0 = std::max(v0, 0);
-      u1 = std::min(u1, W - 1);
-      v1 = std::min(v1, H - 1);
-      const uint32_t id = (bi << kSlotBits) | slot;
-      const float sigma = FromBf16(s.sigma);
-      for (int v = v0; v <= v1; ++v)
-        for (int u = u0; u <= u1; ++u) {
-          const size_t k = size_t(v) * size_t(W) + size_t(u);
-          const float d2 = (float(u) - uf) * (float(u) - uf) + (float(v) - vf) * (float(v) - vf);
-          if (index_[k] != kNoSurfel) {
-            // Surfels of one surface (depths within their sigmas) share the pixels by nearness
-            // to their centres, so none of them starves; otherwise the nearer one wins.
-            const float so = zsig_[k];
-            const float tol = 2.0f * std::sqrt(sigma * sigma + so * so) + 0.001f;
-            if (pc.x() > zbuf_[k] + tol) continue;
-            if (pc.x() >= zbuf_[k] - tol && d2 >= dist_[k]) continue;
-          }
-          zbuf_[k] = pc.x();
-          dist_[k] = d2;
-          zsig_[k] = sigma;
-          index_[k] = id;
-        }
-    }
-  }
-}
-
-SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body_points,
-                                        const Eigen::Isometry3d& world_from_body,
-                                        const CameraIntrinsics& K) {
-  SurfelFrameStats st;
-  st.received = body_points.size();
+// The surfels that can meet a measurement of this frame, with their camera-frame geometry and
+// splat: blocks and surfels in the view frustum, facing the camera, and not behind everything
+// measured around them by more than any gate could bridge (the occluded ones, most of those in
+// the frustum of an apartment's view).
+void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const CameraIntrinsics& K) {
   const FusedMapOptions& fo = options_.fused;
   const SensorBelief& sb = fo.sensor;
   const int W = K.width, H = K.height;
-  const size_t npix = size_t(W) * size_t(H);
-  const double f = K.Focal(), cx = W / 2.0, cy = H / 2.0;
-
-  // 1. The range image: each point back to the pixel whose ray it lies on.
-  range_.assign(npix, 0.0f);
-  for (const Eigen::Vector3d& p : body_points) {
-    if (!p.allFinite() || !(p.x() > 0.0)) {
-      ++st.invalid;
-      continue;
+  const float f = float(K.Focal()), cx = float(W / 2.0), cy = float(H / 2.0);
+  const Eigen::Matrix3f R = camera_from_world.linear().cast<float>();
+  const int tw = (W + kTile - 1) / kTile, th = (H + kTile - 1) / kTile;
+  const int cw = (W + kCoarse - 1) / kCoarse;
+  const double k_gate = fo.gate_sigmas;
+  const double dphi = sb.lateral_px / double(f);
+  const double tan_max = std::tan(fo.max_incidence);
+  // How far behind the deepest measurement around it a surfel can still be met by one: the
+  // gate (the range sigma at that depth, with the lateral term at the incidence `tan_i`, and
+  // the surfel's own sigma over the smallest cosine the association allows, 0.25), plus the
+  // range its plane spans over the 1.5 radii a measurement may lie from its centre, plus 2 cm.
+  auto margin = [&](double d, double sigma_s, double tan_i, double radius) {
+    const double sd = sb.axial_a + sb.axial_b * (d - sb.axial_c) * (d - sb.axial_c) +
+                      sb.quant_coefficient * d * d + sb.min_sigma + 1.2 * d * dphi * tan_i;
+    return 1.5 * radius * std::min(tan_i, 4.0) + k_gate * (sd + 4.0 * sigma_s) + 0.02;
+  };
+  const size_t chunk = 32;
+  const size_t chunks = mapping_detail::ChunkCount(blocks_.size(), chunk);
+  if (chunk_vis_.size() < chunks) chunk_vis_.resize(chunks);
+  ForEachChunk(blocks_.size(), chunk, threads_, [&](size_t c, size_t begin, size_t end) {
+    std::vector<Visible>& out = chunk_vis_[c];
+    out.clear();
+    for (size_t bi = begin; bi < end; ++bi) {
+      const Block& b = blocks_[bi];
+      if (b.s.empty() || b.lo[0] > b.hi[0]) continue;
+      const Eigen::Vector3d origin = b.index.cast<double>() * kBlockSide;
+      // The block's surfels' bounds, grown by a surfel radius.
+      Eigen::Vector3d lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = origin[a] + kStep * (double(b.lo[a]) - 16384.0) - size_;
+        hi[a] = origin[a] + kStep * (double(b.hi[a]) - 16384.0) + size_;
+      }
+      double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
+      double umin = xmin, umax = -xmin, vmin = xmin, vmax = -xmin;
+      bool behind = false;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d w(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
+                                corner & 4 ? hi.z() : lo.z());
+        const Eigen::Vector3d p = camera_from_world * w;
+        xmin = std::min(xmin, p.x());
+        xmax = std::max(xmax, p.x());
+        if (p.x() < 0.05) {
+          behind = true;
+          continue;
+        }
+        const double u = cx - f * p.y() / p.x() - 0.5, v = cy - f * p.z() / p.x() - 0.5;
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+      }
+      if (xmax < 0.05) continue;
+      int u0 = 0, u1 = W - 1, v0 = 0, v1 = H - 1;
+      if (!behind) {  // all corners in front: the box projects inside their hull
+        if (umax < -kMaxSplat || umin > W - 1 + kMaxSplat || vmax < -kMaxSplat ||
+            vmin > H - 1 + kMaxSplat)
+          continue;
+        u0 = std::clamp(int(std::floor(umin)) - 1, 0, W - 1);
+        u1 = std::clamp(int(std::ceil(umax)) + 1, 0, W - 1);
+        v0 = std::clamp(int(std::floor(vmin)) - 1, 0, H - 1);
+        v1 = std::clamp(int(std::ceil(vmax)) + 1, 0, H - 1);
+      }
+      // The deepest measurement over the block's image rectangle.
+      float deepest = -1.0f;
+      if ((u1 / kTile - u0 / kTile + 1) * (v1 / kTile - v0 / kTile + 1) > 64) {
+        for (int ty = v0 / kCoarse; ty <= v1 / kCoarse; ++ty)
+          for (int tx = u0 / kCoarse; tx <= u1 / kCoarse; ++tx)
+            deepest = std::max(deepest, coarse_max_[size_t(ty) * size_t(cw) + size_t(tx)]);
+      } else {
+        for (int ty = v0 / kTile; ty <= v1 / kTile; ++ty)
+          for (int tx = u0 / kTile; tx <= u1 / kTile; ++tx)
+            deepest = std::max(deepest, tile_raw_[size_t(ty) * size_t(tw) + size_t(tx)]);
+      }
+      if (deepest < 0.0f) continue;  // nothing measured there
+      if (xmin > deepest + margin(deepest, size_, tan_max, size_)) continue;
+      // Block-relative arithmetic in float keeps the precision of the 15 um grid.
+      const Eigen::Vector3f o = (camera_from_world * origin).cast<float>();
+      const float step = float(kStep);
+      for (uint32_t slot = 0; slot < b.s.size(); ++slot) {
+        const Packed& s = b.s[slot];
+        if (s.count == 0) continue;
+        const Eigen::Vector3f local(step * (float(s.p[0]) - 16384.0f),
+                                    step * (float(s.p[1]) - 16384.0f),
+                                    step * (float(s.p[2]) - 16384.0f));
+        const Eigen::Vector3f pc = o + R * local;
+        if (pc.x() < 0.05f) continue;
+        const float inv = 1.0f / pc.x();
+        const float uf = cx - f * pc.y() * inv - 0.5f, vf = cy - f * pc.z() * inv - 0.5f;
+        const float radius = float(size_ * (0.6 + 0.4 * double(s.bits & kRadiusMask) / 63.0));
+        const float rp = std::min(kMaxSplat, radius * f * inv);
+        int su0 = int(std::ceil(uf - rp)), su1 = int(std::floor(uf + rp));
+        int sv0 = int(std::ceil(vf - rp)), sv1 = int(std::floor(vf + rp));
+        if (su0 > su1) su0 = su1 = int(std::lround(uf));
+        if (sv0 > sv1) sv0 = sv1 = int(std::lround(vf));
+        const float sigma = FromBf16(s.sigma);
+        const int tx = std::clamp(int(std::lround(uf)), 0, W - 1) / kTile;
+        const int ty = std::clamp(int(std::lround(vf)), 0, H - 1) / kTile;
+        const float around = tile_max_[size_t(ty) * size_t(tw) + size_t(tx)];
+        if (around < 0.0f) continue;
+        const Eigen::Vector3f nc = R * DecodeNormal12(s.n);
+        const float facing = -nc.dot(pc) / pc.norm();  // cosine of the view angle
+        if (facing <= 0.0f) continue;                  // seen from behind
+        if (pc.x() > around) {  // behind everything measured around it: can it still be met?
+          const double cv = std::max(double(facing), 1.0 / std::sqrt(1.0 + tan_max * tan_max));
+          const double tan_i = std::sqrt(1.0 - cv * cv) / cv;
+          if (pc.x() > around + margin(around, sigma, tan_i, radius)) continue;
+        }
+        // The disc lies in the box pc +- radius sqrt(1 - n_a^2) along each axis a; in front of
+        // the camera the box projects inside its corners' projections (a thin ellipse for a
+        // surfel seen obliquely, e.g. the floor).
+        const Eigen::Vector3f ext =
+            radius * (Eigen::Vector3f::Ones() - nc.cwiseProduct(nc)).cwiseMax(0.0f).cwiseSqrt();
+        if (pc.x() - ext.x() > 0.05f) {
+          const float x0 = 1.0f / (pc.x() - ext.x()), x1 = 1.0f / (pc.x() + ext.x());
+          const float ya = pc.y() - ext.y(), yb = pc.y() + ext.y();
+          const float za = pc.z() - ext.z(), zb = pc.z() + ext.z();
+          const float ylo = std::min(ya * x0, ya * x1), yhi = std::max(yb * x0, yb * x1);
+          const float zlo = std::min(za * x0, za * x1), zhi = std::max(zb * x0, zb * x1);
+          su0 = std::max(su0, int(std::floor(cx - f * yhi - 0.5f)));
+          su1 = std::min(su1, int(std::ceil(cx - f * ylo - 0.5f)));
+          sv0 = std::max(sv0, int(std::floor(cy - f * zhi - 0.5f)));
+          sv1 = std::min(sv1, int(std::ceil(cy - f * zlo - 0.5f)));
+        }
+        su0 = std::max(su0, 0);
+        sv0 = std::max(sv0, 0);
+        su1 = std::min(su1, W - 1);
+        sv1 = std::min(sv1, H - 1);
+        if (su0 > su1 || sv0 > sv1) continue;
+        Visible v;
+        v.pc = pc;
+        v.nc = nc;
+        v.radius = radius;
+        v.sigma = sigma;
+        v.u0 = int16_t(su0);
+        v.u1 = int16_t(su1);
+        v.v0 = int16_t(sv0);
+        v.v1 = int16_t(sv1);
+        v.id = (uint32_t(bi) << kSlotBits) | slot;
+        out.push_back(v);
+      }
     }
-    const double uf = cx - f * p.y() / p.x() - 0.5, vf = cy - f * p.z() / p.x() - 0.5;
-    if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) {
-      ++st.invalid;
-      continue;
-    }
-    const size_t k = size_t(std::lround(vf)) * size_t(W) + size_t(std::lround(uf));
-    const float r = float(p.norm());
-    if (range_[k] == 0.0f || r < range_[k]) range_[k] = r;
+  });
+  (void)th;
+  vis_.clear();
+  for (size_t c = 0; c < chunks; ++c) {
+    const std::vector<Visible>& part = chunk_vis_[c];
+    const size_t room = kMaxVisible - vis_.size();
+    vis_.insert(vis_.end(), part.begin(), part.begin() + std::min(part.size(), room));
   }
+  // The parts are copied: their memory goes back (vis_ alone is held between frames).
+  for (std::vector<Visible>& part : chunk_vis_) std::vector<Visible>().swap(part);
+}
 
-  // 2. The index map of the surfels in view.
-  zbuf_.assign(npix, std::numeric_limits<float>::infinity());
-  dist_.assign(npix, 0.0f);
-  zsig_.assign(npix, 0.0f);
-  index_.assign(npix, kNoSurfel);
-  const Eigen::Isometry3d camera_from_world = world_from_body.inverse();
-  Splat(camera_from_world, K);
+// The index map: each visible surfel over the pixels within its projected radius; the nearest
+// surfel wins a pixel, and of surfels at one depth (within 2 sigma of each other) the one whose
+// centre is nearest the pixel, so that neighbours on a surface share pixels and none starves.
+// Bands of rows run in parallel; each sees its surfels in vis_ order, so the result does not
+// depend on the thread count.
+void SurfelMap::Splat(const CameraIntrinsics& K) {
+  const int W = K.width, H = K.height;
+  const float f = float(K.Focal()), cx = float(W / 2.0), cy = float(H / 2.0);
+  const int bands = (H + kBandRows - 1) / kBandRows;
+  band_start_.assign(size_t(bands) + 1, 0);
+  for (const Visible& v : vis_)
+    for (int b = v.v0 / kBandRows; b <= v.v1 / kBandRows; ++b) ++band_start_[size_t(b) + 1];
+  for (int b = 0; b < bands; ++b) band_start_[size_t(b) + 1] += band_start_[size_t(b)];
+  band_items_.resize(band_start_.back());
+  {
+    std::vector<uint32_t>& fill = band_fill_;
+    fill.assign(band_start_.begin(), band_start_.end() - 1);
+    for (uint32_t i = 0; i < vis_.size(); ++i)
+      for (int b = vis_[i].v0 / kBandRows; b <= vis_[i].v1 / kBandRows; ++b)
+        band_items_[fill[size_t(b)]++] = i;
+  }
+  const float inf = std::numeric_limits<float>::infinity();
+  ForEachChunk(size_t(bands), 1, threads_, [&](size_t band, size_t, size_t) {
+    const int r0 = int(band) * kBandRows, r1 = std::min(H, r0 + kBandRows) - 1;
+    for (int v = r0; v <= r1; ++v)
+      for (int u = 0; u < W; ++u)
+        slots_[size_t(v) * size_t(W) + size_t(u)] = {inf, 0u, kNoVis, 0.0f};
+    for (uint32_t it = band_start_[band]; it < band_start_[band + 1]; ++it) {
+      const uint32_t i = band_items_[it];
+      const Visible& s = vis_[i];
+      // The pixels whose rays meet the surfel's disc (an ellipse in the image, thin for a
+      // surfel seen obliquely): the depth and the lateral distance where they meet it.
+      const float np = s.nc.dot(s.pc), r2 = s.radius * s.radius;
+      for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v)
+        for (int u = s.u0; u <= s.u1; ++u) {
+          const Eigen::Vector3f d(f, cx - (float(u) + 0.5f), cy - (float(v) + 0.5f));
+          const float nd = s.nc.dot(d);
+          if (!(nd < -0.02f * f)) continue;  // within ~1 deg of edge-on
+          const Eigen::Vector3f q = (np / nd) * d;
+          const float d2 = (q - s.pc).squaredNorm();
+          if (d2 > r2) continue;
+          const float depth = q.x();
+          Slot& px = slots_[size_t(v) * size_t(W) + size_t(u)];
+          if (px.c != kNoVis) {
+            const float so = px.s;
+            const float tol = 2.0f * std::sqrt(s.sigma * s.sigma + so * so) + 0.001f;
+            if (depth > px.a + tol) continue;
+            if (depth >= px.a - tol && d2 >= std::bit_cast<float>(px.b)) continue;
+          }
+          px = {depth, std::bit_cast<uint32_t>(d2), i, s.sigma};
+        }
+    }
+  });
+}
 
-  // 3. Each pixel's measurement.
-  const Eigen::Matrix3d R = world_from_body.linear();
-  const Eigen::Vector3d t = world_from_body.translation();
+// Each pixel's measurement (normal, sigma, weight) and what it does with the surfel in its
+// pixel: merge, see through it, or start a new surfel. Rows in parallel: a pixel reads the
+// frame's points and the surfels as they were before the frame, and writes only its own slot.
+void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
+  const FusedMapOptions& fo = options_.fused;
+  const SensorBelief& sb = fo.sensor;
+  const int W = K.width, H = K.height;
+  const double f = K.Focal();
   const int s = fo.normal_stride;
   const double cos_incidence = std::cos(fo.max_incidence);
   const double tan_consistent = std::min(std::tan(fo.max_incidence), 3.0);
   const double cos_normal = std::cos(fo.max_normal_angle);
   const double lateral_angle = sb.lateral_px / f;
   const double k_gate = fo.gate_sigmas;
-  if (rays_.size() != npix || rays_k_.width != W || rays_k_.height != H || rays_k_.hfov != K.hfov) {
-    rays_.resize(npix);
-    for (int v = 0; v < H; ++v)
-      for (int u = 0; u < W; ++u)
-        rays_[size_t(v) * size_t(W) + size_t(u)] =
-            Eigen::Vector3d(f, cx - (u + 0.5), cy - (v + 0.5)).normalized().cast<float>();
-    rays_k_ = K;
+  const double novel_distance = 2.0 * size_;
+  const size_t rows_per_chunk = 8;
+  const size_t chunks = mapping_detail::ChunkCount(size_t(H), rows_per_chunk);
+  std::vector<size_t> unusable(chunks, 0), conflicting(chunks, 0);
+  ForEachChunk(size_t(H), rows_per_chunk, threads_, [&](size_t c, size_t row0, size_t row1) {
+    auto point = [&](int u, int v) -> const Eigen::Vector3f& {
+      return pts_[size_t(v) * size_t(W) + size_t(u)];
+    };
+    auto range = [&](int u, int v) { return double(rng_[size_t(v) * size_t(W) + size_t(u)]); };
+    for (int v = int(row0); v < int(row1); ++v) {
+      for (int u = 0; u < W; ++u) {
+        Slot& px = slots_[size_t(v) * size_t(W) + size_t(u)];
+        const uint32_t vi = px.c;
+        px.c = kSkip << kTypeShift;
+        const double r0 = range(u, v);
+        if (!(r0 > 0.0)) continue;
+        const Eigen::Vector3d P = point(u, v).cast<double>();
+        const Eigen::Vector3d ray = P / r0;
+        const double depth = P.x();
+        const double ax = sb.axial_a + sb.axial_b * (depth - sb.axial_c) * (depth - sb.axial_c);
+        const double q = sb.quant_coefficient * depth * depth;
+        const double base2 = ax * ax + q * q / 12.0 + sb.min_sigma * sb.min_sigma;
+        // Neighbours on the same surface: within 3 sigma plus the step a surface tilted up to
+        // ~72 deg makes over the stride.
+        const double tol = 3.0 * std::sqrt(2.0 * base2) + r0 * s / f * tan_consistent;
+        // The difference along one image axis: between the neighbours `s` away on both sides,
+        // or at the image border between the pixel and the pixel 2 s inside; false when the
+        // pixel is not consistent with them (a depth edge, or a flying pixel off their line).
+        auto axis = [&](int du, int dv, Eigen::Vector3d* d) {
+          const int um = u - du * s, vm = v - dv * s, up = u + du * s, vp = v + dv * s;
+          auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H; };
+          const bool has_m = inside(um, vm), has_p = inside(up, vp);
+          if (has_m && has_p) {
+            const double rm = range(um, vm), rp = range(up, vp);
+            if (!(rm > 0.0) || !(rp > 0.0)) return false;
+            if (std::abs(rm - r0) > tol || std::abs(rp - r0) > tol) return false;
+            if (std::abs(rm + rp - 2.0 * r0) > tol) return false;
+            *d = (point(up, vp) - point(um, vm)).cast<double>();
+            return true;
+          }
+          const int sign = has_p ? 1 : -1;
+          const int u1 = u + sign * du * s, v1 = v + sign * dv * s;
+          const int u2 = u + 2 * sign * du * s, v2 = v + 2 * sign * dv * s;
+          if (!inside(u1, v1) || !inside(u2, v2)) return false;
+          const double r1 = range(u1, v1), r2 = range(u2, v2);
+          if (!(r1 > 0.0) || !(r2 > 0.0)) return false;
+          if (std::abs(r1 - r0) > tol || std::abs(r2 - r1) > tol) return false;
+          if (std::abs(r0 - 2.0 * r1 + r2) > tol) return false;
+          // The same baseline as the two-sided difference.
+          *d = double(sign) * (point(u2, v2).cast<double>() - P);
+          return true;
+        };
+        Eigen::Vector3d dx, dy;
+        if (!axis(-1, 0, &dx) || !axis(0, -1, &dy)) {  // +u is -y (left), +v is -z (up)
+          ++unusable[c];
+          continue;
+        }
+        Eigen::Vector3d nb = dx.cross(dy);
+        const double nn = nb.norm();
+        if (!(nn > 0.0)) {
+          ++unusable[c];
+          continue;
+        }
+        nb /= nn;
+        if (nb.dot(ray) > 0) nb = -nb;
+        const double cos_i = -nb.dot(ray);
+        if (cos_i < cos_incidence) {
+          ++unusable[c];
+          continue;
+        }
+        // Range sigma along the ray: axial and quantisation on the depth, and the lateral
+        // displacement of the ray, which on a surface tilted by theta moves the range by
+        // r * dphi * tan(theta).
+        const double tan_i = std::sqrt(std::max(0.0, 1.0 - cos_i * cos_i)) / cos_i;
+        const double lat = r0 * lateral_angle * tan_i;
+        const double sigma_ray2 = base2 + lat * lat;
+        // Weight from the sigma along the normal, the error the map is scored by.
+        const double w = 1.0 / (sigma_ray2 * cos_i * cos_i);
+        uint32_t code = kNewType << kTypeShift;
+        if (vi != kNoVis) {
+          const Visible& vs = vis_[vi];
+          const Eigen::Vector3d ps = vs.pc.cast<double>(), ns = vs.nc.cast<double>();
+          const double rs = vs.radius, sigma_s = vs.sigma;
+          const double denom = ns.dot(ray);
+          const double den = std::max(std::abs(denom), 0.25);
+          const double ts = std::abs(denom) >= 0.25 ? ns.dot(ps) / denom : ps.dot(ray);
+          const double lateral = (ts * ray - ps).norm();
+          double gap = std::abs(r0 - ps.norm());
+          if (lateral <= 1.5 * rs) {
+            const double delta = r0 - ts;
+            gap = std::abs(delta);
+            const double gate = k_gate * std::sqrt(sigma_ray2 + (sigma_s / den) * (sigma_s / den));
+            if (std::abs(delta) <= gate) {
+              if (ns.dot(nb) >= cos_normal) {
+                px.a = float(w);
+                px.b = EncodeNormal32(nb);
+                px.c = (kMergeType << kTypeShift) | vi;
+              } else {
+                ++conflicting[c];
+              }
+              continue;
+            }
+            if (delta > gate && lateral <= rs) code |= kViolatedBit | vi;  // seen through
+          }
+          if (gap <= novel_distance) code |= kNearBit;
+        }
+        px.a = float(w);
+        px.b = EncodeNormal32(nb);
+        px.c = code;
+      }
+    }
+  });
+  for (size_t c = 0; c < chunks; ++c) {
+    st->unusable += unusable[c];
+    st->conflicting += conflicting[c];
   }
-  auto ray_of = [&](int u, int v) -> Eigen::Vector3d {
-    return rays_[size_t(v) * size_t(W) + size_t(u)].cast<double>();
-  };
+}
+
+// In pixel order: the merges summed per surfel, the violations flagged, and the pixels that
+// merged nowhere binned on a grid of side surfel_size into new surfels.
+void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
+                       SurfelFrameStats* st) {
+  const int W = K.width, H = K.height;
+  const double f = K.Focal();
+  const Eigen::Matrix3d R = world_from_body.linear();
+  const Eigen::Vector3d t = world_from_body.translation();
+  acc_.assign(vis_.size(), Accum{});
   fresh_.clear();
   fresh_index_.Clear();
   fresh_origin_ = t;
-  for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      const double r0 = range_[size_t(v) * size_t(W) + size_t(u)];
-      if (!(r0 > 0.0)) continue;
-      const Eigen::Vector3d ray = ray_of(u, v);
-      const double depth = r0 * ray.x();
-      const double ax = sb.axial_a + sb.axial_b * (depth - sb.axial_c) * (depth - sb.axial_c);
-      const double q = sb.quant_coefficient * depth * depth;
-      const double base2 = ax * ax + q * q / 12.0 + sb.min_sigma * sb.min_sigma;
-      // Neighbours on the same surface: within 3 sigma plus the step a surface tilted up to
-      // ~72 deg makes over the stride.
-      const double tol = 3.0 * std::sqrt(2.0 * base2) + r0 * s / f * tan_consistent;
-      double rn[4];
-      const int du[4] = {-s, s, 0, 0}, dv[4] = {0, 0, -s, s};
-      bool ok = u >= s && u + s < W && v >= s && v + s < H;
-      for (int i = 0; i < 4 && ok; ++i) {
-        rn[i] = range_[size_t(v + dv[i]) * size_t(W) + size_t(u + du[i])];
-        ok = rn[i] > 0.0 && std::abs(rn[i] - r0) <= tol;
+  const size_t npix = size_t(W) * size_t(H);
+  uint64_t last_key = CellHashTable::kEmpty;
+  uint32_t last_fi = 0;
+  for (size_t k = 0; k < npix; ++k) {
+    const Slot& px = slots_[k];
+    const uint32_t type = px.c >> kTypeShift;
+    if (type == kSkip) continue;
+    const Eigen::Vector3d P = pts_[k].cast<double>();
+    const double r0 = rng_[k];
+    const Eigen::Vector3d n = DecodeNormal32(px.b);
+    const double cos_i = std::max(1e-6, -n.dot(P) / r0);
+    const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
+    const float w = px.a;
+    if (type == kMergeType) {
+      const uint32_t vi = px.c & kVisMask;
+      Accum& a = acc_[vi];
+      const Eigen::Vector3f d = P.cast<float>() - vis_[vi].pc;
+      if (a.sw == 0.0f) {
+        a.radius = float(radius);
+        a.range = float(r0);
       }
-      if (ok) {  // a flying pixel lies off the line through its neighbours
-        ok = std::abs(rn[0] + rn[1] - 2.0 * r0) <= tol && std::abs(rn[2] + rn[3] - 2.0 * r0) <= tol;
-      }
-      if (!ok) {
-        ++st.unusable;
-        continue;
-      }
-      const Eigen::Vector3d P = r0 * ray;
-      const Eigen::Vector3d dx = rn[1] * ray_of(u + s, v) - rn[0] * ray_of(u - s, v);
-      const Eigen::Vector3d dy = rn[3] * ray_of(u, v + s) - rn[2] * ray_of(u, v - s);
-      Eigen::Vector3d nb = dx.cross(dy);
-      const double nn = nb.norm();
-      if (!(nn > 0.0)) {
-        ++st.unusable;
-        continue;
-      }
-      nb /= nn;
-      if (nb.dot(ray) > 0) nb = -nb;
-      const double cos_i = -nb.dot(ray);
-      if (cos_i < cos_incidence) {
-        ++st.unusable;
-        continue;
-      }
-      // Range sigma along the ray: axial and quantisation on the depth, and the lateral
-      // displacement of the ray, which on a surface tilted by theta moves the range by
-      // r * dphi * tan(theta).
-      const double tan_i = std::sqrt(std::max(0.0, 1.0 - cos_i * cos_i)) / cos_i;
-      const double lat = r0 * lateral_angle * tan_i;
-      const double sigma_ray2 = base2 + lat * lat;
-      // Weight from the sigma along the normal, the error the map is scored by.
-      const double w = 1.0 / (sigma_ray2 * cos_i * cos_i);
-      const Eigen::Vector3d pw = R * P + t, nw = R * nb, dw = R * ray;
-      const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
-
-      const uint32_t id = index_[size_t(v) * size_t(W) + size_t(u)];
-      if (id != kNoSurfel) {
-        const Block& b = blocks_[id >> kSlotBits];
-        const Packed& sp = b.s[id & (kMaxSlots - 1)];
-        Eigen::Vector3d ps;
-        Decode(b, sp, &ps);
-        const Eigen::Vector3d ns = DecodeNormal(sp.n).cast<double>();
-        const double rs = FromBf16(sp.radius), sigma_s = FromBf16(sp.sigma);
-        const double denom = ns.dot(dw);
-        const double den = std::max(std::abs(denom), 0.25);
-        const double ts = std::abs(denom) >= 0.25 ? ns.dot(ps - t) / denom : (ps - t).dot(dw);
-        const double lateral = (t + ts * dw - ps).norm();
-        if (lateral <= 1.5 * rs) {
-          const double delta = r0 - ts;
-          const double gate = k_gate * std::sqrt(sigma_ray2 + (sigma_s / den) * (sigma_s / den));
-          if (std::abs(delta) <= gate) {
-            if (ns.dot(nw) >= cos_normal) {
-              Merge(id, pw, nw, w, radius, r0);
-              ++st.merged;
-            } else {
-              ++st.conflicting;
-            }
-            continue;
-          }
-          if (delta > gate && lateral <= rs) {  // seen through
-            Touch(id, kViolated);
-            ++st.violations;
-          }
-        }
-      }
-      // 4. (collected) A new surfel per grid voxel.
-      const Eigen::Vector3i key(FastFloor(pw.x() * inv_bin_), FastFloor(pw.y() * inv_bin_),
-                                FastFloor(pw.z() * inv_bin_));
-      if ((key.array().abs() >= kCellIndexLimit).any()) {
-        ++st.invalid;
-        continue;
-      }
-      bool inserted = false;
-      const uint32_t fi =
-          fresh_index_.FindOrInsert(PackCellKey(key), uint32_t(fresh_.size()), &inserted);
-      const Eigen::Vector3f pl = (pw - t).cast<float>();
-      if (inserted) {
-        fresh_.emplace_back();
-        fresh_.back().p0 = pl;
-        fresh_.back().radius = float(radius);
-        fresh_.back().range = float(r0);
-      }
-      NewSurfel& ns = fresh_[fi];
-      const float wf = float(w);
-      ns.sum_wd += wf * (pl - ns.p0);
-      ns.sum_wn += wf * nw.cast<float>();
-      ns.sum_w += wf;
-      ns.radius = std::min(ns.radius, float(radius));
-      ns.range = std::min(ns.range, float(r0));
+      a.swd += w * d;
+      a.swn += w * n.cast<float>();
+      a.sw += w;
+      a.radius = std::min(a.radius, float(radius));
+      a.range = std::min(a.range, float(r0));
+      ++st->merged;
+      continue;
     }
+    if (px.c & kViolatedBit) {
+      acc_[px.c & kVisMask].violated = true;
+      ++st->violations;
+    }
+    const Eigen::Vector3d pw = R * P + t, nw = R * n;
+    const Eigen::Vector3i key(FastFloor(pw.x() * inv_bin_), FastFloor(pw.y() * inv_bin_),
+                              FastFloor(pw.z() * inv_bin_));
+    if ((key.array().abs() >= kCellIndexLimit).any()) {
+      ++st->invalid;
+      continue;
+    }
+    bool inserted = false;
+    const uint64_t packed = PackCellKey(key);
+    if (packed != last_key) {  // neighbouring pixels mostly fall in the same voxel
+      last_key = packed;
+      last_fi = fresh_index_.FindOrInsert(packed, uint32_t(fresh_.size()), &inserted);
+    }
+    const uint32_t fi = last_fi;
+    const Eigen::Vector3f pl = (pw - t).cast<float>();
+    if (inserted) {
+      fresh_.emplace_back();
+      fresh_.back().p0 = pl;
+      fresh_.back().radius = float(radius);
+      fresh_.back().range = float(r0);
+    }
+    NewSurfel& ns = fresh_[fi];
+    ns.sum_wd += w * (pl - ns.p0);
+    ns.sum_wn += w * nw.cast<float>();
+    ns.sum_w += w;
+    ns.radius = std::min(ns.radius, float(radius));
+    ns.range = std::min(ns.range, float(r0));
+    ns.near = ns.near || (px.c & kNearBit);
   }
-  EndFrame(&st);
-  ++frame_;
-  return st;
 }
 
-void SurfelMap::EndFrame(SurfelFrameStats* st) {
+// The weighted mean of the surfel and the frame's measurements merged into it (ElasticFusion
+// eq. 5-6, with the weight 1/sigma^2 for their confidence): p' = (W p + sum w q) / (W + sum w),
+// W = 1/sigma_s^2, the normal likewise, the radius the smallest. A surfel seen through and not
+// merged in the same frame loses a confirmation; unconfirmed, it is removed.
+void SurfelMap::Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats* st) {
+  (void)st;
   const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
-  // Violated and not merged in the same frame: one confirmation less; unconfirmed: removed.
-  for (const uint32_t id : touched_) {
+  const uint32_t timeout = uint32_t(options_.fused.timeout_frames);
+  const Eigen::Matrix3d R = world_from_body.linear();
+  for (size_t i = 0; i < vis_.size(); ++i) {
+    const Accum& a = acc_[i];
+    if (a.sw == 0.0f && !a.violated) continue;
+    const uint32_t id = vis_[i].id;
     Block& b = blocks_[id >> kSlotBits];
     Packed& s = b.s[id & (kMaxSlots - 1)];
-    if ((s.flags & kViolated) && !(s.flags & kMerged)) {
-      if (s.count < confirm) {
-        s.flags |= kDead;
-        ++b.dead;
-      } else {
-        if (s.count == confirm) {
-          --num_confirmed_;
-          ++b.tentative;
-          s.first = uint16_t(frame_);  // a new chance of timeout_frames
-        }
-        --s.count;
-        if (s.count == 0) {
-          s.flags |= kDead;
-          ++b.dead;
-        }
+    const bool was = Confirmed(s);
+    if (a.sw > 0.0f) {
+      Eigen::Vector3d p;
+      Decode(b, s, &p);
+      const double sigma = FromBf16(s.sigma);
+      const double Ws = 1.0 / (sigma * sigma), sum = Ws + double(a.sw);
+      p += R * (a.swd.cast<double>() / sum);
+      Encode(&b, p, &s);
+      const Eigen::Vector3d ns = DecodeNormal12(s.n).cast<double>();
+      EncodeNormal12((Ws * ns + R * a.swn.cast<double>()).normalized(), s.n);
+      s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
+      const double rs = size_ * (0.6 + 0.4 * double(s.bits & kRadiusMask) / 63.0);
+      const double radius = std::min(rs, double(a.radius));
+      const int code = int(std::lround((radius / size_ - 0.6) / 0.4 * 63.0));
+      s.bits = uint8_t((s.bits & ~kRadiusMask) | uint8_t(std::clamp(code, 0, 63)));
+      s.range = std::min(s.range, RangeCode(a.range));
+      if (s.count < 255) ++s.count;
+      if (!was && Confirmed(s)) {
+        ++num_confirmed_;
+        --b.tentative;
       }
+      continue;
     }
-    s.flags &= kDead;
+    // Seen through, not merged.
+    s.bits &= uint8_t(~(kNovel | kKept));
+    if (s.count >= confirm)
+      --s.count;
+    else
+      s.count = 0;  // an unconfirmed or kept single-view surfel: contradicted
+    if (was && !Confirmed(s)) {
+      --num_confirmed_;
+      ++b.tentative;
+      s.first = uint16_t(frame_);  // a new chance of timeout_frames
+      b.expiry = std::min(b.expiry, frame_ + timeout);
+    }
+    if (s.count == 0) ++b.dead;
   }
-  touched_.clear();
-  // New surfels.
+}
+
+void SurfelMap::Create(SurfelFrameStats* st) {
+  const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
+  const uint32_t timeout = uint32_t(options_.fused.timeout_frames);
   for (const NewSurfel& n : fresh_) {
     const Eigen::Vector3d p = fresh_origin_ + (n.p0 + n.sum_wd / n.sum_w).cast<double>();
     const uint32_t bi = BlockOf(p);
     Block& b = blocks_[bi];
     if (b.s.size() >= kMaxSlots) continue;  // a full block (never on a 0.5 m block at r >= 1 mm)
     Packed s{};
-    Encode(b, p, &s);
-    EncodeNormal(n.sum_wn.cast<double>().normalized(), s.n);
-    s.radius = ToBf16(n.radius);
+    Encode(&b, p, &s);
+    EncodeNormal12(n.sum_wn.cast<double>().normalized(), s.n);
+    const int code = int(std::lround((double(n.radius) / size_ - 0.6) / 0.4 * 63.0));
+    s.bits = uint8_t(std::clamp(code, 0, 63)) | (n.near ? 0 : kNovel);
     s.sigma = ToBf16(float(1.0 / std::sqrt(double(n.sum_w))));
-    s.first = s.last = uint16_t(frame_);
+    s.first = uint16_t(frame_);
     s.count = 1;
     s.range = RangeCode(n.range);
     if (b.s.size() == b.s.capacity())  // grow by an eighth: the slack stays small
       b.s.reserve(b.s.size() + std::max<size_t>(8, b.s.size() / 8));
     b.s.push_back(s);
     ++num_surfels_;
-    if (confirm <= 1)
+    if (confirm <= 1) {
       ++num_confirmed_;
-    else
+    } else {
       ++b.tentative;
+      b.expiry = std::min(b.expiry, frame_ + timeout);
+    }
     ++st->created;
   }
-  Sweep(st);
 }
 
-// Removes the dead surfels and the unconfirmed ones older than timeout_frames.
+// Removes the dead surfels and the unconfirmed ones older than timeout_frames (keeping, with
+// keep_novel, the novel ones whose sigma is small enough). Only blocks with something due.
 void SurfelMap::Sweep(SurfelFrameStats* st) {
-  const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
+  const FusedMapOptions& fo = options_.fused;
   const uint16_t now = uint16_t(frame_);
-  const uint16_t timeout = uint16_t(options_.fused.timeout_frames);
+  const uint32_t timeout = uint32_t(fo.timeout_frames);
+  const float keep_sigma = float(fo.keep_max_sigma);
   for (Block& b : blocks_) {
-    if (b.tentative == 0 && b.dead == 0) continue;
+    if (b.dead == 0 && (b.tentative == 0 || frame_ < b.expiry)) continue;
     size_t out = 0;
+    uint32_t expiry = kNever;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = 65535;
+      b.hi[a] = 0;
+    }
     for (size_t i = 0; i < b.s.size(); ++i) {
-      const Packed& s = b.s[i];
-      const bool tentative = s.count < confirm;
-      const bool expired = tentative && uint16_t(now - s.first) >= timeout;
-      if ((s.flags & kDead) || expired) {
-        if (tentative) --b.tentative;  // a dead surfel is tentative (count < confirm) or 0
+      Packed s = b.s[i];
+      bool remove = s.count == 0;
+      if (!remove && !Confirmed(s)) {
+        const uint32_t age = uint16_t(now - s.first);
+        if (age >= timeout) {
+          if (fo.keep_novel && (s.bits & kNovel) && FromBf16(s.sigma) <= keep_sigma) {
+            s.bits |= kKept;
+            --b.tentative;
+            ++num_confirmed_;
+            ++st->kept;
+          } else {
+            remove = true;
+          }
+        } else {
+          expiry = std::min(expiry, frame_ + (timeout - age));
+        }
+      }
+      if (remove) {
+        --b.tentative;  // a dead surfel is unconfirmed
         --num_surfels_;
         ++st->removed;
         continue;
+      }
+      for (int a = 0; a < 3; ++a) {
+        b.lo[a] = std::min(b.lo[a], s.p[a]);
+        b.hi[a] = std::max(b.hi[a], s.p[a]);
       }
       b.s[out++] = s;
     }
@@ -473,39 +736,145 @@ void SurfelMap::Sweep(SurfelFrameStats* st) {
     // otherwise keep its peak capacity).
     if (b.s.capacity() > out + out / 4 + 16) b.s.shrink_to_fit();
     b.dead = 0;
+    b.expiry = expiry;
   }
 }
 
+SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body_points,
+                                        const Eigen::Isometry3d& world_from_body,
+                                        const CameraIntrinsics& K) {
+  SurfelFrameStats st;
+  st.received = body_points.size();
+  const int W = K.width, H = K.height;
+  const size_t npix = size_t(W) * size_t(H);
+  const double f = K.Focal(), cx = W / 2.0, cy = H / 2.0;
+
+  // 1. The frame's points back to the pixels whose rays they lie on (the nearest per pixel).
+  constexpr uint32_t kNoPixel = std::numeric_limits<uint32_t>::max();
+  pixel_of_.resize(body_points.size());
+  const size_t point_chunk = 4096;
+  std::vector<size_t> invalid(mapping_detail::ChunkCount(body_points.size(), point_chunk), 0);
+  ForEachChunk(body_points.size(), point_chunk, threads_, [&](size_t c, size_t i0, size_t i1) {
+    for (size_t i = i0; i < i1; ++i) {
+      const Eigen::Vector3d& p = body_points[i];
+      pixel_of_[i] = kNoPixel;
+      if (!p.allFinite() || !(p.x() > 0.0)) {
+        ++invalid[c];
+        continue;
+      }
+      const double uf = cx - f * p.y() / p.x() - 0.5, vf = cy - f * p.z() / p.x() - 0.5;
+      if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) {
+        ++invalid[c];
+        continue;
+      }
+      pixel_of_[i] = uint32_t(size_t(std::lround(vf)) * size_t(W) + size_t(std::lround(uf)));
+    }
+  });
+  for (const size_t n : invalid) st.invalid += n;
+  pts_.assign(npix, Eigen::Vector3f::Zero());
+  rng_.assign(npix, 0.0f);
+  for (size_t i = 0; i < body_points.size(); ++i) {
+    const uint32_t k = pixel_of_[i];
+    if (k == kNoPixel) continue;
+    const float r = float(body_points[i].norm());
+    if (rng_[k] == 0.0f || r < rng_[k]) {
+      rng_[k] = r;
+      pts_[k] = body_points[i].cast<float>();
+    }
+  }
+  // The deepest measurement of each tile, and over each tile's neighbours (a surfel's splat
+  // reaches at most kMaxSplat pixels from its centre).
+  const int tw = (W + kTile - 1) / kTile, th = (H + kTile - 1) / kTile;
+  const int cw = (W + kCoarse - 1) / kCoarse, ch = (H + kCoarse - 1) / kCoarse;
+  tile_raw_.assign(size_t(tw) * size_t(th), -1.0f);
+  coarse_max_.assign(size_t(cw) * size_t(ch), -1.0f);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const float d = pts_[size_t(v) * size_t(W) + size_t(u)].x();
+      if (!(d > 0.0f)) continue;
+      float& t = tile_raw_[size_t(v / kTile) * size_t(tw) + size_t(u / kTile)];
+      t = std::max(t, d);
+    }
+  tile_max_.assign(tile_raw_.size(), -1.0f);
+  for (int ty = 0; ty < th; ++ty)
+    for (int tx = 0; tx < tw; ++tx) {
+      const float t = tile_raw_[size_t(ty) * size_t(tw) + size_t(tx)];
+      float& c =
+          coarse_max_[size_t(ty * kTile / kCoarse) * size_t(cw) + size_t(tx * kTile / kCoarse)];
+      c = std::max(c, t);
+      float m = -1.0f;
+      for (int y = std::max(0, ty - 1); y <= std::min(th - 1, ty + 1); ++y)
+        for (int x = std::max(0, tx - 1); x <= std::min(tw - 1, tx + 1); ++x)
+          m = std::max(m, tile_raw_[size_t(y) * size_t(tw) + size_t(x)]);
+      tile_max_[size_t(ty) * size_t(tw) + size_t(tx)] = m;
+    }
+
+  // 2. The surfels in view and their index map.
+  slots_.resize(npix);
+  Project(world_from_body.inverse(), K);
+  Splat(K);
+  // 3. Each pixel's measurement, then merges, violations and new surfels.
+  Measure(K, &st);
+  Gather(world_from_body, K, &st);
+  Apply(world_from_body, &st);
+  Create(&st);
+  Sweep(&st);
+  // The surfels in view and the new surfels of a frame vary: give back what a frame with many
+  // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
+  // few thousand).
+  if (vis_.capacity() > 2 * vis_.size() + 4096) {
+    vis_.shrink_to_fit();
+    acc_.shrink_to_fit();
+  }
+  if (fresh_.capacity() > 2 * fresh_.size() + 1024) {
+    std::vector<NewSurfel>().swap(fresh_);
+    fresh_index_ = CellHashTable();
+  }
+  ++frame_;
+  return st;
+}
+
+size_t SurfelMap::ScratchBytes() const {
+  size_t bytes = fresh_index_.Bytes() + kHeapBlockOverhead;
+  bytes +=
+      pixel_of_.capacity() * sizeof(uint32_t) + pts_.capacity() * sizeof(Eigen::Vector3f) +
+      rng_.capacity() * sizeof(float) +
+      (tile_max_.capacity() + tile_raw_.capacity() + coarse_max_.capacity()) * sizeof(float) +
+      slots_.capacity() * sizeof(Slot) + vis_.capacity() * sizeof(Visible) +
+      acc_.capacity() * sizeof(Accum) +
+      (band_start_.capacity() + band_items_.capacity() + band_fill_.capacity()) * sizeof(uint32_t) +
+      fresh_.capacity() * sizeof(NewSurfel) + 12 * kHeapBlockOverhead;
+  bytes += chunk_vis_.capacity() * sizeof(std::vector<Visible>) + kHeapBlockOverhead;
+  for (const std::vector<Visible>& c : chunk_vis_)
+    if (c.capacity() > 0) bytes += c.capacity() * sizeof(Visible) + kHeapBlockOverhead;
+  return bytes;
+}
+
 size_t SurfelMap::Bytes() const {
-  size_t bytes =
-      sizeof(*this) + block_index_.Bytes() + fresh_index_.Bytes() + 2 * kHeapBlockOverhead;
+  size_t bytes = sizeof(*this) + block_index_.Bytes() + kHeapBlockOverhead;
   bytes += blocks_.capacity() * sizeof(Block) + kHeapBlockOverhead;
   for (const Block& b : blocks_)
     if (b.s.capacity() > 0) bytes += b.s.capacity() * sizeof(Packed) + kHeapBlockOverhead;
-  bytes += range_.capacity() * sizeof(float) + zbuf_.capacity() * sizeof(float) +
-           dist_.capacity() * sizeof(float) + zsig_.capacity() * sizeof(float) +
-           rays_.capacity() * sizeof(Eigen::Vector3f) + index_.capacity() * sizeof(uint32_t) +
-           touched_.capacity() * sizeof(uint32_t) + fresh_.capacity() * sizeof(NewSurfel) +
-           6 * kHeapBlockOverhead;
-  return bytes;
+  return bytes + ScratchBytes();
 }
 
 std::vector<SurfelValue> SurfelMap::Surfels(bool all) const {
   std::vector<SurfelValue> out;
   out.reserve(all ? num_surfels_ : num_confirmed_);
-  const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
   for (const Block& b : blocks_)
     for (const Packed& s : b.s) {
-      const bool confirmed = s.count >= confirm;
+      if (s.count == 0) continue;
+      const bool confirmed = Confirmed(s);
       if (!all && !confirmed) continue;
       SurfelValue v;
       Decode(b, s, &v.position);
-      v.normal = DecodeNormal(s.n).cast<double>();
-      v.radius = FromBf16(s.radius);
+      v.normal = DecodeNormal12(s.n).cast<double>();
+      v.radius = size_ * (0.6 + 0.4 * double(s.bits & kRadiusMask) / 63.0);
       v.sigma = FromBf16(s.sigma);
       v.count = s.count;
       v.range = 0.05 * s.range;
       v.confirmed = confirmed;
+      v.kept = (s.bits & kKept) != 0;
       out.push_back(v);
     }
   return out;

@@ -230,6 +230,8 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     m.Get("normal_stride", &fo.normal_stride);
     m.Get("confirm_frames", &fo.confirm_frames);
     m.Get("timeout_frames", &fo.timeout_frames);
+    m.Get("keep_novel", &fo.keep_novel);
+    m.Number("keep_max_sigma", &fo.keep_max_sigma, 0, 1);
     if (m.Has("sensor")) {
       Fields b(m.Node("sensor"), m.Sub("sensor"));
       fo.sensor_from_camera = false;
@@ -423,6 +425,7 @@ void Scenario::Validate() const {
 
 PointMapOptions ResolvedMapOptions(const Scenario& s) {
   PointMapOptions o = s.map;
+  o.fused.threads = s.camera.threads;  // the scenario's thread count (0 = all cores)
   if (!o.fused.sensor_from_camera) return o;
   const SensorNoise& n = s.camera.noise;
   SensorBelief& b = o.fused.sensor;
@@ -536,6 +539,8 @@ std::string ScenarioToYaml(const Scenario& s) {
     << "normal_stride" << YAML::Value << s.map.fused.normal_stride << YAML::Key << "confirm_frames"
     << YAML::Value << s.map.fused.confirm_frames << YAML::Key << "timeout_frames" << YAML::Value
     << s.map.fused.timeout_frames;
+  e << YAML::Key << "keep_novel" << YAML::Value << s.map.fused.keep_novel << YAML::Key
+    << "keep_max_sigma" << YAML::Value << s.map.fused.keep_max_sigma;
   if (!s.map.fused.sensor_from_camera) {
     const SensorBelief& b = s.map.fused.sensor;
     e << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap << YAML::Key << "axial_a"

@@ -58,6 +58,11 @@ struct MapStatistics {
   size_t cells = 0;   // cells holding at least one point
   size_t voxels = 0;  // search voxels allocated
   size_t bytes = 0;   // as Bytes()
+  // map.method: fused: of `bytes`, the per-frame scratch (image-sized buffers and the surfels in
+  // view: set by the camera and the view, not by the map's size); surfels held but not (yet)
+  // part of the map (unconfirmed, waiting for their timeout).
+  size_t scratch_bytes = 0;
+  size_t unconfirmed = 0;
   // points_per_cell[k] = number of cells holding exactly k points (k = 0 is always 0: a cell
   // that loses its last point is removed).
   std::vector<size_t> points_per_cell;

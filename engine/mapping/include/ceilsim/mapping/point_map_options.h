@@ -50,10 +50,18 @@ struct FusedMapOptions {
   // surfel not confirmed within timeout_frames frames of its creation is removed.
   int confirm_frames = 2;
   int timeout_frames = 15;
+  // A surfel that times out unconfirmed is kept (confirmed as single-view surface) instead of
+  // removed when it is novel (none of its measurements met a surfel within 2 surfel_size along
+  // its ray: it covers surface the map did not have), was never seen through, and its sigma is
+  // at most keep_max_sigma. Redundant copies of mapped surface and contradicted returns go.
+  bool keep_novel = true;
+  double keep_max_sigma = 0.01;  // m
   SensorBelief sensor;
   // true: the simulation fills `sensor` from the scenario's camera noise (the robot knows its
   // sensor's model); false: `sensor` as given (scenario key map.sensor).
   bool sensor_from_camera = true;
+  // Threads of InsertFrame (0 = all cores). The map's bytes do not depend on it.
+  int threads = 0;
 };
 
 struct PointMapOptions {

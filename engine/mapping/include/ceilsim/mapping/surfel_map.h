@@ -39,7 +39,8 @@ struct SurfelValue {
   double sigma = 0.0;                                  // metres: 1/sqrt(sum of the merged weights)
   uint32_t count = 0;      // frames that merged into it (saturates at 255)
   double range = 0.0;      // metres: range of the nearest measurement merged (0.05 m steps)
-  bool confirmed = false;  // count >= confirm_frames
+  bool confirmed = false;  // count >= confirm_frames, or kept
+  bool kept = false;       // confirmed as consistent single-view surface (keep_novel)
 };
 
 // What one fused frame did (a subset of PointMap's InsertStats, filled by InsertFrame).
@@ -52,6 +53,7 @@ struct SurfelFrameStats {
   size_t violations = 0;   // measurements behind a surfel they saw through
   size_t created = 0;      // new surfels
   size_t removed = 0;      // surfels removed (violated or timed out)
+  size_t kept = 0;         // timed out unconfirmed but novel and consistent: kept (keep_novel)
 };
 
 class SurfelMap {
@@ -71,34 +73,61 @@ class SurfelMap {
   // Memory held: blocks at their capacity, the block hash, the per-frame scratch, plus 16 bytes
   // of allocator overhead per heap block.
   size_t Bytes() const;
+  // Of Bytes(): the per-frame scratch (image-sized buffers and the surfels in view), which
+  // depends on the camera and the view, not on the map's size.
+  size_t ScratchBytes() const;
   // Confirmed surfels (all when `all`), blocks in creation order, each block's surfels in
   // storage order: deterministic for a given sequence of frames.
   std::vector<SurfelValue> Surfels(bool all = false) const;
   uint32_t frames() const { return frame_; }
+  // Surfels in view of the last frame that were projected (after the occlusion culling).
+  size_t LastVisible() const { return vis_.size(); }
 
-  // Storage of one surfel: 22 bytes (position as 16-bit fixed point in its block, octahedral
-  // normal, bfloat16 radius and sigma).
-  static constexpr size_t kSurfelBytes = 22;
+  // Storage of one surfel: 16 bytes (position as 16-bit fixed point in its block, octahedral
+  // normal in 2 x 12 bits, bfloat16 sigma, 6-bit radius, frame created, count, range, flags).
+  static constexpr size_t kSurfelBytes = 16;
   // Side of the storage blocks (metres): surfels are culled and stored per block.
   static constexpr double kBlockSide = 0.5;
 
  private:
   struct Packed {
-    uint16_t p[3];           // position in the block: origin + (p - 16384) * kStep
-    int16_t n[2];            // octahedral normal (Cigolle et al. 2014)
-    uint16_t radius, sigma;  // bfloat16
-    uint16_t first, last;    // frame created, frame last merged (mod 2^16)
-    uint8_t count;           // frames merged
-    uint8_t flags;           // per-frame state (kMerged, kViolated, kTouched, kDead)
-    uint8_t range;           // nearest merged range in 0.05 m steps
-    uint8_t pad;
+    uint16_t p[3];   // position in the block: origin + (p - 16384) * kStep
+    uint16_t sigma;  // bfloat16, metres
+    uint16_t first;  // frame created, or frame it lost its confirmation (mod 2^16)
+    uint8_t n[3];    // octahedral normal (Cigolle et al. 2014), two 12-bit fields
+    uint8_t bits;    // bits 0-5 radius (0.6 .. 1 surfel_size), 6 novel, 7 kept
+    uint8_t count;   // frames merged, saturating at 255; 0 = dead
+    uint8_t range;   // nearest merged range in 0.05 m steps
   };
   static_assert(sizeof(Packed) == kSurfelBytes);
   struct Block {
-    Eigen::Vector3i index;  // block (i, j, k): origin = index * kBlockSide
-    uint32_t tentative = 0;
-    uint32_t dead = 0;
+    Eigen::Vector3i index;   // block (i, j, k): origin = index * kBlockSide
+    uint16_t lo[3], hi[3];   // bounds of its surfels' p (lo > hi: none yet)
+    uint32_t tentative = 0;  // surfels not confirmed
+    uint32_t dead = 0;       // surfels marked dead, not yet swept
+    uint32_t expiry = 0;     // frame at which its oldest tentative surfel times out
     std::vector<Packed> s;
+  };
+  // A surfel in view of the frame: camera-frame geometry and its splat, and what the frame's
+  // measurements did to it.
+  struct Visible {
+    Eigen::Vector3f pc, nc;  // camera (body) frame position and unit normal
+    float radius, sigma;
+    int16_t u0, u1, v0, v1;  // the pixels its splat covers
+    uint32_t id;             // block << kSlotBits | slot
+  };
+  struct Accum {  // the frame's measurements merged into a visible surfel (camera frame)
+    Eigen::Vector3f swd = Eigen::Vector3f::Zero();  // sum of w (q - pc)
+    Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
+    float sw = 0.0f;
+    float radius = 0.0f, range = 0.0f;  // smallest of the merged
+    bool violated = false;
+  };
+  struct Slot {  // a pixel: during the splat (depth, d2, vis), then the measurement
+    float a;     // splat: depth of the winning surfel; measurement: weight
+    uint32_t b;  // splat: squared distance to its centre (float bits); measurement: normal
+    uint32_t c;  // splat: index into vis_; measurement: code (see surfel_map.cpp)
+    float s;     // splat: sigma of the winning surfel
   };
   struct NewSurfel {  // a new surfel's measurements of this frame (offsets from p0)
     Eigen::Vector3f p0 = Eigen::Vector3f::Zero();      // first measurement, relative to origin_
@@ -107,35 +136,43 @@ class SurfelMap {
     float sum_w = 0.0f;
     float radius = 0.0f;
     float range = 0.0f;
+    bool near = false;  // a measurement of it met a surfel near it in range (not novel)
   };
 
+  bool Confirmed(const Packed& s) const;
   void Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const;
-  void Encode(const Block& b, const Eigen::Vector3d& p, Packed* s) const;
+  void Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const;
   uint32_t BlockOf(const Eigen::Vector3d& p);  // creates the block if needed
-  void Merge(uint32_t id, const Eigen::Vector3d& p, const Eigen::Vector3d& n, double w,
-             double radius, double range);
-  void Touch(uint32_t id, uint8_t flag);
-  void Splat(const Eigen::Isometry3d& camera_from_world, const CameraIntrinsics& K);
-  void EndFrame(SurfelFrameStats* st);
+  void Project(const Eigen::Isometry3d& camera_from_world, const CameraIntrinsics& K);
+  void Splat(const CameraIntrinsics& K);
+  void Measure(const CameraIntrinsics& K, SurfelFrameStats* st);
+  void Gather(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
+              SurfelFrameStats* st);
+  void Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats* st);
+  void Create(SurfelFrameStats* st);
   void Sweep(SurfelFrameStats* st);
 
   PointMapOptions options_;
   double size_ = 0.0;     // surfel_size
   double inv_bin_ = 0.0;  // 1 / surfel_size: the new-surfel grid
+  int threads_ = 1;
   std::vector<Block> blocks_;
   CellHashTable block_index_;  // block key -> index into blocks_
   size_t num_surfels_ = 0, num_confirmed_ = 0;
   uint32_t frame_ = 0;
 
   // Scratch reused across frames.
-  std::vector<float> range_;           // the frame's range image, 0 = none
-  std::vector<float> zbuf_;            // depth of the surfel splatted in each pixel
-  std::vector<float> dist_;            // its centre's squared distance to the pixel, pixels^2
-  std::vector<float> zsig_;            // its sigma
-  std::vector<Eigen::Vector3f> rays_;  // unit ray of each pixel, for rays_k_
-  CameraIntrinsics rays_k_;
-  std::vector<uint32_t> index_;  // surfel id (block << 15 | slot) per pixel
-  std::vector<uint32_t> touched_;
+  std::vector<uint32_t> pixel_of_;    // pixel of each body point (or none)
+  std::vector<Eigen::Vector3f> pts_;  // the frame's point per pixel (body frame)
+  std::vector<float> rng_;            // its range, 0 = none
+  std::vector<float> tile_max_;       // largest depth measured in each 8 x 8 tile, dilated
+  std::vector<float> tile_raw_;       // the same before dilation
+  std::vector<float> coarse_max_;     // ... in each 32 x 32 tile
+  std::vector<Slot> slots_;           // per pixel
+  std::vector<Visible> vis_;          // surfels in view
+  std::vector<Accum> acc_;            // per vis_
+  std::vector<std::vector<Visible>> chunk_vis_;  // per block chunk, concatenated into vis_
+  std::vector<uint32_t> band_start_, band_items_, band_fill_;  // vis_ entries by band of rows
   std::vector<NewSurfel> fresh_;
   CellHashTable fresh_index_;                               // grid voxel -> index into fresh_
   Eigen::Vector3d fresh_origin_ = Eigen::Vector3d::Zero();  // the frame's camera position
