@@ -435,29 +435,36 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         // The difference along one image axis: between the neighbours `s` away on both sides,
         // or at the image border between the pixel and the pixel 2 s inside; false when the
         // pixel is not consistent with them (a depth edge, or a flying pixel off their line).
-        auto axis = [&](int du, int dv, Eigen::Vector3d* d) {
-          const int um = u - du * s, vm = v - dv * s, up = u + du * s, vp = v + dv * s;
-          auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H; };
-          const bool has_m = inside(um, vm), has_p = inside(up, vp);
-          if (has_m && has_p) {
-            const double rm = range(um, vm), rp = range(up, vp);
-            if (!(rm > 0.0) || !(rp > 0.0)) return false;
-            if (std::abs(rm - r0) > tol || std::abs(rp - r0) > tol) return false;
-            if (std::abs(rm + rp - 2.0 * r0) > tol) return false;
-            *d = (point(up, vp) - point(um, vm)).cast<double>();
-            return true;
-          }
-          const int sign = has_p ? 1 : -1;
-          const int u1 = u + sign * du * s, v1 = v + sign * dv * s;
-          const int u2 = u + 2 * sign * du * s, v2 = v + 2 * sign * dv * s;
+        auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H; };
+        // One side alone: the pixel and the pixels `step` and 2 `step` away on that side, the middle
+        // one on the line through the other two; the difference over 2 step.
+        auto one_sided = [&](int du, int dv, int sign, int step, Eigen::Vector3d* d) {
+          const int u1 = u + sign * du * step, v1 = v + sign * dv * step;
+          const int u2 = u + 2 * sign * du * step, v2 = v + 2 * sign * dv * step;
           if (!inside(u1, v1) || !inside(u2, v2)) return false;
           const double r1 = range(u1, v1), r2 = range(u2, v2);
           if (!(r1 > 0.0) || !(r2 > 0.0)) return false;
           if (std::abs(r1 - r0) > tol || std::abs(r2 - r1) > tol) return false;
           if (std::abs(r0 - 2.0 * r1 + r2) > tol) return false;
-          // The same baseline as the two-sided difference.
           *d = double(sign) * (point(u2, v2).cast<double>() - P);
           return true;
+        };
+        // The difference along one image axis: between the neighbours `s` away on both sides;
+        // at the image border or a depth edge, along the one side that is consistent (`s`,
+        // then 1 pixel: a thin leg or the rim of an object); false when no side is (a flying
+        // pixel lies off both surfaces it blends).
+        auto axis = [&](int du, int dv, Eigen::Vector3d* d) {
+          const int um = u - du * s, vm = v - dv * s, up = u + du * s, vp = v + dv * s;
+          if (inside(um, vm) && inside(up, vp)) {
+            const double rm = range(um, vm), rp = range(up, vp);
+            if (rm > 0.0 && rp > 0.0 && std::abs(rm - r0) <= tol && std::abs(rp - r0) <= tol &&
+                std::abs(rm + rp - 2.0 * r0) <= tol) {
+              *d = (point(up, vp) - point(um, vm)).cast<double>();
+              return true;
+            }
+          }
+          return one_sided(du, dv, 1, s, d) || one_sided(du, dv, -1, s, d) ||
+                 (s > 1 && (one_sided(du, dv, 1, 1, d) || one_sided(du, dv, -1, 1, d)));
         };
         Eigen::Vector3d dx, dy;
         if (!axis(-1, 0, &dx) || !axis(0, -1, &dy)) {  // +u is -y (left), +v is -z (up)

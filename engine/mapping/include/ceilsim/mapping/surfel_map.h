@@ -4,21 +4,28 @@
 // position, normal, radius, a sigma (1 / sqrt of the summed weights 1/sigma^2 of the
 // measurements merged into it) and a count of the frames that confirmed it.
 //
-// A frame is fused in four steps:
+// A frame is fused in these steps (docs/mapping.md, "A frame, step by step"):
 //  1. the body points go back to their pixels (they lie on the pixel rays of K) and each pixel
-//     gets a normal from the cross product of its neighbours; pixels without four consistent
-//     neighbours (depth edges, flying pixels) are not used;
-//  2. the surfels near the camera are splatted into an index map: the nearest per pixel, and of
-//     surfels at one depth (within their sigmas) the one whose centre is nearest the pixel;
+//     gets a normal from the cross product of its neighbours (one-sided at the image border);
+//     pixels without consistent neighbours (depth edges, flying pixels) are not used;
+//  2. the surfels that can meet a measurement (in the frustum, facing the camera, not behind
+//     everything measured around them) are splatted into an index map over the pixels whose
+//     rays meet their discs: the nearest per pixel, and of surfels at one depth (within their
+//     sigmas) the one whose centre is nearest the ray;
 //  3. each pixel's measurement merges into the surfel it sees when their ranges along the ray
 //     agree within gate_sigmas sigma and their normals within max_normal_angle, with the weight
-//     1/sigma^2 of SensorBelief (depth- and incidence-dependent). A measurement far behind the
-//     surfel it sees has seen through it (a free-space violation): a surfel violated and not
-//     confirmed in the same frame loses a confirmation, an unconfirmed one is removed;
+//     1/sigma^2 of SensorBelief (depth- and incidence-dependent); the merges of a frame are
+//     summed per surfel and applied once. A measurement far behind the surfel it sees has seen
+//     through it (a free-space violation): a surfel violated and not merged in the same frame
+//     loses a confirmation, an unconfirmed one is removed;
 //  4. the pixels that merged nowhere become new surfels, one per grid voxel of side
-//     surfel_size.
-// Surfels not confirmed within timeout_frames are removed. Everything is sequential in pixel
-// order: the result does not depend on a thread count.
+//     surfel_size; a new surfel none of whose measurements met a surfel within 2 surfel_size
+//     along its ray is novel.
+// Surfels not confirmed within timeout_frames are removed, except (keep_novel) novel ones never
+// seen through whose sigma is at most keep_max_sigma: they are kept as single-view surface.
+// Steps 1-3 run on `threads` threads over fixed chunks (image rows, blocks), each writing only
+// its own outputs; what depends on order (sums, new surfels) runs in pixel order: the same
+// frames give the same bytes whatever the thread count.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
