@@ -184,6 +184,10 @@ TEST(ScenarioTest, FusedMapOptionsOutOfRangeAreRefusedWithTheKey) {
   EXPECT_NE(e.find("timeout_frames = -3"), std::string::npos) << e;
   e = ErrorOf("map: {max_incidence_deg: 90}\n");
   EXPECT_NE(e.find("max_incidence_deg = 90"), std::string::npos) << e;
+  e = ErrorOf("map: {keep_max_sigma: -0.01}\n");
+  EXPECT_NE(e.find("bad.yaml.map.keep_max_sigma = -0.01"), std::string::npos) << e;
+  e = ErrorOf("map: {keep_novel: maybe}\n");
+  EXPECT_NE(e.find("keep_novel"), std::string::npos) << e;
   e = ErrorOf("map: {sensor: {axial_a: -0.001}}\n");  // a negative weight's sigma
   EXPECT_NE(e.find("map.sensor.axial_a = -0.001"), std::string::npos) << e;
   e = ErrorOf(
@@ -196,7 +200,8 @@ TEST(ScenarioTest, FusedMapOptionsOutOfRangeAreRefusedWithTheKey) {
 TEST(ScenarioTest, FusedMapOptionsRoundTripAndTheBeliefFollowsTheCamera) {
   const Scenario a = ParseScenario(
       "map: {method: fused, surfel_size: 0.025, gate_sigmas: 2.5, confirm_frames: 3, "
-      "timeout_frames: 9, max_normal_angle_deg: 45, max_incidence_deg: 70, normal_stride: 1}\n",
+      "timeout_frames: 9, max_normal_angle_deg: 45, max_incidence_deg: 70, normal_stride: 1, "
+      "keep_novel: false, keep_max_sigma: 0.004}\n",
       "a.yaml");
   const Scenario b = ParseScenario(ScenarioToYaml(a), "b.yaml");
   EXPECT_EQ(b.map.method, MapMethod::kFused);
@@ -207,6 +212,10 @@ TEST(ScenarioTest, FusedMapOptionsRoundTripAndTheBeliefFollowsTheCamera) {
   EXPECT_NEAR(b.map.fused.max_normal_angle, 45 * kPi / 180, 1e-12);
   EXPECT_NEAR(b.map.fused.max_incidence, 70 * kPi / 180, 1e-12);
   EXPECT_EQ(b.map.fused.normal_stride, 1);
+  EXPECT_FALSE(b.map.fused.keep_novel);
+  EXPECT_DOUBLE_EQ(b.map.fused.keep_max_sigma, 0.004);
+  // The map runs on the scenario's thread count.
+  EXPECT_EQ(ResolvedMapOptions(b).fused.threads, b.camera.threads);
   // The belief is the camera's noise model unless map.sensor is given.
   const PointMapOptions r = ResolvedMapOptions(b);
   EXPECT_DOUBLE_EQ(r.fused.sensor.axial_a, b.camera.noise.axial_a);
