@@ -43,7 +43,7 @@ struct FusedMapOptions {
   double gate_sigmas = 3.0;
   double max_normal_angle = 1.0471975511965976;  // rad (60 deg)
   // Pixels seen more obliquely than this are not used (their normal and range are unreliable).
-  double max_incidence = 1.3962634015954636;  // rad (80 deg)
+  double max_incidence = 1.4835298641951802;  // rad (85 deg)
   // Neighbours used for a pixel's normal: the pixels normal_stride away left/right and up/down.
   int normal_stride = 2;
   // A surfel is confirmed (part of Points()) once merged in confirm_frames distinct frames; a
@@ -55,7 +55,7 @@ struct FusedMapOptions {
   // its ray: it covers surface the map did not have), was never seen through, and its sigma is
   // at most keep_max_sigma. Redundant copies of mapped surface and contradicted returns go.
   bool keep_novel = true;
-  double keep_max_sigma = 0.01;  // m
+  double keep_max_sigma = 0.015;  // m
   SensorBelief sensor;
   // true: the simulation fills `sensor` from the scenario's camera noise (the robot knows its
   // sensor's model); false: `sensor` as given (scenario key map.sensor).
