@@ -246,11 +246,12 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   std::printf("  map             %zu points in %zu cells, %.1f MB\n", stats.points, stats.cells,
               double(stats.bytes) / 1e6);
   if (stats.points > 0 && scenario.map.method == MapMethod::kFused)
-    std::printf("                  %.1f bytes a point (%.1f without the %.1f MB per-frame scratch; "
-                "%zu unconfirmed surfels held)\n",
-                double(stats.bytes) / double(stats.points),
-                double(stats.bytes - stats.scratch_bytes) / double(stats.points),
-                double(stats.scratch_bytes) / 1e6, stats.unconfirmed);
+    std::printf(
+        "                  %.1f bytes a point (%.1f without the %.1f MB per-frame scratch; "
+        "%zu unconfirmed surfels held)\n",
+        double(stats.bytes) / double(stats.points),
+        double(stats.bytes - stats.scratch_bytes) / double(stats.points),
+        double(stats.scratch_bytes) / 1e6, stats.unconfirmed);
   std::printf("  map accuracy    mean %.4f m, max %.4f m; completeness %.1f %%\n",
               score.accuracy_mean, score.accuracy_max, 100.0 * score.completeness);
   std::printf("                  p95 %.4f m, p99 %.4f m (map.method %s)\n", score.accuracy_p95,

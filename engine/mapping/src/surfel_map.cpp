@@ -436,8 +436,8 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         // or at the image border between the pixel and the pixel 2 s inside; false when the
         // pixel is not consistent with them (a depth edge, or a flying pixel off their line).
         auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H; };
-        // One side alone: the pixel and the pixels `step` and 2 `step` away on that side, the middle
-        // one on the line through the other two; the difference over 2 step.
+        // One side alone: the pixel and the pixels `step` and 2 `step` away on that side, the
+        // middle one on the line through the other two; the difference over 2 step.
         auto one_sided = [&](int du, int dv, int sign, int step, Eigen::Vector3d* d) {
           const int u1 = u + sign * du * step, v1 = v + sign * dv * step;
           const int u2 = u + 2 * sign * du * step, v2 = v + 2 * sign * dv * step;
