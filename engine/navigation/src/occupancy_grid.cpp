@@ -82,9 +82,17 @@ OccupancyGrid OccupancyGrid::FromText(const std::vector<std::string>& text, doub
   return g;
 }
 
+// Clamped to +-2^29 cells (27,000 km at 5 cm): a wild point stays far outside any grid, its
+// conversion to int is defined (a double beyond int's range is undefined behaviour) and the
+// difference of two cells cannot overflow.
 GridCell OccupancyGrid::CellOf(double x, double y) const {
-  return {int(std::floor((x - origin_.x()) / options_.resolution)),
-          int(std::floor((y - origin_.y()) / options_.resolution))};
+  constexpr double kLimit = double(1 << 29);
+  const auto cell = [](double v) {
+    const double f = std::floor(v);
+    return f >= kLimit ? int(kLimit) : f >= -kLimit ? int(f) : int(-kLimit);  // NaN: -2^29
+  };
+  return {cell((x - origin_.x()) / options_.resolution),
+          cell((y - origin_.y()) / options_.resolution)};
 }
 
 Eigen::Vector2d OccupancyGrid::Centre(GridCell c) const {
