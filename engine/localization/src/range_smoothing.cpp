@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "ceilsim/core/error.h"
-#include "parallel_chunks.h"
+#include "ceilsim/core/parallel_chunks.h"
 
 namespace ceilsim::localization {
 
@@ -41,7 +41,7 @@ void BoxPass(const ImageF& src, const ImageF& range, int R, bool rows, int threa
   const float* s = src.data.data();
   const float* valid = range.data.data();
   float* o = out->data.data();
-  detail::ForEachChunk(size_t(H), kRowsPerChunk, threads, [&](size_t, size_t begin, size_t end) {
+  parallel::ForEachChunk(size_t(H), kRowsPerChunk, threads, [&](size_t, size_t begin, size_t end) {
     for (int v = int(begin); v < int(end); ++v) {
       const size_t row = size_t(v) * size_t(W);
       for (int u = 0; u < W; ++u) {

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/parallel_chunks.h"
 #include "ceilsim/core/pose.h"
 #include "ceilsim/localization/se3.h"
-#include "parallel_chunks.h"
 
 namespace ceilsim::localization {
 namespace {
@@ -50,10 +50,10 @@ ChunkSum Linearize(const std::vector<Eigen::Vector3d>& source, const Registratio
   // Exp_c(xi) = Trans(c) Exp(xi) Trans(-c). Yaw then means turning in place, so the
   // information's eigen-directions separate turning from sliding (the degeneracy test needs it).
   const Eigen::Vector3d centre = T.translation();
-  std::vector<ChunkSum> sums(detail::ChunkCount(source.size(), kChunk));
+  std::vector<ChunkSum> sums(parallel::ChunkCount(source.size(), kChunk));
   const auto& tp = target.points();
   const auto& tn = target.normals();
-  detail::ForEachChunk(source.size(), kChunk, threads, [&](size_t c, size_t begin, size_t end) {
+  parallel::ForEachChunk(source.size(), kChunk, threads, [&](size_t c, size_t begin, size_t end) {
     ChunkSum s;
     for (size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d p = T * source[i];

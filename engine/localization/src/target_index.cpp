@@ -7,7 +7,7 @@
 #include <string>
 
 #include "ceilsim/core/error.h"
-#include "parallel_chunks.h"
+#include "ceilsim/core/parallel_chunks.h"
 
 namespace ceilsim::localization {
 namespace {
@@ -168,7 +168,7 @@ void TargetIndex::EstimateNormalsFrom(size_t first) {
   normals_.resize(points_.size(), Eigen::Vector3d::Zero());
   const int k = options_.normal_neighbours;
   std::vector<Eigen::Vector3d> moved(options_.project_to_surface ? points_.size() - first : 0);
-  detail::ForEachChunk(
+  parallel::ForEachChunk(
       points_.size() - first, 4096, options_.threads, [&](size_t, size_t begin, size_t end) {
         for (size_t i = first + begin; i < first + end; ++i) {
           const std::vector<size_t> nb = KNearest(points_[i], k);

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/parallel_chunks.h"
 #include "ceilsim/localization/target_index.h"
 #include "flat_key_map.h"
-#include "parallel_chunks.h"
 
 namespace ceilsim::localization {
 namespace {
@@ -134,31 +134,32 @@ void VoxelTarget::EstimatePlanes(const std::vector<uint32_t>& slots) {
   const double f = options_.crease_noise_factor;
   std::vector<Eigen::Vector3d> normal(slots.size()), mean(slots.size());
   std::vector<uint32_t> found(slots.size() * size_t(k), kNoSlot);
-  detail::ForEachChunk(slots.size(), 256, options_.threads, [&](size_t, size_t begin, size_t end) {
-    std::vector<uint32_t> nb;
-    std::vector<size_t> idx;
-    for (size_t i = begin; i < end; ++i) {
-      centroid_grid_.KNearest(centroids_[slots[i]], k, &nb);
-      idx.assign(nb.begin(), nb.end());
-      // The crease test's noise: the neighbours' mean expected variance (TargetIndex::Build).
-      double noise = 0.0;
-      if (f > 0.0) {
-        for (uint32_t j : nb) {
-          const Voxel& v = voxels_[j];
-          if (v.inverse_variance > 0.0) noise += f * v.count / v.inverse_variance;
+  parallel::ForEachChunk(
+      slots.size(), 256, options_.threads, [&](size_t, size_t begin, size_t end) {
+        std::vector<uint32_t> nb;
+        std::vector<size_t> idx;
+        for (size_t i = begin; i < end; ++i) {
+          centroid_grid_.KNearest(centroids_[slots[i]], k, &nb);
+          idx.assign(nb.begin(), nb.end());
+          // The crease test's noise: the neighbours' mean expected variance (TargetIndex::Build).
+          double noise = 0.0;
+          if (f > 0.0) {
+            for (uint32_t j : nb) {
+              const Voxel& v = voxels_[j];
+              if (v.inverse_variance > 0.0) noise += f * v.count / v.inverse_variance;
+            }
+            noise /= double(std::max<size_t>(nb.size(), 1));
+          }
+          double variation = 0.0;
+          normal[i] = PcaNormal(centroids_, idx, &variation, noise);
+          if (options_.max_surface_variation > 0.0 && variation > options_.max_surface_variation)
+            normal[i].setZero();  // a crease or a corner: no plane
+          mean[i].setZero();
+          for (size_t a = 0; a < nb.size(); ++a) found[i * size_t(k) + a] = nb[a];
+          for (uint32_t j : nb) mean[i] += centroids_[j];
+          mean[i] /= double(std::max<size_t>(nb.size(), 1));
         }
-        noise /= double(std::max<size_t>(nb.size(), 1));
-      }
-      double variation = 0.0;
-      normal[i] = PcaNormal(centroids_, idx, &variation, noise);
-      if (options_.max_surface_variation > 0.0 && variation > options_.max_surface_variation)
-        normal[i].setZero();  // a crease or a corner: no plane
-      mean[i].setZero();
-      for (size_t a = 0; a < nb.size(); ++a) found[i * size_t(k) + a] = nb[a];
-      for (uint32_t j : nb) mean[i] += centroids_[j];
-      mean[i] /= double(std::max<size_t>(nb.size(), 1));
-    }
-  });
+      });
   for (size_t i = 0; i < slots.size(); ++i) {
     Voxel& v = voxels_[slots[i]];
     normals_[slots[i]] = normal[i];

@@ -7,13 +7,13 @@
 #include <cstring>
 #include <limits>
 
-#include "parallel_chunks.h"
+#include "ceilsim/core/parallel_chunks.h"
 
 namespace ceilsim {
 
 namespace {
 
-using mapping_detail::ForEachChunk;
+using parallel::ForEachChunk;
 
 constexpr double kStep = SurfelMap::kBlockSide / 32768.0;  // position quantum, 15 um
 constexpr uint32_t kSlotBits = 15;
@@ -125,7 +125,7 @@ SurfelMap::SurfelMap(const PointMapOptions& options) : options_(options) {
   assert(options.fused.surfel_size > 0);
   size_ = options_.fused.surfel_size;
   inv_bin_ = 1.0 / size_;
-  threads_ = mapping_detail::ResolveThreads(options_.fused.threads);
+  threads_ = parallel::ResolveThreads(options_.fused.threads);
 }
 
 void SurfelMap::Clear() {
@@ -202,7 +202,7 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
     return 1.5 * radius * std::min(tan_i, 4.0) + k_gate * (sd + 4.0 * sigma_s) + 0.02;
   };
   const size_t chunk = 32;
-  const size_t chunks = mapping_detail::ChunkCount(blocks_.size(), chunk);
+  const size_t chunks = parallel::ChunkCount(blocks_.size(), chunk);
   if (chunk_vis_.size() < chunks) chunk_vis_.resize(chunks);
   ForEachChunk(blocks_.size(), chunk, threads_, [&](size_t c, size_t begin, size_t end) {
     std::vector<Visible>& out = chunk_vis_[c];
@@ -409,7 +409,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
   const double k_gate = fo.gate_sigmas;
   const double novel_distance = 2.0 * size_;
   const size_t rows_per_chunk = 8;
-  const size_t chunks = mapping_detail::ChunkCount(size_t(H), rows_per_chunk);
+  const size_t chunks = parallel::ChunkCount(size_t(H), rows_per_chunk);
   std::vector<size_t> unusable(chunks, 0), conflicting(chunks, 0);
   ForEachChunk(size_t(H), rows_per_chunk, threads_, [&](size_t c, size_t row0, size_t row1) {
     auto point = [&](int u, int v) -> const Eigen::Vector3f& {
@@ -760,7 +760,7 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   constexpr uint32_t kNoPixel = std::numeric_limits<uint32_t>::max();
   pixel_of_.resize(body_points.size());
   const size_t point_chunk = 4096;
-  std::vector<size_t> invalid(mapping_detail::ChunkCount(body_points.size(), point_chunk), 0);
+  std::vector<size_t> invalid(parallel::ChunkCount(body_points.size(), point_chunk), 0);
   ForEachChunk(body_points.size(), point_chunk, threads_, [&](size_t c, size_t i0, size_t i1) {
     for (size_t i = i0; i < i1; ++i) {
       const Eigen::Vector3d& p = body_points[i];
