@@ -26,6 +26,18 @@ TEST(MapAccuracy, DistancesToKnownSurfaces) {
   EXPECT_NEAR(MapAccuracy(w, {{2.0, 2.0, 1.25}}, 0.5).max, 0.5, 1e-12);
 }
 
+TEST(MapAccuracy, SurfaceDistancesAreTheSameBytesForAnyThreadCount) {
+  const World w = EmptyRoom(40, 0.1);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 10000; ++i)  // more than two chunks of 4096
+    pts.push_back({0.013 * (i % 300), 0.0041 * (i % 977), 0.00025 * i});
+  const std::vector<double> one = SurfaceDistances(w, pts, 0.5, 1);
+  ASSERT_EQ(one.size(), pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) ASSERT_EQ(one[i], w.SurfaceDistance(pts[i], 0.5)) << i;
+  for (const int threads : {2, 3, 0})
+    EXPECT_EQ(SurfaceDistances(w, pts, 0.5, threads), one) << threads;
+}
+
 TEST(Completeness, ShareOfSamplesNearTheMap) {
   const std::vector<Eigen::Vector3d> samples = {{0, 0, 0}, {1, 0, 0}, {5, 5, 5}, {-0.05, -0.05, 0}};
   const std::vector<Eigen::Vector3d> map = {{0.05, 0, 0}, {1, 0.3, 0}, {-0.1, -0.1, 0}};

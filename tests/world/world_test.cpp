@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
 #include "ceilsim/core/error.h"
 
 namespace ceilsim {
@@ -85,6 +89,65 @@ TEST(World, SurfaceDistanceInABox) {
   EXPECT_NEAR(w.SurfaceDistance({2.5, 2.1, 0.6}, 3.0), 0.3, 1e-12);  // east face
   EXPECT_TRUE(w.Occupied({2.1, 2.1, 0.6}));
   EXPECT_FALSE(w.Occupied({2.1, 2.1, 0.71}));
+}
+
+// The search before the ring order: every cell of the (2 reach + 1)^2 square, walls only (no
+// floor, ceiling or objects: the test compares the wall part, the rest is shared code).
+double SquareSearchWalls(const World& w, const Eigen::Vector3d& p, double max_search) {
+  double best = max_search;
+  const Eigen::Vector2i c = w.CellOf(p.x(), p.y());
+  const bool inside_wall = w.IsWall(c.x(), c.y());
+  const int reach = int(std::ceil(max_search / w.scale)) + 1;
+  for (int dy = -reach; dy <= reach; ++dy)
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int ix = c.x() + dx, iy = c.y() + dy;
+      if (w.IsWall(ix, iy) == inside_wall) continue;
+      const Eigen::Vector2d lo = w.CellMin(ix, iy), hi = lo + Eigen::Vector2d(w.scale, w.scale);
+      const double ex = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+      const double ey = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+      double d = std::hypot(ex, ey);
+      if (!inside_wall) {
+        const double fz = w.FloorAt(c.x(), c.y());
+        d = std::hypot(d, std::max({fz - p.z(), 0.0, p.z() - w.ceiling}));
+      }
+      best = std::min(best, d);
+    }
+  if (!inside_wall) {
+    best = std::min(best, std::abs(p.z() - w.FloorAt(c.x(), c.y())));
+    best = std::min(best, std::abs(w.ceiling - p.z()));
+  }
+  return best;
+}
+
+TEST(World, SurfaceDistanceRingSearchEqualsTheWholeSquareBitForBit) {
+  // A 5 cm grid with scattered pillars and a step, points anywhere (inside walls, near and far
+  // from surfaces, below the floor, above the ceiling): the ring search that stops early must
+  // give the same double as searching the whole square.
+  World w;
+  w.cols = 120;
+  w.rows = 90;
+  w.scale = 0.05;
+  w.origin = {-1.3, 0.7};
+  w.wall.assign(size_t(w.cols) * w.rows, 0);
+  uint32_t state = 12345;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  for (size_t i = 0; i < w.wall.size(); ++i) w.wall[i] = next() % 97 == 0;
+  for (int iy = 40; iy < 50; ++iy)
+    for (int ix = 10; ix < 90; ++ix) w.wall[size_t(iy) * w.cols + ix] = 1;
+  w.Finalize();
+  int exact_hits = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d p(
+        w.origin.x() - 0.2 + (next() % 65536) / 65536.0 * (w.cols * w.scale + 0.4),
+        w.origin.y() - 0.2 + (next() % 65536) / 65536.0 * (w.rows * w.scale + 0.4),
+        -0.2 + (next() % 65536) / 65536.0 * 3.0);
+    for (const double search : {0.5, 0.12, 2.0}) {
+      const double ring = w.SurfaceDistance(p, search), square = SquareSearchWalls(w, p, search);
+      ASSERT_EQ(ring, square) << p.transpose() << " search " << search;
+      exact_hits += ring < search;
+    }
+  }
+  EXPECT_GT(exact_hits, 30000);  // most points found a surface within the search
 }
 
 }  // namespace

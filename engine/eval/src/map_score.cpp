@@ -5,6 +5,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "ceilsim/core/parallel_chunks.h"
+
 namespace ceilsim::eval {
 namespace {
 
@@ -26,9 +28,13 @@ Eigen::Vector3i KeyOf(const Eigen::Vector3d& p, double side) {
 }  // namespace
 
 std::vector<double> SurfaceDistances(const World& world, const std::vector<Eigen::Vector3d>& points,
-                                     double max_search) {
+                                     double max_search, int threads) {
   std::vector<double> d(points.size());
-  for (size_t i = 0; i < points.size(); ++i) d[i] = world.SurfaceDistance(points[i], max_search);
+  parallel::ForEachChunk(points.size(), 4096, parallel::ResolveThreads(threads),
+                         [&](size_t, size_t begin, size_t end) {
+                           for (size_t i = begin; i < end; ++i)
+                             d[i] = world.SurfaceDistance(points[i], max_search);
+                         });
   return d;
 }
 

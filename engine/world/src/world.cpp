@@ -104,23 +104,35 @@ double World::SurfaceDistance(const Eigen::Vector3d& p, double max_search) const
   const Eigen::Vector2i c = CellOf(p.x(), p.y());
   const bool inside_wall = IsWall(c.x(), c.y());
   const int reach = int(std::ceil(max_search / scale)) + 1;
-  // Walls (and floor steps), as the boundaries of cell squares.
-  for (int dy = -reach; dy <= reach; ++dy) {
-    for (int dx = -reach; dx <= reach; ++dx) {
-      const int ix = c.x() + dx, iy = c.y() + dy;
-      const bool w = IsWall(ix, iy);
-      if (w == inside_wall) continue;  // the boundary lies between cells of different kind
-      const Eigen::Vector2d lo = CellMin(ix, iy), hi = lo + Eigen::Vector2d(scale, scale);
-      const double ex = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
-      const double ey = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
-      double d2 = std::hypot(ex, ey);
-      if (!inside_wall) {
-        // Only the part of the wall between floor and ceiling is a visible surface.
-        const double fz = FloorAt(c.x(), c.y());
-        const double ez = std::max({fz - p.z(), 0.0, p.z() - ceiling});
-        d2 = std::hypot(d2, ez);
-      }
-      best = std::min(best, d2);
+  // Walls (and floor steps), as the boundaries of cell squares, searched in rings of cells
+  // around c: every cell of ring r (Chebyshev distance r from c) is at least (r - 1) cells
+  // away from p, so once that bound reaches the best distance no further ring can lower it.
+  // The minimum over the rings searched is the minimum over the whole square, bit for bit.
+  const double fz = inside_wall ? 0.0 : FloorAt(c.x(), c.y());
+  const double ez = inside_wall ? 0.0 : std::max({fz - p.z(), 0.0, p.z() - ceiling});
+  auto visit = [&](int ix, int iy) {
+    if (IsWall(ix, iy) == inside_wall) return;  // the boundary lies between cells of different kind
+    const Eigen::Vector2d lo = CellMin(ix, iy), hi = lo + Eigen::Vector2d(scale, scale);
+    const double ex = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+    const double ey = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+    double d2 = std::hypot(ex, ey);
+    // Only the part of the wall between floor and ceiling is a visible surface.
+    if (!inside_wall) d2 = std::hypot(d2, ez);
+    best = std::min(best, d2);
+  };
+  // (The bound gives up a billionth of a cell to rounding in CellMin.)
+  for (int r = 0; r <= reach && (double(std::max(r - 1, 0)) - 1e-9) * scale < best; ++r) {
+    if (r == 0) {
+      visit(c.x(), c.y());
+      continue;
+    }
+    for (int dx = -r; dx <= r; ++dx) {
+      visit(c.x() + dx, c.y() - r);
+      visit(c.x() + dx, c.y() + r);
+    }
+    for (int dy = -r + 1; dy <= r - 1; ++dy) {
+      visit(c.x() - r, c.y() + dy);
+      visit(c.x() + r, c.y() + dy);
     }
   }
   if (!inside_wall) {

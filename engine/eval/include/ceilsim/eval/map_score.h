@@ -20,9 +20,10 @@ MapAccuracyResult MapAccuracy(const World& world, const std::vector<Eigen::Vecto
                               double max_search = 0.5);
 // The same figures of given distances (metres, >= 0).
 MapAccuracyResult SummarizeDistances(std::vector<double> distances);
-// World::SurfaceDistance of each point, searched up to max_search metres.
+// World::SurfaceDistance of each point, searched up to max_search metres, on `threads` threads
+// (0 = every core; each point's distance is its own, so any thread count gives the same bytes).
 std::vector<double> SurfaceDistances(const World& world, const std::vector<Eigen::Vector3d>& points,
-                                     double max_search = 0.5);
+                                     double max_search = 0.5, int threads = 0);
 
 // Accuracy of the points whose measurement range lies in [lo, hi) (the last band also takes
 // ranges >= its hi: nothing is left out), for bands edges[i] .. edges[i + 1].
