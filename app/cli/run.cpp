@@ -259,6 +259,10 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   for (const Simulation::MapScore::Band& b : score.bands)
     std::printf("    range %g-%g m  mean %.4f m, p95 %.4f m, %zu points\n", b.lo, b.hi, b.mean,
                 b.p95, b.points);
+  if (score.unbanded)
+    std::printf(
+        "    no range       %zu points (no measurement recorded in or beside their voxel)\n",
+        score.unbanded);
   std::printf(
       "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
       fig.render_ms, fig.backproject_ms, fig.localize_ms, fig.insert_ms);

@@ -132,6 +132,8 @@ JsonObject RunMetricsHead(const Simulation& sim, const RunFigures& f, double wal
         .Add("map.accuracy_p95_band_" + band + "_m", b.p95)
         .Add("map.points_band_" + band, b.points);
   }
+  if (sim.scenario().map.method == MapMethod::kReport)
+    m.Add("map.points_unbanded", f.score.unbanded);
   return m;
 }
 

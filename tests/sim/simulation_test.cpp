@@ -79,6 +79,32 @@ TEST(SimulationTest, MeasureWithExactPoseMapsTheTrueSurface) {
   EXPECT_NEAR(r.at(16, 12) * sim.last_measurement().intrinsics.UnitRay(16, 12).x(), 2.475, 1e-5);
 }
 
+TEST(SimulationTest, TheReportsMapIsBandedByTheNearestRangeRecordedInItsVoxel) {
+  // The report's map keeps no ranges; the simulator records the nearest range inserted in each
+  // voxel. One frame from the middle of the 5 m box (camera at x = 2.5): the wall ahead is
+  // 2.475 m away and the farthest point seen about 3.4 m, so every point is banded, in 0-2 m
+  // (the floor near the robot) or 2-4 m (the wall, the far floor and ceiling).
+  Simulation sim(Quiet(), Box());
+  sim.Measure();
+  Simulation::MapScore score = sim.ScoreMap();
+  ASSERT_EQ(score.bands.size(), 4u);
+  EXPECT_EQ(score.unbanded, 0u);
+  EXPECT_EQ(score.bands[0].points + score.bands[1].points, sim.map().NumPoints());
+  EXPECT_GT(score.bands[1].points, 0u);
+  EXPECT_EQ(score.bands[2].points + score.bands[3].points, 0u);
+  const size_t near_before = score.bands[0].points;
+  // 1.2 m closer the wall is 1.275 m away: its voxels now hold a range below 2 m.
+  for (int i = 0; i < 12; ++i) sim.Drive(0.1);
+  sim.Measure();
+  score = sim.ScoreMap();
+  EXPECT_EQ(score.unbanded, 0u);
+  size_t total = 0;
+  for (const auto& b : score.bands) total += b.points;
+  EXPECT_EQ(total, sim.map().NumPoints());
+  EXPECT_GT(score.bands[0].points, near_before);
+  EXPECT_LT(score.bands[0].mean, 0.02);  // exact poses, no noise: the averaging's error only
+}
+
 TEST(SimulationTest, KidnapIntoAWallIsRefused) {
   Simulation sim(Quiet(), Box());
   EXPECT_THROW(sim.Kidnap({0.1, 2.5, 0.0}), InputError);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -33,6 +34,9 @@ struct Simulation::Impl {
   // index into seen_points, which keeps the order they were first seen in: deterministic).
   CellHashTable seen_surface;
   std::vector<Eigen::Vector3d> seen_points;
+  // map.method report: packed voxel key (side map.threshold) -> the nearest range inserted
+  // there (float bits), for the accuracy by range band.
+  CellHashTable report_range;
   // Keys known to be in seen_surface, so most pixels need no lookup in the large table: a
   // direct-mapped cache of recent keys (slot by the key's low bits mixed) and the previous
   // image row's keys. Only ever holds keys already inserted: skipping them changes nothing.
@@ -239,6 +243,7 @@ const FrameRecord& Simulation::Measure() {
     const auto m0 = Clock::now();
     map_->InsertFrame(body, T, last_.intrinsics);
     const auto m1 = Clock::now();
+    if (!map_->fused()) RecordReportRanges(body, T);
     map_ms = Ms(m0, m1);
     localizer_->AddToMap(registration_points, T);
     target_ms = Ms(m1, Clock::now());
@@ -280,6 +285,7 @@ const FrameRecord& Simulation::Measure() {
 
 void Simulation::InsertOpenFrame(const Eigen::Isometry3d& T) {
   map_->InsertFrame(open_body_, T, last_.intrinsics);
+  if (!map_->fused()) RecordReportRanges(open_body_, T);
   for (size_t i = 0; i < open_body_.size(); ++i) last_points_world_[i] = T * open_body_[i];
   frames_.back().map_points = map_->NumPoints();
   open_frame_ = false;
@@ -305,6 +311,32 @@ void Simulation::SetEstimate(const Pose& camera_pose) {
   if (!open_frame_) return;
   frames_.back().estimate = frames_.back().online = p;
   InsertOpenFrame(T);
+}
+
+namespace {
+Eigen::Vector3i VoxelIndex(const Eigen::Vector3d& p, double side) {
+  const auto index = [side](double v) {
+    return int(std::clamp(std::floor(v / side), double(-kCellIndexLimit), double(kCellIndexLimit)));
+  };
+  return {index(p.x()), index(p.y()), index(p.z())};
+}
+}  // namespace
+
+void Simulation::RecordReportRanges(const std::vector<Eigen::Vector3d>& body,
+                                    const Eigen::Isometry3d& T) {
+  const double side = scenario_.map.threshold;
+  for (const Eigen::Vector3d& b : body) {
+    if (!b.allFinite()) continue;
+    const float range = float(b.norm());  // the camera is the body frame's origin
+    uint32_t bits;
+    std::memcpy(&bits, &range, sizeof bits);
+    bool inserted = false;
+    uint32_t& v =
+        impl_->report_range.FindOrInsert(PackCellKey(VoxelIndex(T * b, side)), bits, &inserted);
+    float old;
+    std::memcpy(&old, &v, sizeof old);
+    if (!inserted && range < old) v = bits;
+  }
 }
 
 void Simulation::RecordSeenSurface(const Pose& true_pose, const ImageF& exact) {
@@ -464,6 +496,7 @@ void Simulation::ResetMap() {
   mapping_paused_ = false;
   impl_->seen_surface.Clear();
   impl_->seen_points.clear();
+  impl_->report_range.Clear();
   std::fill(impl_->recent.begin(), impl_->recent.end(), CellHashTable::kEmpty);
   ResetLocalizer();
 }
@@ -549,9 +582,37 @@ Simulation::MapScore Simulation::ScoreMap() const {
   s.accuracy_max = a.max;
   s.accuracy_p95 = a.p95;
   s.accuracy_p99 = a.p99;
-  if (map_->fused())
-    for (const eval::RangeBandAccuracy& b : eval::AccuracyByRange(d, ranges, {0, 2, 4, 6, 8}))
-      s.bands.push_back({b.lo, b.hi, b.accuracy.mean, b.accuracy.p95, b.accuracy.count});
+  std::vector<double> banded_d;
+  if (!map_->fused()) {
+    // The report's map keeps no ranges: the nearest range recorded in each point's voxel.
+    const double side = scenario_.map.threshold;
+    std::vector<double> banded_r;
+    const auto nearest_range = [&](const Eigen::Vector3i& c) {
+      const uint32_t v = impl_->report_range.Find(PackCellKey(c));
+      float r = std::numeric_limits<float>::infinity();
+      if (v != CellHashTable::kNone) std::memcpy(&r, &v, sizeof r);
+      return r;
+    };
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Eigen::Vector3i c = VoxelIndex(pts[i], side);
+      float best = nearest_range(c);  // its own voxel, else the nearest of its neighbours'
+      if (!std::isfinite(best))
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+              best = std::min(best, nearest_range(c + Eigen::Vector3i(dx, dy, dz)));
+      if (!std::isfinite(best)) {
+        ++s.unbanded;
+        continue;
+      }
+      banded_d.push_back(d[i]);
+      banded_r.push_back(best);
+    }
+    ranges = std::move(banded_r);
+  }
+  for (const eval::RangeBandAccuracy& b :
+       eval::AccuracyByRange(map_->fused() ? d : banded_d, ranges, {0, 2, 4, 6, 8}))
+    s.bands.push_back({b.lo, b.hi, b.accuracy.mean, b.accuracy.p95, b.accuracy.count});
   s.completeness = eval::Completeness(impl_->seen_points, pts, 2.0 * scenario_.map.threshold);
   return s;
 }

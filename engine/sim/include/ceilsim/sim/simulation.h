@@ -154,12 +154,17 @@ class Simulation {
     double accuracy_mean = 0, accuracy_max = 0, completeness = 0;
     double accuracy_p95 = 0, accuracy_p99 = 0;
     // By the range of the measurement that made each point (0-2, 2-4, 4-6, 6-8 m; 8 m and
-    // beyond count in the last band); empty when the map keeps no ranges (map.method: report).
+    // beyond count in the last band). The fused map keeps the range of the nearest measurement
+    // merged into each surfel; the report's map keeps none, so for it the simulator records,
+    // beside the map and outside the robot, the nearest range of the measurements inserted into
+    // each voxel of side map.threshold, and a point takes its voxel's (or, when its average moved
+    // it out, the nearest of its 26 neighbours'); points with neither are `unbanded`.
     struct Band {
       double lo = 0, hi = 0, mean = 0, p95 = 0;
       size_t points = 0;
     };
     std::vector<Band> bands;
+    size_t unbanded = 0;
   };
   MapScore ScoreMap() const;
   // Trajectories in TUM form (camera optical frame).
@@ -178,6 +183,8 @@ class Simulation {
   LocalizationReport Localize(const std::vector<Eigen::Vector3d>& body_points);
   void ResetLocalizer();
   void RecordSeenSurface(const Pose& true_pose, const ImageF& exact);
+  // map.method report: the nearest range inserted into each voxel (MapScore::bands).
+  void RecordReportRanges(const std::vector<Eigen::Vector3d>& body, const Eigen::Isometry3d& T);
   void ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
                       const Eigen::Isometry3d& estimate);
   double FreeDistance(const PlanarPose& from, double distance) const;
