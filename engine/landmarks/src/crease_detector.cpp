@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/parallel_chunks.h"
 
 namespace ceilsim {
 
@@ -182,7 +183,8 @@ ImageF RemoveUnsupported(const ImageF& range, const CreaseOptions& o) {
 
 }  // namespace
 
-std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& o) {
+std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& o,
+                                            int threads) {
   const ImageF cleaned = RemoveUnsupported(m.range, o);
   const ImageF& range = cleaned;
   const int W = range.width, H = range.height;
@@ -223,161 +225,191 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
   const int h = o.window_half_rows;
   constexpr int kMaxWindow = 32;
 
-  // 1. Candidates: every pixel that passes the per-pixel tests.
-  std::vector<Candidate> candidates;
-  std::vector<int> at(N, -1);  // candidate index per pixel
+  // 1. Candidates: every pixel that passes the per-pixel tests. Rows are independent: chunks
+  // of rows on any number of threads, each into its own list, joined in row order.
   const Eigen::Vector3d up = -down;
   const double min_cos_incidence = std::cos(o.max_incidence);
   const double max_sin_tilt = std::sin(o.max_tilt);
-  for (int row = h; row + h < H; ++row) {
-    const int r0 = row - h, r1 = row + h;
-    // A side window of `width` columns starting next to the centre is usable when its pixels
-    // and the pairs linking them to the centre hold no invalid pixel and no depth jump.
-    // Up to max_invalid_fraction of a window may be dropped-out pixels.
-    auto few_invalid = [&](int u0, int u1) {
-      return invalid_count.Box(u0, u1, r0, r1) <=
-             int(o.max_invalid_fraction * double((u1 - u0 + 1) * (r1 - r0 + 1)));
-    };
-    auto clear_left = [&](int u, int width) {
-      return u - width >= 0 && few_invalid(u - width, u - 1) &&
-             jump_count.Box(u - width, u - 1, r0, r1) == 0;
-    };
-    auto clear_right = [&](int u, int width) {
-      return u + width < W && few_invalid(u + 1, u + width) &&
-             jump_count.Box(u, u + width - 1, r0, r1) == 0;
-    };
-    // Widest usable window up to w, or 0 when even min_window_cols is not usable.
-    auto widest = [&](auto clear, int u, int w) {
-      for (int k = w; k >= o.min_window_cols; --k)
-        if (clear(u, k)) return k;
-      return 0;
-    };
-    for (int u = 1; u + 1 < W; ++u) {
-      const size_t i = size_t(row) * size_t(W) + size_t(u);
-      const double r = range.data[i];
-      if (!valid[i] || r > o.max_range) continue;
-      if (!valid[i - 1] && !valid[i + 1]) continue;
-      const int w =
-          std::min(kMaxWindow, std::max(o.window_cols, int(std::ceil(o.window_width * f / r))));
-      const double planar_tol = o.planar_rms + o.planar_rms_r2 * r * r;
-      const double edge_tol = o.edge_pixels * r / f + planar_tol;
-      const double jump_tol = o.max_jump + o.max_jump_relative * r;
-      const Eigen::Vector3d& p = points[i];
-      const int wl = widest(clear_left, u, w), wr = widest(clear_right, u, w);
+  const int scan_rows = std::max(0, H - 2 * h);
+  constexpr size_t kRowsPerChunk = 8;
+  std::vector<std::vector<Candidate>> found_in(
+      parallel::ChunkCount(size_t(scan_rows), kRowsPerChunk));
+  parallel::ForEachChunk(
+      size_t(scan_rows), kRowsPerChunk, parallel::ResolveThreads(threads),
+      [&](size_t chunk, size_t k0, size_t k1) {
+        std::vector<Candidate>& candidates = found_in[chunk];
+        // The planes of the last windows, by first column: a crease's right window is the left one
+        // of the pixel w + 1 columns on, and FitPlane is a pure function of the window's moments.
+        struct Fitted {
+          int u0 = -1, u1 = -1;
+          Plane plane;
+        };
+        std::array<Fitted, 64> fitted;
+        for (int row = h + int(k0); row < h + int(k1); ++row) {
+          const int r0 = row - h, r1 = row + h;
+          for (Fitted& slot : fitted) slot.u0 = -1;
+          auto fit = [&](int u0, int u1) -> const Plane& {
+            Fitted& slot = fitted[size_t(u0) & 63];
+            if (slot.u0 != u0 || slot.u1 != u1)
+              slot.u0 = u0, slot.u1 = u1, slot.plane = FitPlane(moments.Box(u0, u1, r0, r1));
+            return slot.plane;
+          };
+          // A side window of `width` columns starting next to the centre is usable when its pixels
+          // and the pairs linking them to the centre hold no invalid pixel and no depth jump.
+          // Up to max_invalid_fraction of a window may be dropped-out pixels.
+          auto few_invalid = [&](int u0, int u1) {
+            return invalid_count.Box(u0, u1, r0, r1) <=
+                   int(o.max_invalid_fraction * double((u1 - u0 + 1) * (r1 - r0 + 1)));
+          };
+          auto clear_left = [&](int u, int width) {
+            return u - width >= 0 && few_invalid(u - width, u - 1) &&
+                   jump_count.Box(u - width, u - 1, r0, r1) == 0;
+          };
+          auto clear_right = [&](int u, int width) {
+            return u + width < W && few_invalid(u + 1, u + width) &&
+                   jump_count.Box(u, u + width - 1, r0, r1) == 0;
+          };
+          // Widest usable window up to w, or 0 when even min_window_cols is not usable.
+          auto widest = [&](auto clear, int u, int w) {
+            for (int k = w; k >= o.min_window_cols; --k)
+              if (clear(u, k)) return k;
+            return 0;
+          };
+          for (int u = 1; u + 1 < W; ++u) {
+            const size_t i = size_t(row) * size_t(W) + size_t(u);
+            const double r = range.data[i];
+            if (!valid[i] || r > o.max_range) continue;
+            if (!valid[i - 1] && !valid[i + 1]) continue;
+            const int w = std::min(kMaxWindow,
+                                   std::max(o.window_cols, int(std::ceil(o.window_width * f / r))));
+            const double planar_tol = o.planar_rms + o.planar_rms_r2 * r * r;
+            const double edge_tol = o.edge_pixels * r / f + planar_tol;
+            const double jump_tol = o.max_jump + o.max_jump_relative * r;
+            const Eigen::Vector3d& p = points[i];
+            const int wl = widest(clear_left, u, w), wr = widest(clear_right, u, w);
 
-      Candidate c;
-      bool found = false;
-      if (wl > 0 && wr > 0) {
-        // A crease: both sides continuous with the centre.
-        const Plane left = FitPlane(moments.Box(u - wl, u - 1, r0, r1));
-        const Plane right = FitPlane(moments.Box(u + 1, u + wr, r0, r1));
-        const double angle = std::acos(std::clamp(left.normal.dot(right.normal), -1.0, 1.0));
-        Eigen::Vector3d dir = left.normal.cross(right.normal);
-        if (left.rms <= planar_tol && right.rms <= planar_tol && angle >= o.min_angle) {
-          dir.normalize();
-          if (dir.dot(down) > 0.0) dir = -dir;
-          const bool upright = !use_gravity || std::abs(dir.dot(down)) >= min_cos_tilt;
-          const bool on_both = std::abs(left.normal.dot(p - left.centroid)) <= edge_tol &&
-                               std::abs(right.normal.dot(p - right.centroid)) <= edge_tol;
-          if (upright && on_both) {
-            // The point of the crease line (intersection of the two planes) nearest to p.
-            Eigen::Matrix3d A;
-            A.row(0) = left.normal.transpose();
-            A.row(1) = right.normal.transpose();
-            A.row(2) = dir.transpose();
-            const Eigen::Vector3d b(left.normal.dot(left.centroid),
-                                    right.normal.dot(right.centroid), dir.dot(p));
-            const Eigen::Vector3d x = A.partialPivLu().solve(b);
-            if ((x - p).norm() <= 2.0 * edge_tol) {
+            Candidate c;
+            bool found = false;
+            if (wl > 0 && wr > 0) {
+              // A crease: both sides continuous with the centre.
+              const Plane left = fit(u - wl, u - 1);
+              const Plane right = left.rms <= planar_tol ? fit(u + 1, u + wr) : left;
+              const double angle = std::acos(std::clamp(left.normal.dot(right.normal), -1.0, 1.0));
+              Eigen::Vector3d dir = left.normal.cross(right.normal);
+              if (left.rms <= planar_tol && right.rms <= planar_tol && angle >= o.min_angle) {
+                dir.normalize();
+                if (dir.dot(down) > 0.0) dir = -dir;
+                const bool upright = !use_gravity || std::abs(dir.dot(down)) >= min_cos_tilt;
+                const bool on_both = std::abs(left.normal.dot(p - left.centroid)) <= edge_tol &&
+                                     std::abs(right.normal.dot(p - right.centroid)) <= edge_tol;
+                if (upright && on_both) {
+                  // The point of the crease line (intersection of the two planes) nearest to p.
+                  Eigen::Matrix3d A;
+                  A.row(0) = left.normal.transpose();
+                  A.row(1) = right.normal.transpose();
+                  A.row(2) = dir.transpose();
+                  const Eigen::Vector3d b(left.normal.dot(left.centroid),
+                                          right.normal.dot(right.centroid), dir.dot(p));
+                  const Eigen::Vector3d x = A.partialPivLu().solve(b);
+                  if ((x - p).norm() <= 2.0 * edge_tol) {
+                    c.point = x;
+                    c.direction = dir;
+                    c.left_normal = left.normal;
+                    c.right_normal = right.normal;
+                    c.angle = angle;
+                    // Concave when each face lies on the camera's side of the other's plane.
+                    c.convex = right.normal.dot(left.centroid - x) < 0.0;
+                    found = true;
+                  }
+                }
+              }
+            }
+            if (!found && o.silhouettes) {
+              // A silhouette: the surface on one side ends at a jump to something farther (or to no
+              // data) on the other. The near side of a jump is the object's edge; the far side is a
+              // shadow border and never a corner (Steder et al. 2011).
+              // The first valid pixel beyond u in direction `step`, skipping up to kBridge
+              // dropouts; u + step when there is none (a hole), -1 when the image ends first.
+              auto beyond = [&](int step) {
+                int other = u + step;
+                while (other >= 0 && other < W && std::abs(other - u) <= kBridge + 1 &&
+                       !valid[size_t(row) * size_t(W) + size_t(other)])
+                  other += step;
+                if (other < 0 || other >= W) return -1;
+                return std::abs(other - u) > kBridge + 1 ? u + step : other;
+              };
+              auto ends = [&](int step) {
+                const int other = beyond(step);
+                if (other < 0) return false;
+                const size_t j = size_t(row) * size_t(W) + size_t(other);
+                return !valid[j] || std::abs(range.data[j] - r) > jump_tol;
+              };
+              const bool ends_right = ends(1), ends_left = ends(-1);
+              if (ends_right == ends_left) continue;
+              const bool face_left = ends_right;
+              const int step = face_left ? 1 : -1;
+              const int other = beyond(step);
+              // The face window stops silhouette_gap columns short of u (the lateral jitter makes
+              // the border ragged from row to row); in u's own row the gap must be on the face too.
+              const int g = o.silhouette_gap;
+              int a = 0, b = 0;  // face window columns [a, b]
+              bool usable = false;
+              for (int k = w; k >= o.min_window_cols && !usable; --k) {
+                a = face_left ? u - g - k : u + g;
+                b = face_left ? u - g : u + g + k;
+                if (a < 0 || b >= W) continue;
+                usable = few_invalid(a, b) && jump_count.Box(a, b - 1, r0, r1) == 0 &&
+                         (g == 0 || (face_left ? jump_count.Box(b, u - 1, row, row)
+                                               : jump_count.Box(u, a - 1, row, row)) == 0);
+              }
+              if (!usable) continue;
+              const Plane face = fit(a, b);
+              if (face.rms > planar_tol) continue;
+              const Eigen::Vector3d ray = m.intrinsics.UnitRay(u, row);
+              if (std::abs(face.normal.dot(ray)) < min_cos_incidence) continue;  // grazing
+              if (use_gravity && std::abs(face.normal.dot(up)) > max_sin_tilt)
+                continue;  // not a wall
+              const size_t j = size_t(row) * size_t(W) + size_t(other);
+              const Eigen::Vector3d other_ray = m.intrinsics.UnitRay(other, row);
+              const double nd = face.normal.dot(other_ray);
+              if (valid[j]) {
+                if (!(std::abs(range.data[j] - r) > jump_tol)) continue;
+                // Farther than the face's plane along the neighbour's ray: the face really ends.
+                if (nd < 0.0 &&
+                    range.data[j] - face.normal.dot(face.centroid) / nd < 0.5 * jump_tol)
+                  continue;
+              }
+              // The edge lies on the face where the rays of the two pixels part: the ray through
+              // their common boundary, to within half a pixel.
+              const Eigen::Vector3d boundary = m.intrinsics.Ray(face_left ? u + 0.5 : u - 0.5, row);
+              const double bd = face.normal.dot(boundary);
+              if (!(bd < 0.0)) continue;
+              const Eigen::Vector3d x = (face.normal.dot(face.centroid) / bd) * boundary;
+              if ((x - p).norm() > 2.0 * edge_tol) continue;
+              Eigen::Vector3d dir = up - up.dot(face.normal) * face.normal;
+              if (dir.norm() < 1e-6) continue;
               c.point = x;
-              c.direction = dir;
-              c.left_normal = left.normal;
-              c.right_normal = right.normal;
-              c.angle = angle;
-              // Concave when each face lies on the camera's side of the other's plane.
-              c.convex = right.normal.dot(left.centroid - x) < 0.0;
+              c.direction = dir.normalized();
+              c.left_normal = face_left ? face.normal : Eigen::Vector3d::Zero();
+              c.right_normal = face_left ? Eigen::Vector3d::Zero() : face.normal;
+              c.angle = kSilhouetteScore;
+              c.convex = true;
               found = true;
             }
+            if (!found) continue;
+            c.u = u;
+            c.row = row;
+            candidates.push_back(c);
           }
         }
-      }
-      if (!found && o.silhouettes) {
-        // A silhouette: the surface on one side ends at a jump to something farther (or to no
-        // data) on the other. The near side of a jump is the object's edge; the far side is a
-        // shadow border and never a corner (Steder et al. 2011).
-        // The first valid pixel beyond u in direction `step`, skipping up to kBridge dropouts;
-        // u + step when there is none (a hole), -1 when the image ends first.
-        auto beyond = [&](int step) {
-          int other = u + step;
-          while (other >= 0 && other < W && std::abs(other - u) <= kBridge + 1 &&
-                 !valid[size_t(row) * size_t(W) + size_t(other)])
-            other += step;
-          if (other < 0 || other >= W) return -1;
-          return std::abs(other - u) > kBridge + 1 ? u + step : other;
-        };
-        auto ends = [&](int step) {
-          const int other = beyond(step);
-          if (other < 0) return false;
-          const size_t j = size_t(row) * size_t(W) + size_t(other);
-          return !valid[j] || std::abs(range.data[j] - r) > jump_tol;
-        };
-        const bool ends_right = ends(1), ends_left = ends(-1);
-        if (ends_right == ends_left) continue;
-        const bool face_left = ends_right;
-        const int step = face_left ? 1 : -1;
-        const int other = beyond(step);
-        // The face window stops silhouette_gap columns short of u (the lateral jitter makes the
-        // border ragged from row to row); in u's own row the gap must be on the face too.
-        const int g = o.silhouette_gap;
-        int a = 0, b = 0;  // face window columns [a, b]
-        bool usable = false;
-        for (int k = w; k >= o.min_window_cols && !usable; --k) {
-          a = face_left ? u - g - k : u + g;
-          b = face_left ? u - g : u + g + k;
-          if (a < 0 || b >= W) continue;
-          usable = few_invalid(a, b) && jump_count.Box(a, b - 1, r0, r1) == 0 &&
-                   (g == 0 || (face_left ? jump_count.Box(b, u - 1, row, row)
-                                         : jump_count.Box(u, a - 1, row, row)) == 0);
-        }
-        if (!usable) continue;
-        const Plane face = FitPlane(moments.Box(a, b, r0, r1));
-        if (face.rms > planar_tol) continue;
-        const Eigen::Vector3d ray = m.intrinsics.UnitRay(u, row);
-        if (std::abs(face.normal.dot(ray)) < min_cos_incidence) continue;  // grazing
-        if (use_gravity && std::abs(face.normal.dot(up)) > max_sin_tilt) continue;  // not a wall
-        const size_t j = size_t(row) * size_t(W) + size_t(other);
-        const Eigen::Vector3d other_ray = m.intrinsics.UnitRay(other, row);
-        const double nd = face.normal.dot(other_ray);
-        if (valid[j]) {
-          if (!(std::abs(range.data[j] - r) > jump_tol)) continue;
-          // Farther than the face's plane along the neighbour's ray: the face really ends.
-          if (nd < 0.0 && range.data[j] - face.normal.dot(face.centroid) / nd < 0.5 * jump_tol)
-            continue;
-        }
-        // The edge lies on the face where the rays of the two pixels part: the ray through
-        // their common boundary, to within half a pixel.
-        const Eigen::Vector3d boundary = m.intrinsics.Ray(face_left ? u + 0.5 : u - 0.5, row);
-        const double bd = face.normal.dot(boundary);
-        if (!(bd < 0.0)) continue;
-        const Eigen::Vector3d x = (face.normal.dot(face.centroid) / bd) * boundary;
-        if ((x - p).norm() > 2.0 * edge_tol) continue;
-        Eigen::Vector3d dir = up - up.dot(face.normal) * face.normal;
-        if (dir.norm() < 1e-6) continue;
-        c.point = x;
-        c.direction = dir.normalized();
-        c.left_normal = face_left ? face.normal : Eigen::Vector3d::Zero();
-        c.right_normal = face_left ? Eigen::Vector3d::Zero() : face.normal;
-        c.angle = kSilhouetteScore;
-        c.convex = true;
-        found = true;
-      }
-      if (!found) continue;
-      c.u = u;
-      c.row = row;
-      at[i] = int(candidates.size());
+      });
+  std::vector<Candidate> candidates;
+  std::vector<int> at(N, -1);  // candidate index per pixel
+  for (const std::vector<Candidate>& list : found_in)
+    for (const Candidate& c : list) {
+      at[size_t(c.row) * size_t(W) + size_t(c.u)] = int(candidates.size());
       candidates.push_back(c);
     }
-  }
 
   // 2. Non-maximum suppression along the row (ties go to the leftmost).
   std::vector<int> kept_at(N, -1);

@@ -33,10 +33,11 @@ DetectorOptions DetectorOptions::FaithfulReport() {
 }
 
 std::vector<Landmark> DetectLandmarks(const Measurement& m, const DetectorOptions& options) {
-  Measurement smoothed{m.intrinsics, SmoothRange(m.range, options.smoothing)};
+  Measurement smoothed{m.intrinsics, SmoothRange(m.range, options.smoothing, options.threads)};
   switch (options.method) {
     case DetectorMethod::kReport: return DetectReportLandmarks(smoothed, options.report);
-    case DetectorMethod::kCrease: return DetectCreaseLandmarks(smoothed, options.crease);
+    case DetectorMethod::kCrease:
+      return DetectCreaseLandmarks(smoothed, options.crease, options.threads);
   }
   return {};
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/parallel_chunks.h"
 
 namespace ceilsim {
 
@@ -36,51 +37,67 @@ void SmoothingOptions::Validate(const std::string& what) const {
                      " is invalid (>= 0 m)");
 }
 
-ImageF SmoothRange(const ImageF& range, const SmoothingOptions& options) {
+ImageF SmoothRange(const ImageF& range, const SmoothingOptions& options, int threads) {
   if (options.method == Smoothing::kNone) return range;
   const int half = options.size / 2;
   std::vector<double> kernel(size_t(options.size));
   for (int i = -half; i <= half; ++i)
     kernel[size_t(i + half)] = std::exp(-0.5 * i * i / (options.sigma * options.sigma));
 
-  ImageF out(range.width, range.height, 0.0f);
-  std::vector<float> window;
-  window.reserve(size_t(options.size) * size_t(options.size));
-  for (int row = 0; row < range.height; ++row) {
-    for (int u = 0; u < range.width; ++u) {
-      const float centre = range.at(u, row);
-      if (!(centre > 0.0f)) continue;
-      window.clear();
-      double sum = 0.0, weight = 0.0;
-      for (int dr = -half; dr <= half; ++dr) {
-        const int r = row + dr;
-        if (r < 0 || r >= range.height) continue;
-        for (int du = -half; du <= half; ++du) {
-          const int c = u + du;
-          if (c < 0 || c >= range.width) continue;
-          const float v = range.at(c, r);
-          if (!(v > 0.0f)) continue;
-          if (options.max_jump > 0.0 && std::abs(double(v) - double(centre)) > options.max_jump)
-            continue;
-          if (options.method == Smoothing::kMedian) {
-            window.push_back(v);
-          } else {
-            const double w = kernel[size_t(dr + half)] * kernel[size_t(du + half)];
-            sum += w * v;
-            weight += w;
+  const int W = range.width, H = range.height;
+  ImageF out(W, H, 0.0f);
+  // Rows are independent (each writes only its own pixels): the same image for any count.
+  parallel::ForEachChunk(
+      size_t(H), 8, parallel::ResolveThreads(threads), [&](size_t, size_t r0, size_t r1) {
+        std::vector<float> window(size_t(options.size) * size_t(options.size));
+        for (int row = int(r0); row < int(r1); ++row) {
+          const int dr0 = std::max(-half, -row), dr1 = std::min(half, H - 1 - row);
+          for (int u = 0; u < W; ++u) {
+            const float centre = range.data[size_t(row) * size_t(W) + size_t(u)];
+            if (!(centre > 0.0f)) continue;
+            const int du0 = std::max(-half, -u), du1 = std::min(half, W - 1 - u);
+            size_t n = 0;
+            double sum = 0.0, weight = 0.0;
+            for (int dr = dr0; dr <= dr1; ++dr) {
+              const float* line = range.data.data() + size_t(row + dr) * size_t(W) + size_t(u);
+              for (int du = du0; du <= du1; ++du) {
+                const float v = line[du];
+                if (!(v > 0.0f)) continue;
+                if (options.max_jump > 0.0 &&
+                    std::abs(double(v) - double(centre)) > options.max_jump)
+                  continue;
+                if (options.method == Smoothing::kMedian) {
+                  window[n++] = v;
+                } else {
+                  const double w = kernel[size_t(dr + half)] * kernel[size_t(du + half)];
+                  sum += w * v;
+                  weight += w;
+                }
+              }
+            }
+            float& result = out.data[size_t(row) * size_t(W) + size_t(u)];
+            if (options.method == Smoothing::kMedian) {
+              // Lower median for an even count, so the result is always one of the inputs (the
+              // k-th smallest value is the same whichever way it is found).
+              const size_t mid = (n - 1) / 2;
+              if (n <= 16) {
+                for (size_t i = 1; i < n; ++i) {  // insertion sort: a 3x3 window has at most 9
+                  const float v = window[i];
+                  size_t j = i;
+                  for (; j > 0 && window[j - 1] > v; --j) window[j] = window[j - 1];
+                  window[j] = v;
+                }
+              } else {
+                std::nth_element(window.begin(), window.begin() + std::ptrdiff_t(mid),
+                                 window.begin() + std::ptrdiff_t(n));
+              }
+              result = window[mid];
+            } else {
+              result = float(sum / weight);
+            }
           }
         }
-      }
-      if (options.method == Smoothing::kMedian) {
-        // Lower median for an even count, so the result is always one of the inputs.
-        const auto mid = window.begin() + std::ptrdiff_t((window.size() - 1) / 2);
-        std::nth_element(window.begin(), mid, window.end());
-        out.at(u, row) = *mid;
-      } else {
-        out.at(u, row) = float(sum / weight);
-      }
-    }
-  }
+      });
   return out;
 }
 

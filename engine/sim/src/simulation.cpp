@@ -8,9 +8,9 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/eval/landmark_score.h"
 #include "ceilsim/eval/map_score.h"
+#include "ceilsim/eval/seen_surface.h"
 #include "ceilsim/eval/true_corners.h"
 #include "ceilsim/eval/visible_corners.h"
-#include "ceilsim/mapping/cell_hash_table.h"
 #include "ceilsim/mapping/point_map.h"
 #include "ceilsim/sensor/range_camera.h"
 #include "ceilsim/world/world_loader.h"
@@ -29,15 +29,9 @@ double Ms(Clock::time_point a, Clock::time_point b) {
 // Ground-truth bookkeeping the robot never sees: the true surface points seen so far, one per
 // voxel of side r, for the completeness score.
 struct Simulation::Impl {
-  // The first true surface point seen in each voxel of side map.threshold (packed voxel key ->
-  // index into seen_points, which keeps the order they were first seen in: deterministic).
-  CellHashTable seen_surface;
-  std::vector<Eigen::Vector3d> seen_points;
-  // Keys known to be in seen_surface, so most pixels need no lookup in the large table: a
-  // direct-mapped cache of recent keys (slot by the key's low bits mixed) and the previous
-  // image row's keys. Only ever holds keys already inserted: skipping them changes nothing.
-  std::vector<uint64_t> recent = std::vector<uint64_t>(size_t(1) << 16, CellHashTable::kEmpty);
-  std::vector<uint64_t> above;
+  // The first true surface point seen in each voxel of side map.threshold, in the order they
+  // were first seen (deterministic); made at the first frame after Init or ResetMap.
+  std::unique_ptr<eval::SeenSurface> seen;
   // The camera's unit rays, one per pixel (row-major), for the intrinsics they were made for.
   std::vector<Eigen::Vector3d> rays;
   CameraIntrinsics rays_for;
@@ -321,38 +315,16 @@ void Simulation::RecordSeenSurface(const Pose& true_pose, const ImageF& exact) {
         rays[size_t(row) * size_t(exact.width) + size_t(u)] = K.UnitRay(u, row);
     impl_->rays_for = K;
   }
-  const auto index = [r](double v) {
-    return int(std::clamp(std::floor(v / r), double(-kCellIndexLimit), double(kCellIndexLimit)));
-  };
-  uint64_t previous = CellHashTable::kEmpty;
-  std::vector<uint64_t>& above = impl_->above;
-  std::vector<uint64_t>& recent = impl_->recent;
-  above.assign(size_t(exact.width), CellHashTable::kEmpty);
-  const size_t mask = recent.size() - 1;
-  for (int row = 0; row < exact.height; ++row)
-    for (int u = 0; u < exact.width; ++u) {
-      const float d = exact.at(u, row);
-      if (!(d > 0)) {
-        above[size_t(u)] = CellHashTable::kEmpty;
-        continue;
-      }
-      const Eigen::Vector3d p =
-          T * (double(d) * rays[size_t(row) * size_t(exact.width) + size_t(u)]);
-      const uint64_t key = PackCellKey({index(p.x()), index(p.y()), index(p.z())});
-      const uint64_t up = above[size_t(u)];
-      above[size_t(u)] = key;
-      // The left or the upper neighbour's voxel, or one seen lately: already in the table.
-      if (key == previous) continue;
-      previous = key;
-      if (key == up) continue;
-      const uint64_t mixed = (key ^ (key >> 21) ^ (key >> 42)) * 0x9E3779B97F4A7C15ull;
-      uint64_t& cached = recent[size_t(mixed >> 48) & mask];
-      if (cached == key) continue;
-      cached = key;
-      bool inserted = false;
-      impl_->seen_surface.FindOrInsert(key, uint32_t(impl_->seen_points.size()), &inserted);
-      if (inserted) impl_->seen_points.push_back(p);
-    }
+  if (!impl_->seen || impl_->seen->voxel() != r) {
+    // Every hit lies in the world's bounds (outside the grid, below the floor and above the
+    // ceiling is filled); voxels outside them would still be kept, only slower.
+    const World& w = *world_;
+    Eigen::Vector3d lo(w.origin.x(), w.origin.y(), std::min(w.floor_min, w.floor));
+    Eigen::Vector3d hi(w.origin.x() + w.Extent().x(), w.origin.y() + w.Extent().y(), w.ceiling);
+    for (const VoxelObject& o : w.objects) lo = lo.cwiseMin(o.position), hi = hi.cwiseMax(o.Max());
+    impl_->seen = std::make_unique<eval::SeenSurface>(r, lo, hi);
+  }
+  impl_->seen->AddImage(exact, rays, T, scenario_.camera.threads);
 }
 
 void Simulation::ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
@@ -462,9 +434,7 @@ void Simulation::ResetMap() {
   open_frame_ = false;
   open_body_.clear();
   mapping_paused_ = false;
-  impl_->seen_surface.Clear();
-  impl_->seen_points.clear();
-  std::fill(impl_->recent.begin(), impl_->recent.end(), CellHashTable::kEmpty);
+  impl_->seen.reset();
   ResetLocalizer();
 }
 
@@ -552,7 +522,9 @@ Simulation::MapScore Simulation::ScoreMap() const {
   if (map_->fused())
     for (const eval::RangeBandAccuracy& b : eval::AccuracyByRange(d, ranges, {0, 2, 4, 6, 8}))
       s.bands.push_back({b.lo, b.hi, b.accuracy.mean, b.accuracy.p95, b.accuracy.count});
-  s.completeness = eval::Completeness(impl_->seen_points, pts, 2.0 * scenario_.map.threshold);
+  s.completeness =
+      eval::Completeness(impl_->seen ? impl_->seen->points() : std::vector<Eigen::Vector3d>{}, pts,
+                         2.0 * scenario_.map.threshold);
   return s;
 }
 

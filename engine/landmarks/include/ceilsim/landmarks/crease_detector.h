@@ -77,7 +77,9 @@ struct CreaseOptions {
   void Validate(const std::string& what) const;
 };
 
-// Runs on m.range as given (no smoothing).
-std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& options);
+// Runs on m.range as given (no smoothing). Rows are scanned on `threads` threads (0 = every
+// core); the landmarks do not depend on the count.
+std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& options,
+                                            int threads = 1);
 
 }  // namespace ceilsim

@@ -26,6 +26,9 @@ struct DetectorOptions {
   SmoothingOptions smoothing{Smoothing::kMedian, 3, 1.0, 0.1};  // applied first, either method
   ReportOptions report;        // kReport only
   CreaseOptions crease;        // kCrease only
+  // Threads for the smoothing and the crease detector's rows (0 = every core); the landmarks
+  // do not depend on the count.
+  int threads = 0;
   // Throws InputError naming `what` and the field.
   void Validate(const std::string& what) const;
   // kReport, no smoothing, step 1, unit vectors, threshold 0.5.

@@ -21,7 +21,8 @@ struct SmoothingOptions {
 };
 
 // Median (of the valid pixels in the window) or normalised Gaussian (weights of valid pixels
-// renormalised to 1). Returns a copy when method == kNone.
-ImageF SmoothRange(const ImageF& range, const SmoothingOptions& options);
+// renormalised to 1). Returns a copy when method == kNone. Rows go to `threads` threads
+// (0 = every core); the image does not depend on the count.
+ImageF SmoothRange(const ImageF& range, const SmoothingOptions& options, int threads = 1);
 
 }  // namespace ceilsim
