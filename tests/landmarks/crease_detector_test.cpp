@@ -217,6 +217,40 @@ TEST(CreaseDetector, NoisyCornerStaysPrecise) {
   for (const Landmark& l : found) EXPECT_LT(test::DistanceToVertical(l.point, kEdge), 0.02);
 }
 
+TEST(CreaseDetector, SameLandmarksForAnyThreadCount) {
+  // A room with a concave corner, a convex wedge and a panel's silhouette under the Kinect-like
+  // corruption (jitter, flying pixels, axial noise, quantisation, dropout): the smoothing and
+  // the crease rows split over 1 to 4 threads give the same landmarks, bit for bit.
+  const test::RayCast scenes[] = {ConcaveCorner(), ConvexCorner(), PanelBeforeSlantedWall()};
+  size_t total = 0;
+  for (const test::RayCast& scene : scenes)
+    for (uint64_t seed = 1; seed <= 2; ++seed) {
+      Measurement m = test::RenderJittered(CameraIntrinsics{}, {}, scene, 0.8, seed);
+      test::AddFlyingPixels(&m, 0.1, seed);
+      test::AddKinectDepthNoise(&m, seed);
+      DetectorOptions o;
+      o.threads = 1;
+      const std::vector<Landmark> one = DetectLandmarks(m, o);
+      total += one.size();
+      for (int threads : {2, 3, 4}) {
+        o.threads = threads;
+        const std::vector<Landmark> got = DetectLandmarks(m, o);
+        ASSERT_EQ(got.size(), one.size()) << threads << " threads";
+        for (size_t i = 0; i < got.size(); ++i) {
+          EXPECT_EQ(got[i].u, one[i].u);
+          EXPECT_EQ(got[i].row, one[i].row);
+          EXPECT_EQ(got[i].point, one[i].point);
+          EXPECT_EQ(got[i].descriptor[0], one[i].descriptor[0]);
+          EXPECT_EQ(got[i].descriptor[1], one[i].descriptor[1]);
+          EXPECT_EQ(got[i].direction, one[i].direction);
+          EXPECT_EQ(got[i].score, one[i].score);
+          EXPECT_EQ(got[i].convex, one[i].convex);
+        }
+      }
+    }
+  EXPECT_GE(total, 15u);  // the scenes do hold corners
+}
+
 TEST(CreaseDetector, DetectLandmarksDispatchesAndValidates) {
   DetectorOptions o;
   EXPECT_EQ(o.method, DetectorMethod::kCrease);

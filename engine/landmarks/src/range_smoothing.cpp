@@ -37,67 +37,92 @@ void SmoothingOptions::Validate(const std::string& what) const {
                      " is invalid (>= 0 m)");
 }
 
+namespace {
+
+// The median of 9 values by Paeth's 19 compare-exchanges (Graphics Gems, 1990, "Median
+// finding on a 3x3 grid", as in Devillard's opt_med9): a selection network, exact for any
+// input, without branches (min, max) where an insertion sort mispredicts on noisy ranges.
+float Median9(float* p) {
+  auto sort2 = [p](int a, int b) {
+    const float lo = std::min(p[a], p[b]), hi = std::max(p[a], p[b]);
+    p[a] = lo, p[b] = hi;
+  };
+  sort2(1, 2), sort2(4, 5), sort2(7, 8), sort2(0, 1), sort2(3, 4), sort2(6, 7);
+  sort2(1, 2), sort2(4, 5), sort2(7, 8), sort2(0, 3), sort2(5, 8), sort2(4, 7);
+  sort2(3, 6), sort2(1, 4), sort2(2, 5), sort2(4, 7), sort2(4, 2), sort2(6, 4);
+  sort2(4, 2);
+  return p[4];
+}
+
+// The lower median of window[0, n): the k-th smallest value is the same whichever way it is
+// found, so this is the result of sorting the window.
+float LowerMedian(std::vector<float>& window, size_t n) {
+  if (n == 9) return Median9(window.data());
+  const size_t mid = (n - 1) / 2;
+  if (n <= 16) {
+    for (size_t i = 1; i < n; ++i) {  // insertion sort
+      const float v = window[i];
+      size_t j = i;
+      for (; j > 0 && window[j - 1] > v; --j) window[j] = window[j - 1];
+      window[j] = v;
+    }
+  } else {
+    std::nth_element(window.begin(), window.begin() + std::ptrdiff_t(mid),
+                     window.begin() + std::ptrdiff_t(n));
+  }
+  return window[mid];
+}
+
+// Rows [row0, row1) of SmoothRange into out.
+void SmoothRows(const ImageF& range, const SmoothingOptions& options,
+                const std::vector<double>& kernel, int row0, int row1, ImageF* out) {
+  const int W = range.width, H = range.height, half = options.size / 2;
+  const bool median = options.method == Smoothing::kMedian;
+  std::vector<float> window(size_t(options.size) * size_t(options.size));
+  for (int row = row0; row < row1; ++row) {
+    const int dr0 = std::max(-half, -row), dr1 = std::min(half, H - 1 - row);
+    for (int u = 0; u < W; ++u) {
+      const float centre = range.data[size_t(row) * size_t(W) + size_t(u)];
+      if (!(centre > 0.0f)) continue;
+      const int du0 = std::max(-half, -u), du1 = std::min(half, W - 1 - u);
+      size_t n = 0;
+      double sum = 0.0, weight = 0.0;
+      for (int dr = dr0; dr <= dr1; ++dr) {
+        const float* line = range.data.data() + size_t(row + dr) * size_t(W) + size_t(u);
+        for (int du = du0; du <= du1; ++du) {
+          const float v = line[du];
+          if (!(v > 0.0f)) continue;
+          if (options.max_jump > 0.0 && std::abs(double(v) - double(centre)) > options.max_jump)
+            continue;
+          if (median) {
+            window[n++] = v;
+          } else {
+            const double w = kernel[size_t(dr + half)] * kernel[size_t(du + half)];
+            sum += w * v;
+            weight += w;
+          }
+        }
+      }
+      out->data[size_t(row) * size_t(W) + size_t(u)] =
+          median ? LowerMedian(window, n) : float(sum / weight);
+    }
+  }
+}
+
+}  // namespace
+
 ImageF SmoothRange(const ImageF& range, const SmoothingOptions& options, int threads) {
   if (options.method == Smoothing::kNone) return range;
   const int half = options.size / 2;
   std::vector<double> kernel(size_t(options.size));
   for (int i = -half; i <= half; ++i)
     kernel[size_t(i + half)] = std::exp(-0.5 * i * i / (options.sigma * options.sigma));
-
-  const int W = range.width, H = range.height;
-  ImageF out(W, H, 0.0f);
+  ImageF out(range.width, range.height, 0.0f);
   // Rows are independent (each writes only its own pixels): the same image for any count.
-  parallel::ForEachChunk(
-      size_t(H), 8, parallel::ResolveThreads(threads), [&](size_t, size_t r0, size_t r1) {
-        std::vector<float> window(size_t(options.size) * size_t(options.size));
-        for (int row = int(r0); row < int(r1); ++row) {
-          const int dr0 = std::max(-half, -row), dr1 = std::min(half, H - 1 - row);
-          for (int u = 0; u < W; ++u) {
-            const float centre = range.data[size_t(row) * size_t(W) + size_t(u)];
-            if (!(centre > 0.0f)) continue;
-            const int du0 = std::max(-half, -u), du1 = std::min(half, W - 1 - u);
-            size_t n = 0;
-            double sum = 0.0, weight = 0.0;
-            for (int dr = dr0; dr <= dr1; ++dr) {
-              const float* line = range.data.data() + size_t(row + dr) * size_t(W) + size_t(u);
-              for (int du = du0; du <= du1; ++du) {
-                const float v = line[du];
-                if (!(v > 0.0f)) continue;
-                if (options.max_jump > 0.0 &&
-                    std::abs(double(v) - double(centre)) > options.max_jump)
-                  continue;
-                if (options.method == Smoothing::kMedian) {
-                  window[n++] = v;
-                } else {
-                  const double w = kernel[size_t(dr + half)] * kernel[size_t(du + half)];
-                  sum += w * v;
-                  weight += w;
-                }
-              }
-            }
-            float& result = out.data[size_t(row) * size_t(W) + size_t(u)];
-            if (options.method == Smoothing::kMedian) {
-              // Lower median for an even count, so the result is always one of the inputs (the
-              // k-th smallest value is the same whichever way it is found).
-              const size_t mid = (n - 1) / 2;
-              if (n <= 16) {
-                for (size_t i = 1; i < n; ++i) {  // insertion sort: a 3x3 window has at most 9
-                  const float v = window[i];
-                  size_t j = i;
-                  for (; j > 0 && window[j - 1] > v; --j) window[j] = window[j - 1];
-                  window[j] = v;
-                }
-              } else {
-                std::nth_element(window.begin(), window.begin() + std::ptrdiff_t(mid),
-                                 window.begin() + std::ptrdiff_t(n));
-              }
-              result = window[mid];
-            } else {
-              result = float(sum / weight);
-            }
-          }
-        }
-      });
+  parallel::ForEachChunk(size_t(range.height), 8, parallel::ResolveThreads(threads),
+                         [&](size_t, size_t row0, size_t row1) {
+                           SmoothRows(range, options, kernel, int(row0), int(row1), &out);
+                         });
   return out;
 }
 
