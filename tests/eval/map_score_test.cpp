@@ -1,6 +1,9 @@
+#include "ceilsim/eval/map_score.h"
+
 #include <gtest/gtest.h>
 
-#include "ceilsim/eval/map_score.h"
+#include <cmath>
+#include <random>
 
 namespace ceilsim::eval {
 namespace {
@@ -33,6 +36,38 @@ TEST(Completeness, ShareOfSamplesNearTheMap) {
   EXPECT_DOUBLE_EQ(Completeness(samples, map, 0.1), 0.5);
   EXPECT_DOUBLE_EQ(Completeness(samples, map, 0.3), 0.75);
   EXPECT_DOUBLE_EQ(Completeness(samples, {}, 0.1), 0.0);
+}
+
+TEST(Completeness, EqualsTheBruteForceCountForAnyThreadCount) {
+  // 3000 samples and 2500 map points in a 1 m cube around the origin (negative coordinates,
+  // voxel borders), 1/8 of the samples exactly `distance` from a map point along an axis
+  // (0.0625 and binary-exact coordinates: the squared distance equals d^2 exactly, which
+  // counts): the share is the brute-force count over every pair, for 1, 2 and 5 threads.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-0.5, 0.5);
+  const double d = 0.0625;
+  std::vector<Eigen::Vector3d> map, samples;
+  for (int i = 0; i < 2500; ++i) map.emplace_back(unit(rng), unit(rng), unit(rng));
+  for (int i = 0; i < 3000; ++i) {
+    if (i % 8 == 0) {
+      const Eigen::Vector3d p(std::round(unit(rng) * 64) / 64, std::round(unit(rng) * 64) / 64,
+                              std::round(unit(rng) * 64) / 64);
+      map.push_back(p);
+      samples.push_back(p + Eigen::Vector3d(0, 0, d));
+    } else {
+      samples.emplace_back(unit(rng), unit(rng), unit(rng));
+    }
+  }
+  size_t covered = 0;
+  for (const Eigen::Vector3d& s : samples) {
+    bool near = false;
+    for (const Eigen::Vector3d& m : map) near = near || (m - s).squaredNorm() <= d * d;
+    covered += near;
+  }
+  ASSERT_GT(covered, 375u);  // more than the exact-distance ones
+  ASSERT_LT(covered, 3000u);
+  for (int threads : {1, 2, 5})
+    EXPECT_EQ(Completeness(samples, map, d, threads), double(covered) / 3000.0) << threads;
 }
 
 TEST(SampleTrueSurface, CountsAndLiesOnTheSurface) {

@@ -278,6 +278,77 @@ TEST(SensorNoise, QuantisationIsTheRoundedFormula) {
   EXPECT_GT(moved, long(range.data.size()) * 9 / 10);
 }
 
+TEST(SensorNoise, KinectImageStagesAreThePerPixelFormulas) {
+  // ApplyImageNoise with the Kinect chain (edges, dropout, axial, quantisation) on a 320x240
+  // image of ranges 0.05..9 m with holes and depth steps, 1 and 2 threads, against the
+  // stages written out pixel by pixel with the same draws: every pixel bit for bit.
+  const SensorNoise n = SensorNoise::Kinect(4);
+  CameraIntrinsics K;
+  K.width = 320, K.height = 240, K.min_range = 0.1, K.max_range = 8.0;
+  ImageF range(K.width, K.height, 0.0f);
+  Rng rng(21);
+  for (int row = 0; row < K.height; ++row)
+    for (int u = 0; u < K.width; ++u) {
+      const double base = 0.05 + 0.9 * double((u / 23 + row / 17) % 10);  // steps: edges
+      range.at(u, row) = rng.Uniform() < 0.05 ? 0.0f : float(base + 0.05 * rng.Uniform());
+    }
+  const uint64_t frame = 17;
+  const NoiseStream missing(n, frame, NoiseStage::kEdgeMissing),
+      blend(n, frame, NoiseStage::kEdgeBlend);
+  const NoiseStream axial(n, frame, NoiseStage::kAxial), dropout(n, frame, NoiseStage::kDropout);
+  const double f = K.Focal(), c = n.quant_coefficient;
+  const float threshold = float(n.edge_threshold);
+  ImageF want = range;
+  long flying = 0, dropped = 0, quantised = 0;
+  for (int row = 0; row < K.height; ++row)
+    for (int u = 0; u < K.width; ++u) {
+      const size_t i = size_t(row) * size_t(K.width) + size_t(u);
+      float value = range.data[i];
+      if (!(value > 0.0f)) continue;
+      float near = value;
+      for (const auto& [du, dr] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+        if (u + du < 0 || u + du >= K.width || row + dr < 0 || row + dr >= K.height) continue;
+        const float q = range.at(u + du, row + dr);
+        if (q > 0.0f && value - q > threshold) near = std::min(near, q);
+      }
+      if (near != value) {
+        if (missing.Uniform(i) < n.edge_missing_probability) {
+          want.data[i] = 0.0f;
+          continue;
+        }
+        value = float(near + blend.Uniform(i) * (value - near));
+        ++flying;
+      }
+      if (dropout.Uniform(i) < n.dropout_probability) {
+        want.data[i] = 0.0f;
+        ++dropped;
+        continue;
+      }
+      const double a = K.width / 2.0 - (u + 0.5), b = K.height / 2.0 - (row + 0.5);
+      const double norm = std::sqrt(f * f + a * a + b * b);
+      double z = double(value) * (f / norm);
+      const double dz = z - n.axial_c;
+      z += (n.axial_a + n.axial_b * dz * dz) * axial.Gaussian(i);
+      double t = 0.0;
+      if (z > 0.0) {
+        const double steps = std::round((1.0 / z) * (1.0 / c));
+        if (steps > 0.0)
+          t = (norm / f) * (1.0 / c) * (steps < 4096.0 ? 1.0 / double(size_t(steps)) : 1.0 / steps);
+      }
+      want.data[i] = (t > 0.0 && t >= K.min_range && t <= K.max_range) ? float(t) : 0.0f;
+      quantised += want.data[i] > 0.0f;
+    }
+  EXPECT_GT(flying, 500);
+  EXPECT_GT(dropped, 400);
+  EXPECT_GT(quantised, 50000);
+  for (int threads : {1, 2}) {
+    ImageF got = range;
+    ApplyImageNoise(K, n, frame, &got, threads);
+    for (size_t i = 0; i < got.data.size(); ++i)
+      ASSERT_EQ(got.data[i], want.data[i]) << "pixel " << i << ", " << threads << " threads";
+  }
+}
+
 TEST(SensorNoise, EdgesMissingOrFlying) {
   SensorNoise n;
   n.edges = true;

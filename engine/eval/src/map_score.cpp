@@ -1,22 +1,15 @@
 #include "ceilsim/eval/map_score.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
-#include <unordered_map>
+#include <cstdint>
+
+#include "ceilsim/core/parallel_chunks.h"
 
 namespace ceilsim::eval {
 namespace {
-
-struct KeyHash {
-  size_t operator()(const Eigen::Vector3i& k) const {
-    // Teschner et al. (2003) spatial hash.
-    return size_t(k.x()) * 73856093u ^ size_t(k.y()) * 19349669u ^ size_t(k.z()) * 83492791u;
-  }
-};
-struct KeyEq {
-  bool operator()(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const { return a == b; }
-};
 
 Eigen::Vector3i KeyOf(const Eigen::Vector3d& p, double side) {
   return {int(std::floor(p.x() / side)), int(std::floor(p.y() / side)),
@@ -74,31 +67,128 @@ std::vector<RangeBandAccuracy> AccuracyByRange(const std::vector<double>& distan
   return out;
 }
 
+namespace {
+
+// The map points grouped by voxel (KeyOf, side = the distance): an open-addressing table from
+// a voxel to its run of points (kept at most half full), the points copied in voxel order so
+// that each run is contiguous.
+class VoxelRuns {
+ public:
+  VoxelRuns(const std::vector<Eigen::Vector3d>& points, double side) {
+    Rehash(1024);
+    std::vector<uint32_t> run_of(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+      run_of[i] = Insert(KeyOf(points[i], side));
+      ++begin_[run_of[i]];  // the count, for now
+    }
+    uint32_t total = 0;
+    for (uint32_t& b : begin_) {
+      const uint32_t count = b;
+      b = total;
+      total += count;
+    }
+    begin_.push_back(total);
+    std::vector<uint32_t> next(begin_.begin(), begin_.end() - 1);
+    sorted_.resize(points.size());
+    for (size_t i = 0; i < points.size(); ++i) sorted_[next[run_of[i]]++] = points[i];
+  }
+  // The points of voxel k (n = 0 when it holds none).
+  const Eigen::Vector3d* Run(const Eigen::Vector3i& k, size_t* n) const {
+    for (size_t i = Hash(k) & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.run == kFree) break;
+      if (s.key == k) {
+        *n = begin_[s.run + 1] - begin_[s.run];
+        return sorted_.data() + begin_[s.run];
+      }
+    }
+    *n = 0;
+    return nullptr;
+  }
+
+ private:
+  static constexpr uint32_t kFree = ~uint32_t(0);
+  struct Slot {
+    Eigen::Vector3i key = Eigen::Vector3i::Zero();
+    uint32_t run = kFree;
+  };
+  static size_t Hash(const Eigen::Vector3i& k) {
+    uint64_t z = uint64_t(uint32_t(k.x())) * 0x9E3779B97F4A7C15ull ^
+                 uint64_t(uint32_t(k.y())) * 0xC2B2AE3D27D4EB4Full ^
+                 uint64_t(uint32_t(k.z())) * 0x165667B19E3779F9ull;
+    return size_t(z ^ (z >> 29));
+  }
+  void Rehash(size_t capacity) {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(capacity, Slot{});
+    mask_ = capacity - 1;
+    for (const Slot& s : old)
+      if (s.run != kFree) Place(s);
+  }
+  Slot& Place(const Slot& s) {
+    size_t i = Hash(s.key) & mask_;
+    while (slots_[i].run != kFree) i = (i + 1) & mask_;
+    return slots_[i] = s;
+  }
+  uint32_t Insert(const Eigen::Vector3i& k) {
+    for (size_t i = Hash(k) & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.run == kFree) break;
+      if (s.key == k) return s.run;
+    }
+    if (2 * (begin_.size() + 1) > slots_.size()) Rehash(2 * slots_.size());
+    const uint32_t run = uint32_t(begin_.size());
+    begin_.push_back(0);
+    Place(Slot{k, run});
+    return run;
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  std::vector<uint32_t> begin_;  // run r is sorted_[begin_[r], begin_[r + 1])
+  std::vector<Eigen::Vector3d> sorted_;
+};
+
+}  // namespace
+
 double Completeness(const std::vector<Eigen::Vector3d>& truth_samples,
-                    const std::vector<Eigen::Vector3d>& map_points, double distance) {
+                    const std::vector<Eigen::Vector3d>& map_points, double distance, int threads) {
   assert(distance > 0);
   if (truth_samples.empty()) return 0.0;
-  std::unordered_multimap<Eigen::Vector3i, size_t, KeyHash, KeyEq> grid;
-  grid.reserve(map_points.size());
-  for (size_t i = 0; i < map_points.size(); ++i) grid.emplace(KeyOf(map_points[i], distance), i);
+  const VoxelRuns grid(map_points, distance);
   const double d2 = distance * distance;
-  size_t covered = 0;
-  for (const Eigen::Vector3d& s : truth_samples) {
-    const Eigen::Vector3i k = KeyOf(s, distance);
-    bool found = false;
-    for (int dz = -1; dz <= 1 && !found; ++dz)
-      for (int dy = -1; dy <= 1 && !found; ++dy)
-        for (int dx = -1; dx <= 1 && !found; ++dx) {
-          const auto [lo, hi] = grid.equal_range(k + Eigen::Vector3i(dx, dy, dz));
-          for (auto it = lo; it != hi; ++it)
-            if ((map_points[it->second] - s).squaredNorm() <= d2) {
-              found = true;
-              break;
-            }
-        }
-    covered += found;
-  }
-  return double(covered) / double(truth_samples.size());
+  // A point within `distance` of s lies in s's voxel or one of its 26 neighbours (voxels of
+  // side `distance`); the own voxel first, where the nearest point usually is.
+  static const std::array<Eigen::Vector3i, 27> kOrder = [] {
+    std::array<Eigen::Vector3i, 27> o;
+    o[0] = Eigen::Vector3i::Zero();
+    int n = 1;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx || dy || dz) o[size_t(n++)] = Eigen::Vector3i(dx, dy, dz);
+    return o;
+  }();
+  constexpr size_t kChunk = 4096;
+  std::vector<size_t> covered(parallel::ChunkCount(truth_samples.size(), kChunk), 0);
+  parallel::ForEachChunk(truth_samples.size(), kChunk, parallel::ResolveThreads(threads),
+                         [&](size_t c, size_t begin, size_t end) {
+                           for (size_t i = begin; i < end; ++i) {
+                             const Eigen::Vector3d& s = truth_samples[i];
+                             const Eigen::Vector3i k = KeyOf(s, distance);
+                             bool found = false;
+                             for (const Eigen::Vector3i& step : kOrder) {
+                               size_t n = 0;
+                               const Eigen::Vector3d* run = grid.Run(k + step, &n);
+                               for (size_t j = 0; j < n && !found; ++j)
+                                 found = (run[j] - s).squaredNorm() <= d2;
+                               if (found) break;
+                             }
+                             covered[c] += found;
+                           }
+                         });
+  size_t total = 0;
+  for (const size_t n : covered) total += n;
+  return double(total) / double(truth_samples.size());
 }
 
 std::vector<Eigen::Vector3d> SampleTrueSurface(const World& w, double spacing) {

@@ -522,9 +522,9 @@ Simulation::MapScore Simulation::ScoreMap() const {
   if (map_->fused())
     for (const eval::RangeBandAccuracy& b : eval::AccuracyByRange(d, ranges, {0, 2, 4, 6, 8}))
       s.bands.push_back({b.lo, b.hi, b.accuracy.mean, b.accuracy.p95, b.accuracy.count});
-  s.completeness =
-      eval::Completeness(impl_->seen ? impl_->seen->points() : std::vector<Eigen::Vector3d>{}, pts,
-                         2.0 * scenario_.map.threshold);
+  static const std::vector<Eigen::Vector3d> kNothingSeen;
+  s.completeness = eval::Completeness(impl_->seen ? impl_->seen->points() : kNothingSeen, pts,
+                                      2.0 * scenario_.map.threshold, scenario_.camera.threads);
   return s;
 }
 

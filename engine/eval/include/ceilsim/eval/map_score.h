@@ -36,8 +36,10 @@ std::vector<RangeBandAccuracy> AccuracyByRange(const std::vector<double>& distan
 
 // Share of `truth_samples` with a map point within `distance` (> 0, asserts), by a voxel hash
 // of side `distance` searched over the 27 neighbouring voxels. 0 when there are no samples.
+// The samples go to `threads` threads (0 = every core); the share does not depend on it.
 double Completeness(const std::vector<Eigen::Vector3d>& truth_samples,
-                    const std::vector<Eigen::Vector3d>& map_points, double distance);
+                    const std::vector<Eigen::Vector3d>& map_points, double distance,
+                    int threads = 1);
 
 // Points on the true surface seen from the free space: wall faces (between a free and a wall
 // cell, from the floor to the ceiling), the floor and the ceiling over free cells, on a lattice
