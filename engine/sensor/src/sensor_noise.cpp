@@ -188,12 +188,50 @@ void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64
   const double inv_step = noise.quant_step > 0.0 ? 1.0 / noise.quant_step : 0.0;
   const bool depth_stages = noise.axial || noise.quantize;
   const float threshold = float(noise.edge_threshold);
+  // Depth z back to range along the pixel's ray (t = z / cos), quantised first; 0 outside
+  // [min_range, max_range].
+  auto QuantisedRange = [&](double z, size_t i) {
+    double t = 0.0;
+    if (z > 0.0) {
+      if (noise.quantize && inv_c > 0.0) {
+        // Disparity is proportional to 1/z and comes in fixed steps (Khoshelham & Elberink
+        // 2012): 1/z rounded to a multiple n c gives depth steps of about c z^2, z = 1/(n c).
+        const double q = (1.0 / z) * inv_c;
+        if (q < 4095.5) {
+          // std::round(q) for 0 < q < 4096 without the libm call: the integer part, plus
+          // one where the fraction (exact: q - trunc(q) loses nothing) is at least a half.
+          const int n = int(q) + (q - double(int(q)) >= 0.5);
+          if (n > 0) t = sec_axis[i] * inv_c * inverse[size_t(n)];
+        } else {
+          const double n = std::round(q);
+          t = sec_axis[i] * inv_c * (n < 4096.0 ? inverse[size_t(n)] : 1.0 / n);
+        }
+      } else if (noise.quantize) {
+        t = std::round(z * inv_step) * noise.quant_step * sec_axis[i];
+      } else {
+        t = z * sec_axis[i];
+      }
+    }
+    return (t > 0.0 && t >= K.min_range && t <= K.max_range) ? float(t) : 0.0f;
+  };
   const NoiseStream missing(noise, frame, NoiseStage::kEdgeMissing);
   const NoiseStream blend_draws(noise, frame, NoiseStage::kEdgeBlend);
   const NoiseStream axial(noise, frame, NoiseStage::kAxial);
   const NoiseStream dropout(noise, frame, NoiseStage::kDropout);
+  // The default chain (axial, then quantisation by the coefficient) in two passes a row: the
+  // first takes the branches (holes, edges, dropout) and the draws and lists the pixels that
+  // go on; the second is the same arithmetic without branches between pixels, so that their
+  // long chains (a division, a table look-up) overlap. Same operations, same bytes.
+  const bool listed = noise.axial && noise.quantize && inv_c > 0.0;
   // Rows are independent (every draw is the pixel's own): the same bytes for any thread count.
   ParallelFor(H, threads, [&](int row) {
+    thread_local std::vector<double> value_buffer, draw_buffer;
+    thread_local std::vector<int> column_buffer;
+    std::vector<double>& values = value_buffer;
+    std::vector<double>& draws = draw_buffer;
+    std::vector<int>& columns = column_buffer;
+    if (listed) values.resize(size_t(W)), draws.resize(size_t(W)), columns.resize(size_t(W));
+    int listed_count = 0;
     const float* up = row > 0 ? src + size_t(row - 1) * W : nullptr;
     const float* down = row + 1 < H ? src + size_t(row + 1) * W : nullptr;
     const float* here = src + size_t(row) * W;
@@ -229,34 +267,27 @@ void ApplyImageNoise(const CameraIntrinsics& K, const SensorNoise& noise, uint64
         r[i] = (value >= K.min_range && value <= K.max_range) ? value : 0.0f;
         continue;
       }
+      if (listed) {
+        values[size_t(listed_count)] = double(value) * cos_axis[i];  // depth = range * cos
+        draws[size_t(listed_count)] = axial.Gaussian(i);
+        columns[size_t(listed_count)] = u;
+        ++listed_count;
+        continue;
+      }
       double z = double(value) * cos_axis[i];  // depth = range * cos
       if (noise.axial) {
         // Nguyen, Izadi & Lovell (2012), eq. 4: sigma_z = a + b (z - c)^2.
         const double dz = z - noise.axial_c;
         z += (noise.axial_a + noise.axial_b * dz * dz) * axial.Gaussian(i);
       }
-      double t = 0.0;  // back to range: t = z / cos
-      if (z > 0.0) {
-        if (noise.quantize && inv_c > 0.0) {
-          // Disparity is proportional to 1/z and comes in fixed steps (Khoshelham & Elberink
-          // 2012): 1/z rounded to a multiple n c gives depth steps of about c z^2, z = 1/(n c).
-          const double q = (1.0 / z) * inv_c;
-          if (q < 4095.5) {
-            // std::round(q) for 0 < q < 4096 without the libm call: the integer part, plus
-            // one where the fraction (exact: q - trunc(q) loses nothing) is at least a half.
-            const int n = int(q) + (q - double(int(q)) >= 0.5);
-            if (n > 0) t = sec_axis[i] * inv_c * inverse[size_t(n)];
-          } else {
-            const double n = std::round(q);
-            t = sec_axis[i] * inv_c * (n < 4096.0 ? inverse[size_t(n)] : 1.0 / n);
-          }
-        } else if (noise.quantize) {
-          t = std::round(z * inv_step) * noise.quant_step * sec_axis[i];
-        } else {
-          t = z * sec_axis[i];
-        }
-      }
-      r[i] = (t > 0.0 && t >= K.min_range && t <= K.max_range) ? float(t) : 0.0f;
+      r[i] = QuantisedRange(z, i);
+    }
+    for (int k = 0; k < listed_count; ++k) {
+      const size_t i = size_t(row) * W + size_t(columns[size_t(k)]);
+      double z = values[size_t(k)];
+      const double dz = z - noise.axial_c;
+      z += (noise.axial_a + noise.axial_b * dz * dz) * draws[size_t(k)];
+      r[i] = QuantisedRange(z, i);
     }
   });
 }
