@@ -6,6 +6,10 @@
 
 #include "ceilsim/core/parallel_chunks.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace ceilsim::eval {
 namespace {
 
@@ -17,6 +21,15 @@ constexpr size_t kMaxBlocks = size_t(1) << 24;  // a directory of at most 64 MB
 
 uint64_t Pack(int i, int j, int k) {
   return (uint64_t(i + kBias) << 42) | (uint64_t(j + kBias) << 21) | uint64_t(k + kBias);
+}
+
+// floor(q) clamped to +-kIndexLimit: the integer part, minus one for a negative fraction
+// (exact for |q| < kIndexLimit, where the int conversion is exact).
+inline int ClampedFloor(double q) {
+  if (!(q > -double(kIndexLimit))) return -kIndexLimit;  // NaN cannot occur: v finite, r > 0
+  if (!(q < double(kIndexLimit))) return kIndexLimit;
+  const int t = int(q);
+  return t - (q < double(t));
 }
 
 // The pixel's point in the world: the one expression both passes use (so the same bits).
@@ -43,9 +56,7 @@ SeenSurface::SeenSurface(double voxel, const Eigen::Vector3d& lo, const Eigen::V
   }
 }
 
-int SeenSurface::Index(double v) const {
-  return int(std::clamp(std::floor(v / voxel_), double(-kIndexLimit), double(kIndexLimit)));
-}
+int SeenSurface::Index(double v) const { return ClampedFloor(v / voxel_); }
 
 bool SeenSurface::Mark(int i, int j, int k) {
   const int a = i - lo_.x(), b = j - lo_.y(), c = k - lo_.z();
@@ -74,6 +85,9 @@ void SeenSurface::AddImage(const ImageF& range, const std::vector<Eigen::Vector3
   const size_t n = size_t(W) * size_t(H);
   assert(rays.size() == n);
   keys_.resize(n);
+#if defined(__SSE2__)
+  const __m128d side = _mm_set1_pd(voxel_);
+#endif
   // 1. Every pixel's voxel key, rows in chunks on any number of threads (each writes its own).
   parallel::ForEachChunk(size_t(H), 16, parallel::ResolveThreads(threads),
                          [&](size_t, size_t row0, size_t row1) {
@@ -84,7 +98,16 @@ void SeenSurface::AddImage(const ImageF& range, const std::vector<Eigen::Vector3
                                continue;
                              }
                              const Eigen::Vector3d p = PixelPoint(T, d, rays[i]);
-                             keys_[i] = Pack(Index(p.x()), Index(p.y()), Index(p.z()));
+                             double qx, qy;
+#if defined(__SSE2__)
+                             // Two of the three divisions at once (the same IEEE quotients).
+                             const __m128d q = _mm_div_pd(_mm_set_pd(p.y(), p.x()), side);
+                             qx = _mm_cvtsd_f64(q), qy = _mm_cvtsd_f64(_mm_unpackhi_pd(q, q));
+#else
+                             qx = p.x() / voxel_, qy = p.y() / voxel_;
+#endif
+                             keys_[i] = Pack(ClampedFloor(qx), ClampedFloor(qy),
+                                             ClampedFloor(p.z() / voxel_));
                            }
                          });
   // 2. The voxels in pixel order. A key equal to the previous valid pixel's or to the pixel
