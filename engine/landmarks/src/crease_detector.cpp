@@ -200,7 +200,12 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
       const float r = range.data[i];
       valid[i] = r > 0.0f && std::isfinite(r);
       invalid[i] = !valid[i];
-      if (valid[i]) points[i] = double(r) * m.intrinsics.UnitRay(u, row);
+      // CameraIntrinsics::UnitRay(u, row) with the focal length taken once (the same
+      // expression: Ray(u, row).normalized()).
+      if (valid[i])
+        points[i] = double(r) * Eigen::Vector3d(f, m.intrinsics.width / 2.0 - (u + 0.5),
+                                                m.intrinsics.height / 2.0 - (row + 0.5))
+                                    .normalized();
     }
   // jump[i]: a depth jump between valid pixel i and the next valid pixel to its right, looking
   // past up to kBridge dropped-out pixels (isolated dropouts must not hide a jump).
@@ -294,9 +299,11 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
               // A crease: both sides continuous with the centre.
               const Plane left = fit(u - wl, u - 1);
               const Plane right = left.rms <= planar_tol ? fit(u + 1, u + wr) : left;
-              const double angle = std::acos(std::clamp(left.normal.dot(right.normal), -1.0, 1.0));
+              const bool planar = left.rms <= planar_tol && right.rms <= planar_tol;
+              const double angle =
+                  planar ? std::acos(std::clamp(left.normal.dot(right.normal), -1.0, 1.0)) : 0.0;
               Eigen::Vector3d dir = left.normal.cross(right.normal);
-              if (left.rms <= planar_tol && right.rms <= planar_tol && angle >= o.min_angle) {
+              if (planar && angle >= o.min_angle) {
                 dir.normalize();
                 if (dir.dot(down) > 0.0) dir = -dir;
                 const bool upright = !use_gravity || std::abs(dir.dot(down)) >= min_cos_tilt;
