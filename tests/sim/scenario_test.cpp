@@ -1,6 +1,7 @@
 #include "ceilsim/sim/scenario.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,8 +11,14 @@
 namespace ceilsim {
 namespace {
 
+// Each test process its own folder: CTest runs these tests in parallel processes.
+std::filesystem::path Dir() {
+  return std::filesystem::temp_directory_path() /
+         ("ceilsim_scenario_test." + std::to_string(::getpid()));
+}
+
 std::string Write(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "ceilsim_scenario_test";
+  const auto dir = Dir();
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
@@ -254,7 +261,7 @@ TEST(ScenarioTest, SplitMotionsKeepsTotals) {
 TEST(ScenarioTest, RelativeWorldPathIsRelativeToTheFile) {
   const Scenario s =
       LoadScenario(Write("rel.yaml", "world: worlds/w.yaml\ntrajectory: [{drive: 1}]\n"));
-  EXPECT_NE(s.world.find("ceilsim_scenario_test/worlds/w.yaml"), std::string::npos);
+  EXPECT_EQ(s.world, (Dir() / "worlds/w.yaml").string());
 }
 
 TEST(ScenarioTest, ParseScenarioFromText) {
