@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -34,6 +35,27 @@ double CpuMs() {
 double Quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
+}
+
+// FNV-1a over every surfel's fields: two builds (or thread counts) that give the same digest
+// gave the same map.
+uint64_t Digest(const std::vector<SurfelValue>& surfels) {
+  uint64_t h = 1469598103934665603ull;
+  auto add = [&](const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (const SurfelValue& s : surfels) {
+    add(s.position.data(), 3 * sizeof(double));
+    add(s.normal.data(), 3 * sizeof(double));
+    add(&s.radius, sizeof(double));
+    add(&s.sigma, sizeof(double));
+    add(&s.count, sizeof(s.count));
+    add(&s.range, sizeof(double));
+    const unsigned char flags = (s.confirmed ? 1 : 0) | (s.kept ? 2 : 0);
+    add(&flags, 1);
+  }
+  return h;
 }
 
 struct Frame {
@@ -106,6 +128,7 @@ int main(int argc, char** argv) {
     std::vector<double> best;
     double best_total = 0.0, best_cpu = 0.0;
     size_t surfels = 0, confirmed = 0, bytes = 0, scratch = 0, visible = 0;
+    uint64_t digest = 0;
     SurfelFrameStats sum;
     for (int rep = 0; rep < repeat; ++rep) {
       SurfelMap map(options);
@@ -140,6 +163,7 @@ int main(int argc, char** argv) {
       }
       scratch = map.ScratchBytes();
       visible = map.LastVisible();
+      digest = Digest(map.Surfels(true));
       surfels = map.NumSurfels();
       confirmed = map.NumConfirmed();
       bytes = map.Bytes();
@@ -157,6 +181,8 @@ int main(int argc, char** argv) {
         sum.removed, sum.kept);
     std::printf("of which per-frame scratch %.2f MB; surfels projected in the last frame: %zu\n",
                 double(scratch) / 1e6, visible);
+    std::printf("map digest (FNV-1a of every surfel, confirmed or not): %016llx\n",
+                static_cast<unsigned long long>(digest));
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
