@@ -20,6 +20,7 @@ constexpr uint32_t kSlotBits = 15;
 constexpr uint32_t kMaxSlots = 1u << kSlotBits;
 constexpr size_t kHeapBlockOverhead = 16;
 constexpr uint32_t kNever = std::numeric_limits<uint32_t>::max();
+constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
 // Packed::bits.
 constexpr uint8_t kRadiusMask = 0x3F;
@@ -135,6 +136,7 @@ void SurfelMap::Clear() {
   frame_ = 0;
   vis_.clear();
   acc_.clear();
+  acc_of_.clear();
   fresh_.clear();
   fresh_index_.Clear();
 }
@@ -284,6 +286,10 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         const int ty = std::clamp(int(std::lround(vf)), 0, H - 1) / kTile;
         const float around = tile_max_[size_t(ty) * size_t(tw) + size_t(tx)];
         if (around < 0.0f) continue;
+        // Behind by more than the margin at the largest incidence (the largest margin, plus
+        // 1 um for rounding): culled whatever its normal, which is not decoded.
+        if (cull_ && pc.x() > around && pc.x() > around + margin(around, sigma, tan_max, radius) + 1e-6)
+          continue;
         const Eigen::Vector3f nc = R * DecodeNormal12(s.n);
         const float facing = -nc.dot(pc) / pc.norm();  // cosine of the view angle
         if (facing <= 0.0f) continue;                  // seen from behind
@@ -364,15 +370,43 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
     const int r0 = int(band) * kBandRows, r1 = std::min(H, r0 + kBandRows) - 1;
     for (int v = r0; v <= r1; ++v)
       for (int u = 0; u < W; ++u)
-        slots_[size_t(v) * size_t(W) + size_t(u)] = {inf, 0u, kNoVis, 0.0f};
+        slots_[size_t(v) * size_t(W) + size_t(u)] = {inf, 0u, kNoVis};
     for (uint32_t it = band_start_[band]; it < band_start_[band + 1]; ++it) {
       const uint32_t i = band_items_[it];
       const Visible& s = vis_[i];
       // The pixels whose rays meet the surfel's disc (an ellipse in the image, thin for a
       // surfel seen obliquely): the depth and the lateral distance where they meet it.
       const float np = s.nc.dot(s.pc), r2 = s.radius * s.radius;
-      for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v)
-        for (int u = s.u0; u <= s.u1; ++u) {
+      // Span culling: on row v the rays that meet the disc have the u where the quadratic
+      // |np d(u) - (n.d(u)) pc|^2 - R^2 (n.d(u))^2 <= 0 (d(u) the pixel's ray, linear in u;
+      // the test below divided by (n.d)^2), solved in double with R = radius + 1 mm (far
+      // more than the float test's rounding) and widened by a pixel: no pixel the test below
+      // passes is left out of it. Ill-conditioned (a near-degenerate conic) or unbounded: the
+      // whole box row.
+      const bool spans = cull_ && s.u1 - s.u0 >= 4;
+      const Eigen::Vector3d n = s.nc.cast<double>(), pc = s.pc.cast<double>();
+      const double npd = n.dot(pc), R = double(s.radius) + 0.001, R2 = R * R;
+      const Eigen::Vector3d G1 = Eigen::Vector3d(0.0, -npd, 0.0) + n.y() * pc;  // beta = -n.y
+      const double beta = -n.y();
+      const double A = G1.squaredNorm() - R2 * beta * beta;
+      const bool conic = spans && A > 1e-6 * (G1.squaredNorm() + R2 * beta * beta);
+      for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v) {
+        int ua = s.u0, ub = s.u1;
+        if (conic) {
+          const Eigen::Vector3d D(double(f), double(cx) - 0.5, double(cy) - (double(v) + 0.5));
+          const double alpha = n.dot(D);
+          const Eigen::Vector3d G0 = npd * D - alpha * pc;
+          const double B = 2.0 * (G0.dot(G1) - R2 * alpha * beta);
+          const double C = G0.squaredNorm() - R2 * alpha * alpha;
+          const double disc = B * B - 4.0 * A * C;
+          if (disc < 0.0) continue;  // the row misses the disc
+          const double sq = std::sqrt(disc);
+          const double lo = (-B - sq) / (2.0 * A), hi = (-B + sq) / (2.0 * A);
+          if (hi < double(ua) - 1.0 || lo > double(ub) + 1.0) continue;
+          ua = std::max(ua, int(std::floor(lo)) - 1);
+          ub = std::min(ub, int(std::ceil(hi)) + 1);
+        }
+        for (int u = ua; u <= ub; ++u) {
           const Eigen::Vector3f d(f, cx - (float(u) + 0.5f), cy - (float(v) + 0.5f));
           const float nd = s.nc.dot(d);
           if (!(nd < -0.02f * f)) continue;  // within ~1 deg of edge-on
@@ -382,13 +416,14 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
           const float depth = q.x();
           Slot& px = slots_[size_t(v) * size_t(W) + size_t(u)];
           if (px.c != kNoVis) {
-            const float so = px.s;
+            const float so = vis_[px.c].sigma;
             const float tol = 2.0f * std::sqrt(s.sigma * s.sigma + so * so) + 0.001f;
             if (depth > px.a + tol) continue;
             if (depth >= px.a - tol && d2 >= std::bit_cast<float>(px.b)) continue;
           }
-          px = {depth, std::bit_cast<uint32_t>(d2), i, s.sigma};
+          px = {depth, std::bit_cast<uint32_t>(d2), i};
         }
+      }
     }
   });
 }
@@ -540,7 +575,17 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
   const double f = K.Focal();
   const Eigen::Matrix3d R = world_from_body.linear();
   const Eigen::Vector3d t = world_from_body.translation();
-  acc_.assign(vis_.size(), Accum{});
+  acc_of_.assign(vis_.size(), kNone);
+  acc_.clear();
+  auto accum = [&](uint32_t vi) -> Accum& {
+    uint32_t& ai = acc_of_[vi];
+    if (ai == kNone) {
+      ai = uint32_t(acc_.size());
+      acc_.emplace_back();
+      acc_.back().vis = vi;
+    }
+    return acc_[ai];
+  };
   fresh_.clear();
   fresh_index_.Clear();
   fresh_origin_ = t;
@@ -559,7 +604,7 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     const float w = px.a;
     if (type == kMergeType) {
       const uint32_t vi = px.c & kVisMask;
-      Accum& a = acc_[vi];
+      Accum& a = accum(vi);
       const Eigen::Vector3f d = P.cast<float>() - vis_[vi].pc;
       if (a.sw == 0.0f) {
         a.radius = float(radius);
@@ -574,7 +619,7 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
       continue;
     }
     if (px.c & kViolatedBit) {
-      acc_[px.c & kVisMask].violated = true;
+      accum(px.c & kVisMask).violated = true;
       ++st->violations;
     }
     const Eigen::Vector3d pw = R * P + t, nw = R * n;
@@ -617,10 +662,8 @@ void SurfelMap::Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats
   const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
   const uint32_t timeout = uint32_t(options_.fused.timeout_frames);
   const Eigen::Matrix3d R = world_from_body.linear();
-  for (size_t i = 0; i < vis_.size(); ++i) {
-    const Accum& a = acc_[i];
-    if (a.sw == 0.0f && !a.violated) continue;
-    const uint32_t id = vis_[i].id;
+  for (const Accum& a : acc_) {  // each surfel once: the order does not matter
+    const uint32_t id = vis_[a.vis].id;
     Block& b = blocks_[id >> kSlotBits];
     Packed& s = b.s[id & (kMaxSlots - 1)];
     const bool was = Confirmed(s);
@@ -757,36 +800,23 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   const double f = K.Focal(), cx = W / 2.0, cy = H / 2.0;
 
   // 1. The frame's points back to the pixels whose rays they lie on (the nearest per pixel).
-  constexpr uint32_t kNoPixel = std::numeric_limits<uint32_t>::max();
-  pixel_of_.resize(body_points.size());
-  const size_t point_chunk = 4096;
-  std::vector<size_t> invalid(parallel::ChunkCount(body_points.size(), point_chunk), 0);
-  ForEachChunk(body_points.size(), point_chunk, threads_, [&](size_t c, size_t i0, size_t i1) {
-    for (size_t i = i0; i < i1; ++i) {
-      const Eigen::Vector3d& p = body_points[i];
-      pixel_of_[i] = kNoPixel;
-      if (!p.allFinite() || !(p.x() > 0.0)) {
-        ++invalid[c];
-        continue;
-      }
-      const double uf = cx - f * p.y() / p.x() - 0.5, vf = cy - f * p.z() / p.x() - 0.5;
-      if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) {
-        ++invalid[c];
-        continue;
-      }
-      pixel_of_[i] = uint32_t(size_t(std::lround(vf)) * size_t(W) + size_t(std::lround(uf)));
-    }
-  });
-  for (const size_t n : invalid) st.invalid += n;
   pts_.assign(npix, Eigen::Vector3f::Zero());
   rng_.assign(npix, 0.0f);
-  for (size_t i = 0; i < body_points.size(); ++i) {
-    const uint32_t k = pixel_of_[i];
-    if (k == kNoPixel) continue;
-    const float r = float(body_points[i].norm());
+  for (const Eigen::Vector3d& p : body_points) {
+    if (!p.allFinite() || !(p.x() > 0.0)) {
+      ++st.invalid;
+      continue;
+    }
+    const double uf = cx - f * p.y() / p.x() - 0.5, vf = cy - f * p.z() / p.x() - 0.5;
+    if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) {
+      ++st.invalid;
+      continue;
+    }
+    const size_t k = size_t(std::lround(vf)) * size_t(W) + size_t(std::lround(uf));
+    const float r = float(p.norm());
     if (rng_[k] == 0.0f || r < rng_[k]) {
       rng_[k] = r;
-      pts_[k] = body_points[i].cast<float>();
+      pts_[k] = p.cast<float>();
     }
   }
   // The deepest measurement of each tile, and over each tile's neighbours (a surfel's splat
@@ -829,10 +859,11 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   // The surfels in view and the new surfels of a frame vary: give back what a frame with many
   // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
   // few thousand).
-  if (vis_.capacity() > 2 * vis_.size() + 4096) {
+  if (vis_.capacity() > vis_.size() + vis_.size() / 4 + 1024) {
     vis_.shrink_to_fit();
-    acc_.shrink_to_fit();
+    acc_of_.shrink_to_fit();
   }
+  if (acc_.capacity() > acc_.size() + acc_.size() / 4 + 1024) acc_.shrink_to_fit();
   if (fresh_.capacity() > 2 * fresh_.size() + 1024) {
     std::vector<NewSurfel>().swap(fresh_);
     fresh_index_ = CellHashTable();
@@ -844,7 +875,7 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
 size_t SurfelMap::ScratchBytes() const {
   size_t bytes = fresh_index_.Bytes() + kHeapBlockOverhead;
   bytes +=
-      pixel_of_.capacity() * sizeof(uint32_t) + pts_.capacity() * sizeof(Eigen::Vector3f) +
+      acc_of_.capacity() * sizeof(uint32_t) + pts_.capacity() * sizeof(Eigen::Vector3f) +
       rng_.capacity() * sizeof(float) +
       (tile_max_.capacity() + tile_raw_.capacity() + coarse_max_.capacity()) * sizeof(float) +
       slots_.capacity() * sizeof(Slot) + vis_.capacity() * sizeof(Visible) +

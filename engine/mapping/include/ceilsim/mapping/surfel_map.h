@@ -89,6 +89,10 @@ class SurfelMap {
   uint32_t frames() const { return frame_; }
   // Surfels in view of the last frame that were projected (after the occlusion culling).
   size_t LastVisible() const { return vis_.size(); }
+  // For tests: false turns off the culling that cannot change the result (each splat row
+  // limited to the pixels whose rays can meet the disc, occluded surfels rejected before their
+  // normal is decoded), so that the same frames can be compared with and without it.
+  void SetCulling(bool on) { cull_ = on; }
 
   // Storage of one surfel: 16 bytes (position as 16-bit fixed point in its block, octahedral
   // normal in 2 x 12 bits, bfloat16 sigma, 6-bit radius, frame created, count, range, flags).
@@ -128,13 +132,13 @@ class SurfelMap {
     Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
     float sw = 0.0f;
     float radius = 0.0f, range = 0.0f;  // smallest of the merged
+    uint32_t vis = 0;                   // index into vis_
     bool violated = false;
   };
   struct Slot {  // a pixel: during the splat (depth, d2, vis), then the measurement
     float a;     // splat: depth of the winning surfel; measurement: weight
     uint32_t b;  // splat: squared distance to its centre (float bits); measurement: normal
     uint32_t c;  // splat: index into vis_; measurement: code (see surfel_map.cpp)
-    float s;     // splat: sigma of the winning surfel
   };
   struct NewSurfel {  // a new surfel's measurements of this frame (offsets from p0)
     Eigen::Vector3f p0 = Eigen::Vector3f::Zero();      // first measurement, relative to origin_
@@ -163,13 +167,13 @@ class SurfelMap {
   double size_ = 0.0;     // surfel_size
   double inv_bin_ = 0.0;  // 1 / surfel_size: the new-surfel grid
   int threads_ = 1;
+  bool cull_ = true;
   std::vector<Block> blocks_;
   CellHashTable block_index_;  // block key -> index into blocks_
   size_t num_surfels_ = 0, num_confirmed_ = 0;
   uint32_t frame_ = 0;
 
   // Scratch reused across frames.
-  std::vector<uint32_t> pixel_of_;    // pixel of each body point (or none)
   std::vector<Eigen::Vector3f> pts_;  // the frame's point per pixel (body frame)
   std::vector<float> rng_;            // its range, 0 = none
   std::vector<float> tile_max_;       // largest depth measured in each 8 x 8 tile, dilated
@@ -177,7 +181,8 @@ class SurfelMap {
   std::vector<float> coarse_max_;     // ... in each 32 x 32 tile
   std::vector<Slot> slots_;           // per pixel
   std::vector<Visible> vis_;          // surfels in view
-  std::vector<Accum> acc_;            // per vis_
+  std::vector<Accum> acc_;            // the surfels in view merged into or seen through
+  std::vector<uint32_t> acc_of_;      // per vis_: index into acc_, or none
   std::vector<std::vector<Visible>> chunk_vis_;  // per block chunk, concatenated into vis_
   std::vector<uint32_t> band_start_, band_items_, band_fill_;  // vis_ entries by band of rows
   std::vector<NewSurfel> fresh_;
