@@ -127,6 +127,12 @@ SurfelMap::SurfelMap(const PointMapOptions& options) : options_(options) {
   size_ = options_.fused.surfel_size;
   inv_bin_ = 1.0 / size_;
   threads_ = parallel::ResolveThreads(options_.fused.threads);
+  for (int c = 0; c < 64; ++c) radius_[c] = float(size_ * (0.6 + 0.4 * double(c) / 63.0));
+}
+
+uint8_t SurfelMap::RadiusCode(double radius) const {
+  const long code = std::lround((radius / size_ - 0.6) / 0.4 * 63.0);
+  return uint8_t(std::clamp(code, 0L, 63L));
 }
 
 void SurfelMap::Clear() {
@@ -275,7 +281,7 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         if (pc.x() < 0.05f) continue;
         const float inv = 1.0f / pc.x();
         const float uf = cx - f * pc.y() * inv - 0.5f, vf = cy - f * pc.z() * inv - 0.5f;
-        const float radius = float(size_ * (0.6 + 0.4 * double(s.bits & kRadiusMask) / 63.0));
+        const float radius = radius_[s.bits & kRadiusMask];
         const float rp = std::min(kMaxSplat, radius * f * inv);
         int su0 = int(std::ceil(uf - rp)), su1 = int(std::floor(uf + rp));
         int sv0 = int(std::ceil(vf - rp)), sv1 = int(std::floor(vf + rp));
@@ -288,7 +294,8 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         if (around < 0.0f) continue;
         // Behind by more than the margin at the largest incidence (the largest margin, plus
         // 1 um for rounding): culled whatever its normal, which is not decoded.
-        if (cull_ && pc.x() > around && pc.x() > around + margin(around, sigma, tan_max, radius) + 1e-6)
+        if (cull_ && pc.x() > around &&
+            pc.x() > around + margin(around, sigma, tan_max, radius) + 1e-6)
           continue;
         const Eigen::Vector3f nc = R * DecodeNormal12(s.n);
         const float facing = -nc.dot(pc) / pc.norm();  // cosine of the view angle
@@ -322,8 +329,8 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         Visible v;
         v.pc = pc;
         v.nc = nc;
-        v.radius = radius;
-        v.sigma = sigma;
+        v.radius = uint8_t(s.bits & kRadiusMask);
+        v.sigma = s.sigma;
         v.u0 = int16_t(su0);
         v.u1 = int16_t(su1);
         v.v0 = int16_t(sv0);
@@ -334,7 +341,13 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
     }
   });
   (void)th;
+  size_t total = 0;
+  for (size_t c = 0; c < chunks; ++c) total += chunk_vis_[c].size();
+  total = std::min(total, kMaxVisible);
   vis_.clear();
+  // Sized to what is in view: exactly when it grows, at most an eighth more when it shrinks.
+  if (vis_.capacity() > total + total / 8 + 256) std::vector<Visible>().swap(vis_);
+  vis_.reserve(total);
   for (size_t c = 0; c < chunks; ++c) {
     const std::vector<Visible>& part = chunk_vis_[c];
     const size_t room = kMaxVisible - vis_.size();
@@ -368,45 +381,24 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
   const float inf = std::numeric_limits<float>::infinity();
   ForEachChunk(size_t(bands), 1, threads_, [&](size_t band, size_t, size_t) {
     const int r0 = int(band) * kBandRows, r1 = std::min(H, r0 + kBandRows) - 1;
-    for (int v = r0; v <= r1; ++v)
-      for (int u = 0; u < W; ++u)
-        slots_[size_t(v) * size_t(W) + size_t(u)] = {inf, 0u, kNoVis};
+    // The band's pixels during the splat (a few tens of kB, in cache); only the winner goes
+    // to slots_.
+    struct SplatPixel {
+      float depth, d2;
+      uint32_t vis;
+      float sigma;
+    };
+    std::vector<SplatPixel> band_px(size_t(r1 - r0 + 1) * size_t(W), {inf, 0.0f, kNoVis, 0.0f});
     for (uint32_t it = band_start_[band]; it < band_start_[band + 1]; ++it) {
       const uint32_t i = band_items_[it];
       const Visible& s = vis_[i];
       // The pixels whose rays meet the surfel's disc (an ellipse in the image, thin for a
       // surfel seen obliquely): the depth and the lateral distance where they meet it.
-      const float np = s.nc.dot(s.pc), r2 = s.radius * s.radius;
-      // Span culling: on row v the rays that meet the disc have the u where the quadratic
-      // |np d(u) - (n.d(u)) pc|^2 - R^2 (n.d(u))^2 <= 0 (d(u) the pixel's ray, linear in u;
-      // the test below divided by (n.d)^2), solved in double with R = radius + 1 mm (far
-      // more than the float test's rounding) and widened by a pixel: no pixel the test below
-      // passes is left out of it. Ill-conditioned (a near-degenerate conic) or unbounded: the
-      // whole box row.
-      const bool spans = cull_ && s.u1 - s.u0 >= 4;
-      const Eigen::Vector3d n = s.nc.cast<double>(), pc = s.pc.cast<double>();
-      const double npd = n.dot(pc), R = double(s.radius) + 0.001, R2 = R * R;
-      const Eigen::Vector3d G1 = Eigen::Vector3d(0.0, -npd, 0.0) + n.y() * pc;  // beta = -n.y
-      const double beta = -n.y();
-      const double A = G1.squaredNorm() - R2 * beta * beta;
-      const bool conic = spans && A > 1e-6 * (G1.squaredNorm() + R2 * beta * beta);
+      const float radius = radius_[s.radius], sigma = FromBf16(s.sigma);
+      const float np = s.nc.dot(s.pc), r2 = radius * radius;
       for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v) {
-        int ua = s.u0, ub = s.u1;
-        if (conic) {
-          const Eigen::Vector3d D(double(f), double(cx) - 0.5, double(cy) - (double(v) + 0.5));
-          const double alpha = n.dot(D);
-          const Eigen::Vector3d G0 = npd * D - alpha * pc;
-          const double B = 2.0 * (G0.dot(G1) - R2 * alpha * beta);
-          const double C = G0.squaredNorm() - R2 * alpha * alpha;
-          const double disc = B * B - 4.0 * A * C;
-          if (disc < 0.0) continue;  // the row misses the disc
-          const double sq = std::sqrt(disc);
-          const double lo = (-B - sq) / (2.0 * A), hi = (-B + sq) / (2.0 * A);
-          if (hi < double(ua) - 1.0 || lo > double(ub) + 1.0) continue;
-          ua = std::max(ua, int(std::floor(lo)) - 1);
-          ub = std::min(ub, int(std::ceil(hi)) + 1);
-        }
-        for (int u = ua; u <= ub; ++u) {
+        SplatPixel* row = &band_px[size_t(v - r0) * size_t(W)];
+        for (int u = s.u0; u <= s.u1; ++u) {
           const Eigen::Vector3f d(f, cx - (float(u) + 0.5f), cy - (float(v) + 0.5f));
           const float nd = s.nc.dot(d);
           if (!(nd < -0.02f * f)) continue;  // within ~1 deg of edge-on
@@ -414,17 +406,20 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
           const float d2 = (q - s.pc).squaredNorm();
           if (d2 > r2) continue;
           const float depth = q.x();
-          Slot& px = slots_[size_t(v) * size_t(W) + size_t(u)];
-          if (px.c != kNoVis) {
-            const float so = vis_[px.c].sigma;
-            const float tol = 2.0f * std::sqrt(s.sigma * s.sigma + so * so) + 0.001f;
-            if (depth > px.a + tol) continue;
-            if (depth >= px.a - tol && d2 >= std::bit_cast<float>(px.b)) continue;
+          SplatPixel& px = row[u];
+          if (px.vis != kNoVis) {
+            const float tol = 2.0f * std::sqrt(sigma * sigma + px.sigma * px.sigma) + 0.001f;
+            if (depth > px.depth + tol) continue;
+            if (depth >= px.depth - tol && d2 >= px.d2) continue;
           }
-          px = {depth, std::bit_cast<uint32_t>(d2), i};
+          px = {depth, d2, i, sigma};
         }
       }
     }
+    for (int v = r0; v <= r1; ++v)
+      for (int u = 0; u < W; ++u)
+        slots_[size_t(v) * size_t(W) + size_t(u)].c =
+            band_px[size_t(v - r0) * size_t(W) + size_t(u)].vis;
   });
 }
 
@@ -531,7 +526,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         if (vi != kNoVis) {
           const Visible& vs = vis_[vi];
           const Eigen::Vector3d ps = vs.pc.cast<double>(), ns = vs.nc.cast<double>();
-          const double rs = vs.radius, sigma_s = vs.sigma;
+          const double rs = radius_[vs.radius], sigma_s = FromBf16(vs.sigma);
           const double denom = ns.dot(ray);
           const double den = std::max(std::abs(denom), 0.25);
           const double ts = std::abs(denom) >= 0.25 ? ns.dot(ps) / denom : ps.dot(ray);
@@ -575,8 +570,13 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
   const double f = K.Focal();
   const Eigen::Matrix3d R = world_from_body.linear();
   const Eigen::Vector3d t = world_from_body.translation();
+  if (acc_of_.capacity() > vis_.size() + vis_.size() / 8 + 256)
+    std::vector<uint32_t>().swap(acc_of_);
   acc_of_.assign(vis_.size(), kNone);
+  // About as many surfels merge as in the last frame: room for a sixteenth more.
+  const size_t last = acc_.size();
   acc_.clear();
+  acc_.reserve(last + last / 16);
   auto accum = [&](uint32_t vi) -> Accum& {
     uint32_t& ai = acc_of_[vi];
     if (ai == kNone) {
@@ -586,7 +586,9 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     }
     return acc_[ai];
   };
+  const size_t last_fresh = fresh_.size();
   fresh_.clear();
+  fresh_.reserve(last_fresh + last_fresh / 8);
   fresh_index_.Clear();
   fresh_origin_ = t;
   const size_t npix = size_t(W) * size_t(H);
@@ -606,15 +608,11 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
       const uint32_t vi = px.c & kVisMask;
       Accum& a = accum(vi);
       const Eigen::Vector3f d = P.cast<float>() - vis_[vi].pc;
-      if (a.sw == 0.0f) {
-        a.radius = float(radius);
-        a.range = float(r0);
-      }
       a.swd += w * d;
       a.swn += w * n.cast<float>();
       a.sw += w;
-      a.radius = std::min(a.radius, float(radius));
-      a.range = std::min(a.range, float(r0));
+      a.radius = std::min(a.radius, RadiusCode(double(float(radius))));
+      a.range = std::min(a.range, RangeCode(r0));
       ++st->merged;
       continue;
     }
@@ -640,15 +638,13 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     if (inserted) {
       fresh_.emplace_back();
       fresh_.back().p0 = pl;
-      fresh_.back().radius = float(radius);
-      fresh_.back().range = float(r0);
     }
     NewSurfel& ns = fresh_[fi];
     ns.sum_wd += w * (pl - ns.p0);
     ns.sum_wn += w * nw.cast<float>();
     ns.sum_w += w;
-    ns.radius = std::min(ns.radius, float(radius));
-    ns.range = std::min(ns.range, float(r0));
+    ns.radius = std::min(ns.radius, RadiusCode(double(float(radius))));
+    ns.range = std::min(ns.range, RangeCode(r0));
     ns.near = ns.near || (px.c & kNearBit);
   }
 }
@@ -677,11 +673,8 @@ void SurfelMap::Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats
       const Eigen::Vector3d ns = DecodeNormal12(s.n).cast<double>();
       EncodeNormal12((Ws * ns + R * a.swn.cast<double>()).normalized(), s.n);
       s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
-      const double rs = size_ * (0.6 + 0.4 * double(s.bits & kRadiusMask) / 63.0);
-      const double radius = std::min(rs, double(a.radius));
-      const int code = int(std::lround((radius / size_ - 0.6) / 0.4 * 63.0));
-      s.bits = uint8_t((s.bits & ~kRadiusMask) | uint8_t(std::clamp(code, 0, 63)));
-      s.range = std::min(s.range, RangeCode(a.range));
+      s.bits = uint8_t((s.bits & ~kRadiusMask) | std::min(uint8_t(s.bits & kRadiusMask), a.radius));
+      s.range = std::min(s.range, a.range);
       if (s.count < 255) ++s.count;
       if (!was && Confirmed(s)) {
         ++num_confirmed_;
@@ -716,12 +709,11 @@ void SurfelMap::Create(SurfelFrameStats* st) {
     Packed s{};
     Encode(&b, p, &s);
     EncodeNormal12(n.sum_wn.cast<double>().normalized(), s.n);
-    const int code = int(std::lround((double(n.radius) / size_ - 0.6) / 0.4 * 63.0));
-    s.bits = uint8_t(std::clamp(code, 0, 63)) | (n.near ? 0 : kNovel);
+    s.bits = uint8_t(n.radius | (n.near ? 0 : kNovel));
     s.sigma = ToBf16(float(1.0 / std::sqrt(double(n.sum_w))));
     s.first = uint16_t(frame_);
     s.count = 1;
-    s.range = RangeCode(n.range);
+    s.range = n.range;
     if (b.s.size() == b.s.capacity())  // grow by an eighth: the slack stays small
       b.s.reserve(b.s.size() + std::max<size_t>(8, b.s.size() / 8));
     b.s.push_back(s);
@@ -859,14 +851,12 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   // The surfels in view and the new surfels of a frame vary: give back what a frame with many
   // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
   // few thousand).
-  if (vis_.capacity() > vis_.size() + vis_.size() / 4 + 1024) {
-    vis_.shrink_to_fit();
-    acc_of_.shrink_to_fit();
-  }
-  if (acc_.capacity() > acc_.size() + acc_.size() / 4 + 1024) acc_.shrink_to_fit();
-  if (fresh_.capacity() > 2 * fresh_.size() + 1024) {
-    std::vector<NewSurfel>().swap(fresh_);
-    fresh_index_ = CellHashTable();
+  if (acc_.capacity() > acc_.size() + acc_.size() / 8 + 256) acc_.shrink_to_fit();
+  if (band_items_.capacity() > band_items_.size() + band_items_.size() / 8 + 256)
+    band_items_.shrink_to_fit();
+  if (fresh_.capacity() > fresh_.size() + fresh_.size() / 4 + 256) {
+    fresh_.shrink_to_fit();
+    if (fresh_index_.capacity() > 8 * fresh_.size() + 64) fresh_index_ = CellHashTable();
   }
   ++frame_;
   return st;

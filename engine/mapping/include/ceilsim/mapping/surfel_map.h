@@ -123,16 +123,19 @@ class SurfelMap {
   // measurements did to it.
   struct Visible {
     Eigen::Vector3f pc, nc;  // camera (body) frame position and unit normal
-    float radius, sigma;
+    uint16_t sigma;          // bfloat16, as stored
+    uint8_t radius;          // radius code, as stored (radius_[code] in metres)
     int16_t u0, u1, v0, v1;  // the pixels its splat covers
     uint32_t id;             // block << kSlotBits | slot
   };
+  static_assert(sizeof(Visible) == 40);
   struct Accum {  // the frame's measurements merged into a visible surfel (camera frame)
     Eigen::Vector3f swd = Eigen::Vector3f::Zero();  // sum of w (q - pc)
     Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
     float sw = 0.0f;
-    float radius = 0.0f, range = 0.0f;  // smallest of the merged
-    uint32_t vis = 0;                   // index into vis_
+    uint32_t vis = 0;       // index into vis_
+    uint8_t radius = 0xFF;  // smallest radius code of the merged (RadiusCode)
+    uint8_t range = 0xFF;   // smallest range code of the merged (RangeCode)
     bool violated = false;
   };
   struct Slot {  // a pixel: during the splat (depth, d2, vis), then the measurement
@@ -145,12 +148,15 @@ class SurfelMap {
     Eigen::Vector3f sum_wd = Eigen::Vector3f::Zero();  // sum of w (p - p0)
     Eigen::Vector3f sum_wn = Eigen::Vector3f::Zero();  // sum of w n
     float sum_w = 0.0f;
-    float radius = 0.0f;
-    float range = 0.0f;
-    bool near = false;  // a measurement of it met a surfel near it in range (not novel)
+    uint8_t radius = 0xFF;  // smallest radius code of its measurements
+    uint8_t range = 0xFF;   // smallest range code
+    bool near = false;      // a measurement of it met a surfel near it in range (not novel)
   };
 
   bool Confirmed(const Packed& s) const;
+  // The code (0 .. 63) of a radius (0.6 .. 1 surfel_size): monotonic, so the code of the
+  // smallest radius is the smallest code.
+  uint8_t RadiusCode(double radius) const;
   void Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const;
   void Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const;
   uint32_t BlockOf(const Eigen::Vector3d& p);  // creates the block if needed
@@ -164,8 +170,9 @@ class SurfelMap {
   void Sweep(SurfelFrameStats* st);
 
   PointMapOptions options_;
-  double size_ = 0.0;     // surfel_size
-  double inv_bin_ = 0.0;  // 1 / surfel_size: the new-surfel grid
+  double size_ = 0.0;      // surfel_size
+  double inv_bin_ = 0.0;   // 1 / surfel_size: the new-surfel grid
+  float radius_[64] = {};  // radius of each radius code, metres
   int threads_ = 1;
   bool cull_ = true;
   std::vector<Block> blocks_;
