@@ -42,6 +42,12 @@ constexpr int kCoarse = 32;  // pixels: coarse tiles, for blocks covering many t
 constexpr int kBandRows = 8;
 constexpr float kMaxSplat = 8.0f;  // pixels: a surfel nearer than r f / 8 covers a few only
 
+// Four floats (and their comparison masks) as one SSE2 register.
+using V4f = float __attribute__((vector_size(16)));
+using V4i = int32_t __attribute__((vector_size(16)));
+constexpr V4f kLanes = {0.0f, 1.0f, 2.0f, 3.0f};
+constexpr V4i kLaneIndex = {0, 1, 2, 3};
+
 inline int FastFloor(double x) {
   const int i = int(x);
   return i - int(x < double(i));
@@ -388,7 +394,7 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
       uint32_t vis;
       float sigma;
     };
-    std::vector<SplatPixel> band_px(size_t(r1 - r0 + 1) * size_t(W), {inf, 0.0f, kNoVis, 0.0f});
+    std::vector<SplatPixel> band_px(size_t(r1 - r0 + 1) * size_t(W) + 3, {inf, 0.0f, kNoVis, 0.0f});
     for (uint32_t it = band_start_[band]; it < band_start_[band + 1]; ++it) {
       const uint32_t i = band_items_[it];
       const Visible& s = vis_[i];
@@ -396,23 +402,43 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
       // surfel seen obliquely): the depth and the lateral distance where they meet it.
       const float radius = radius_[s.radius], sigma = FromBf16(s.sigma);
       const float np = s.nc.dot(s.pc), r2 = radius * radius;
+      // Four pixels of a row at a time (GCC/Clang vector extensions, SSE2): each lane does
+      // the scalar test's float operations in its order (Eigen's dot of 3 is
+      // a0 b0 + (a1 b1 + a2 b2)), so the result is the same bit for bit.
+      const float nx = s.nc.x(), ny = s.nc.y(), nz = s.nc.z();
+      const float pcx = s.pc.x(), pcy = s.pc.y(), pcz = s.pc.z();
+      const float nxf = nx * f, edge = -0.02f * f;  // within ~1 deg of edge-on: skipped
       for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v) {
         SplatPixel* row = &band_px[size_t(v - r0) * size_t(W)];
-        for (int u = s.u0; u <= s.u1; ++u) {
-          const Eigen::Vector3f d(f, cx - (float(u) + 0.5f), cy - (float(v) + 0.5f));
-          const float nd = s.nc.dot(d);
-          if (!(nd < -0.02f * f)) continue;  // within ~1 deg of edge-on
-          const Eigen::Vector3f q = (np / nd) * d;
-          const float d2 = (q - s.pc).squaredNorm();
-          if (d2 > r2) continue;
-          const float depth = q.x();
-          SplatPixel& px = row[u];
-          if (px.vis != kNoVis) {
-            const float tol = 2.0f * std::sqrt(sigma * sigma + px.sigma * px.sigma) + 0.001f;
-            if (depth > px.depth + tol) continue;
-            if (depth >= px.depth - tol && d2 >= px.d2) continue;
-          }
-          px = {depth, d2, i, sigma};
+        const float dz = cy - (float(v) + 0.5f), nzdz = nz * dz;
+        for (int u = s.u0; u <= s.u1; u += 4) {
+          const V4f dy = cx - ((float(u) + kLanes) + 0.5f);
+          const V4f nd = nxf + (ny * dy + nzdz);
+          const V4f t = np / nd;
+          const V4f ex = t * f - pcx, ey = t * dy - pcy, ez = t * dz - pcz;
+          const V4f d2 = ex * ex + (ey * ey + ez * ez);
+          const V4f depth = t * f;
+          // The pixels' current winners (the buffer has 3 pixels of padding past the band).
+          SplatPixel* p = row + u;
+          const V4f pd = {p[0].depth, p[1].depth, p[2].depth, p[3].depth};
+          const V4f pd2 = {p[0].d2, p[1].d2, p[2].d2, p[3].d2};
+          const V4i pv = {int32_t(p[0].vis), int32_t(p[1].vis), int32_t(p[2].vis),
+                          int32_t(p[3].vis)};
+          const V4f ps = {p[0].sigma, p[1].sigma, p[2].sigma, p[3].sigma};
+          const V4f s2 = sigma * sigma + ps * ps;
+          const V4f root = {std::sqrt(s2[0]), std::sqrt(s2[1]), std::sqrt(s2[2]), std::sqrt(s2[3])};
+          const V4f tol = 2.0f * root + 0.001f;
+          // Nearer wins; within the tolerance of one depth, the nearer centre (no branch on
+          // the lanes: their pattern is not predictable).
+          const V4i lose =
+              (pv != int32_t(kNoVis)) & ((depth > pd + tol) | ((depth >= pd - tol) & (d2 >= pd2)));
+          const V4i take = (nd < edge) & ~(d2 > r2) & (kLaneIndex < (int(s.u1) - u + 1)) & ~lose;
+          const V4i nd_bits = (take & V4i(depth)) | (~take & V4i(pd));
+          const V4i nd2_bits = (take & V4i(d2)) | (~take & V4i(pd2));
+          const V4i nv = (take & int32_t(i)) | (~take & pv);
+          const V4i ns_bits = (take & V4i(V4f{sigma, sigma, sigma, sigma})) | (~take & V4i(ps));
+          const V4f new_depth = V4f(nd_bits), new_d2 = V4f(nd2_bits), new_s = V4f(ns_bits);
+          for (int j = 0; j < 4; ++j) p[j] = {new_depth[j], new_d2[j], uint32_t(nv[j]), new_s[j]};
         }
       }
     }
