@@ -134,11 +134,19 @@ SurfelMap::SurfelMap(const PointMapOptions& options) : options_(options) {
   inv_bin_ = 1.0 / size_;
   threads_ = parallel::ResolveThreads(options_.fused.threads);
   for (int c = 0; c < 64; ++c) radius_[c] = float(size_ * (0.6 + 0.4 * double(c) / 63.0));
+  code_max_ = RadiusCode(double(float(size_)));
+  code_min_ = RadiusCode(double(float(0.6 * size_)));
 }
 
 uint8_t SurfelMap::RadiusCode(double radius) const {
   const long code = std::lround((radius / size_ - 0.6) / 0.4 * 63.0);
   return uint8_t(std::clamp(code, 0L, 63L));
+}
+
+uint8_t SurfelMap::MeasuredRadiusCode(double radius) const {
+  if (radius == size_) return code_max_;  // clamped (most pixels beyond ~1.3 m)
+  if (radius == 0.6 * size_) return code_min_;
+  return RadiusCode(double(float(radius)));
 }
 
 void SurfelMap::Clear() {
@@ -637,7 +645,7 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
       a.swd += w * d;
       a.swn += w * n.cast<float>();
       a.sw += w;
-      a.radius = std::min(a.radius, RadiusCode(double(float(radius))));
+      a.radius = std::min(a.radius, MeasuredRadiusCode(radius));
       a.range = std::min(a.range, RangeCode(r0));
       ++st->merged;
       continue;
@@ -669,7 +677,7 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     ns.sum_wd += w * (pl - ns.p0);
     ns.sum_wn += w * nw.cast<float>();
     ns.sum_w += w;
-    ns.radius = std::min(ns.radius, RadiusCode(double(float(radius))));
+    ns.radius = std::min(ns.radius, MeasuredRadiusCode(radius));
     ns.range = std::min(ns.range, RangeCode(r0));
     ns.near = ns.near || (px.c & kNearBit);
   }

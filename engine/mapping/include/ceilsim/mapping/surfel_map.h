@@ -157,6 +157,8 @@ class SurfelMap {
   // The code (0 .. 63) of a radius (0.6 .. 1 surfel_size): monotonic, so the code of the
   // smallest radius is the smallest code.
   uint8_t RadiusCode(double radius) const;
+  // RadiusCode of a measurement's radius as a float (what the merges keep).
+  uint8_t MeasuredRadiusCode(double radius) const;
   void Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const;
   void Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const;
   uint32_t BlockOf(const Eigen::Vector3d& p);  // creates the block if needed
@@ -170,9 +172,10 @@ class SurfelMap {
   void Sweep(SurfelFrameStats* st);
 
   PointMapOptions options_;
-  double size_ = 0.0;      // surfel_size
-  double inv_bin_ = 0.0;   // 1 / surfel_size: the new-surfel grid
-  float radius_[64] = {};  // radius of each radius code, metres
+  double size_ = 0.0;                     // surfel_size
+  double inv_bin_ = 0.0;                  // 1 / surfel_size: the new-surfel grid
+  float radius_[64] = {};                 // radius of each radius code, metres
+  uint8_t code_max_ = 63, code_min_ = 0;  // MeasuredRadiusCode of surfel_size, 0.6 of it
   int threads_ = 1;
   bool cull_ = true;
   std::vector<Block> blocks_;
