@@ -419,5 +419,110 @@ TEST(SurfelMap, SameSurfelsWithOneTwoOrThreeThreads) {
   }
 }
 
+// Two maps fed the same frames, one on the fast paths and one on the reference paths, hold the
+// same surfels bit for bit.
+void ExpectSameSurfels(const SurfelMap& fast, const SurfelMap& reference) {
+  const std::vector<SurfelValue> a = fast.Surfels(true), b = reference.Surfels(true);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].position, b[i].position) << i;
+    EXPECT_EQ(a[i].normal, b[i].normal) << i;
+    EXPECT_EQ(a[i].sigma, b[i].sigma) << i;
+    EXPECT_EQ(a[i].radius, b[i].radius) << i;
+    EXPECT_EQ(a[i].count, b[i].count) << i;
+    EXPECT_EQ(a[i].range, b[i].range) << i;
+    EXPECT_EQ(a[i].confirmed, b[i].confirmed) << i;
+    EXPECT_EQ(a[i].kept, b[i].kept) << i;
+  }
+}
+
+void ExpectSameStats(const SurfelFrameStats& a, const SurfelFrameStats& b) {
+  EXPECT_EQ(a.invalid, b.invalid);
+  EXPECT_EQ(a.unusable, b.unusable);
+  EXPECT_EQ(a.merged, b.merged);
+  EXPECT_EQ(a.conflicting, b.conflicting);
+  EXPECT_EQ(a.violations, b.violations);
+  EXPECT_EQ(a.created, b.created);
+  EXPECT_EQ(a.removed, b.removed);
+  EXPECT_EQ(a.kept, b.kept);
+}
+
+// A wall at 3 m, mapped in three frames; then a box whose face at 1 m spans |y|, |z| < 0.5 m
+// stands in front of it (at 1 m, 160 x 120 at 60 deg: u 11 .. 149 and every row). The wall's
+// surfels behind the box lie 2 m behind everything measured around them, far beyond any gate
+// (the margin at 1 m is under 0.3 m): they are rejected before their normal is decoded, and the
+// frames give the same surfels, stats and surfels in view as the reference, which decodes and
+// tests every one of them. None of the hidden wall is lost: the box's pixels lie in front of it
+// (new surfels, not violations): no surfel is removed.
+TEST(SurfelMap, EarlyOcclusionCullingKeepsEverySurfelThatAPixelSees) {
+  CameraIntrinsics K;
+  K.width = 160;
+  K.height = 120;
+  K.hfov = 60.0 * 3.14159265358979323846 / 180.0;
+  K.max_range = 10.0;
+  const auto wall = [&](int u, int v) { return 3.0 / K.UnitRay(u, v).x(); };
+  const auto box = [&](int u, int v) {
+    const Vector3d ray = K.UnitRay(u, v);
+    const Vector3d at = ray / ray.x();  // where the ray crosses x = 1
+    return std::abs(at.y()) < 0.5 && std::abs(at.z()) < 0.5 ? 1.0 / ray.x() : wall(u, v);
+  };
+  PointMapOptions o = FusedOptions(0.003);
+  o.fused.surfel_size = 0.03;
+  SurfelMap fast(o), reference(o);
+  reference.SetFastPaths(false);
+  size_t wall_surfels = 0, culled = 0;
+  for (int f = 0; f < 6; ++f) {
+    const std::vector<Vector3d> pts =
+        Frame(K, f < 3 ? std::function<double(int, int)>(wall) : box, 0.003, 7, uint64_t(f));
+    const SurfelFrameStats a = fast.InsertFrame(pts, Eigen::Isometry3d::Identity(), K);
+    const SurfelFrameStats b = reference.InsertFrame(pts, Eigen::Isometry3d::Identity(), K);
+    ExpectSameStats(a, b);
+    ExpectSameSurfels(fast, reference);
+    EXPECT_EQ(fast.LastVisible(), reference.LastVisible());
+    EXPECT_EQ(reference.LastEarlyCulled(), 0u);
+    if (f == 2) {
+      EXPECT_EQ(fast.LastEarlyCulled(), 0u);  // nothing hides the wall
+      for (const SurfelValue& s : fast.Surfels(true))
+        wall_surfels += std::abs(s.position.x() - 3.0) < 0.05;
+      EXPECT_EQ(wall_surfels, fast.NumSurfels());
+    }
+    if (f >= 3) {
+      culled += fast.LastEarlyCulled();
+      EXPECT_EQ(a.removed, 0u);  // nothing hidden is lost
+    }
+  }
+  ASSERT_GT(wall_surfels, 1000u);
+  EXPECT_GT(culled, 3 * 100u);  // each box frame rejects a few hundred at least
+  size_t wall_after = 0;
+  for (const SurfelValue& s : fast.Surfels(true))
+    wall_after += std::abs(s.position.x() - 3.0) < 0.05;
+  EXPECT_GE(wall_after, wall_surfels);  // (more: the wall beside the box is seen at its edges)
+}
+
+// The fast paths against the reference on the synthetic furnished room (tables, a cupboard
+// and a sofa hide parts of the walls as the camera walks): the same surfels and stats every
+// frame, with some surfels rejected early.
+TEST(SurfelMap, FastPathsMatchTheReferenceInTheFurnishedRoom) {
+  CameraIntrinsics K;
+  K.width = 160;
+  K.height = 120;
+  K.hfov = 60.0 * 3.14159265358979323846 / 180.0;
+  const testing::SyntheticRoom room;
+  PointMapOptions o = FusedOptions(0.003);
+  o.fused.surfel_size = 0.03;
+  SurfelMap fast(o), reference(o);
+  reference.SetFastPaths(false);
+  size_t culled = 0;
+  for (const Pose& p : testing::WalkPoses(11)) {
+    const std::vector<Vector3d> pts = BackProject(room.Render(K, p));
+    ExpectSameStats(fast.InsertFrame(pts, p.ToIsometry(), K),
+                    reference.InsertFrame(pts, p.ToIsometry(), K));
+    ExpectSameSurfels(fast, reference);
+    culled += fast.LastEarlyCulled();
+  }
+  EXPECT_GT(fast.NumSurfels(), 1000u);
+  EXPECT_GT(culled, 0u);
+}
+
 }  // namespace
 }  // namespace ceilsim

@@ -226,6 +226,7 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
   const size_t chunk = 32;
   const size_t chunks = parallel::ChunkCount(blocks_.size(), chunk);
   if (chunk_vis_.size() < chunks) chunk_vis_.resize(chunks);
+  std::vector<size_t> culled(chunks, 0);
   ForEachChunk(blocks_.size(), chunk, threads_, [&](size_t c, size_t begin, size_t end) {
     std::vector<Visible>& out = chunk_vis_[c];
     out.clear();
@@ -308,9 +309,11 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         if (around < 0.0f) continue;
         // Behind by more than the margin at the largest incidence (the largest margin, plus
         // 1 um for rounding): culled whatever its normal, which is not decoded.
-        if (cull_ && pc.x() > around &&
-            pc.x() > around + margin(around, sigma, tan_max, radius) + 1e-6)
+        if (fast_ && pc.x() > around &&
+            pc.x() > around + margin(around, sigma, tan_max, radius) + 1e-6) {
+          ++culled[c];
           continue;
+        }
         const Eigen::Vector3f nc = R * DecodeNormal12(s.n);
         const float facing = -nc.dot(pc) / pc.norm();  // cosine of the view angle
         if (facing <= 0.0f) continue;                  // seen from behind
@@ -356,7 +359,11 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
   });
   (void)th;
   size_t total = 0;
-  for (size_t c = 0; c < chunks; ++c) total += chunk_vis_[c].size();
+  early_culled_ = 0;
+  for (size_t c = 0; c < chunks; ++c) {
+    total += chunk_vis_[c].size();
+    early_culled_ += culled[c];
+  }
   total = std::min(total, kMaxVisible);
   vis_.clear();
   // Sized to what is in view: exactly when it grows, at most an eighth more when it shrinks.
@@ -416,6 +423,26 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
       const float nx = s.nc.x(), ny = s.nc.y(), nz = s.nc.z();
       const float pcx = s.pc.x(), pcy = s.pc.y(), pcz = s.pc.z();
       const float nxf = nx * f, edge = -0.02f * f;  // within ~1 deg of edge-on: skipped
+      if (!fast_) {                                 // the reference: one pixel at a time
+        for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v)
+          for (int u = s.u0; u <= s.u1; ++u) {
+            const Eigen::Vector3f d(f, cx - (float(u) + 0.5f), cy - (float(v) + 0.5f));
+            const float nd = s.nc.dot(d);
+            if (!(nd < edge)) continue;
+            const Eigen::Vector3f q = (np / nd) * d;
+            const float d2 = (q - s.pc).squaredNorm();
+            if (d2 > r2) continue;
+            const float depth = q.x();
+            SplatPixel& px = band_px[size_t(v - r0) * size_t(W) + size_t(u)];
+            if (px.vis != kNoVis) {
+              const float tol = 2.0f * std::sqrt(sigma * sigma + px.sigma * px.sigma) + 0.001f;
+              if (depth > px.depth + tol) continue;
+              if (depth >= px.depth - tol && d2 >= px.d2) continue;
+            }
+            px = {depth, d2, i, sigma};
+          }
+        continue;
+      }
       for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v) {
         SplatPixel* row = &band_px[size_t(v - r0) * size_t(W)];
         const float dz = cy - (float(v) + 0.5f), nzdz = nz * dz;

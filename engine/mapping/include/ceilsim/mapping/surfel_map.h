@@ -89,10 +89,11 @@ class SurfelMap {
   uint32_t frames() const { return frame_; }
   // Surfels in view of the last frame that were projected (after the occlusion culling).
   size_t LastVisible() const { return vis_.size(); }
-  // For tests: false turns off the culling that cannot change the result (each splat row
-  // limited to the pixels whose rays can meet the disc, occluded surfels rejected before their
-  // normal is decoded), so that the same frames can be compared with and without it.
-  void SetCulling(bool on) { cull_ = on; }
+  // Of LastVisible()'s frame: surfels rejected as occluded before their normal was decoded.
+  size_t LastEarlyCulled() const { return early_culled_; }
+  // For tests: false takes the reference paths (no early rejection of occluded surfels, the
+  // splat one pixel at a time) that the fast ones (true, the default) must match bit for bit.
+  void SetFastPaths(bool on) { fast_ = on; }
 
   // Storage of one surfel: 16 bytes (position as 16-bit fixed point in its block, octahedral
   // normal in 2 x 12 bits, bfloat16 sigma, 6-bit radius, frame created, count, range, flags).
@@ -177,7 +178,8 @@ class SurfelMap {
   float radius_[64] = {};                 // radius of each radius code, metres
   uint8_t code_max_ = 63, code_min_ = 0;  // MeasuredRadiusCode of surfel_size, 0.6 of it
   int threads_ = 1;
-  bool cull_ = true;
+  bool fast_ = true;
+  size_t early_culled_ = 0;
   std::vector<Block> blocks_;
   CellHashTable block_index_;  // block key -> index into blocks_
   size_t num_surfels_ = 0, num_confirmed_ = 0;
