@@ -126,19 +126,25 @@ int main(int argc, char** argv) {
     std::printf("%zu frames of %dx%d, threads %d (0 = all)\n", frames.size(), K.width, K.height,
                 threads);
     std::vector<double> best;
+    std::vector<std::vector<double>> best_stages;
     double best_total = 0.0, best_cpu = 0.0;
     size_t surfels = 0, confirmed = 0, bytes = 0, scratch = 0, visible = 0;
     uint64_t digest = 0;
+    size_t early = 0;
     SurfelFrameStats sum;
     for (int rep = 0; rep < repeat; ++rep) {
       SurfelMap map(options);
       std::vector<double> ms;
+      std::vector<std::vector<double>> stages(6);
       double cpu = 0.0;
       for (const Frame& f : frames) {
         const std::vector<Eigen::Vector3d> body = BackProject(Measurement{K, f.range});
         const double c0 = CpuMs();
         const auto t0 = std::chrono::steady_clock::now();
         const SurfelFrameStats st = map.InsertFrame(body, f.pose, K);
+        const SurfelMap::StageTimes& t = map.LastStageTimes();
+        const double lap[6] = {t.prepare, t.project, t.splat, t.measure, t.gather, t.update};
+        for (int k = 0; k < 6; ++k) stages[size_t(k)].push_back(lap[k]);
         if (rep == 0) {
           sum.received += st.received;
           sum.merged += st.merged;
@@ -160,9 +166,11 @@ int main(int argc, char** argv) {
         best_total = total;
         best_cpu = cpu;
         best = ms;
+        best_stages = stages;
       }
       scratch = map.ScratchBytes();
       visible = map.LastVisible();
+      early = map.LastEarlyCulled();
       digest = Digest(map.Surfels(true));
       surfels = map.NumSurfels();
       confirmed = map.NumConfirmed();
@@ -171,6 +179,11 @@ int main(int argc, char** argv) {
     std::printf("insertion a frame (best of %d): median %.3f ms, p90 %.3f ms, mean %.3f ms\n",
                 repeat, Quantile(best, 0.5), Quantile(best, 0.9), best_total / double(best.size()));
     std::printf("CPU time a frame, all threads: %.3f ms\n", best_cpu / double(best.size()));
+    const char* names[6] = {"prepare", "project", "splat", "measure", "gather", "update"};
+    std::printf("stages, median ms (SurfelMap::LastStageTimes):");
+    for (int k = 0; k < 6; ++k)
+      std::printf(" %s %.3f", names[k], Quantile(best_stages[size_t(k)], 0.5));
+    std::printf("\n");
     std::printf("map: %zu surfels (%zu confirmed), %.1f MB, %.1f bytes a confirmed surfel\n",
                 surfels, confirmed, double(bytes) / 1e6,
                 confirmed ? double(bytes) / double(confirmed) : 0.0);
@@ -179,8 +192,10 @@ int main(int argc, char** argv) {
         "surfels created %zu, removed %zu, kept single-view %zu\n",
         sum.received, sum.merged, sum.unusable, sum.conflicting, sum.violations, sum.created,
         sum.removed, sum.kept);
-    std::printf("of which per-frame scratch %.2f MB; surfels projected in the last frame: %zu\n",
-                double(scratch) / 1e6, visible);
+    std::printf(
+        "of which per-frame scratch %.2f MB; surfels projected in the last frame: %zu (%zu "
+        "rejected as occluded before decoding their normal)\n",
+        double(scratch) / 1e6, visible, early);
     std::printf("map digest (FNV-1a of every surfel, confirmed or not): %016llx\n",
                 static_cast<unsigned long long>(digest));
   } catch (const InputError& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -47,6 +48,19 @@ using V4f = float __attribute__((vector_size(16)));
 using V4i = int32_t __attribute__((vector_size(16)));
 constexpr V4f kLanes = {0.0f, 1.0f, 2.0f, 3.0f};
 constexpr V4i kLaneIndex = {0, 1, 2, 3};
+
+// std::lround (halves away from zero) without the libm call, for |x| < 2^62: x minus its
+// truncation is exact (Sterbenz), so the comparison with 1/2 decides as lround does.
+inline long RoundHalfAway(double x) {
+  const long i = long(x);
+  const double frac = x - double(i);
+  return i + long(frac >= 0.5) - long(frac <= -0.5);
+}
+inline long RoundHalfAway(float x) {
+  const long i = long(x);
+  const float frac = x - float(i);
+  return i + long(frac >= 0.5f) - long(frac <= -0.5f);
+}
 
 inline int FastFloor(double x) {
   const int i = int(x);
@@ -93,8 +107,8 @@ constexpr double kOct12 = 2047.0;  // 12-bit fields: 0 .. 4094
 inline void EncodeNormal12(const Eigen::Vector3d& n, uint8_t out[3]) {
   double x, y;
   Octahedral(n, &x, &y);
-  const uint32_t ix = uint32_t(std::lround(std::clamp(x, -1.0, 1.0) * kOct12 + kOct12));
-  const uint32_t iy = uint32_t(std::lround(std::clamp(y, -1.0, 1.0) * kOct12 + kOct12));
+  const uint32_t ix = uint32_t(RoundHalfAway(std::clamp(x, -1.0, 1.0) * kOct12 + kOct12));
+  const uint32_t iy = uint32_t(RoundHalfAway(std::clamp(y, -1.0, 1.0) * kOct12 + kOct12));
   out[0] = uint8_t(ix & 0xFF);
   out[1] = uint8_t((ix >> 8) | ((iy & 0xF) << 4));
   out[2] = uint8_t(iy >> 4);
@@ -123,7 +137,7 @@ inline Eigen::Vector3d DecodeNormal32(uint32_t c) {
 }
 
 inline uint8_t RangeCode(double range) {
-  return uint8_t(std::min(255.0, std::round(range / 0.05)));
+  return uint8_t(std::min(255L, RoundHalfAway(std::min(range / 0.05, 1e6))));
 }
 
 }  // namespace
@@ -139,7 +153,7 @@ SurfelMap::SurfelMap(const PointMapOptions& options) : options_(options) {
 }
 
 uint8_t SurfelMap::RadiusCode(double radius) const {
-  const long code = std::lround((radius / size_ - 0.6) / 0.4 * 63.0);
+  const long code = RoundHalfAway(std::clamp((radius / size_ - 0.6) / 0.4 * 63.0, -1e6, 1e6));
   return uint8_t(std::clamp(code, 0L, 63L));
 }
 
@@ -174,7 +188,7 @@ void SurfelMap::Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) cons
 void SurfelMap::Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const {
   const Eigen::Vector3d q = (p - b->index.cast<double>() * kBlockSide) / kStep;
   for (int a = 0; a < 3; ++a) {  // a surfel may drift a quarter block out of its block
-    s->p[a] = uint16_t(std::clamp(std::lround(q[a]) + 16384L, 0L, 65535L));
+    s->p[a] = uint16_t(std::clamp(RoundHalfAway(std::clamp(q[a], -1e6, 1e6)) + 16384L, 0L, 65535L));
     b->lo[a] = std::min(b->lo[a], s->p[a]);
     b->hi[a] = std::max(b->hi[a], s->p[a]);
   }
@@ -300,11 +314,11 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         const float rp = std::min(kMaxSplat, radius * f * inv);
         int su0 = int(std::ceil(uf - rp)), su1 = int(std::floor(uf + rp));
         int sv0 = int(std::ceil(vf - rp)), sv1 = int(std::floor(vf + rp));
-        if (su0 > su1) su0 = su1 = int(std::lround(uf));
-        if (sv0 > sv1) sv0 = sv1 = int(std::lround(vf));
+        if (su0 > su1) su0 = su1 = int(RoundHalfAway(uf));
+        if (sv0 > sv1) sv0 = sv1 = int(RoundHalfAway(vf));
         const float sigma = FromBf16(s.sigma);
-        const int tx = std::clamp(int(std::lround(uf)), 0, W - 1) / kTile;
-        const int ty = std::clamp(int(std::lround(vf)), 0, H - 1) / kTile;
+        const int tx = std::clamp(int(RoundHalfAway(uf)), 0, W - 1) / kTile;
+        const int ty = std::clamp(int(RoundHalfAway(vf)), 0, H - 1) / kTile;
         const float around = tile_max_[size_t(ty) * size_t(tw) + size_t(tx)];
         if (around < 0.0f) continue;
         // Behind by more than the margin at the largest incidence (the largest margin, plus
@@ -848,6 +862,13 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
                                         const CameraIntrinsics& K) {
   SurfelFrameStats st;
   st.received = body_points.size();
+  // Wall time of each stage (StageTimes): a few clock reads a frame.
+  auto clock = std::chrono::steady_clock::now();
+  auto lap = [&clock](double* ms) {
+    const auto now = std::chrono::steady_clock::now();
+    *ms = std::chrono::duration<double, std::milli>(now - clock).count();
+    clock = now;
+  };
   const int W = K.width, H = K.height;
   const size_t npix = size_t(W) * size_t(H);
   const double f = K.Focal(), cx = W / 2.0, cy = H / 2.0;
@@ -865,7 +886,7 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
       ++st.invalid;
       continue;
     }
-    const size_t k = size_t(std::lround(vf)) * size_t(W) + size_t(std::lround(uf));
+    const size_t k = size_t(RoundHalfAway(vf)) * size_t(W) + size_t(RoundHalfAway(uf));
     const float r = float(p.norm());
     if (rng_[k] == 0.0f || r < rng_[k]) {
       rng_[k] = r;
@@ -901,14 +922,20 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
 
   // 2. The surfels in view and their index map.
   slots_.resize(npix);
+  lap(&stage_ms_.prepare);
   Project(world_from_body.inverse(), K);
+  lap(&stage_ms_.project);
   Splat(K);
+  lap(&stage_ms_.splat);
   // 3. Each pixel's measurement, then merges, violations and new surfels.
   Measure(K, &st);
+  lap(&stage_ms_.measure);
   Gather(world_from_body, K, &st);
+  lap(&stage_ms_.gather);
   Apply(world_from_body, &st);
   Create(&st);
   Sweep(&st);
+  lap(&stage_ms_.update);
   // The surfels in view and the new surfels of a frame vary: give back what a frame with many
   // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
   // few thousand).

@@ -89,6 +89,14 @@ class SurfelMap {
   uint32_t frames() const { return frame_; }
   // Surfels in view of the last frame that were projected (after the occlusion culling).
   size_t LastVisible() const { return vis_.size(); }
+  // Wall time of the stages of the last InsertFrame, ms (docs/mapping.md, "A frame, step by
+  // step"): the frame's pixels and depth tiles (1), the surfels in view (3), the splat (4), the
+  // measurements (1, 2, 5), the merges and new-surfel bins in pixel order (5, 7), the update of
+  // the map (merges applied, new surfels, sweep: 6-8).
+  struct StageTimes {
+    double prepare = 0, project = 0, splat = 0, measure = 0, gather = 0, update = 0;
+  };
+  const StageTimes& LastStageTimes() const { return stage_ms_; }
   // Of LastVisible()'s frame: surfels rejected as occluded before their normal was decoded.
   size_t LastEarlyCulled() const { return early_culled_; }
   // For tests: false takes the reference paths (no early rejection of occluded surfels, the
@@ -179,6 +187,7 @@ class SurfelMap {
   uint8_t code_max_ = 63, code_min_ = 0;  // MeasuredRadiusCode of surfel_size, 0.6 of it
   int threads_ = 1;
   bool fast_ = true;
+  StageTimes stage_ms_;
   size_t early_culled_ = 0;
   std::vector<Block> blocks_;
   CellHashTable block_index_;  // block key -> index into blocks_
