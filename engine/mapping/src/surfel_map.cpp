@@ -876,21 +876,45 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   // 1. The frame's points back to the pixels whose rays they lie on (the nearest per pixel).
   pts_.assign(npix, Eigen::Vector3f::Zero());
   rng_.assign(npix, 0.0f);
-  for (const Eigen::Vector3d& p : body_points) {
-    if (!p.allFinite() || !(p.x() > 0.0)) {
-      ++st.invalid;
-      continue;
-    }
+  slots_.resize(npix);
+  constexpr uint32_t kNoPixel = std::numeric_limits<uint32_t>::max();
+  // The pixel of a point, or kNoPixel when it is invalid or outside the image.
+  auto pixel_of = [&](const Eigen::Vector3d& p) -> uint32_t {
+    if (!p.allFinite() || !(p.x() > 0.0)) return kNoPixel;
     const double uf = cx - f * p.y() / p.x() - 0.5, vf = cy - f * p.z() / p.x() - 0.5;
-    if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) {
-      ++st.invalid;
-      continue;
-    }
-    const size_t k = size_t(RoundHalfAway(vf)) * size_t(W) + size_t(RoundHalfAway(uf));
-    const float r = float(p.norm());
+    if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) return kNoPixel;
+    return uint32_t(size_t(RoundHalfAway(vf)) * size_t(W) + size_t(RoundHalfAway(uf)));
+  };
+  auto keep_nearest = [&](uint32_t k, float r, const Eigen::Vector3d& p) {
     if (rng_[k] == 0.0f || r < rng_[k]) {
       rng_[k] = r;
       pts_[k] = p.cast<float>();
+    }
+  };
+  if (body_points.size() <= npix) {
+    // The pixel and range of each point in parallel, into the slots (free until the splat);
+    // the nearest per pixel kept in point order.
+    ForEachChunk(body_points.size(), 4096, threads_, [&](size_t, size_t i0, size_t i1) {
+      for (size_t i = i0; i < i1; ++i) {
+        const uint32_t k = pixel_of(body_points[i]);
+        slots_[i].c = k;
+        if (k != kNoPixel) slots_[i].a = float(body_points[i].norm());
+      }
+    });
+    for (size_t i = 0; i < body_points.size(); ++i) {
+      const uint32_t k = slots_[i].c;
+      if (k == kNoPixel)
+        ++st.invalid;
+      else
+        keep_nearest(k, slots_[i].a, body_points[i]);
+    }
+  } else {
+    for (const Eigen::Vector3d& p : body_points) {
+      const uint32_t k = pixel_of(p);
+      if (k == kNoPixel)
+        ++st.invalid;
+      else
+        keep_nearest(k, float(p.norm()), p);
     }
   }
   // The deepest measurement of each tile, and over each tile's neighbours (a surfel's splat
@@ -921,7 +945,6 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
     }
 
   // 2. The surfels in view and their index map.
-  slots_.resize(npix);
   lap(&stage_ms_.prepare);
   Project(world_from_body.inverse(), K);
   lap(&stage_ms_.project);
