@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -20,6 +21,7 @@ constexpr uint32_t kSlotBits = 15;
 constexpr uint32_t kMaxSlots = 1u << kSlotBits;
 constexpr size_t kHeapBlockOverhead = 16;
 constexpr uint32_t kNever = std::numeric_limits<uint32_t>::max();
+constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
 // Packed::bits.
 constexpr uint8_t kRadiusMask = 0x3F;
@@ -40,6 +42,25 @@ constexpr int kTile = 8;     // pixels: tiles of the measured depth's maximum
 constexpr int kCoarse = 32;  // pixels: coarse tiles, for blocks covering many tiles
 constexpr int kBandRows = 8;
 constexpr float kMaxSplat = 8.0f;  // pixels: a surfel nearer than r f / 8 covers a few only
+
+// Four floats (and their comparison masks) as one SSE2 register.
+using V4f = float __attribute__((vector_size(16)));
+using V4i = int32_t __attribute__((vector_size(16)));
+constexpr V4f kLanes = {0.0f, 1.0f, 2.0f, 3.0f};
+constexpr V4i kLaneIndex = {0, 1, 2, 3};
+
+// std::lround (halves away from zero) without the libm call, for |x| < 2^62: x minus its
+// truncation is exact (Sterbenz), so the comparison with 1/2 decides as lround does.
+inline long RoundHalfAway(double x) {
+  const long i = long(x);
+  const double frac = x - double(i);
+  return i + long(frac >= 0.5) - long(frac <= -0.5);
+}
+inline long RoundHalfAway(float x) {
+  const long i = long(x);
+  const float frac = x - float(i);
+  return i + long(frac >= 0.5f) - long(frac <= -0.5f);
+}
 
 inline int FastFloor(double x) {
   const int i = int(x);
@@ -86,8 +107,8 @@ constexpr double kOct12 = 2047.0;  // 12-bit fields: 0 .. 4094
 inline void EncodeNormal12(const Eigen::Vector3d& n, uint8_t out[3]) {
   double x, y;
   Octahedral(n, &x, &y);
-  const uint32_t ix = uint32_t(std::lround(std::clamp(x, -1.0, 1.0) * kOct12 + kOct12));
-  const uint32_t iy = uint32_t(std::lround(std::clamp(y, -1.0, 1.0) * kOct12 + kOct12));
+  const uint32_t ix = uint32_t(RoundHalfAway(std::clamp(x, -1.0, 1.0) * kOct12 + kOct12));
+  const uint32_t iy = uint32_t(RoundHalfAway(std::clamp(y, -1.0, 1.0) * kOct12 + kOct12));
   out[0] = uint8_t(ix & 0xFF);
   out[1] = uint8_t((ix >> 8) | ((iy & 0xF) << 4));
   out[2] = uint8_t(iy >> 4);
@@ -116,7 +137,7 @@ inline Eigen::Vector3d DecodeNormal32(uint32_t c) {
 }
 
 inline uint8_t RangeCode(double range) {
-  return uint8_t(std::min(255.0, std::round(range / 0.05)));
+  return uint8_t(std::min(255L, RoundHalfAway(std::min(range / 0.05, 1e6))));
 }
 
 }  // namespace
@@ -126,6 +147,20 @@ SurfelMap::SurfelMap(const PointMapOptions& options) : options_(options) {
   size_ = options_.fused.surfel_size;
   inv_bin_ = 1.0 / size_;
   threads_ = parallel::ResolveThreads(options_.fused.threads);
+  for (int c = 0; c < 64; ++c) radius_[c] = float(size_ * (0.6 + 0.4 * double(c) / 63.0));
+  code_max_ = RadiusCode(double(float(size_)));
+  code_min_ = RadiusCode(double(float(0.6 * size_)));
+}
+
+uint8_t SurfelMap::RadiusCode(double radius) const {
+  const long code = RoundHalfAway(std::clamp((radius / size_ - 0.6) / 0.4 * 63.0, -1e6, 1e6));
+  return uint8_t(std::clamp(code, 0L, 63L));
+}
+
+uint8_t SurfelMap::MeasuredRadiusCode(double radius) const {
+  if (radius == size_) return code_max_;  // clamped (most pixels beyond ~1.3 m)
+  if (radius == 0.6 * size_) return code_min_;
+  return RadiusCode(double(float(radius)));
 }
 
 void SurfelMap::Clear() {
@@ -135,6 +170,7 @@ void SurfelMap::Clear() {
   frame_ = 0;
   vis_.clear();
   acc_.clear();
+  acc_of_.clear();
   fresh_.clear();
   fresh_index_.Clear();
 }
@@ -152,7 +188,7 @@ void SurfelMap::Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) cons
 void SurfelMap::Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const {
   const Eigen::Vector3d q = (p - b->index.cast<double>() * kBlockSide) / kStep;
   for (int a = 0; a < 3; ++a) {  // a surfel may drift a quarter block out of its block
-    s->p[a] = uint16_t(std::clamp(std::lround(q[a]) + 16384L, 0L, 65535L));
+    s->p[a] = uint16_t(std::clamp(RoundHalfAway(std::clamp(q[a], -1e6, 1e6)) + 16384L, 0L, 65535L));
     b->lo[a] = std::min(b->lo[a], s->p[a]);
     b->hi[a] = std::max(b->hi[a], s->p[a]);
   }
@@ -204,6 +240,7 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
   const size_t chunk = 32;
   const size_t chunks = parallel::ChunkCount(blocks_.size(), chunk);
   if (chunk_vis_.size() < chunks) chunk_vis_.resize(chunks);
+  std::vector<size_t> culled(chunks, 0);
   ForEachChunk(blocks_.size(), chunk, threads_, [&](size_t c, size_t begin, size_t end) {
     std::vector<Visible>& out = chunk_vis_[c];
     out.clear();
@@ -273,17 +310,24 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         if (pc.x() < 0.05f) continue;
         const float inv = 1.0f / pc.x();
         const float uf = cx - f * pc.y() * inv - 0.5f, vf = cy - f * pc.z() * inv - 0.5f;
-        const float radius = float(size_ * (0.6 + 0.4 * double(s.bits & kRadiusMask) / 63.0));
+        const float radius = radius_[s.bits & kRadiusMask];
         const float rp = std::min(kMaxSplat, radius * f * inv);
         int su0 = int(std::ceil(uf - rp)), su1 = int(std::floor(uf + rp));
         int sv0 = int(std::ceil(vf - rp)), sv1 = int(std::floor(vf + rp));
-        if (su0 > su1) su0 = su1 = int(std::lround(uf));
-        if (sv0 > sv1) sv0 = sv1 = int(std::lround(vf));
+        if (su0 > su1) su0 = su1 = int(RoundHalfAway(uf));
+        if (sv0 > sv1) sv0 = sv1 = int(RoundHalfAway(vf));
         const float sigma = FromBf16(s.sigma);
-        const int tx = std::clamp(int(std::lround(uf)), 0, W - 1) / kTile;
-        const int ty = std::clamp(int(std::lround(vf)), 0, H - 1) / kTile;
+        const int tx = std::clamp(int(RoundHalfAway(uf)), 0, W - 1) / kTile;
+        const int ty = std::clamp(int(RoundHalfAway(vf)), 0, H - 1) / kTile;
         const float around = tile_max_[size_t(ty) * size_t(tw) + size_t(tx)];
         if (around < 0.0f) continue;
+        // Behind by more than the margin at the largest incidence (the largest margin, plus
+        // 1 um for rounding): culled whatever its normal, which is not decoded.
+        if (fast_ && pc.x() > around &&
+            pc.x() > around + margin(around, sigma, tan_max, radius) + 1e-6) {
+          ++culled[c];
+          continue;
+        }
         const Eigen::Vector3f nc = R * DecodeNormal12(s.n);
         const float facing = -nc.dot(pc) / pc.norm();  // cosine of the view angle
         if (facing <= 0.0f) continue;                  // seen from behind
@@ -316,8 +360,8 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         Visible v;
         v.pc = pc;
         v.nc = nc;
-        v.radius = radius;
-        v.sigma = sigma;
+        v.radius = uint8_t(s.bits & kRadiusMask);
+        v.sigma = s.sigma;
         v.u0 = int16_t(su0);
         v.u1 = int16_t(su1);
         v.v0 = int16_t(sv0);
@@ -328,7 +372,17 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
     }
   });
   (void)th;
+  size_t total = 0;
+  early_culled_ = 0;
+  for (size_t c = 0; c < chunks; ++c) {
+    total += chunk_vis_[c].size();
+    early_culled_ += culled[c];
+  }
+  total = std::min(total, kMaxVisible);
   vis_.clear();
+  // Sized to what is in view: exactly when it grows, at most an eighth more when it shrinks.
+  if (vis_.capacity() > total + total / 8 + 256) std::vector<Visible>().swap(vis_);
+  vis_.reserve(total);
   for (size_t c = 0; c < chunks; ++c) {
     const std::vector<Visible>& part = chunk_vis_[c];
     const size_t room = kMaxVisible - vis_.size();
@@ -362,34 +416,85 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
   const float inf = std::numeric_limits<float>::infinity();
   ForEachChunk(size_t(bands), 1, threads_, [&](size_t band, size_t, size_t) {
     const int r0 = int(band) * kBandRows, r1 = std::min(H, r0 + kBandRows) - 1;
-    for (int v = r0; v <= r1; ++v)
-      for (int u = 0; u < W; ++u)
-        slots_[size_t(v) * size_t(W) + size_t(u)] = {inf, 0u, kNoVis, 0.0f};
+    // The band's pixels during the splat (a few tens of kB, in cache); only the winner goes
+    // to slots_.
+    struct SplatPixel {
+      float depth, d2;
+      uint32_t vis;
+      float sigma;
+    };
+    std::vector<SplatPixel> band_px(size_t(r1 - r0 + 1) * size_t(W) + 3, {inf, 0.0f, kNoVis, 0.0f});
     for (uint32_t it = band_start_[band]; it < band_start_[band + 1]; ++it) {
       const uint32_t i = band_items_[it];
       const Visible& s = vis_[i];
       // The pixels whose rays meet the surfel's disc (an ellipse in the image, thin for a
       // surfel seen obliquely): the depth and the lateral distance where they meet it.
-      const float np = s.nc.dot(s.pc), r2 = s.radius * s.radius;
-      for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v)
-        for (int u = s.u0; u <= s.u1; ++u) {
-          const Eigen::Vector3f d(f, cx - (float(u) + 0.5f), cy - (float(v) + 0.5f));
-          const float nd = s.nc.dot(d);
-          if (!(nd < -0.02f * f)) continue;  // within ~1 deg of edge-on
-          const Eigen::Vector3f q = (np / nd) * d;
-          const float d2 = (q - s.pc).squaredNorm();
-          if (d2 > r2) continue;
-          const float depth = q.x();
-          Slot& px = slots_[size_t(v) * size_t(W) + size_t(u)];
-          if (px.c != kNoVis) {
-            const float so = px.s;
-            const float tol = 2.0f * std::sqrt(s.sigma * s.sigma + so * so) + 0.001f;
-            if (depth > px.a + tol) continue;
-            if (depth >= px.a - tol && d2 >= std::bit_cast<float>(px.b)) continue;
+      const float radius = radius_[s.radius], sigma = FromBf16(s.sigma);
+      const float np = s.nc.dot(s.pc), r2 = radius * radius;
+      // Four pixels of a row at a time (GCC/Clang vector extensions, SSE2): each lane does
+      // the scalar test's float operations in its order (Eigen's dot of 3 is
+      // a0 b0 + (a1 b1 + a2 b2)), so the result is the same bit for bit.
+      const float nx = s.nc.x(), ny = s.nc.y(), nz = s.nc.z();
+      const float pcx = s.pc.x(), pcy = s.pc.y(), pcz = s.pc.z();
+      const float nxf = nx * f, edge = -0.02f * f;  // within ~1 deg of edge-on: skipped
+      if (!fast_) {                                 // the reference: one pixel at a time
+        for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v)
+          for (int u = s.u0; u <= s.u1; ++u) {
+            const Eigen::Vector3f d(f, cx - (float(u) + 0.5f), cy - (float(v) + 0.5f));
+            const float nd = s.nc.dot(d);
+            if (!(nd < edge)) continue;
+            const Eigen::Vector3f q = (np / nd) * d;
+            const float d2 = (q - s.pc).squaredNorm();
+            if (d2 > r2) continue;
+            const float depth = q.x();
+            SplatPixel& px = band_px[size_t(v - r0) * size_t(W) + size_t(u)];
+            if (px.vis != kNoVis) {
+              const float tol = 2.0f * std::sqrt(sigma * sigma + px.sigma * px.sigma) + 0.001f;
+              if (depth > px.depth + tol) continue;
+              if (depth >= px.depth - tol && d2 >= px.d2) continue;
+            }
+            px = {depth, d2, i, sigma};
           }
-          px = {depth, std::bit_cast<uint32_t>(d2), i, s.sigma};
+        continue;
+      }
+      for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v) {
+        SplatPixel* row = &band_px[size_t(v - r0) * size_t(W)];
+        const float dz = cy - (float(v) + 0.5f), nzdz = nz * dz;
+        for (int u = s.u0; u <= s.u1; u += 4) {
+          const V4f dy = cx - ((float(u) + kLanes) + 0.5f);
+          const V4f nd = nxf + (ny * dy + nzdz);
+          const V4f t = np / nd;
+          const V4f ex = t * f - pcx, ey = t * dy - pcy, ez = t * dz - pcz;
+          const V4f d2 = ex * ex + (ey * ey + ez * ez);
+          const V4f depth = t * f;
+          // The pixels' current winners (the buffer has 3 pixels of padding past the band).
+          SplatPixel* p = row + u;
+          const V4f pd = {p[0].depth, p[1].depth, p[2].depth, p[3].depth};
+          const V4f pd2 = {p[0].d2, p[1].d2, p[2].d2, p[3].d2};
+          const V4i pv = {int32_t(p[0].vis), int32_t(p[1].vis), int32_t(p[2].vis),
+                          int32_t(p[3].vis)};
+          const V4f ps = {p[0].sigma, p[1].sigma, p[2].sigma, p[3].sigma};
+          const V4f s2 = sigma * sigma + ps * ps;
+          const V4f root = {std::sqrt(s2[0]), std::sqrt(s2[1]), std::sqrt(s2[2]), std::sqrt(s2[3])};
+          const V4f tol = 2.0f * root + 0.001f;
+          // Nearer wins; within the tolerance of one depth, the nearer centre (no branch on
+          // the lanes: their pattern is not predictable).
+          const V4i lose =
+              (pv != int32_t(kNoVis)) & ((depth > pd + tol) | ((depth >= pd - tol) & (d2 >= pd2)));
+          const V4i take = (nd < edge) & ~(d2 > r2) & (kLaneIndex < (int(s.u1) - u + 1)) & ~lose;
+          const V4i nd_bits = (take & V4i(depth)) | (~take & V4i(pd));
+          const V4i nd2_bits = (take & V4i(d2)) | (~take & V4i(pd2));
+          const V4i nv = (take & int32_t(i)) | (~take & pv);
+          const V4i ns_bits = (take & V4i(V4f{sigma, sigma, sigma, sigma})) | (~take & V4i(ps));
+          const V4f new_depth = V4f(nd_bits), new_d2 = V4f(nd2_bits), new_s = V4f(ns_bits);
+          for (int j = 0; j < 4; ++j) p[j] = {new_depth[j], new_d2[j], uint32_t(nv[j]), new_s[j]};
         }
+      }
     }
+    for (int v = r0; v <= r1; ++v)
+      for (int u = 0; u < W; ++u)
+        slots_[size_t(v) * size_t(W) + size_t(u)].c =
+            band_px[size_t(v - r0) * size_t(W) + size_t(u)].vis;
   });
 }
 
@@ -496,7 +601,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         if (vi != kNoVis) {
           const Visible& vs = vis_[vi];
           const Eigen::Vector3d ps = vs.pc.cast<double>(), ns = vs.nc.cast<double>();
-          const double rs = vs.radius, sigma_s = vs.sigma;
+          const double rs = radius_[vs.radius], sigma_s = FromBf16(vs.sigma);
           const double denom = ns.dot(ray);
           const double den = std::max(std::abs(denom), 0.25);
           const double ts = std::abs(denom) >= 0.25 ? ns.dot(ps) / denom : ps.dot(ray);
@@ -540,8 +645,25 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
   const double f = K.Focal();
   const Eigen::Matrix3d R = world_from_body.linear();
   const Eigen::Vector3d t = world_from_body.translation();
-  acc_.assign(vis_.size(), Accum{});
+  if (acc_of_.capacity() > vis_.size() + vis_.size() / 8 + 256)
+    std::vector<uint32_t>().swap(acc_of_);
+  acc_of_.assign(vis_.size(), kNone);
+  // About as many surfels merge as in the last frame: room for a sixteenth more.
+  const size_t last = acc_.size();
+  acc_.clear();
+  acc_.reserve(last + last / 16);
+  auto accum = [&](uint32_t vi) -> Accum& {
+    uint32_t& ai = acc_of_[vi];
+    if (ai == kNone) {
+      ai = uint32_t(acc_.size());
+      acc_.emplace_back();
+      acc_.back().vis = vi;
+    }
+    return acc_[ai];
+  };
+  const size_t last_fresh = fresh_.size();
   fresh_.clear();
+  fresh_.reserve(last_fresh + last_fresh / 8);
   fresh_index_.Clear();
   fresh_origin_ = t;
   const size_t npix = size_t(W) * size_t(H);
@@ -559,22 +681,18 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     const float w = px.a;
     if (type == kMergeType) {
       const uint32_t vi = px.c & kVisMask;
-      Accum& a = acc_[vi];
+      Accum& a = accum(vi);
       const Eigen::Vector3f d = P.cast<float>() - vis_[vi].pc;
-      if (a.sw == 0.0f) {
-        a.radius = float(radius);
-        a.range = float(r0);
-      }
       a.swd += w * d;
       a.swn += w * n.cast<float>();
       a.sw += w;
-      a.radius = std::min(a.radius, float(radius));
-      a.range = std::min(a.range, float(r0));
+      a.radius = std::min(a.radius, MeasuredRadiusCode(radius));
+      a.range = std::min(a.range, RangeCode(r0));
       ++st->merged;
       continue;
     }
     if (px.c & kViolatedBit) {
-      acc_[px.c & kVisMask].violated = true;
+      accum(px.c & kVisMask).violated = true;
       ++st->violations;
     }
     const Eigen::Vector3d pw = R * P + t, nw = R * n;
@@ -595,15 +713,13 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     if (inserted) {
       fresh_.emplace_back();
       fresh_.back().p0 = pl;
-      fresh_.back().radius = float(radius);
-      fresh_.back().range = float(r0);
     }
     NewSurfel& ns = fresh_[fi];
     ns.sum_wd += w * (pl - ns.p0);
     ns.sum_wn += w * nw.cast<float>();
     ns.sum_w += w;
-    ns.radius = std::min(ns.radius, float(radius));
-    ns.range = std::min(ns.range, float(r0));
+    ns.radius = std::min(ns.radius, MeasuredRadiusCode(radius));
+    ns.range = std::min(ns.range, RangeCode(r0));
     ns.near = ns.near || (px.c & kNearBit);
   }
 }
@@ -617,10 +733,8 @@ void SurfelMap::Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats
   const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
   const uint32_t timeout = uint32_t(options_.fused.timeout_frames);
   const Eigen::Matrix3d R = world_from_body.linear();
-  for (size_t i = 0; i < vis_.size(); ++i) {
-    const Accum& a = acc_[i];
-    if (a.sw == 0.0f && !a.violated) continue;
-    const uint32_t id = vis_[i].id;
+  for (const Accum& a : acc_) {  // each surfel once: the order does not matter
+    const uint32_t id = vis_[a.vis].id;
     Block& b = blocks_[id >> kSlotBits];
     Packed& s = b.s[id & (kMaxSlots - 1)];
     const bool was = Confirmed(s);
@@ -634,11 +748,8 @@ void SurfelMap::Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats
       const Eigen::Vector3d ns = DecodeNormal12(s.n).cast<double>();
       EncodeNormal12((Ws * ns + R * a.swn.cast<double>()).normalized(), s.n);
       s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
-      const double rs = size_ * (0.6 + 0.4 * double(s.bits & kRadiusMask) / 63.0);
-      const double radius = std::min(rs, double(a.radius));
-      const int code = int(std::lround((radius / size_ - 0.6) / 0.4 * 63.0));
-      s.bits = uint8_t((s.bits & ~kRadiusMask) | uint8_t(std::clamp(code, 0, 63)));
-      s.range = std::min(s.range, RangeCode(a.range));
+      s.bits = uint8_t((s.bits & ~kRadiusMask) | std::min(uint8_t(s.bits & kRadiusMask), a.radius));
+      s.range = std::min(s.range, a.range);
       if (s.count < 255) ++s.count;
       if (!was && Confirmed(s)) {
         ++num_confirmed_;
@@ -673,12 +784,11 @@ void SurfelMap::Create(SurfelFrameStats* st) {
     Packed s{};
     Encode(&b, p, &s);
     EncodeNormal12(n.sum_wn.cast<double>().normalized(), s.n);
-    const int code = int(std::lround((double(n.radius) / size_ - 0.6) / 0.4 * 63.0));
-    s.bits = uint8_t(std::clamp(code, 0, 63)) | (n.near ? 0 : kNovel);
+    s.bits = uint8_t(n.radius | (n.near ? 0 : kNovel));
     s.sigma = ToBf16(float(1.0 / std::sqrt(double(n.sum_w))));
     s.first = uint16_t(frame_);
     s.count = 1;
-    s.range = RangeCode(n.range);
+    s.range = n.range;
     if (b.s.size() == b.s.capacity())  // grow by an eighth: the slack stays small
       b.s.reserve(b.s.size() + std::max<size_t>(8, b.s.size() / 8));
     b.s.push_back(s);
@@ -752,41 +862,59 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
                                         const CameraIntrinsics& K) {
   SurfelFrameStats st;
   st.received = body_points.size();
+  // Wall time of each stage (StageTimes): a few clock reads a frame.
+  auto clock = std::chrono::steady_clock::now();
+  auto lap = [&clock](double* ms) {
+    const auto now = std::chrono::steady_clock::now();
+    *ms = std::chrono::duration<double, std::milli>(now - clock).count();
+    clock = now;
+  };
   const int W = K.width, H = K.height;
   const size_t npix = size_t(W) * size_t(H);
   const double f = K.Focal(), cx = W / 2.0, cy = H / 2.0;
 
   // 1. The frame's points back to the pixels whose rays they lie on (the nearest per pixel).
-  constexpr uint32_t kNoPixel = std::numeric_limits<uint32_t>::max();
-  pixel_of_.resize(body_points.size());
-  const size_t point_chunk = 4096;
-  std::vector<size_t> invalid(parallel::ChunkCount(body_points.size(), point_chunk), 0);
-  ForEachChunk(body_points.size(), point_chunk, threads_, [&](size_t c, size_t i0, size_t i1) {
-    for (size_t i = i0; i < i1; ++i) {
-      const Eigen::Vector3d& p = body_points[i];
-      pixel_of_[i] = kNoPixel;
-      if (!p.allFinite() || !(p.x() > 0.0)) {
-        ++invalid[c];
-        continue;
-      }
-      const double uf = cx - f * p.y() / p.x() - 0.5, vf = cy - f * p.z() / p.x() - 0.5;
-      if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) {
-        ++invalid[c];
-        continue;
-      }
-      pixel_of_[i] = uint32_t(size_t(std::lround(vf)) * size_t(W) + size_t(std::lround(uf)));
-    }
-  });
-  for (const size_t n : invalid) st.invalid += n;
   pts_.assign(npix, Eigen::Vector3f::Zero());
   rng_.assign(npix, 0.0f);
-  for (size_t i = 0; i < body_points.size(); ++i) {
-    const uint32_t k = pixel_of_[i];
-    if (k == kNoPixel) continue;
-    const float r = float(body_points[i].norm());
+  slots_.resize(npix);
+  constexpr uint32_t kNoPixel = std::numeric_limits<uint32_t>::max();
+  // The pixel of a point, or kNoPixel when it is invalid or outside the image.
+  auto pixel_of = [&](const Eigen::Vector3d& p) -> uint32_t {
+    if (!p.allFinite() || !(p.x() > 0.0)) return kNoPixel;
+    const double uf = cx - f * p.y() / p.x() - 0.5, vf = cy - f * p.z() / p.x() - 0.5;
+    if (!(uf > -0.5 && uf < W - 0.5 && vf > -0.5 && vf < H - 0.5)) return kNoPixel;
+    return uint32_t(size_t(RoundHalfAway(vf)) * size_t(W) + size_t(RoundHalfAway(uf)));
+  };
+  auto keep_nearest = [&](uint32_t k, float r, const Eigen::Vector3d& p) {
     if (rng_[k] == 0.0f || r < rng_[k]) {
       rng_[k] = r;
-      pts_[k] = body_points[i].cast<float>();
+      pts_[k] = p.cast<float>();
+    }
+  };
+  if (body_points.size() <= npix) {
+    // The pixel and range of each point in parallel, into the slots (free until the splat);
+    // the nearest per pixel kept in point order.
+    ForEachChunk(body_points.size(), 4096, threads_, [&](size_t, size_t i0, size_t i1) {
+      for (size_t i = i0; i < i1; ++i) {
+        const uint32_t k = pixel_of(body_points[i]);
+        slots_[i].c = k;
+        if (k != kNoPixel) slots_[i].a = float(body_points[i].norm());
+      }
+    });
+    for (size_t i = 0; i < body_points.size(); ++i) {
+      const uint32_t k = slots_[i].c;
+      if (k == kNoPixel)
+        ++st.invalid;
+      else
+        keep_nearest(k, slots_[i].a, body_points[i]);
+    }
+  } else {
+    for (const Eigen::Vector3d& p : body_points) {
+      const uint32_t k = pixel_of(p);
+      if (k == kNoPixel)
+        ++st.invalid;
+      else
+        keep_nearest(k, float(p.norm()), p);
     }
   }
   // The deepest measurement of each tile, and over each tile's neighbours (a surfel's splat
@@ -817,25 +945,29 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
     }
 
   // 2. The surfels in view and their index map.
-  slots_.resize(npix);
+  lap(&stage_ms_.prepare);
   Project(world_from_body.inverse(), K);
+  lap(&stage_ms_.project);
   Splat(K);
+  lap(&stage_ms_.splat);
   // 3. Each pixel's measurement, then merges, violations and new surfels.
   Measure(K, &st);
+  lap(&stage_ms_.measure);
   Gather(world_from_body, K, &st);
+  lap(&stage_ms_.gather);
   Apply(world_from_body, &st);
   Create(&st);
   Sweep(&st);
+  lap(&stage_ms_.update);
   // The surfels in view and the new surfels of a frame vary: give back what a frame with many
   // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
   // few thousand).
-  if (vis_.capacity() > 2 * vis_.size() + 4096) {
-    vis_.shrink_to_fit();
-    acc_.shrink_to_fit();
-  }
-  if (fresh_.capacity() > 2 * fresh_.size() + 1024) {
-    std::vector<NewSurfel>().swap(fresh_);
-    fresh_index_ = CellHashTable();
+  if (acc_.capacity() > acc_.size() + acc_.size() / 8 + 256) acc_.shrink_to_fit();
+  if (band_items_.capacity() > band_items_.size() + band_items_.size() / 8 + 256)
+    band_items_.shrink_to_fit();
+  if (fresh_.capacity() > fresh_.size() + fresh_.size() / 4 + 256) {
+    fresh_.shrink_to_fit();
+    if (fresh_index_.capacity() > 8 * fresh_.size() + 64) fresh_index_ = CellHashTable();
   }
   ++frame_;
   return st;
@@ -844,7 +976,7 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
 size_t SurfelMap::ScratchBytes() const {
   size_t bytes = fresh_index_.Bytes() + kHeapBlockOverhead;
   bytes +=
-      pixel_of_.capacity() * sizeof(uint32_t) + pts_.capacity() * sizeof(Eigen::Vector3f) +
+      acc_of_.capacity() * sizeof(uint32_t) + pts_.capacity() * sizeof(Eigen::Vector3f) +
       rng_.capacity() * sizeof(float) +
       (tile_max_.capacity() + tile_raw_.capacity() + coarse_max_.capacity()) * sizeof(float) +
       slots_.capacity() * sizeof(Slot) + vis_.capacity() * sizeof(Visible) +

@@ -89,6 +89,19 @@ class SurfelMap {
   uint32_t frames() const { return frame_; }
   // Surfels in view of the last frame that were projected (after the occlusion culling).
   size_t LastVisible() const { return vis_.size(); }
+  // Wall time of the stages of the last InsertFrame, ms (docs/mapping.md, "A frame, step by
+  // step"): the frame's pixels and depth tiles (1), the surfels in view (3), the splat (4), the
+  // measurements (1, 2, 5), the merges and new-surfel bins in pixel order (5, 7), the update of
+  // the map (merges applied, new surfels, sweep: 6-8).
+  struct StageTimes {
+    double prepare = 0, project = 0, splat = 0, measure = 0, gather = 0, update = 0;
+  };
+  const StageTimes& LastStageTimes() const { return stage_ms_; }
+  // Of LastVisible()'s frame: surfels rejected as occluded before their normal was decoded.
+  size_t LastEarlyCulled() const { return early_culled_; }
+  // For tests: false takes the reference paths (no early rejection of occluded surfels, the
+  // splat one pixel at a time) that the fast ones (true, the default) must match bit for bit.
+  void SetFastPaths(bool on) { fast_ = on; }
 
   // Storage of one surfel: 16 bytes (position as 16-bit fixed point in its block, octahedral
   // normal in 2 x 12 bits, bfloat16 sigma, 6-bit radius, frame created, count, range, flags).
@@ -119,34 +132,42 @@ class SurfelMap {
   // measurements did to it.
   struct Visible {
     Eigen::Vector3f pc, nc;  // camera (body) frame position and unit normal
-    float radius, sigma;
+    uint16_t sigma;          // bfloat16, as stored
+    uint8_t radius;          // radius code, as stored (radius_[code] in metres)
     int16_t u0, u1, v0, v1;  // the pixels its splat covers
     uint32_t id;             // block << kSlotBits | slot
   };
+  static_assert(sizeof(Visible) == 40);
   struct Accum {  // the frame's measurements merged into a visible surfel (camera frame)
     Eigen::Vector3f swd = Eigen::Vector3f::Zero();  // sum of w (q - pc)
     Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
     float sw = 0.0f;
-    float radius = 0.0f, range = 0.0f;  // smallest of the merged
+    uint32_t vis = 0;       // index into vis_
+    uint8_t radius = 0xFF;  // smallest radius code of the merged (RadiusCode)
+    uint8_t range = 0xFF;   // smallest range code of the merged (RangeCode)
     bool violated = false;
   };
   struct Slot {  // a pixel: during the splat (depth, d2, vis), then the measurement
     float a;     // splat: depth of the winning surfel; measurement: weight
     uint32_t b;  // splat: squared distance to its centre (float bits); measurement: normal
     uint32_t c;  // splat: index into vis_; measurement: code (see surfel_map.cpp)
-    float s;     // splat: sigma of the winning surfel
   };
   struct NewSurfel {  // a new surfel's measurements of this frame (offsets from p0)
     Eigen::Vector3f p0 = Eigen::Vector3f::Zero();      // first measurement, relative to origin_
     Eigen::Vector3f sum_wd = Eigen::Vector3f::Zero();  // sum of w (p - p0)
     Eigen::Vector3f sum_wn = Eigen::Vector3f::Zero();  // sum of w n
     float sum_w = 0.0f;
-    float radius = 0.0f;
-    float range = 0.0f;
-    bool near = false;  // a measurement of it met a surfel near it in range (not novel)
+    uint8_t radius = 0xFF;  // smallest radius code of its measurements
+    uint8_t range = 0xFF;   // smallest range code
+    bool near = false;      // a measurement of it met a surfel near it in range (not novel)
   };
 
   bool Confirmed(const Packed& s) const;
+  // The code (0 .. 63) of a radius (0.6 .. 1 surfel_size): monotonic, so the code of the
+  // smallest radius is the smallest code.
+  uint8_t RadiusCode(double radius) const;
+  // RadiusCode of a measurement's radius as a float (what the merges keep).
+  uint8_t MeasuredRadiusCode(double radius) const;
   void Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const;
   void Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const;
   uint32_t BlockOf(const Eigen::Vector3d& p);  // creates the block if needed
@@ -160,16 +181,20 @@ class SurfelMap {
   void Sweep(SurfelFrameStats* st);
 
   PointMapOptions options_;
-  double size_ = 0.0;     // surfel_size
-  double inv_bin_ = 0.0;  // 1 / surfel_size: the new-surfel grid
+  double size_ = 0.0;                     // surfel_size
+  double inv_bin_ = 0.0;                  // 1 / surfel_size: the new-surfel grid
+  float radius_[64] = {};                 // radius of each radius code, metres
+  uint8_t code_max_ = 63, code_min_ = 0;  // MeasuredRadiusCode of surfel_size, 0.6 of it
   int threads_ = 1;
+  bool fast_ = true;
+  StageTimes stage_ms_;
+  size_t early_culled_ = 0;
   std::vector<Block> blocks_;
   CellHashTable block_index_;  // block key -> index into blocks_
   size_t num_surfels_ = 0, num_confirmed_ = 0;
   uint32_t frame_ = 0;
 
   // Scratch reused across frames.
-  std::vector<uint32_t> pixel_of_;    // pixel of each body point (or none)
   std::vector<Eigen::Vector3f> pts_;  // the frame's point per pixel (body frame)
   std::vector<float> rng_;            // its range, 0 = none
   std::vector<float> tile_max_;       // largest depth measured in each 8 x 8 tile, dilated
@@ -177,7 +202,8 @@ class SurfelMap {
   std::vector<float> coarse_max_;     // ... in each 32 x 32 tile
   std::vector<Slot> slots_;           // per pixel
   std::vector<Visible> vis_;          // surfels in view
-  std::vector<Accum> acc_;            // per vis_
+  std::vector<Accum> acc_;            // the surfels in view merged into or seen through
+  std::vector<uint32_t> acc_of_;      // per vis_: index into acc_, or none
   std::vector<std::vector<Visible>> chunk_vis_;  // per block chunk, concatenated into vis_
   std::vector<uint32_t> band_start_, band_items_, band_fill_;  // vis_ entries by band of rows
   std::vector<NewSurfel> fresh_;
