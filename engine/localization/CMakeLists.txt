@@ -5,6 +5,6 @@ ceilsim_engine_module(NAME localization
           src/adaptive_threshold.cpp src/registration_guard.cpp src/frame_to_frame.cpp
           src/transform_file.cpp src/motion_prior.cpp src/pose_graph.cpp
           src/keyframe_graph.cpp src/range_smoothing.cpp src/point_grid.cpp
-          src/voxel_target.cpp src/coarse_to_fine.cpp
+          src/voxel_target.cpp src/coarse_to_fine.cpp src/symmetric_eigen3.cpp
   DEPS ceilsim_core Eigen3::Eigen Threads::Threads)
 # nanoflann is header-only (libnanoflann-dev: /usr/include/nanoflann.hpp); used only in src/.

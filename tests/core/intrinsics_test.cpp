@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/unit_ray_table.h"
 
 namespace ceilsim {
 namespace {
@@ -55,6 +57,72 @@ TEST(IntrinsicsTest, BackProjectSkipsNoData) {
   EXPECT_EQ(idx[0], 1);
   EXPECT_NEAR(pts[0].norm(), 3.0, 1e-6);
   EXPECT_LT(pts[0].y(), 0.0);  // the right pixel looks right (-y)
+}
+
+TEST(IntrinsicsTest, UnitRayTableHoldsExactlyTheUnitRays) {
+  // 2 x 1 pixels, 90 deg: f = 1 / tan(45 deg) = 1, so the left pixel looks along (1, 0.5, 0)
+  // and the right one along (1, -0.5, 0), each divided by sqrt(1.25).
+  CameraIntrinsics K;
+  K.width = 2;
+  K.height = 1;
+  K.hfov = 3.14159265358979323846 / 2.0;
+  UnitRayTable table;
+  const std::vector<Eigen::Vector3d>& small = table.Rays(K);
+  ASSERT_EQ(small.size(), 2u);
+  EXPECT_NEAR(small[0].x(), 1.0 / std::sqrt(1.25), 1e-15);
+  EXPECT_NEAR(small[0].y(), 0.5 / std::sqrt(1.25), 1e-15);
+  EXPECT_EQ(small[0].z(), 0.0);
+  EXPECT_NEAR(small[1].y(), -0.5 / std::sqrt(1.25), 1e-15);
+  // Bit for bit the vectors UnitRay gives, at several sizes and fields of view (the table
+  // follows a change of any of them).
+  for (const auto& [w, h, deg] : {std::tuple{320, 240, 60.0}, std::tuple{7, 3, 100.0},
+                                  std::tuple{7, 3, 35.0}, std::tuple{64, 48, 35.0}}) {
+    K.width = w;
+    K.height = h;
+    K.hfov = deg * 3.14159265358979323846 / 180.0;
+    const std::vector<Eigen::Vector3d>& rays = table.Rays(K);
+    ASSERT_EQ(rays.size(), size_t(w) * size_t(h));
+    for (int row = 0; row < h; ++row)
+      for (int u = 0; u < w; ++u) {
+        const Eigen::Vector3d a = rays[size_t(row) * size_t(w) + size_t(u)], b = K.UnitRay(u, row);
+        ASSERT_TRUE(a.x() == b.x() && a.y() == b.y() && a.z() == b.z())
+            << w << "x" << h << " " << deg;
+      }
+  }
+}
+
+TEST(IntrinsicsTest, BackProjectWithTheTableGivesTheSamePoints) {
+  Measurement m;
+  m.intrinsics.width = 40;
+  m.intrinsics.height = 30;
+  m.range = ImageF(40, 30, 0.0f);
+  for (int row = 0; row < 30; ++row)
+    for (int u = 0; u < 40; ++u)
+      if ((u * 7 + row * 3) % 5 != 0) m.range.at(u, row) = 0.5f + 0.01f * float(u + row);
+  UnitRayTable table;
+  std::vector<int> idx;
+  const auto fast = BackProject(m, table, &idx);
+  // The reference: every valid pixel times UnitRay, in row-major order.
+  size_t n = 0;
+  for (int row = 0; row < 30; ++row)
+    for (int u = 0; u < 40; ++u) {
+      const float r = m.range.at(u, row);
+      if (!(r > 0.0f)) continue;
+      ASSERT_LT(n, fast.size());
+      const Eigen::Vector3d want = double(r) * m.intrinsics.UnitRay(u, row);
+      EXPECT_TRUE(fast[n] == want) << u << "," << row;
+      EXPECT_EQ(idx[n], row * 40 + u);
+      ++n;
+    }
+  EXPECT_EQ(fast.size(), n);
+  EXPECT_EQ(n, 40u * 30u - 240u);  // every fifth pixel has no data
+  EXPECT_TRUE(BackProject(m) == fast);
+  // An image whose size is not the intrinsics' keeps the per-pixel rays of before.
+  Measurement odd = m;
+  odd.range = ImageF(3, 2, 1.0f);
+  const auto pts = BackProject(odd, table);
+  ASSERT_EQ(pts.size(), 6u);
+  EXPECT_TRUE(pts[4] == 1.0 * m.intrinsics.UnitRay(1, 1));
 }
 
 TEST(IntrinsicsTest, ValidateNamesTheField) {

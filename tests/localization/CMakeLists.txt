@@ -1,6 +1,6 @@
 ceilsim_test(NAME test_localization_basics
   SOURCES se3_test.cpp voxel_downsample_test.cpp target_index_test.cpp point_grid_test.cpp
-          voxel_target_test.cpp
+          voxel_target_test.cpp symmetric_eigen3_test.cpp
           adaptive_threshold_test.cpp transform_file_test.cpp range_smoothing_test.cpp
   DEPS ceilsim_localization)
 ceilsim_test(NAME test_localization_registration

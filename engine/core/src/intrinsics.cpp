@@ -4,6 +4,7 @@
 #include <string>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/unit_ray_table.h"
 
 namespace ceilsim {
 
@@ -47,16 +48,53 @@ ImageF DepthToRange(const CameraIntrinsics& K, const ImageF& depth) {
 std::vector<Eigen::Vector3d> BackProject(const Measurement& m) { return BackProject(m, nullptr); }
 
 std::vector<Eigen::Vector3d> BackProject(const Measurement& m, std::vector<int>* pixel_index) {
+  UnitRayTable rays;
+  return BackProject(m, rays, pixel_index);
+}
+
+const std::vector<Eigen::Vector3d>& UnitRayTable::Rays(const CameraIntrinsics& K) {
+  if (K.width == width_ && K.height == height_ && K.hfov == hfov_ &&
+      rays_.size() == size_t(K.width) * size_t(K.height))
+    return rays_;
+  // UnitRay(u, row) = Ray(u, row).normalized(), with Focal() computed once: the same doubles.
+  const double f = K.Focal();
+  rays_.resize(size_t(K.width) * size_t(K.height));
+  for (int row = 0; row < K.height; ++row)
+    for (int u = 0; u < K.width; ++u)
+      rays_[size_t(row) * size_t(K.width) + size_t(u)] =
+          Eigen::Vector3d(f, K.width / 2.0 - (u + 0.5), K.height / 2.0 - (row + 0.5)).normalized();
+  width_ = K.width;
+  height_ = K.height;
+  hfov_ = K.hfov;
+  return rays_;
+}
+
+std::vector<Eigen::Vector3d> BackProject(const Measurement& m, UnitRayTable& table,
+                                         std::vector<int>* pixel_index) {
   std::vector<Eigen::Vector3d> points;
-  points.reserve(m.range.data.size());
   if (pixel_index) pixel_index->clear();
-  for (int row = 0; row < m.range.height; ++row) {
-    for (int u = 0; u < m.range.width; ++u) {
-      const float r = m.range.at(u, row);
-      if (!(r > 0.0f)) continue;
-      points.push_back(double(r) * m.intrinsics.UnitRay(u, row));
-      if (pixel_index) pixel_index->push_back(row * m.range.width + u);
-    }
+  if (m.range.width != m.intrinsics.width || m.range.height != m.intrinsics.height) {
+    // An image of another size than the intrinsics': the rays per pixel, as before the table.
+    points.reserve(m.range.data.size());
+    for (int row = 0; row < m.range.height; ++row)
+      for (int u = 0; u < m.range.width; ++u) {
+        const float r = m.range.at(u, row);
+        if (!(r > 0.0f)) continue;
+        points.push_back(double(r) * m.intrinsics.UnitRay(u, row));
+        if (pixel_index) pixel_index->push_back(row * m.range.width + u);
+      }
+    return points;
+  }
+  const std::vector<Eigen::Vector3d>& rays = table.Rays(m.intrinsics);
+  const float* range = m.range.data.data();
+  const size_t n = m.range.data.size();
+  points.reserve(n);
+  if (pixel_index) pixel_index->reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float r = range[i];
+    if (!(r > 0.0f)) continue;
+    points.push_back(double(r) * rays[i]);
+    if (pixel_index) pixel_index->push_back(int(i));
   }
   return points;
 }

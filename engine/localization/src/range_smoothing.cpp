@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/parallel_chunks.h"
@@ -32,7 +34,11 @@ constexpr size_t kRowsPerChunk = 16;
 
 // One box pass over `src` along rows (rows = true) or columns: a pixel valid in `range`
 // becomes the mean of the pixels valid in `range` within R whose value in `src` is within
-// the tolerance of its own (summed in increasing pixel order, in double).
+// the tolerance of its own (summed in increasing pixel order, in double). Each output row is
+// formed tap by tap (offset -R..R) over the whole row, so the inner loops run along memory
+// without branches and vectorize; every pixel still adds its taps in increasing pixel order
+// (a tap that does not count adds 0.0, which leaves a sum of positive ranges unchanged), so
+// the bytes are those of the pixel loop (RangeSmoothing.SameBytesAsThePixelLoopForAnyThreadCount).
 template <typename Tolerance>
 void BoxPass(const ImageF& src, const ImageF& range, int R, bool rows, int threads,
              Tolerance tolerance, ImageF* out) {
@@ -42,30 +48,42 @@ void BoxPass(const ImageF& src, const ImageF& range, int R, bool rows, int threa
   const float* valid = range.data.data();
   float* o = out->data.data();
   parallel::ForEachChunk(size_t(H), kRowsPerChunk, threads, [&](size_t, size_t begin, size_t end) {
+    const size_t width = size_t(W);
+    std::vector<float> centre(width), tol(width);
+    std::vector<double> sum(width);
+    std::vector<int> count(width);
     for (int v = int(begin); v < int(end); ++v) {
       const size_t row = size_t(v) * size_t(W);
       for (int u = 0; u < W; ++u) {
-        if (!(valid[row + size_t(u)] > 0.0f)) continue;
-        const float c = s[row + size_t(u)];
-        const float tol = tolerance(c);
-        double sum = 0.0;
-        int n = 0;
-        if (rows) {
-          const int lo = std::max(0, u - R), hi = std::min(W - 1, u + R);
-          for (int d = lo; d <= hi; ++d) {
-            const float x = s[row + size_t(d)];
-            if (valid[row + size_t(d)] > 0.0f && std::abs(x - c) <= tol) sum += x, ++n;
-          }
-        } else {
-          const int lo = std::max(0, v - R), hi = std::min(H - 1, v + R);
-          for (int d = lo; d <= hi; ++d) {
-            const size_t at = size_t(d) * size_t(W) + size_t(u);
-            const float x = s[at];
-            if (valid[at] > 0.0f && std::abs(x - c) <= tol) sum += x, ++n;
-          }
-        }
-        o[row + size_t(u)] = float(sum / n);
+        centre[size_t(u)] = s[row + size_t(u)];
+        tol[size_t(u)] = tolerance(centre[size_t(u)]);
       }
+      std::fill(sum.begin(), sum.end(), 0.0);
+      std::fill(count.begin(), count.end(), 0);
+      for (int d = -R; d <= R; ++d) {
+        // The tap at offset d of every pixel u that has one: src at (u + d, v) along rows, at
+        // (u, v + d) along columns.
+        int u0 = 0, u1 = W;
+        ptrdiff_t shift = d;
+        if (rows) {
+          u0 = std::max(0, -d);
+          u1 = std::min(W, W - d);
+        } else {
+          if (v + d < 0 || v + d >= H) continue;
+          shift = ptrdiff_t(d) * W;
+        }
+        const float* xs = s + (ptrdiff_t(row) + shift + u0);
+        const float* vs = valid + (ptrdiff_t(row) + shift + u0);
+        for (int u = u0; u < u1; ++u) {
+          const float x = xs[u - u0];
+          const bool ok = (vs[u - u0] > 0.0f) & (std::abs(x - centre[size_t(u)]) <= tol[size_t(u)]);
+          sum[size_t(u)] += ok ? double(x) : 0.0;
+          count[size_t(u)] += ok ? 1 : 0;
+        }
+      }
+      for (int u = 0; u < W; ++u)
+        if (valid[row + size_t(u)] > 0.0f)
+          o[row + size_t(u)] = float(sum[size_t(u)] / count[size_t(u)]);
     }
   });
 }

@@ -8,6 +8,7 @@
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/parallel_chunks.h"
+#include "ceilsim/localization/symmetric_eigen3.h"
 
 namespace ceilsim::localization {
 namespace {
@@ -236,16 +237,16 @@ Eigen::Vector3d PcaNormal(const std::vector<Eigen::Vector3d>& points,
     const Eigen::Vector3d d = points[i] - mean;
     cov += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const SymmetricEigen3 es = SmallestEigen(cov);  // closed form (symmetric_eigen3.h)
   if (surface_variation) {
     // Per point (the covariance above is a sum over the neighbours); the noise adds its
     // variance to every eigenvalue, so it is taken from the smallest only where it is known.
-    const Eigen::Vector3d l = es.eigenvalues() / double(neighbours.size());
+    const Eigen::Vector3d l = es.values / double(neighbours.size());
     const double l0 = std::max(0.0, l(0) - noise_variance);
     const double sum = l0 + std::max(0.0, l(1)) + std::max(0.0, l(2));
     *surface_variation = sum > 0.0 ? l0 / sum : 1.0;
   }
-  return es.eigenvectors().col(0).normalized();  // eigenvalues ascend
+  return es.smallest_vector;  // unit
 }
 
 }  // namespace ceilsim::localization

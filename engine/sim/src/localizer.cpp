@@ -9,6 +9,7 @@
 #include "ceilsim/localization/motion_prior.h"
 #include "ceilsim/localization/range_smoothing.h"
 #include "ceilsim/localization/registration_guard.h"
+#include "ceilsim/localization/symmetric_eigen3.h"
 #include "ceilsim/localization/voxel_downsample.h"
 #include "ceilsim/sensor/range_camera.h"
 
@@ -71,8 +72,9 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
       point[i] = settings_.source_centroids ? mean : first[i];
       if (!shape || count[i] < 5) continue;
       const Eigen::Vector3d m = mean - first[i];
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter[i] / n - m * m.transpose());
-      const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);  // ascending
+      const localization::SymmetricEigen3 es =
+          localization::SmallestEigen(scatter[i] / n - m * m.transpose());
+      const Eigen::Vector3d l = es.values.cwiseMax(0.0);  // ascending
       const double total = l.sum();
       if (!(total > 0.0)) continue;
       // Surface variation less what the sensor's noise alone spreads along the normal.
@@ -85,7 +87,7 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
       // A normal only where the points clearly form a sheet. (Also asking for a spread in
       // two directions, l1 > 0.05 l2, against lines of points: ATE 0.0107 m against
       // 0.0102 m over six tour seeds, dropped.)
-      if (l(0) < 0.25 * l(1)) normal[i] = es.eigenvectors().col(0);
+      if (l(0) < 0.25 * l(1)) normal[i] = es.smallest_vector;
     }
   });
   for (size_t i = 0; i < voxels; ++i) {
@@ -122,21 +124,15 @@ std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m)
   {
     // BackProject with the unit rays kept for these intrinsics (the same vectors
     // CameraIntrinsics::UnitRay gives, so the same points).
-    const CameraIntrinsics& K = m.intrinsics;
-    if (rays_.size() != size_t(range.width) * size_t(range.height) || rays_for_.width != K.width ||
-        rays_for_.height != K.height || rays_for_.hfov != K.hfov) {
-      rays_.resize(size_t(range.width) * size_t(range.height));
-      for (int row = 0; row < range.height; ++row)
-        for (int u = 0; u < range.width; ++u)
-          rays_[size_t(row) * size_t(range.width) + size_t(u)] = K.UnitRay(u, row);
-      rays_for_ = K;
-    }
+    const std::vector<Eigen::Vector3d>& rays = rays_.Rays(m.intrinsics);
+    if (rays.size() != range.data.size())  // an image of another size than the intrinsics'
+      body = BackProject(Measurement{m.intrinsics, range}, &pixel);
     body.reserve(range.data.size());
     pixel.reserve(range.data.size());
-    for (size_t i = 0; i < range.data.size(); ++i) {
+    for (size_t i = 0; i < range.data.size() && rays.size() == range.data.size(); ++i) {
       const float r = range.data[i];
       if (!(r > 0.0f)) continue;
-      body.push_back(double(r) * rays_[i]);
+      body.push_back(double(r) * rays[i]);
       pixel.push_back(int(i));
     }
   }

@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "ceilsim/core/unit_ray_table.h"
 #include "ceilsim/landmarks/landmark.h"
 #include "ceilsim/landmarks/landmark_detector.h"
 #include "ceilsim/localization/frame_to_frame.h"
@@ -87,9 +88,8 @@ class Localizer {
                      std::vector<Eigen::Vector3d>* normals = nullptr) const;
   // Scratch of PrepareSource and AddToMap (voxel key -> index in first-seen order), reused.
   mutable CellHashTable scratch_slots_;
-  // The camera's unit rays per pixel (row-major) for the intrinsics rays_for_ (RegistrationPoints).
-  mutable std::vector<Eigen::Vector3d> rays_;
-  mutable CameraIntrinsics rays_for_;
+  // The camera's unit rays per pixel (RegistrationPoints).
+  mutable UnitRayTable rays_;
   std::unique_ptr<localization::FrameToFrame> f2f_;
   std::unique_ptr<localization::KeyframeGraph> graph_;
   // The odometry prediction of the current frame (yaw drift removed), for the graph.

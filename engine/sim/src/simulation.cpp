@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/unit_ray_table.h"
 #include "ceilsim/eval/landmark_score.h"
 #include "ceilsim/eval/map_score.h"
 #include "ceilsim/eval/true_corners.h"
@@ -41,6 +42,7 @@ struct Simulation::Impl {
   // The camera's unit rays, one per pixel (row-major), for the intrinsics they were made for.
   std::vector<Eigen::Vector3d> rays;
   CameraIntrinsics rays_for;
+  UnitRayTable backproject_rays;  // the step's back-projection (Measure)
   std::vector<eval::TrueCorner> corners;  // the world's true corners
   LandmarkTotals landmarks;
 };
@@ -211,7 +213,7 @@ const FrameRecord& Simulation::Measure() {
   last_.intrinsics = scenario_.camera.intrinsics;
   last_.range = RenderRange(*world_, true_pose, scenario_.camera, frame_counter_);
   const auto t1 = Clock::now();
-  std::vector<Eigen::Vector3d> body = BackProject(last_);
+  std::vector<Eigen::Vector3d> body = BackProject(last_, impl_->backproject_rays);
   const auto t2 = Clock::now();
   const std::vector<Eigen::Vector3d> registration_points = localizer_->RegistrationPoints(last_);
   rec.localization = Localize(registration_points);
