@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "ceilsim/core/error.h"
@@ -195,37 +196,37 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
   const size_t want = std::min(size_t(k), size_);
   const Eigen::Vector3i c = CellOf(query);
   {
-    // Fast path: every point of the 3 x 3 x 3 cells around the query's, the `want` smallest
-    // (squared distance, slot) of them selected at once. When the k-th of those lies inside
-    // what the block covers (or the block holds every occupied cell), no point outside can
-    // enter: the same k nearest, in the same order, as the shells below (which offer point by
-    // point into a sorted list), for a fraction of the work.
-    thread_local std::vector<std::pair<double, uint32_t>> all;
-    all.clear();
-    const Eigen::Vector3i a = (c.array() - 1).matrix().cwiseMax(lo_),
-                          b = (c.array() + 1).matrix().cwiseMin(hi_);
-    for (int x = a.x(); x <= b.x(); ++x)
-      for (int y = a.y(); y <= b.y(); ++y)
-        for (int z = a.z(); z <= b.z(); ++z)
-          if (const Cell* cell = Find({x, y, z}))
-            for (size_t i = 0; i < cell->points.size(); ++i)
-              all.emplace_back((cell->points[i] - query).squaredNorm(), cell->slots[i]);
+    // Fast path: the points of the 3 x 3 x 3 cells around the query's that lie nearer than
+    // `cover` (everything within cover of the query lies in that block), the `want` smallest
+    // (squared distance, slot) of them selected at once. When there are at least `want` of them
+    // (or the block holds every occupied cell), no point outside can enter: the same k nearest,
+    // in the same order, as the shells below, which offer point by point into a sorted list.
     double cover = kLimit * cell_;
     for (int axis = 0; axis < 3; ++axis) {
       cover = std::min(cover, query(axis) - (c(axis) - 1) * cell_);
       cover = std::min(cover, (c(axis) + 2) * cell_ - query(axis));
     }
     const bool whole = (c.array() - 1 <= lo_.array()).all() && (c.array() + 1 >= hi_.array()).all();
-    if (all.size() >= want || whole) {
-      const size_t n = std::min(want, all.size());
-      if (n > 0 && n < all.size())
-        std::nth_element(all.begin(), all.begin() + long(n - 1), all.end());
-      std::sort(all.begin(), all.begin() + long(n));  // all[n - 1]: the n-th nearest
-      if (whole || (n > 0 && all[n - 1].first < cover * cover)) {
-        slots->reserve(n);
-        for (size_t i = 0; i < n; ++i) slots->push_back(all[i].second);
-        return;
-      }
+    const double limit = whole ? std::numeric_limits<double>::infinity() : cover * cover;
+    thread_local std::vector<std::pair<double, uint32_t>> near;
+    near.clear();
+    const Eigen::Vector3i a = (c.array() - 1).matrix().cwiseMax(lo_),
+                          b = (c.array() + 1).matrix().cwiseMin(hi_);
+    for (int x = a.x(); x <= b.x(); ++x)
+      for (int y = a.y(); y <= b.y(); ++y)
+        for (int z = a.z(); z <= b.z(); ++z)
+          if (const Cell* cell = Find({x, y, z}))
+            for (size_t i = 0; i < cell->points.size(); ++i) {
+              const double d2 = (cell->points[i] - query).squaredNorm();
+              if (d2 < limit) near.emplace_back(d2, cell->slots[i]);
+            }
+    if (near.size() >= want || whole) {
+      const size_t n = std::min(want, near.size());
+      if (n < near.size()) std::nth_element(near.begin(), near.begin() + long(n), near.end());
+      std::sort(near.begin(), near.begin() + long(n));
+      slots->reserve(n);
+      for (size_t i = 0; i < n; ++i) slots->push_back(near[i].second);
+      return;
     }
   }
   std::vector<std::pair<double, uint32_t>> best;

@@ -49,7 +49,7 @@ void BoxPass(const ImageF& src, const ImageF& range, int R, bool rows, int threa
   float* o = out->data.data();
   parallel::ForEachChunk(size_t(H), kRowsPerChunk, threads, [&](size_t, size_t begin, size_t end) {
     const size_t width = size_t(W);
-    std::vector<float> centre(width), tol(width);
+    std::vector<float> centre(width), tol(width), tap(width);
     std::vector<double> sum(width);
     std::vector<int> count(width);
     for (int v = int(begin); v < int(end); ++v) {
@@ -74,12 +74,20 @@ void BoxPass(const ImageF& src, const ImageF& range, int R, bool rows, int threa
         }
         const float* xs = s + (ptrdiff_t(row) + shift + u0);
         const float* vs = valid + (ptrdiff_t(row) + shift + u0);
-        for (int u = u0; u < u1; ++u) {
-          const float x = xs[u - u0];
-          const bool ok = (vs[u - u0] > 0.0f) & (std::abs(x - centre[size_t(u)]) <= tol[size_t(u)]);
-          sum[size_t(u)] += ok ? double(x) : 0.0;
-          count[size_t(u)] += ok ? 1 : 0;
+        const float* cs = centre.data() + u0;
+        const float* ts = tol.data() + u0;
+        float* taps = tap.data() + u0;
+        int* ns = count.data() + u0;
+        const int n = u1 - u0;
+        // Two plain loops the compiler vectorizes: the taps that count (float), then their sum
+        // in double, in the same order as ever.
+        for (int i = 0; i < n; ++i) {
+          const bool ok = (vs[i] > 0.0f) & (std::abs(xs[i] - cs[i]) <= ts[i]);
+          taps[i] = ok ? xs[i] : 0.0f;
+          ns[i] += ok ? 1 : 0;
         }
+        double* sums = sum.data() + u0;
+        for (int i = 0; i < n; ++i) sums[i] += double(taps[i]);
       }
       for (int u = 0; u < W; ++u)
         if (valid[row + size_t(u)] > 0.0f)

@@ -76,16 +76,7 @@ PointCloud VoxelDownsampleCentroids(const PointCloud& cloud, double voxel_size) 
 }
 
 uint64_t PackedVoxelKey(const Eigen::Vector3d& p, double voxel) {
-  // floor(p / voxel) per axis, by one division for the three: a = p * (1 / voxel) is within
-  // 3 ulp of the correctly rounded p / voxel, so where a lies farther than 1e-12 |a| from every
-  // integer the two floors agree; nearer (a point on a voxel face) the division decides. The
-  // same keys as floor(p / voxel) for every point, bit for bit.
-  const double inv = 1.0 / voxel;
-  Eigen::Vector3i v;
-  for (int axis = 0; axis < 3; ++axis) {
-    const double a = p(axis) * inv, f = std::floor(a), margin = 1e-12 * (1.0 + std::abs(a));
-    v(axis) = a - f > margin && f + 1.0 - a > margin ? int(f) : int(std::floor(p(axis) / voxel));
-  }
+  const Eigen::Vector3i v = (p / voxel).array().floor().cast<int>();
   const uint64_t b = uint64_t(1) << 20, m = (uint64_t(1) << 21) - 1;
   return ((uint64_t(int64_t(v.x()) + int64_t(b)) & m) << 42) |
          ((uint64_t(int64_t(v.y()) + int64_t(b)) & m) << 21) |

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ceilsim/core/error.h"
 #include "ceilsim/landmarks/landmark_association.h"
 #include "ceilsim/landmarks/landmark_pose.h"
 #include "ceilsim/localization/motion_prior.h"
@@ -39,11 +40,18 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   // Per voxel, the sum of (b - first)(b - first)^T: about the voxel's first point, which keeps
   // the covariance's few mm^2 clear of rounding at 5 m.
   std::vector<Eigen::Matrix3d> scatter;
+  // Neighbouring pixels mostly share a voxel: the previous point's key and index spare the
+  // table most lookups (the same index the table would give).
+  uint64_t last_key = CellHashTable::kEmpty;
+  uint32_t last_at = 0;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range) || !b.allFinite()) continue;
     bool fresh = false;
-    const uint32_t at = slot.FindOrInsert(localization::PackedVoxelKey(b, settings_.downsample),
-                                          uint32_t(first.size()), &fresh);
+    const uint64_t key = localization::PackedVoxelKey(b, settings_.downsample);
+    const uint32_t at =
+        key == last_key ? last_at : slot.FindOrInsert(key, uint32_t(first.size()), &fresh);
+    last_key = key;
+    last_at = at;
     if (fresh) {
       first.push_back(b);
       sum.push_back(b);
@@ -115,44 +123,41 @@ std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m)
   // smoothing and edge filtering of every frame.
   if (settings_.mode != LocalizationMode::kIcp && settings_.mode != LocalizationMode::kBoth)
     return {};
-  std::vector<int> pixel;
-  std::vector<Eigen::Vector3d> body;
   const localization::RangeSmoothingOptions smoothing = SmoothingOptions(m.intrinsics.Focal());
   const ImageF smoothed =
       smoothing.radius_px > 0 ? localization::SmoothRange(m.range, smoothing) : ImageF();
   const ImageF& range = smoothing.radius_px > 0 ? smoothed : m.range;
-  {
-    // BackProject with the unit rays kept for these intrinsics (the same vectors
-    // CameraIntrinsics::UnitRay gives, so the same points).
-    const std::vector<Eigen::Vector3d>& rays = rays_.Rays(m.intrinsics);
-    if (rays.size() != range.data.size())  // an image of another size than the intrinsics'
-      body = BackProject(Measurement{m.intrinsics, range}, &pixel);
-    body.reserve(range.data.size());
-    pixel.reserve(range.data.size());
-    for (size_t i = 0; i < range.data.size() && rays.size() == range.data.size(); ++i) {
-      const float r = range.data[i];
-      if (!(r > 0.0f)) continue;
-      body.push_back(double(r) * rays[i]);
-      pixel.push_back(int(i));
-    }
-  }
+  // The unit rays kept for these intrinsics (the same vectors CameraIntrinsics::UnitRay gives,
+  // so the same points as BackProject).
+  const std::vector<Eigen::Vector3d>& rays = rays_.Rays(m.intrinsics);
+  if (rays.size() != range.data.size())  // an image of another size than the intrinsics'
+    throw InputError("localization: a " + std::to_string(range.width) + " x " +
+                     std::to_string(range.height) + " range image for " +
+                     std::to_string(m.intrinsics.width) + " x " +
+                     std::to_string(m.intrinsics.height) + " intrinsics");
   const int margin = settings_.edge_margin_px;
-  if (margin < 0) return body;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(range.data.size());
+  if (margin < 0) {
+    for (size_t i = 0; i < range.data.size(); ++i)
+      if (range.data[i] > 0.0f) out.push_back(double(range.data[i]) * rays[i]);
+    return out;
+  }
   // Depth discontinuities: neighbouring valid pixels whose ranges differ by more than
   // max(0.05 m, 3 % of the range). Pixels within `margin` of one carry the sensor's edge
   // artefacts (flying pixels, lateral jitter) and view-dependent silhouettes: dropped.
   const int W = m.range.width, H = m.range.height;
+  const float* raw = m.range.data.data();
   std::vector<uint8_t> edge(size_t(W) * H, 0);
   auto jump = [&](float a, float b) {
     return a > 0.0f && b > 0.0f && std::abs(a - b) > std::max(0.05f, 0.03f * std::min(a, b));
   };
   for (int row = 0; row < H; ++row)
     for (int u = 0; u < W; ++u) {
-      const float r = m.range.at(u, row);
-      if (u + 1 < W && jump(r, m.range.at(u + 1, row)))
-        edge[size_t(row) * W + u] = edge[size_t(row) * W + u + 1] = 1;
-      if (row + 1 < H && jump(r, m.range.at(u, row + 1)))
-        edge[size_t(row) * W + u] = edge[size_t(row + 1) * W + u] = 1;
+      const size_t i = size_t(row) * W + u;
+      const float r = raw[i];
+      if (u + 1 < W && jump(r, raw[i + 1])) edge[i] = edge[i + 1] = 1;
+      if (row + 1 < H && jump(r, raw[i + size_t(W)])) edge[i] = edge[i + size_t(W)] = 1;
     }
   // Dilate by `margin` (separable: rows, then columns).
   std::vector<uint8_t> tmp(edge.size(), 0);
@@ -167,10 +172,9 @@ std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m)
       if (tmp[size_t(row) * W + u])
         for (int d = std::max(0, row - margin); d <= std::min(H - 1, row + margin); ++d)
           edge[size_t(d) * W + u] = 1;
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(body.size());
-  for (size_t i = 0; i < body.size(); ++i)
-    if (!edge[size_t(pixel[i])]) out.push_back(body[i]);
+  // The valid pixels of the smoothed image away from every edge, back-projected in pixel order.
+  for (size_t i = 0; i < range.data.size(); ++i)
+    if (range.data[i] > 0.0f && !edge[i]) out.push_back(double(range.data[i]) * rays[i]);
   return out;
 }
 
@@ -509,11 +513,17 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
   frame_slot.Clear();
   FrameCells cells;
   std::vector<uint64_t> keys;
+  uint64_t last_key = CellHashTable::kEmpty;  // as in PrepareSource
+  uint32_t last_at = 0;
   for (const Eigen::Vector3d& b : body_points) {
     if (!(b.norm() <= settings_.max_range)) continue;
     const uint64_t key = localization::PackedVoxelKey(T * b, settings_.map_voxel);
     bool fresh = false;
-    const uint32_t at = frame_slot.FindOrInsert(key, uint32_t(cells.centroids.size()), &fresh);
+    const uint32_t at =
+        key == last_key ? last_at
+                        : frame_slot.FindOrInsert(key, uint32_t(cells.centroids.size()), &fresh);
+    last_key = key;
+    last_at = at;
     if (fresh) {
       cells.centroids.emplace_back(Eigen::Vector3d::Zero());
       cells.counts.push_back(0);
