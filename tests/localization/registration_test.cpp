@@ -69,6 +69,37 @@ TEST_P(RegistrationTest, SameBytesForOneTwoAndThreeThreads) {
 INSTANTIATE_TEST_SUITE_P(Methods, RegistrationTest,
                          ::testing::Values(IcpMethod::kPointToPlane, IcpMethod::kPointToPoint));
 
+TEST(RegistrationTest, ConvergedPairsAsFinalSkipsOnlyTheLastPass) {
+  // The corner from a known pose: with converged_pairs_as_final the same pose, steps and
+  // convergence (the flag changes only what is reported), the same inlier count, and an inlier
+  // RMSE from the last iteration's pairs, taken before a final step below 1e-5 m: within
+  // 1e-5 m of the final pass's (|d(p) - d(p')| <= |p - p'| per pair). Without convergence the
+  // final pass runs either way: the same bytes.
+  const test::SyntheticScene map = test::MakeCornerScene(0.02);
+  const TargetIndex index(map.points, {});
+  const auto source = test::InFrame(test::MakeCornerScene(0.05).points, KnownPose());
+  RegistrationOptions opt;
+  opt.convergence.max_iterations = 100;
+  const RegistrationResult a = Register(source, index, Eigen::Isometry3d::Identity(), opt);
+  opt.converged_pairs_as_final = true;
+  const RegistrationResult b = Register(source, index, Eigen::Isometry3d::Identity(), opt);
+  ASSERT_TRUE(a.converged);
+  EXPECT_TRUE(b.converged);
+  EXPECT_TRUE(a.pose.matrix() == b.pose.matrix());
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_NEAR(a.inlier_rmse, b.inlier_rmse, 1e-5);
+  opt.convergence.max_iterations = 2;  // stopped before converging
+  const RegistrationResult c = Register(source, index, Eigen::Isometry3d::Identity(), opt);
+  opt.converged_pairs_as_final = false;
+  const RegistrationResult d = Register(source, index, Eigen::Isometry3d::Identity(), opt);
+  EXPECT_FALSE(c.converged);
+  EXPECT_TRUE(c.pose.matrix() == d.pose.matrix());
+  EXPECT_EQ(c.inlier_rmse, d.inlier_rmse);
+  EXPECT_EQ(c.fitness, d.fitness);
+}
+
 TEST(RegistrationGuardTest, RefusesAnUnrelatedCloudAndAcceptsTheRightOne) {
   const test::SyntheticScene map = test::MakeCornerScene(0.03);
   const TargetIndex index(map.points, {});

@@ -184,9 +184,11 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
   RegistrationResult out;
   out.pose = T_init;
   std::vector<int64_t> hint(source.size(), -1);
+  ChunkSum last;  // the last iteration's pairs
   for (int it = 0; it < c.max_iterations; ++it) {
     const ChunkSum s = Linearize(source, target, out.pose, tau, k, options.method, true,
                                  options.threads, &hint, W, options.planar, N, min_dot);
+    last = s;
     if (s.inliers < 6) break;  // too few pairs to fix 6 degrees of freedom
     // Gauss-Newton step (docs Eq. 7): (J^T W J) xi = -J^T W r, then T <- Exp(xi) T.
     Matrix6d H = s.JTJ;
@@ -254,6 +256,10 @@ RegistrationResult Register(const std::vector<Eigen::Vector3d>& source,
       out.converged = true;
       break;
     }
+  }
+  if (options.converged_pairs_as_final && out.converged) {
+    Summarize(last, source.size(), &out);
+    return out;
   }
   const ChunkSum final_pass = Linearize(source, target, out.pose, tau, k, options.method, false,
                                         options.threads, &hint, W, options.planar);

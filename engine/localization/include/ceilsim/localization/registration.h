@@ -60,6 +60,11 @@ struct RegistrationOptions {
   // free degrees of freedom whose eigenvalue is below this (units: weight-1 points per m^2, or
   // per m^2 rad^-2 where rotation mixes in) are held at T_init. 0 = off.
   double degeneracy_threshold = 0.0;
+  // Fitness and inlier RMSE of a converged registration from the last iteration's pairs (at
+  // the pose before its final step, which moved it less than translation_epsilon and
+  // rotation_epsilon) instead of one more correspondence pass at the final pose; a registration
+  // that did not converge always gets the final pass. false = always the final pass.
+  bool converged_pairs_as_final = false;
   // Threads for correspondence search and normal equations; the result is bit-identical
   // for every value (fixed chunks summed in chunk order).
   int threads = 2;
