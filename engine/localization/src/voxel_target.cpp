@@ -8,6 +8,7 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/parallel_chunks.h"
 #include "ceilsim/localization/target_index.h"
+#include "ceilsim/localization/voxel_downsample.h"
 #include "flat_key_map.h"
 
 namespace ceilsim::localization {
@@ -134,11 +135,19 @@ void VoxelTarget::EstimatePlanes(const std::vector<uint32_t>& slots) {
   const double f = options_.crease_noise_factor;
   std::vector<Eigen::Vector3d> normal(slots.size()), mean(slots.size());
   std::vector<uint32_t> found(slots.size() * size_t(k), kNoSlot);
+  // Estimated grouped by the search-grid cell they lie in: queries of one cell read the same
+  // 27 cells, which then stay in cache. Each estimate is written to its own index, so the
+  // order changes no byte.
+  std::vector<std::pair<uint64_t, uint32_t>> order(slots.size());
+  for (size_t i = 0; i < slots.size(); ++i)
+    order[i] = {PackedVoxelKey(centroids_[slots[i]], options_.search_cell), uint32_t(i)};
+  std::sort(order.begin(), order.end());
   parallel::ForEachChunk(
       slots.size(), 256, options_.threads, [&](size_t, size_t begin, size_t end) {
         std::vector<uint32_t> nb;
         std::vector<size_t> idx;
-        for (size_t i = begin; i < end; ++i) {
+        for (size_t at = begin; at < end; ++at) {
+          const size_t i = order[at].second;
           centroid_grid_.KNearest(centroids_[slots[i]], k, &nb);
           idx.assign(nb.begin(), nb.end());
           // The crease test's noise: the neighbours' mean expected variance (TargetIndex::Build).

@@ -15,13 +15,6 @@
 #include "ceilsim/sensor/range_camera.h"
 
 namespace ceilsim {
-namespace {
-
-// Scan-to-map ICP stops when its step is below both (see Correct).
-constexpr double kStopTranslation = 1e-4;  // m
-constexpr double kStopRotation = 2e-5;     // rad: 0.1 mm at 5 m
-
-}  // namespace
 
 double Localizer::DepthSigma(double depth) const {
   const double dz = std::max(depth, 0.0) - settings_.depth_sigma_c;
@@ -324,12 +317,11 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   o.method = settings_.point_to_plane ? localization::IcpMethod::kPointToPlane
                                       : localization::IcpMethod::kPointToPoint;
   o.convergence.max_correspondence_distance = settings_.max_correspondence;
-  // Stop when a step moves less than kStopTranslation and turns less than kStopRotation (the
-  // library's defaults, 1e-5 m and 1e-6 rad, took one more correspondence pass a frame for
-  // corrections far below the sensor's noise), and report the guard's fitness and RMSE from
-  // that last pass's pairs (docs/localization.md "The localize step's cost").
-  o.convergence.translation_epsilon = kStopTranslation;
-  o.convergence.rotation_epsilon = kStopRotation;
+  // The guard's fitness and RMSE from the converged pass's pairs: one correspondence pass a
+  // frame less (docs/localization.md "The localize step's cost, part 2"). A looser stop (0.1 mm,
+  // 2e-5 rad) saved another pass and kept the tour's ATE, but the explorer's lost check then
+  // missed an odometry slip (explore_lost_tests, AnOdometryFaultIsDetectedAndRelocalized): not
+  // kept.
   o.converged_pairs_as_final = true;
   // Point residuals are not independent (the map and the scan share systematic errors), so the
   // scan counts as prior_effective_points independent measurements against the prior.
