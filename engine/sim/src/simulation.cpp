@@ -42,7 +42,7 @@ struct Simulation::Impl {
   // The camera's unit rays, one per pixel (row-major), for the intrinsics they were made for.
   std::vector<Eigen::Vector3d> rays;
   CameraIntrinsics rays_for;
-  UnitRayTable backproject_rays;  // the step's back-projection (Measure)
+  UnitRayTable backproject_rays;          // the step's back-projection (Measure)
   std::vector<eval::TrueCorner> corners;  // the world's true corners
   LandmarkTotals landmarks;
 };
