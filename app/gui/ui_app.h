@@ -133,6 +133,10 @@ class UiApp {
   bool exploring = false, show_grid = true;
   int explore_queue = 0;
   size_t explorer_frames = 0;  // sim frames when the explorer last stepped (others moved: resync)
+  // The explorer's lost episodes (its own detection, docs/navigation.md "Lost while exploring")
+  // and how many of them resumed unrelocalized, as the status line last told them.
+  size_t explorer_lost_told = 0;
+  int explorer_resumed_told = 0;
   unsigned grid_texture = 0;
   int explore_version = 0, grid_texture_version = -1;
 
@@ -190,6 +194,10 @@ class UiApp {
 // Panels.
 void DrawExploreControls(UiApp& app);                        // in the Controls panel
 void DrawExploreOverlay(UiApp& app, ImDrawList* draw_list);  // in the environment panel
+// The status line's news of the explorer's own lost episodes since *lost_told / *resumed_told
+// (updated): "Exploring: lost at step N (cause): relocalizing", or that an episode ended
+// unrelocalized and exploration goes on from the estimate; empty when there is none.
+std::string ExplorerLostStatus(const Explorer& ex, size_t* lost_told, int* resumed_told);
 // The relocalization search's particles and hypotheses, in the environment panel.
 void DrawRelocalizationOverlay(UiApp& app, ImDrawList* draw_list);
 void DrawControlsPanel(UiApp& app);

@@ -41,8 +41,29 @@ void Put(std::vector<uint8_t>& rgba, size_t i, ImU32 c) {
 
 }  // namespace
 
+std::string ExplorerLostStatus(const Explorer& ex, size_t* lost_told, int* resumed_told) {
+  const std::vector<ExploreLostEpisode>& eps = ex.lost_episodes();
+  int resumed = 0;
+  for (const ExploreLostEpisode& e : eps) resumed += e.resumed ? 1 : 0;
+  std::string text;
+  if (eps.size() > *lost_told) {
+    const ExploreLostEpisode& e = eps.back();
+    text = "Exploring: lost at step " + std::to_string(e.step) + " (" + e.cause + "): relocalizing";
+  } else if (resumed > *resumed_told) {
+    const ExploreLostEpisode& e = eps.back();
+    text = "Exploring: not relocalized after " + std::to_string(e.frames) +
+           " frames; exploring on from the estimate (" + std::to_string(resumed) + " of " +
+           std::to_string(ex.options().max_unrelocalized - 1) + " allowed)";
+  }
+  *lost_told = eps.size();
+  *resumed_told = resumed;
+  return text;
+}
+
 void UiApp::DropExplorer() {
   explorer.reset();
+  explorer_lost_told = 0;
+  explorer_resumed_told = 0;
   exploring = false;
   explore_queue = 0;
   ++explore_version;
@@ -90,6 +111,14 @@ void UiApp::StepExplorer() {
   }
   explorer_frames = sim->frames().size();
   ++explore_version;
+  // What the explorer itself found: lost (its frame judged by the window's loop, which then
+  // searches before anything else moves) or resumed without being relocalized.
+  const std::string lost =
+      ExplorerLostStatus(*explorer, &explorer_lost_told, &explorer_resumed_told);
+  if (!lost.empty()) {
+    status = lost;
+    status_is_error = false;
+  }
   if (moved) {
     AfterSimChange();
     return;
@@ -112,6 +141,13 @@ void DrawExploreControls(UiApp& app) {
   const Explorer& ex = *app.explorer;
   ImGui::Text("%d steps, %zu frontiers, %d re-plans%s", ex.steps(), ex.frontiers().size(),
               ex.replans(), ex.finished() ? ", done" : "");
+  if (!ex.lost_episodes().empty()) {
+    int found = 0;
+    for (const ExploreLostEpisode& e : ex.lost_episodes()) found += e.found ? 1 : 0;
+    ImGui::SameLine();
+    ImGui::Text("; lost %zu times (%d relocalized)%s", ex.lost_episodes().size(), found,
+                ex.relocalizing() ? ", relocalizing" : "");
+  }
 }
 
 void DrawExploreOverlay(UiApp& app, ImDrawList* dl) {

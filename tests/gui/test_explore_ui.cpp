@@ -205,6 +205,30 @@ TEST_F(ExploreUiTest, ToggleStepsInThePlayLoopAndResetDropsTheExplorer) {
   EXPECT_FALSE(app_->explorer);
 }
 
+TEST_F(ExploreUiTest, StatusLineTellsWhenTheExplorerItselfFindsItIsLost) {
+  // The explorer judges its own frames with the window's loop: told lost during the first spin,
+  // its next frame starts an episode, and the status line names the step and the cause (before,
+  // it said "Exploring" throughout). The window then runs the search before anything else moves.
+  RunScript("explore 10\n");
+  ASSERT_TRUE(app_->explorer);
+  ASSERT_EQ(app_->explorer->steps(), 10);
+  EXPECT_EQ(app_->status.find("lost"), std::string::npos) << app_->status;
+  app_->sim->TellLost();  // the flag only: the explorer's next measurement sees it
+  app_->QueueExploreSteps(1);
+  Frames(1);
+  const Explorer& ex = *app_->explorer;
+  ASSERT_EQ(ex.lost_episodes().size(), 1u);
+  EXPECT_EQ(ex.lost_episodes()[0].step, 10);
+  EXPECT_EQ(ex.lost_episodes()[0].cause, "told lost");
+  EXPECT_EQ(app_->status, "Exploring: lost at step 10 (told lost): relocalizing");
+  EXPECT_TRUE(app_->reloc_loop->searching());
+  // Told once: the same episode is not told again.
+  size_t told = 1;
+  int resumed = 0;
+  EXPECT_EQ(ExplorerLostStatus(ex, &told, &resumed), "");
+  EXPECT_EQ(told, 1u);
+}
+
 TEST_F(ExploreUiTest, BadExploreLinesNameTheLine) {
   for (const char* bad : {"explore\n", "explore -3\n", "explore 2.5\n", "explore sideways\n"}) {
     try {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/sim/simulation.h"
@@ -69,9 +71,22 @@ ExploreResult RunExploration(
   r.worst_position_error_m = error();
   int bumps = sim.bumps();
   bool interrupted = false;
+  // CEILSIM_EXPLORE_TRACE: besides the explorer's motion lines, one line a step with the true
+  // error and the frame's registration (scoring side: the explorer never sees it).
+  const bool trace = std::getenv("CEILSIM_EXPLORE_TRACE") != nullptr;
   while (!(interrupted = stop && stop()) && ex.Step()) {
     follow_lost();
     r.worst_position_error_m = std::max(r.worst_position_error_m, error());
+    if (trace && !sim.frames().empty()) {
+      const PlanarPose e = sim.robot().Estimate(), t = sim.true_pose();
+      const LocalizationReport& l = sim.frames().back().localization;
+      std::fprintf(stderr,
+                   "truth %d error %.3f m %.2f deg: fitness %.2f rmse %.4f degenerate %d "
+                   "info %.1f sigma %.3f m%s%s\n",
+                   ex.steps(), error(), Rad2Deg(WrapAngle(e.yaw - t.yaw)), l.fitness, l.rmse,
+                   l.degenerate, l.information_min, l.position_sigma,
+                   l.accepted ? "" : " refused: ", l.accepted ? "" : l.message.c_str());
+    }
     if (sim.bumps() != bumps) {
       bumps = sim.bumps();
       r.bump_log.push_back({ex.steps(), sim.true_pose(), sim.robot().Estimate()});
