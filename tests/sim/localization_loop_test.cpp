@@ -220,3 +220,71 @@ TEST(LocalizationLoop, PoseGraphClosesTheLoopAndMovesEarlierFrames) {
 
 }  // namespace
 }  // namespace ceilsim
+
+namespace ceilsim {
+namespace {
+
+// The odometry gate (LocalizationSettings::max_correction_sigmas, docs/navigation.md
+// "Registration against odometry"). Noise-free sensor and odometry, so the only correction a
+// registration makes is the slip injected below, and the estimate is exact otherwise. The robot
+// at (1.5, 1.5) first turns a full circle in place (36 x 10 deg), mapping the whole box, then
+// faces east (the east wall 3.5 m ahead fixes x).
+struct GateRun {
+  Simulation sim;
+  explicit GateRun(double sigmas) : sim(Gated(sigmas), BoxWithPillar()) {
+    sim.Measure();
+    for (int i = 0; i < 36; ++i) sim.Step({Motion::Kind::kTurn, Deg2Rad(10.0), {}});
+  }
+  static Scenario Gated(double sigmas) {
+    Scenario s = Loop(LocalizationMode::kIcp);
+    s.odometry = OdometryNoise{};
+    s.localization.max_correction_sigmas = sigmas;
+    return s;
+  }
+  double ErrorX() const { return sim.robot().Estimate().x - sim.true_pose().x; }
+  double Error() const {
+    const PlanarPose t = sim.true_pose(), e = sim.robot().Estimate();
+    return std::hypot(t.x - e.x, t.y - e.y);
+  }
+};
+
+TEST(OdometryGateTest, OffTheScanCorrectsASlip) {
+  GateRun g(0.0);
+  ASSERT_LT(g.Error(), 0.002);
+  g.sim.InjectOdometryError(0.08, 0.0, 0.0);
+  const FrameRecord& f = g.sim.Measure();
+  EXPECT_TRUE(f.localization.accepted) << f.localization.message;
+  EXPECT_LT(g.Error(), 0.003);
+}
+
+TEST(OdometryGateTest, ACorrectionFarBeyondThePriorIsRefused) {
+  GateRun g(3.0);
+  ASSERT_LT(g.Error(), 0.002);  // the spin's small corrections pass (below the floors)
+  const double before = g.ErrorX();
+  g.sim.InjectOdometryError(0.08, 0.0, 0.0);
+  const FrameRecord& f = g.sim.Measure();
+  EXPECT_FALSE(f.localization.accepted);
+  // "... moves the odometry prediction 0.078 m -0.00 deg, 17.3 sigma ...": the scan sees the
+  // slip (to 2 mm: the target's planes lag) at many times the prior's few millimetres.
+  const std::string& msg = f.localization.message;
+  const size_t at = msg.find("moves the odometry prediction ");
+  ASSERT_NE(at, std::string::npos) << msg;
+  EXPECT_NEAR(std::stod(msg.substr(at + 30)), 0.08, 0.003) << msg;
+  EXPECT_NEAR(g.ErrorX(), before + 0.08, 1e-9);  // odometry kept: exactly the slip
+  // The refused frame entered the map at the odometry pose; the next frames agree with it (a
+  // correction near 0, taken): the gate trusts odometry over a scan that contradicts it, so a
+  // real slip stays (the lost detection's case, not this gate's).
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(g.sim.Measure().localization.accepted);
+  EXPECT_NEAR(g.ErrorX(), before + 0.08, 0.005);
+}
+
+TEST(OdometryGateTest, CorrectionsWithinTheFloorsAlwaysPass) {
+  GateRun g(3.0);
+  g.sim.InjectOdometryError(0.012, 0.0, 0.0);  // < correction_floor_m (0.015), > 3 sigma
+  const FrameRecord& f = g.sim.Measure();
+  EXPECT_TRUE(f.localization.accepted) << f.localization.message;
+  EXPECT_LT(g.Error(), 0.004);  // corrected (the target's planes lag by a few mm)
+}
+
+}  // namespace
+}  // namespace ceilsim

@@ -355,10 +355,29 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   rep.degenerate = r.degenerate_directions;
   rep.accepted = v.accepted;
   rep.message = v.accepted ? "" : "registration refused: " + v.reason + "; keeping odometry";
-  if (v.accepted) *pose = r.pose;
+  if (v.accepted && settings_.motion_prior && settings_.max_correction_sigmas > 0.0 &&
+      has_previous_final_) {
+    // The odometry gate (scenario.h): the correction from the prediction against the prior.
+    const Eigen::Matrix3d rel = r.pose.linear() * pose->linear().transpose();
+    const Eigen::Vector3d d((r.pose.translation() - pose->translation()).x(),
+                            (r.pose.translation() - pose->translation()).y(),
+                            std::atan2(rel(1, 0), rel(0, 0)));
+    const double m = std::sqrt(std::max(0.0, d.dot(P.ldlt().solve(d))));
+    if (m > settings_.max_correction_sigmas && (d.head<2>().norm() > settings_.correction_floor_m ||
+                                                std::abs(d.z()) > settings_.correction_floor_rad)) {
+      rep.accepted = false;
+      char why[160];
+      std::snprintf(why, sizeof why,
+                    "registration refused: it moves the odometry prediction %.3f m %.2f deg, "
+                    "%.1f sigma; keeping odometry",
+                    d.head<2>().norm(), Rad2Deg(d.z()), m);
+      rep.message = why;
+    }
+  }
+  if (rep.accepted) *pose = r.pose;
   // Drive steps (no turn) whose yaw the scan fixed teach the drift: the whole correction of
   // the raw odometry's yaw per metre driven. Turns add their own random error: left out.
-  if (settings_.calibrate_yaw_drift && v.accepted && step_distance > 0.02 &&
+  if (settings_.calibrate_yaw_drift && rep.accepted && step_distance > 0.02 &&
       step_turn < Deg2Rad(0.5)) {
     const Eigen::Matrix3d c = raw_prediction.linear().transpose() * pose->linear();
     drift_correction_ += std::atan2(c(1, 0), c(0, 0));
@@ -367,7 +386,7 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   rep.yaw_drift = YawDrift();
   // The estimate's covariance after the step: the prediction's, less what the scan told.
   Eigen::Matrix3d post = P;
-  if (v.accepted) {
+  if (rep.accepted) {
     Eigen::Matrix3d I;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) I(a, b) = r.information(idx[a], idx[b]) / unit;

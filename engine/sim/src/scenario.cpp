@@ -348,6 +348,13 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     }
     l.Number("max_source_variation", &s.localization.max_source_variation, 0, 1);
     l.Number("degeneracy_threshold", &s.localization.degeneracy_threshold, 0, 1e12);
+    l.Number("max_correction_sigmas", &s.localization.max_correction_sigmas, 0, 1e6);
+    l.Number("correction_floor_m", &s.localization.correction_floor_m, 0, 100);
+    if (l.Has("correction_floor_deg")) {
+      double deg = 0.0;
+      l.Number("correction_floor_deg", &deg, 0, 180);
+      s.localization.correction_floor_rad = Deg2Rad(deg);
+    }
     l.Get("depth_weighting", &s.localization.depth_weighting);
     l.Number("depth_sigma_a", &s.localization.depth_sigma_a, 0, 1);
     l.Number("depth_sigma_b", &s.localization.depth_sigma_b, 0, 1);
@@ -613,7 +620,10 @@ std::string ScenarioToYaml(const Scenario& s) {
     << s.localization.edge_margin_px << YAML::Key << "max_normal_angle_deg" << YAML::Value
     << Rad2Deg(s.localization.max_normal_angle) << YAML::Key << "max_source_variation"
     << YAML::Value << s.localization.max_source_variation << YAML::Key << "degeneracy_threshold"
-    << YAML::Value << s.localization.degeneracy_threshold << YAML::Key << "depth_weighting"
+    << YAML::Value << s.localization.degeneracy_threshold << YAML::Key << "max_correction_sigmas"
+    << YAML::Value << s.localization.max_correction_sigmas << YAML::Key << "correction_floor_m"
+    << YAML::Value << s.localization.correction_floor_m << YAML::Key << "correction_floor_deg"
+    << YAML::Value << Rad2Deg(s.localization.correction_floor_rad) << YAML::Key << "depth_weighting"
     << YAML::Value << s.localization.depth_weighting << YAML::Key << "depth_sigma_a" << YAML::Value
     << s.localization.depth_sigma_a << YAML::Key << "depth_sigma_b" << YAML::Value
     << s.localization.depth_sigma_b << YAML::Key << "depth_sigma_c" << YAML::Value

@@ -137,6 +137,15 @@ struct LocalizationSettings {
   // Directions whose information from the scan is below this stay at the odometry prediction
   // (localization::RegistrationOptions::degeneracy_threshold); 0 = off.
   double degeneracy_threshold = 5.0;
+  // Odometry gate (docs/navigation.md "Registration against odometry"): a registration that
+  // moves the pose from the odometry prediction by more than max_correction_sigmas times the
+  // motion prior's sigma (Mahalanobis over x, y, yaw) AND by more than the floors below is
+  // refused (the robot keeps odometry, and its covariance grows, so a real correction is taken
+  // once the odometry's own uncertainty allows it). A scan that slides along a corridor against
+  // a 0.1 m drive does so by 4-26 cm in one step. Needs motion_prior; 0 = off.
+  double max_correction_sigmas = 0.0;
+  double correction_floor_m = 0.015;                   // m: corrections this small always pass
+  double correction_floor_rad = 0.017453292519943295;  // rad (1 deg)
   // Each source point and map observation weighs as its inverse depth variance from the
   // robot's belief of its sensor, sigma(z) = a + b (z - c)^2 (the Kinect v1 figures by
   // default), relative to residual_sigma; false: every point weighs 1.
