@@ -54,6 +54,15 @@ Scenario ExploreScenario() {
   s.localization.max_range = 4.0;
   s.localization.max_normal_angle = 0.0;
   s.localization.rmse_noise_sigmas = 0.0;
+  // The odometry gate (docs/navigation.md "Registration against odometry"): a registration that
+  // moves the position more than 3 sigma of the motion prior and more than 1.5 cm from the
+  // odometry prediction is refused. Measured on the corpus house (seed 1, trace): 73 of 1,123
+  // frames moved it more than 1 cm and made 0.95 m of the 1.03 m the error grew (a scan sliding
+  // back along a corridor against a 0.1 m drive). Yaw is not gated (the floor is half a turn):
+  // the prior's yaw sigma is too confident to gate a turn's own error (gated at 1 deg, the
+  // house ran with 3-4 deg of yaw error the scans could not take back).
+  s.localization.max_correction_sigmas = 3.0;
+  s.localization.correction_floor_rad = kPi;
   return s;
 }
 

@@ -362,15 +362,20 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     const Eigen::Vector3d d((r.pose.translation() - pose->translation()).x(),
                             (r.pose.translation() - pose->translation()).y(),
                             std::atan2(rel(1, 0), rel(0, 0)));
-    const double m = std::sqrt(std::max(0.0, d.dot(P.ldlt().solve(d))));
-    if (m > settings_.max_correction_sigmas && (d.head<2>().norm() > settings_.correction_floor_m ||
-                                                std::abs(d.z()) > settings_.correction_floor_rad)) {
+    // Position (the x, y marginal) and yaw apart: a scan sliding along a corridor moves the
+    // position, a turn's own yaw error is what the scan must be free to correct.
+    const Eigen::Vector2d dp = d.head<2>();
+    const double m = std::sqrt(std::max(0.0, dp.dot(P.topLeftCorner<2, 2>().ldlt().solve(dp))));
+    const double my = std::abs(d.z()) / std::sqrt(std::max(P(2, 2), 1e-20));
+    const double k = settings_.max_correction_sigmas;
+    if ((m > k && dp.norm() > settings_.correction_floor_m) ||
+        (my > k && std::abs(d.z()) > settings_.correction_floor_rad)) {
       rep.accepted = false;
       char why[160];
       std::snprintf(why, sizeof why,
                     "registration refused: it moves the odometry prediction %.3f m %.2f deg, "
-                    "%.1f sigma; keeping odometry",
-                    d.head<2>().norm(), Rad2Deg(d.z()), m);
+                    "%.1f / %.1f sigma; keeping odometry",
+                    dp.norm(), Rad2Deg(d.z()), m, my);
       rep.message = why;
     }
   }
