@@ -138,11 +138,13 @@ struct LocalizationSettings {
   // (localization::RegistrationOptions::degeneracy_threshold); 0 = off.
   double degeneracy_threshold = 5.0;
   // Odometry gate (docs/navigation.md "Registration against odometry"): a registration that
-  // moves the pose from the odometry prediction by more than max_correction_sigmas times the
-  // motion prior's sigma (Mahalanobis over x, y, yaw) AND by more than the floors below is
-  // refused (the robot keeps odometry, and its covariance grows, so a real correction is taken
-  // once the odometry's own uncertainty allows it). A scan that slides along a corridor against
-  // a 0.1 m drive does so by 4-26 cm in one step. Needs motion_prior; 0 = off.
+  // moves the position from the odometry prediction by more than max_correction_sigmas times
+  // the motion prior's sigma (Mahalanobis over its x, y marginal) AND by more than
+  // correction_floor_m, or the yaw by more than that many of its sigma AND by more than
+  // correction_floor_rad, is refused (the robot keeps odometry, and its covariance grows, so a
+  // real correction is taken once the odometry's own uncertainty allows it). A scan that slides
+  // along a corridor against a 0.1 m drive does so by 4-26 cm in one step. Needs
+  // motion_prior; 0 = off.
   double max_correction_sigmas = 0.0;
   double correction_floor_m = 0.015;                   // m: corrections this small always pass
   double correction_floor_rad = 0.017453292519943295;  // rad (1 deg)
