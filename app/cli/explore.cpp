@@ -161,7 +161,6 @@ int Explore(const ExploreArgs& a) {
       .Add("frontier_cells_left", (long long)r.frontier_cells_left)
       .Add("goals", r.motions.goals)
       .Add("goals_abandoned", r.motions.goals_abandoned)
-      .Add("squeezes", r.motions.squeezes)
       .Add("faces_skipped", r.motions.faces_skipped)
       .Add("frontier_cells_dropped", r.motions.frontier_cells_dropped)
       .Add("grid_cells", std::to_string(r.grid_cols) + "x" + std::to_string(r.grid_rows))
@@ -213,9 +212,8 @@ int Explore(const ExploreArgs& a) {
           e.resumed ? "; resumed from the estimate" : "; stopped");
   }
   std::printf(
-      "  goals           %d chosen, %d abandoned, %d reached already seen (no facing turn), %d "
-      "squeeze plans\n",
-      mo.goals, mo.goals_abandoned, mo.faces_skipped, mo.squeezes);
+      "  goals           %d chosen, %d abandoned, %d reached already seen (no facing turn)\n",
+      mo.goals, mo.goals_abandoned, mo.faces_skipped);
   std::printf("  grid            %d x %d cells (grew %d times)\n", r.grid_cols, r.grid_rows,
               r.grid_growths);
   std::printf(

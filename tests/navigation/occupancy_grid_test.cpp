@@ -2,9 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
-
 #include "ceilsim/core/error.h"
 
 namespace ceilsim {
@@ -115,64 +112,6 @@ TEST(OccupancyGridTest, FootprintAndBadOptions) {
   EXPECT_THROW(OccupancyGrid(o, Eigen::Vector2d::Zero()), InputError);
   EXPECT_THROW(OccupancyGrid::FromText({"..", "."}), InputError);
   EXPECT_THROW(OccupancyGrid::FromText({".x"}), InputError);
-}
-
-TEST(OccupancyGridTest, TheBandBottomRisesWithAPointsHeightNoise) {
-  // ray_sigma 0.005 rad, no range noise, 3 sigma. From the sensor 0.5 m high a point 0.1 m
-  // high 1.2 m away (r = hypot(1.2, 0.4) = 1.2649 m) has height sigma 0.006325 m, 3 sigma
-  // 0.01897 m: the bottom stays 0.06 m.
-  OccupancyGridOptions o;
-  o.resolution = 0.1;
-  o.hit_sigmas = 3.0;
-  o.ray_sigma = 0.005;
-  EXPECT_DOUBLE_EQ(o.HitFloor(kSensor, {1.25, 0.55, 0.1}), 0.06);
-  // 6.98 m away at 0.1 m: r = hypot(6.98, 0.4) = 6.991452, 3 sigma = 0.104872 m > 0.1: not
-  // a hit.
-  const Eigen::Vector3d far(kSensor.x() + 6.98, 0.55, 0.1);
-  EXPECT_NEAR(o.HitFloor(kSensor, far), 3.0 * 0.005 * std::hypot(6.98, 0.4), 1e-12);
-  // Range noise adds axial(r) |dz| / r: axial_a 1 m alone, dz -0.4: 2 sigma = 0.8 / r.
-  const double r = std::hypot(6.98, 0.4);
-  OccupancyGridOptions a;
-  a.hit_sigmas = 2.0;
-  a.axial_a = 1.0;
-  EXPECT_NEAR(a.HitFloor(kSensor, far), 2.0 * 1.0 * 0.4 / r, 1e-12);
-  a.axial_a = 0.1;
-  EXPECT_DOUBLE_EQ(a.HitFloor(kSensor, far), 0.06);  // 2 * 0.1 * 0.4 / r = 0.0114: the bottom
-  a.axial_b = 0.05;
-  a.axial_c = 1.0;  // axial(r) = 0.1 + 0.05 (r - 1)^2 = 1.8946 m
-  const double ax = 0.1 + 0.05 * (r - 1.0) * (r - 1.0);
-  EXPECT_NEAR(a.HitFloor(kSensor, far), 2.0 * ax * 0.4 / r, 1e-12);
-  EXPECT_GT(2.0 * ax * 0.4 / r, 0.2);
-
-  // In the grid (80 x 10 cells of 0.1 m): two 0.1 m high points 6.98 m east (cell 70, their
-  // hits moved to x = 7.08, cell 70 too) are free floor with the noise, obstacles without it;
-  // the same height 1.17 m east (x = 1.22, hits at 1.27: cell 12) is an obstacle either way.
-  auto grid = [](const OccupancyGridOptions& opt) {
-    return OccupancyGrid(opt, Eigen::Vector2d::Zero(), 80, 10);
-  };
-  OccupancyGrid noisy = grid(o);
-  OccupancyGridOptions plain_o = o;
-  plain_o.hit_sigmas = 0.0;
-  OccupancyGrid plain = grid(plain_o);
-  const std::vector<Eigen::Vector3d> pts = {far, far + Eigen::Vector3d(0.0, 0.01, 0.0),
-                                            {1.22, 0.55, 0.1}, {1.22, 0.56, 0.1}};
-  noisy.InsertRays(kSensor, pts);
-  plain.InsertRays(kSensor, pts);
-  EXPECT_EQ(plain.State({70, 5}), CellState::kOccupied);
-  EXPECT_EQ(noisy.State({70, 5}), CellState::kFree);
-  EXPECT_EQ(noisy.State({71, 5}), CellState::kUnknown);
-  EXPECT_EQ(noisy.State({12, 5}), CellState::kOccupied);
-  EXPECT_EQ(plain.State({12, 5}), CellState::kOccupied);
-
-  OccupancyGridOptions bad;
-  bad.hit_sigmas = -1.0;
-  EXPECT_THROW(bad.Validate(), InputError);
-  bad = {};
-  bad.ray_sigma = 0.5;
-  EXPECT_THROW(bad.Validate(), InputError);
-  bad = {};
-  bad.axial_b = std::nan("");
-  EXPECT_THROW(bad.Validate(), InputError);
 }
 
 }  // namespace

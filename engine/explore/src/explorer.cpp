@@ -36,8 +36,6 @@ void ExploreOptions::Validate(const std::string& what) const {
   };
   need(drive_margin >= 0 && drive_margin <= planner.safety_margin, "drive_margin", drive_margin,
        "0 .. planner.safety_margin m");
-  need(squeeze_margin >= drive_margin && squeeze_margin <= planner.safety_margin, "squeeze_margin",
-       squeeze_margin, "drive_margin .. planner.safety_margin m");
   need(step_distance > 0 && step_distance <= 0.1 + 1e-12, "step_distance", step_distance,
        "0 .. 0.1 m");
   need(step_turn > 0 && step_turn <= Deg2Rad(10.0) + 1e-12, "step_turn", step_turn,
@@ -66,21 +64,9 @@ void ExploreOptions::Validate(const std::string& what) const {
   need(max_unrelocalized >= 1, "max_unrelocalized", max_unrelocalized, ">= 1");
 }
 
-namespace {
-// The grid's height noise from the robot's belief of its sensor (OccupancyGridOptions).
-ExploreOptions WithSensorBelief(ExploreOptions o, const Simulation& sim) {
-  const SensorBelief& b = ResolvedMapOptions(sim.scenario()).fused.sensor;
-  o.grid.ray_sigma = b.lateral_px / sim.scenario().camera.intrinsics.Focal();
-  o.grid.axial_a = b.axial_a;
-  o.grid.axial_b = b.axial_b;
-  o.grid.axial_c = b.axial_c;
-  return o;
-}
-}  // namespace
-
 Explorer::Explorer(Simulation& sim, const ExploreOptions& options, RelocalizationLoop* loop)
     : sim_(sim),
-      options_(WithSensorBelief(options, sim)),
+      options_(options),
       grid_((options_.Validate(), options_.grid),
             Eigen::Vector2d(sim.robot().Estimate().x, sim.robot().Estimate().y)) {
   options_.planner.robot_radius = sim.scenario().robot_radius;
@@ -213,9 +199,8 @@ void Explorer::Observe() {
   // This frame's band cells (each once) in, the oldest frame's out.
   const OccupancyGridOptions& go = grid_.options();
   std::vector<uint64_t> cells;
-  const Eigen::Vector3d sensor(e.x, e.y, sim_.robot().SensorHeight());
   for (const Eigen::Vector3d& p : pts) {
-    if (!p.allFinite() || p.z() < go.floor_z + go.HitFloor(sensor, p) ||
+    if (!p.allFinite() || p.z() < go.floor_z + go.obstacle_min_height ||
         p.z() > go.floor_z + go.obstacle_max_height)
       continue;
     cells.push_back(
@@ -595,15 +580,6 @@ bool Explorer::Replan(bool keep_goal) {
   if (!ok) {
     has_goal_ = false;
     ok = ChooseGoal(start);
-  }
-  if (!ok && options_.squeeze_margin < options_.planner.safety_margin) {
-    // A squeeze plan: the same search at the thinner margin, from the robot's cell when that is
-    // traversable at it (the way in is the way out), then back to the planner's margin.
-    const double margin = options_.planner.safety_margin;
-    options_.planner.safety_margin = options_.squeeze_margin;
-    ok = ChooseGoal(Traversable(grid_, clearance_, options_.planner, here) ? here : start);
-    options_.planner.safety_margin = margin;
-    if (ok) ++motions_.squeezes;
   }
   if (!ok) {
     path_ = Path{};

@@ -23,25 +23,9 @@ void OccupancyGridOptions::Validate(const std::string& what) const {
        "> obstacle_min_height");
   need(min_hits >= 1, "min_hits", min_hits, ">= 1");
   need(pass_ratio >= 0, "pass_ratio", pass_ratio, ">= 0");
-  need(hit_sigmas >= 0 && std::isfinite(hit_sigmas), "hit_sigmas", hit_sigmas, ">= 0");
-  need(ray_sigma >= 0 && ray_sigma < 0.1, "ray_sigma", ray_sigma, "0 .. 0.1 rad");
-  need(axial_a >= 0 && std::isfinite(axial_a), "axial_a", axial_a, ">= 0 m");
-  need(axial_b >= 0 && std::isfinite(axial_b), "axial_b", axial_b, ">= 0 1/m");
-  need(axial_c >= 0 && std::isfinite(axial_c), "axial_c", axial_c, ">= 0 m");
   need(grow_margin >= resolution, "grow_margin", grow_margin, ">= resolution");
   need(max_cells >= 1 && max_cells <= 20000 && half_extent / resolution <= max_cells, "max_cells",
        max_cells, "1 .. 20000 and at least the first extent");
-}
-
-double OccupancyGridOptions::HitFloor(const Eigen::Vector3d& sensor,
-                                      const Eigen::Vector3d& p) const {
-  if (hit_sigmas <= 0.0) return obstacle_min_height;
-  const double r = (p - sensor).norm();
-  if (!(r > 1e-9)) return obstacle_min_height;
-  const double e = r - axial_c;
-  const double axial = axial_a + axial_b * e * e;
-  const double lateral = r * ray_sigma, along = axial * std::abs(p.z() - sensor.z()) / r;
-  return std::max(obstacle_min_height, hit_sigmas * std::sqrt(lateral * lateral + along * along));
 }
 
 OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options, const Eigen::Vector2d& centre)
@@ -248,10 +232,7 @@ void OccupancyGrid::InsertRays(const Eigen::Vector3d& sensor,
   const GridCell s = CellOf(sensor.x(), sensor.y());
   for (const Eigen::Vector3d& p : points) {
     if (!p.allFinite()) continue;
-    const bool in_band =
-        p.z() >= (options_.hit_sigmas > 0.0 ? options_.floor_z + options_.HitFloor(sensor, p)
-                                            : z_lo) &&
-        p.z() <= z_top;
+    const bool in_band = p.z() >= z_lo && p.z() <= z_top;
     // Clip the segment sensor -> p to z <= z_top (the part of the ray the robot's body would
     // sweep); below the band's bottom everything down to the floor counts as free.
     double t0 = 0.0, t1 = 1.0;

@@ -26,24 +26,14 @@ namespace ceilsim {
 class Simulation;
 
 struct ExploreOptions {
-  // The grid grows with what the robot sees (no fixed extent: a building of any size). Its
-  // band's bottom rises with a point's height noise (3 sigma): the explorer takes ray_sigma and
-  // axial_* from the robot's belief of its sensor (the fused map's SensorBelief, by default the
-  // camera's noise model) and the camera's focal length, so far floor points scattered by the
-  // sensor's lateral noise do not stand in the corridor as obstacles.
+  // The grid grows with what the robot sees (no fixed extent: a building of any size).
   OccupancyGridOptions grid = [] {
     OccupancyGridOptions g;
     g.grow = true;
-    g.hit_sigmas = 3.0;
     return g;
   }();
   PlannerOptions planner;                   // robot_radius is replaced by the scenario's
   double drive_margin = 0.02;               // m: a drive step keeps clearance > radius + this
-  // When no frontier is reachable at the planner's safety_margin (a noisy door frame can close a
-  // narrow door behind the robot: it came in, the grid no longer lets it out), plan once more
-  // with this margin instead (a squeeze plan): drive_margin <= squeeze_margin <= safety_margin,
-  // so every drive of the path still passes SafeDrive.
-  double squeeze_margin = 0.02;  // m
   double step_distance = 0.1;               // m, <= 0.1
   double step_turn = Deg2Rad(10.0);         // rad, <= 10 deg
   double heading_tolerance = Deg2Rad(6.0);  // turn in place first when the heading is off more
@@ -120,7 +110,6 @@ struct ExploreMotions {
   int turns() const { return spin + face + pursuit + stuck + relocalize; }
   int goals = 0;                      // goals chosen
   int goals_abandoned = 0;            // given up: blocked, or no progress (progress_steps)
-  int squeezes = 0;                   // plans made at squeeze_margin (none at safety_margin)
   int faces_skipped = 0;              // arrivals whose frontier was already seen: no facing turn
   size_t frontier_cells_dropped = 0;  // at the last plan: cells tried max_frontier_tries times
   int relocalize = 0;                 // recovery turns in place while lost

@@ -38,21 +38,6 @@ struct OccupancyGridOptions {
   // its highest hit (flying pixels and noise in a doorway; a real obstacle stops such rays,
   // and rays passing above a low obstacle do not count against it).
   double pass_ratio = 1.0;
-  // The band's bottom rises with the noise of a point's height (docs/navigation.md "Grid"): a
-  // point is a hit only when it lies at least hit_sigmas standard deviations of its height noise
-  // above the floor (and at least obstacle_min_height). A floor point far away scatters in
-  // height: a ray's direction noise (ray_sigma, rad: the sensor's lateral noise over its focal
-  // length) moves it by about its range r times ray_sigma, and its range noise axial(r) =
-  // axial_a + axial_b (r - axial_c)^2 by axial(r) |dz| / r (dz from the sensor). So its height
-  // sigma is sqrt((r ray_sigma)^2 + (axial(r) dz / r)^2). hit_sigmas 0 (the default): the fixed
-  // band. The explorer fills these from the robot's belief of its sensor.
-  double hit_sigmas = 0.0;
-  double ray_sigma = 0.0;  // rad
-  double axial_a = 0.0;    // m
-  double axial_b = 0.0;    // 1/m
-  double axial_c = 0.0;    // m
-  // The height a point measured from `sensor` must reach above floor_z to be an obstacle hit.
-  double HitFloor(const Eigen::Vector3d& sensor, const Eigen::Vector3d& p) const;
   // Throws InputError naming `what` and the field.
   void Validate(const std::string& what = "grid") const;
 };
