@@ -1,5 +1,6 @@
 ceilsim_test(NAME navigation_tests
   SOURCES occupancy_grid_test.cpp frontier_test.cpp astar_test.cpp grid_growth_test.cpp
+    ray_vote_test.cpp
   DEPS ceilsim_navigation)
 ceilsim_test(NAME explore_tests
   SOURCES explore_test.cpp coverage_test.cpp explore_scale_test.cpp

@@ -102,6 +102,51 @@ TEST(ExploreTest, WithKinectNoiseOdometryNoiseAndIcp) {
   EXPECT_LT(r.final_position_error_m, 0.1);
 }
 
+// A narrow room with a narrow door, as in the corridor plan's north-east room (2026-12-22):
+// 2.5 x 2.5 m inside (0.025 m cells, outer walls 0.05 m). Room A: x in [0.05, 0.80] (0.75 m
+// wide), y in [1.0, 2.55], its east wall x in [0.80, 0.85); its south wall y in [0.95, 1.0)
+// holds the door x in [0.20, 0.80): 0.6 m wide, flush with the east wall. South of it and
+// east of A one L-shaped room. The robot (0.2 m radius, hard radius 0.25 m) starts in A.
+World NarrowDoor() {
+  World w;
+  w.cols = 104;
+  w.rows = 104;
+  w.scale = 0.025;
+  w.wall.assign(size_t(w.cols) * w.rows, 0);
+  for (int iy = 0; iy < w.rows; ++iy)
+    for (int ix = 0; ix < w.cols; ++ix) {
+      const bool outer = ix < 2 || iy < 2 || ix >= w.cols - 2 || iy >= w.rows - 2;
+      const bool east = (ix == 32 || ix == 33) && iy >= 38;            // x 0.80 .. 0.85
+      const bool south = (iy == 38 || iy == 39) && ix >= 2 && ix < 8;  // y 0.95 .. 1.0, x < 0.2
+      w.wall[size_t(iy) * w.cols + ix] = outer || east || south;
+    }
+  w.source = "narrow door";
+  w.Finalize();
+  return w;
+}
+
+TEST(ExploreTest, OutOfANarrowRoomThroughA06MetreDoorWithKinectNoise) {
+  Scenario sc = Small(true);
+  sc.world = "narrow door";
+  sc.camera.intrinsics.width = 128;
+  sc.camera.intrinsics.height = 96;
+  sc.localization.prior_effective_points = 10;
+  sc.localization.max_correspondence = 0.15;
+  // The grid's cell borders (start - 25 m + k 0.05 m) at x = 0.175, 0.225, ...: the door's
+  // edges 0.2 and 0.8 are cell centres, as the corridor plan's were. Of the door's 12 free
+  // cells (x 0.2 .. 0.8) the two in the middle have clearance 0.275 m > 0.25: a path 0.1 m
+  // wide. One cell of noise on either jamb, learnt for good, closes it.
+  sc.start = {0.475, 2.0, -kPi / 2};
+  Simulation sim(sc, NarrowDoor());
+  sim.set_landmark_score_every(0);
+  ExploreOptions o;
+  o.max_steps = 1500;
+  const ExploreResult r = RunExploration(sim, o, 10, {}, Debug("narrow_door"));
+  // Room A is 0.75 x 1.55 = 1.16 m^2 of the 6.2 m^2 of floor: out of it, or below 20 %.
+  EXPECT_GE(r.coverage, 0.9) << r.stop_reason;
+  EXPECT_EQ(r.bumps, 0);
+}
+
 TEST(ExploreTest, MaxStepsStopsAndBadOptionsAreClearErrors) {
   Simulation sim(Small(false), TwoRooms());
   ExploreOptions o;
@@ -123,6 +168,7 @@ TEST(ExploreTest, MaxStepsStopsAndBadOptionsAreClearErrors) {
       {[](ExploreOptions& b) { b.max_lookahead = 0.1; }, "explore.max_lookahead = 0.1"},
       {[](ExploreOptions& b) { b.turn_weight = -1; }, "explore.turn_weight = -1"},
       {[](ExploreOptions& b) { b.recent_min_count = 0; }, "explore.recent_min_count = 0"},
+      {[](ExploreOptions& b) { b.recent_pass_beyond = -1; }, "explore.recent_pass_beyond = -1"},
       {[](ExploreOptions& b) { b.planner.safety_margin = -0.1; },
        "explore.planner.safety_margin = -0.1"},
   };

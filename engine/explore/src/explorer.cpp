@@ -55,6 +55,8 @@ void ExploreOptions::Validate(const std::string& what) const {
   need(replan_every >= 1, "replan_every", replan_every, ">= 1 step");
   need(recent_frames >= 0, "recent_frames", recent_frames, ">= 0");
   need(recent_min_count >= 1, "recent_min_count", recent_min_count, ">= 1");
+  need(recent_pass_beyond >= 0 && std::isfinite(recent_pass_beyond), "recent_pass_beyond",
+       recent_pass_beyond, ">= 0 m");
   need(max_steps >= 0, "max_steps", max_steps, ">= 0");
   need(progress_steps >= 1, "progress_steps", progress_steps, ">= 1 step");
   need(progress_distance >= 0, "progress_distance", progress_distance, ">= 0 m");
@@ -131,8 +133,7 @@ void Explorer::SyncLost() {
     }
     if (trace_) std::fprintf(stderr, "explore %d not relocalized; resumes\n", steps_);
     loop_->Reset();
-    recent_.clear();
-    recent_frames_.clear();
+    ClearRecent();
     since_plan_ = options_.replan_every;
     has_goal_ = false;
     measure_after_found_ = true;
@@ -154,8 +155,7 @@ void Explorer::OnLost() {
   path_pos_ = 0;
   blocked_ = 0;
   stuck_in_row_ = 0;
-  recent_.clear();
-  recent_frames_.clear();
+  ClearRecent();
 }
 
 void Explorer::OnRelocalized() {
@@ -165,8 +165,7 @@ void Explorer::OnRelocalized() {
                  ep.found_pose.x, ep.found_pose.y, Rad2Deg(ep.found_pose.yaw), ep.frames);
   // The last frame's points were placed at the estimate before the correction: not in the grid.
   // One more measurement at the found pose goes into it before the next plan.
-  recent_.clear();
-  recent_frames_.clear();
+  ClearRecent();
   since_plan_ = options_.replan_every;
   has_goal_ = false;
   measure_after_found_ = true;
@@ -210,11 +209,46 @@ void Explorer::Observe() {
   cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   for (uint64_t k : cells) ++recent_[k];
   recent_frames_.push_back(std::move(cells));
+  outvoted_.clear();
+  if (options_.recent_vote) {
+    RayFrame f;
+    f.sensor = Eigen::Vector3d(e.x, e.y, sim_.robot().SensorHeight()).cast<float>();
+    f.points.reserve(pts.size());
+    for (const Eigen::Vector3d& p : pts)
+      if (p.allFinite()) f.points.push_back(p.cast<float>());
+    recent_rays_.push_back(std::move(f));
+  }
   while (int(recent_frames_.size()) > options_.recent_frames) {
     for (uint64_t k : recent_frames_.front())
       if (--recent_[k] == 0) recent_.erase(k);
     recent_frames_.pop_front();
   }
+  while (recent_rays_.size() > recent_frames_.size()) recent_rays_.pop_front();
+}
+
+void Explorer::ClearRecent() {
+  recent_.clear();
+  recent_frames_.clear();
+  recent_rays_.clear();
+  outvoted_.clear();
+}
+
+bool Explorer::RecentOutvoted(int ix, int iy) {
+  if (!options_.recent_vote) return false;
+  const uint64_t key = RecentKey(ix, iy);
+  const auto it = outvoted_.find(key);
+  if (it != outvoted_.end()) return it->second;
+  const OccupancyGridOptions& go = grid_.options();
+  const RayVote v = VoteSquare(recent_rays_, {ix * kRecentCell, iy * kRecentCell}, kRecentCell,
+                               go.floor_z + go.obstacle_min_height,
+                               go.floor_z + go.obstacle_max_height, options_.recent_pass_beyond);
+  const bool out = v.hits > 0 && v.passes > go.pass_ratio * v.hits;
+  if (trace_)
+    std::fprintf(stderr, "explore %d recent cell %.3f %.3f: %d hits, %d passes%s\n", steps_,
+                 (ix + 0.5) * kRecentCell, (iy + 0.5) * kRecentCell, v.hits, v.passes,
+                 out ? ": outvoted" : "");
+  outvoted_[key] = out;
+  return out;
 }
 
 void Explorer::FollowGridShift() {
@@ -401,7 +435,7 @@ bool Explorer::SafeDrive(const PlanarPose& from, double distance, bool learn) {
     for (int x = x0; x <= x1; ++x) {
       if (RecentCount(x, y) < options_.recent_min_count) continue;
       const Eigen::Vector2d a(x * c, y * c);
-      if (!blocks(a, c)) continue;
+      if (!blocks(a, c) || RecentOutvoted(x, y)) continue;
       if (!learn) return false;
       safe = false;
       const Eigen::Vector2d m = a + Eigen::Vector2d::Constant(c / 2);
