@@ -57,6 +57,8 @@ void ExploreOptions::Validate(const std::string& what) const {
   need(recent_min_count >= 1, "recent_min_count", recent_min_count, ">= 1");
   need(recent_pass_beyond >= 0 && std::isfinite(recent_pass_beyond), "recent_pass_beyond",
        recent_pass_beyond, ">= 0 m");
+  need(recent_pass_ratio >= 0 && std::isfinite(recent_pass_ratio), "recent_pass_ratio",
+       recent_pass_ratio, ">= 0");
   need(max_steps >= 0, "max_steps", max_steps, ">= 0");
   need(progress_steps >= 1, "progress_steps", progress_steps, ">= 1 step");
   need(progress_distance >= 0, "progress_distance", progress_distance, ">= 0 m");
@@ -242,7 +244,7 @@ bool Explorer::RecentOutvoted(int ix, int iy) {
   const RayVote v = VoteSquare(recent_rays_, {ix * kRecentCell, iy * kRecentCell}, kRecentCell,
                                go.floor_z + go.obstacle_min_height,
                                go.floor_z + go.obstacle_max_height, options_.recent_pass_beyond);
-  const bool out = v.hits > 0 && v.passes > go.pass_ratio * v.hits;
+  const bool out = v.hits > 0 && v.passes > options_.recent_pass_ratio * v.hits;
   if (trace_)
     std::fprintf(stderr, "explore %d recent cell %.3f %.3f: %d hits, %d passes%s\n", steps_,
                  (ix + 0.5) * kRecentCell, (iy + 0.5) * kRecentCell, v.hits, v.passes,

@@ -59,12 +59,15 @@ struct ExploreOptions {
   int recent_frames = 20;
   int recent_min_count = 2;
   // Such a cell blocks only when the rays of the same frames do not outvote it (ray_vote.h):
-  // more than the grid's pass_ratio times as many rays crossed it (ending at least
+  // more than recent_pass_ratio times as many rays crossed it (ending at least
   // recent_pass_beyond m past it) as points stood in it. The sensor's lateral noise puts a
   // door jamb's range on neighbouring rays, a few cm into the opening; learnt for good, those
-  // points closed a 0.6 m door behind the robot (docs/navigation.md, 2026-12-22).
+  // points closed a 0.6 m door behind the robot (docs/navigation.md, 2026-12-22: 200-500 rays
+  // a point there). A cell holding a real corner has rays through its free part too (1.6-5.4
+  // a point measured; at the grid's ratio 1 two of them were outvoted and bumped): hence 10.
   bool recent_vote = true;
   double recent_pass_beyond = 0.1;  // m
+  double recent_pass_ratio = 10.0;
   int max_steps = 6000;
   // No stall (docs/navigation.md "No stall"): a goal whose remaining path has not shortened by
   // progress_distance in progress_steps steps is abandoned (dropped like a reached one), and
@@ -206,7 +209,7 @@ class Explorer {
   static constexpr double kRecentCell = 0.025;  // m
   std::unordered_map<uint64_t, int> recent_;
   std::deque<std::vector<uint64_t>> recent_frames_;
-  std::deque<RayFrame> recent_rays_;               // the same frames' rays (recent_vote)
+  std::deque<RayFrame> recent_rays_;             // the same frames' rays (recent_vote)
   std::unordered_map<uint64_t, bool> outvoted_;  // RecentOutvoted's answers since the last frame
   int RecentCount(int ix, int iy) const;
   bool RecentOutvoted(int ix, int iy);
