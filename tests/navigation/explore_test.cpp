@@ -143,6 +143,8 @@ TEST(ExploreTest, OutOfANarrowRoomThroughA06MetreDoorWithKinectNoise) {
   o.max_steps = 1500;
   const ExploreResult r = RunExploration(sim, o, 10, {}, Debug("narrow_door"));
   // Room A is 0.75 x 1.55 = 1.16 m^2 of the 6.2 m^2 of floor: out of it, or below 20 %.
+  // (With recent_vote off this run gets out too, on 2026-12-22: it guards the narrow door, it
+  // does not reproduce the corridor plan's closing, which the plan's own run shows.)
   EXPECT_GE(r.coverage, 0.9) << r.stop_reason;
   EXPECT_EQ(r.bumps, 0);
 }
@@ -169,6 +171,7 @@ TEST(ExploreTest, MaxStepsStopsAndBadOptionsAreClearErrors) {
       {[](ExploreOptions& b) { b.turn_weight = -1; }, "explore.turn_weight = -1"},
       {[](ExploreOptions& b) { b.recent_min_count = 0; }, "explore.recent_min_count = 0"},
       {[](ExploreOptions& b) { b.recent_pass_beyond = -1; }, "explore.recent_pass_beyond = -1"},
+      {[](ExploreOptions& b) { b.recent_pass_ratio = -1; }, "explore.recent_pass_ratio = -1"},
       {[](ExploreOptions& b) { b.planner.safety_margin = -0.1; },
        "explore.planner.safety_margin = -0.1"},
   };
