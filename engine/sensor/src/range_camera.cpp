@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/parallel_chunks.h"
 #include "ceilsim/sensor/exact_caster.h"
 #include "ceilsim/sensor/march_caster.h"
 
@@ -43,15 +44,12 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
     for (int i = 0; i < n; ++i) fn(i);
     return;
   }
-  // Items are independent, so the result does not depend on which thread takes which.
+  // Items are independent, so the result does not depend on which thread takes which. The
+  // threads are the calling thread's kept pool (parallel_chunks.h).
   std::atomic<int> next{0};
-  auto work = [&] {
+  parallel::LocalPool().Run(size_t(t), [&](size_t) {
     for (int i; (i = next.fetch_add(1)) < n;) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < t; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& th : pool) th.join();
+  });
 }
 
 double CastRay(const World& world, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
