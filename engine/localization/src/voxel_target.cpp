@@ -5,11 +5,11 @@
 #include <cmath>
 #include <string>
 
+#include "ceilsim/core/cell_hash_table.h"
 #include "ceilsim/core/error.h"
 #include "ceilsim/core/parallel_chunks.h"
 #include "ceilsim/localization/target_index.h"
 #include "ceilsim/localization/voxel_downsample.h"
-#include "flat_key_map.h"
 
 namespace ceilsim::localization {
 namespace {
@@ -43,7 +43,7 @@ void VoxelTargetOptions::Validate() const {
     throw InputError("voxel_target.threads: " + std::to_string(threads) + " not in 1..256");
 }
 
-struct VoxelTarget::KeyIndex : detail::FlatKeyMap {};
+struct VoxelTarget::KeyIndex : CellHashTable {};
 
 VoxelTarget::VoxelTarget(const VoxelTargetOptions& options)
     : options_(options),

@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "ceilsim/core/cell_hash_table.h"
 #include "ceilsim/core/unit_ray_table.h"
 #include "ceilsim/landmarks/landmark.h"
 #include "ceilsim/landmarks/landmark_detector.h"
@@ -17,7 +18,6 @@
 #include "ceilsim/localization/registration.h"
 #include "ceilsim/localization/target_index.h"
 #include "ceilsim/localization/voxel_target.h"
-#include "ceilsim/mapping/cell_hash_table.h"
 #include "ceilsim/mapping/surfel_map.h"
 #include "ceilsim/sim/scenario.h"
 #include "ceilsim/sim/simulation.h"

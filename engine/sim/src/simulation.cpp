@@ -239,7 +239,6 @@ const FrameRecord& Simulation::Measure() {
     const auto m0 = Clock::now();
     map_->InsertFrame(body, T, last_.intrinsics);
     const auto m1 = Clock::now();
-    if (!map_->fused()) RecordReportRanges(body, T);
     map_ms = Ms(m0, m1);
     localizer_->AddToMap(registration_points, T);
     target_ms = Ms(m1, Clock::now());
@@ -253,6 +252,7 @@ const FrameRecord& Simulation::Measure() {
                            ? RenderRangeExact(*world_, true_pose, scenario_.camera)
                            : last_.range;
   RecordSeenSurface(true_pose, exact);
+  if (!mapping_paused_ && !external && !map_->fused()) RecordReportRanges(body, T);
   if (landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0)
     ScoreLandmarks(true_pose, exact, T);
   ++frame_counter_;

@@ -97,7 +97,7 @@ class VoxelTarget : public RegistrationTarget {
   Eigen::Vector3d Project(uint32_t slot) const;
 
   VoxelTargetOptions options_;
-  // Voxel key -> slot: an open-addressing table (src/flat_key_map.h), opaque here.
+  // Voxel key -> slot: a CellHashTable (ceilsim/core/cell_hash_table.h), opaque here.
   struct KeyIndex;
   std::unique_ptr<KeyIndex> slot_of_key_;
   std::vector<Voxel> voxels_;

@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "ceilsim/core/cell_hash_table.h"
 #include "ceilsim/core/intrinsics.h"
 #include "ceilsim/core/io.h"
-#include "ceilsim/mapping/cell_hash_table.h"
 #include "ceilsim/mapping/point_map_options.h"
 #include "ceilsim/mapping/surfel_map.h"
 #include "ceilsim/mapping/voxel_average.h"

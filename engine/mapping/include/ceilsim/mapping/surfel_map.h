@@ -32,8 +32,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "ceilsim/core/cell_hash_table.h"
 #include "ceilsim/core/intrinsics.h"
-#include "ceilsim/mapping/cell_hash_table.h"
 #include "ceilsim/mapping/point_map_options.h"
 
 namespace ceilsim {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ceilsim/mapping/cell_hash_table.h"
+#include "ceilsim/core/cell_hash_table.h"
 
 namespace ceilsim {
 

@@ -1,4 +1,4 @@
-#include "ceilsim/mapping/cell_hash_table.h"
+#include "ceilsim/core/cell_hash_table.h"
 
 #include <cassert>
 
