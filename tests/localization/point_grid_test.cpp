@@ -114,6 +114,51 @@ TEST(PointGridTest, ExactAgainstBruteForceOnRandomCloudsThatMove) {
   }
 }
 
+// The storage (blocks of 4 x 4 x 4 cells, each cell's points in one span of a shared pool that
+// moves when full): a row of points along x crossing block edges at negative and positive
+// coordinates, one cell filled past several span capacities, emptied and refilled.
+TEST(PointGridTest, CellsAcrossBlockEdgesAndSpansThatGrowAndShrink) {
+  PointGrid g(0.25);  // binary fractions: the distances below are exact
+  // Cells x = -5 .. 4 (blocks -2, -1, 0, 1 along x): the point at the centre of each.
+  for (int i = 0; i < 10; ++i) g.Set(uint32_t(i), {(i - 5 + 0.5) * 0.25, 0.125, 0.125});
+  double d2 = -1;
+  // Query on the block edge x = -1 m (cells -5 | -4), 1/8 m from slots 0 and 1: the tie goes
+  // to slot 0.
+  EXPECT_EQ(g.Nearest({-1.0, 0.125, 0.125}, 0.2, &d2), 0);
+  EXPECT_EQ(d2, 1.0 / 64);
+  // Just right of x = 0 (cells -1 | 0, blocks -1 | 0): slot 5 at 0.125 - 0.0625.
+  EXPECT_EQ(g.Nearest({0.0625, 0.125, 0.125}, 0.2, &d2), 5);
+  EXPECT_EQ(d2, 1.0 / 256);
+  std::vector<uint32_t> k;
+  g.KNearest({0.0, 0.125, 0.125}, 4, &k);  // 0.125 from slots 4, 5; 0.375 from 3, 6
+  EXPECT_EQ(k, (std::vector<uint32_t>{4, 5, 3, 6}));
+  // 40 more points in cell (0, 0, 0), which then holds 41 (its span grows 4, 8, 16, 32, 64):
+  // slot 10 + j at (0.2, 0.125, j / 256), j = 0 .. 39.
+  for (int j = 0; j < 40; ++j) g.Set(uint32_t(10 + j), {0.2, 0.125, j / 256.0});
+  EXPECT_EQ(g.size(), 50u);
+  EXPECT_EQ(g.Nearest({0.2, 0.125, 0.1}, 0.1, &d2), 10 + 26);  // z 26/256 = 0.1015625
+  EXPECT_EQ(d2, (26 / 256.0 - 0.1) * (26 / 256.0 - 0.1));
+  g.KNearest({0.2, 0.125, 20.5 / 256}, 3, &k);  // j 20 and 21 tie at 0.5/256, then 19 (and 22)
+  EXPECT_EQ(k, (std::vector<uint32_t>{30, 31, 29}));
+  // All 40 removed again (evens first: each removal moves the cell's last point into the hole).
+  for (int j = 0; j < 40; j += 2) g.Remove(uint32_t(10 + j));
+  for (int j = 39; j >= 1; j -= 2) g.Remove(uint32_t(10 + j));
+  EXPECT_EQ(g.size(), 10u);
+  EXPECT_EQ(g.Nearest({0.2, 0.125, 0.1}, 0.1, &d2), 5);  // (0.125, 0.125, 0.125), 0.079 m
+  EXPECT_NEAR(d2, 0.075 * 0.075 + 0.025 * 0.025, 1e-15);
+  // Refilled: slot 10 comes back, slot 5 moves to another block (x = 1.1 m, cell 4, block 1).
+  g.Set(10, {0.2, 0.125, 0.0});
+  g.Set(5, {1.1, 0.125, 0.125});
+  EXPECT_EQ(g.Nearest({0.2, 0.125, 0.1}, 0.2, &d2), 10);  // 0.1 m (slot 6: 0.177 m)
+  EXPECT_EQ(g.Nearest({1.0, 0.125, 0.125}, 0.2, &d2), 5);  // 0.1 m; slots 8 and 9 0.125 m
+  EXPECT_NEAR(d2, 0.01, 1e-15);
+  EXPECT_TRUE(g.Contains(5));
+  g.Remove(5);
+  g.Remove(5);  // absent: no-op
+  EXPECT_FALSE(g.Contains(5));
+  EXPECT_EQ(g.size(), 10u);
+}
+
 TEST(PointGridTest, FarPointsAreFoundByExpandingShells) {
   PointGrid g(0.05);
   g.Set(0, {0.0, 0.0, 0.0});

@@ -45,16 +45,16 @@ size_t PointGrid::Hash(uint64_t key) {
   return size_t(z ^ (z >> 31));
 }
 
-uint32_t PointGrid::FindIndex(uint64_t key) const {
+uint32_t PointGrid::FindBlock(uint64_t key) const {
   for (size_t s = Hash(key) & mask_;; s = (s + 1) & mask_) {
     if (table_[s].first == key) return table_[s].second;
     if (table_[s].first == kEmptyKey) return kNone;
   }
 }
 
-uint32_t PointGrid::Insert(const Eigen::Vector3i& c) {
-  const uint64_t key = Pack(c);
-  if (2 * (cells_.size() + 1) > table_.size()) {  // grow: keep the table at most half full
+uint32_t PointGrid::InsertBlock(const Eigen::Vector3i& b) {
+  const uint64_t key = Pack(b);
+  if (2 * (blocks_.size() + 1) > table_.size()) {  // grow: keep the table at most half full
     std::vector<std::pair<uint64_t, uint32_t>> old;
     old.swap(table_);
     table_.assign(old.size() * 2, {kEmptyKey, kNone});
@@ -69,10 +69,9 @@ uint32_t PointGrid::Insert(const Eigen::Vector3i& c) {
   size_t s = Hash(key) & mask_;
   for (; table_[s].first != kEmptyKey; s = (s + 1) & mask_)
     if (table_[s].first == key) return table_[s].second;
-  table_[s] = {key, uint32_t(cells_.size())};
-  cells_.emplace_back();
-  cell_coords_.push_back(c);
-  if (cells_.size() == 1 && size_ == 0) lo_ = hi_ = c;
+  table_[s] = {key, uint32_t(blocks_.size())};
+  blocks_.emplace_back();
+  block_coords_.push_back(b);
   return table_[s].second;
 }
 
@@ -86,47 +85,108 @@ uint64_t PointGrid::Pack(const Eigen::Vector3i& c) {
          (uint64_t(c.z() + kLimit) & m);
 }
 
-const PointGrid::Cell* PointGrid::Find(const Eigen::Vector3i& c) const {
-  const uint32_t i = FindIndex(Pack(c));
-  return i == kNone ? nullptr : &cells_[i];
+namespace {
+constexpr int kSide = 4;  // cells a block side (1 << PointGrid::kBlockBits)
+// The cell's block (floor division by the side) and its index within the block.
+inline Eigen::Vector3i BlockOf(const Eigen::Vector3i& c) {
+  return {c.x() >> 2, c.y() >> 2, c.z() >> 2};
 }
+inline uint32_t InBlock(int x, int y, int z) {
+  return uint32_t(((x & 3) << 4) | ((y & 3) << 2) | (z & 3));
+}
+}  // namespace
+
+Eigen::Vector3i PointGrid::CellCoords(uint32_t cell) const {
+  const Eigen::Vector3i& b = block_coords_[cell / kBlockCells];
+  const int i = int(cell % kBlockCells);
+  return {b.x() * kSide + (i >> 4), b.y() * kSide + ((i >> 2) & 3), b.z() * kSide + (i & 3)};
+}
+
+// The cells' spans of a walk over a box: the block is looked up only when the walk leaves it.
+class PointGrid::Reader {
+ public:
+  explicit Reader(const PointGrid& g) : g_(g) {}
+  // The points of cell (x, y, z), or an empty range.
+  std::pair<const Entry*, const Entry*> Cell(int x, int y, int z) {
+    const uint64_t key = Pack({x >> 2, y >> 2, z >> 2});
+    if (key != key_) {
+      key_ = key;
+      const uint32_t b = g_.FindBlock(key);
+      block_ = b == kNone ? nullptr : &g_.blocks_[b];
+    }
+    if (!block_) return {nullptr, nullptr};
+    const Span& s = block_->cells[InBlock(x, y, z)];
+    const Entry* first = g_.pool_.data() + s.begin;
+    return {first, first + s.count};
+  }
+
+ private:
+  const PointGrid& g_;
+  uint64_t key_ = kEmptyKey;
+  const Block* block_ = nullptr;
+};
 
 bool PointGrid::Contains(uint32_t slot) const {
   return slot < where_.size() && where_[slot].cell != kNone;
+}
+
+void PointGrid::Grow(Span* span) {
+  const uint32_t capacity = span->capacity == 0 ? 4 : 2 * span->capacity;
+  size_t cls = 0;
+  while ((uint32_t(4) << cls) < capacity) ++cls;
+  if (free_.size() <= cls) free_.resize(cls + 1);
+  uint32_t begin;
+  if (!free_[cls].empty()) {
+    begin = free_[cls].back();
+    free_[cls].pop_back();
+  } else {
+    begin = uint32_t(pool_.size());
+    pool_.resize(pool_.size() + capacity);
+  }
+  std::copy(pool_.begin() + span->begin, pool_.begin() + span->begin + span->count,
+            pool_.begin() + begin);
+  if (span->capacity > 0) free_[cls - 1].push_back(span->begin);
+  span->begin = begin;
+  span->capacity = capacity;
 }
 
 void PointGrid::Set(uint32_t slot, const Eigen::Vector3d& p) {
   if (slot >= where_.size()) where_.resize(size_t(slot) + 1);
   const Eigen::Vector3i c = CellOf(p);
   Where& w = where_[slot];
-  if (w.cell != kNone && cell_coords_[w.cell] == c) {
-    cells_[w.cell].points[w.index] = p;  // moved within its cell
+  if (w.cell != kNone && CellCoords(w.cell) == c) {
+    pool_[SpanOf(w.cell).begin + w.index].p = p;  // moved within its cell
     return;
   }
   Remove(slot);
-  const uint32_t index = Insert(c);
+  const uint32_t block = InsertBlock(BlockOf(c));
+  if (!bounded_) {
+    lo_ = hi_ = c;
+    bounded_ = true;
+  }
   lo_ = lo_.cwiseMin(c);
   hi_ = hi_.cwiseMax(c);
-  Cell& cell = cells_[index];
-  w.cell = index;
-  w.index = uint32_t(cell.points.size());
-  cell.points.push_back(p);
-  cell.slots.push_back(slot);
+  const uint32_t cell = block * kBlockCells + InBlock(c.x(), c.y(), c.z());
+  Span& span = SpanOf(cell);
+  if (span.count == span.capacity) Grow(&span);
+  w.cell = cell;
+  w.index = span.count;
+  pool_[span.begin + span.count] = {p, slot};
+  ++span.count;
   ++size_;
 }
 
 void PointGrid::Remove(uint32_t slot) {
   if (!Contains(slot)) return;
   Where& w = where_[slot];
-  Cell& cell = cells_[w.cell];
-  const uint32_t last = uint32_t(cell.points.size() - 1);
+  Span& span = SpanOf(w.cell);
+  const uint32_t last = span.count - 1;
   if (w.index != last) {  // the cell's last point takes the freed place
-    cell.points[w.index] = cell.points[last];
-    cell.slots[w.index] = cell.slots[last];
-    where_[cell.slots[w.index]].index = w.index;
+    Entry& e = pool_[span.begin + w.index];
+    e = pool_[span.begin + last];
+    where_[e.slot].index = w.index;
   }
-  cell.points.pop_back();
-  cell.slots.pop_back();
+  --span.count;
   w.cell = kNone;
   --size_;
 }
@@ -134,10 +194,13 @@ void PointGrid::Remove(uint32_t slot) {
 void PointGrid::Clear() {
   table_.assign(64, {kEmptyKey, kNone});
   mask_ = table_.size() - 1;
-  cells_.clear();
-  cell_coords_.clear();
+  blocks_.clear();
+  block_coords_.clear();
+  pool_.clear();
+  free_.clear();
   where_.clear();
   size_ = 0;
+  bounded_ = false;
   lo_ = hi_ = Eigen::Vector3i::Zero();
 }
 
@@ -148,12 +211,14 @@ int64_t PointGrid::Nearest(const Eigen::Vector3d& query, double max_distance,
   const Eigen::Vector3i a = CellOf(query - r).cwiseMax(lo_), b = CellOf(query + r).cwiseMin(hi_);
   double best = max_distance * max_distance;
   int64_t found = -1;
-  auto scan = [&](const Cell& c) {
-    for (size_t i = 0; i < c.points.size(); ++i) {
-      const double d2 = (c.points[i] - query).squaredNorm();
-      if (d2 < best || (d2 == best && found >= 0 && c.slots[i] < uint32_t(found))) {
+  Reader reader(*this);
+  auto scan = [&](int x, int y, int z) {
+    const auto [first, last] = reader.Cell(x, y, z);
+    for (const Entry* e = first; e != last; ++e) {
+      const double d2 = (e->p - query).squaredNorm();
+      if (d2 < best || (d2 == best && found >= 0 && e->slot < uint32_t(found))) {
         best = d2;
-        found = c.slots[i];
+        found = e->slot;
       }
     }
   };
@@ -164,8 +229,7 @@ int64_t PointGrid::Nearest(const Eigen::Vector3d& query, double max_distance,
   // rounding in CellOf; clamped edge cells (far points) are never skipped.
   const Eigen::Vector3i home = CellOf(query);
   const bool home_in = (home.array() >= a.array()).all() && (home.array() <= b.array()).all();
-  if (home_in)
-    if (const Cell* c = Find(home)) scan(*c);
+  if (home_in) scan(home.x(), home.y(), home.z());
   constexpr double kSlack = 1e-7;  // m: far above the rounding of p / cell at any map size
   auto gap = [&](int i, int axis) {
     if (i <= -kLimit || i >= kLimit) return 0.0;
@@ -182,7 +246,7 @@ int64_t PointGrid::Nearest(const Eigen::Vector3d& query, double max_distance,
         if (home_in && x == home.x() && y == home.y() && z == home.z()) continue;
         const double gz = gap(z, 2);
         if (gxy2 + gz * gz > best) continue;
-        if (const Cell* c = Find({x, y, z})) scan(*c);
+        scan(x, y, z);
       }
     }
   }
@@ -212,14 +276,16 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
     near.clear();
     const Eigen::Vector3i a = (c.array() - 1).matrix().cwiseMax(lo_),
                           b = (c.array() + 1).matrix().cwiseMin(hi_);
+    Reader reader(*this);
     for (int x = a.x(); x <= b.x(); ++x)
       for (int y = a.y(); y <= b.y(); ++y)
-        for (int z = a.z(); z <= b.z(); ++z)
-          if (const Cell* cell = Find({x, y, z}))
-            for (size_t i = 0; i < cell->points.size(); ++i) {
-              const double d2 = (cell->points[i] - query).squaredNorm();
-              if (d2 < limit) near.emplace_back(d2, cell->slots[i]);
-            }
+        for (int z = a.z(); z <= b.z(); ++z) {
+          const auto [first, last] = reader.Cell(x, y, z);
+          for (const Entry* e = first; e != last; ++e) {
+            const double d2 = (e->p - query).squaredNorm();
+            if (d2 < limit) near.emplace_back(d2, e->slot);
+          }
+        }
     if (near.size() >= want || whole) {
       const size_t n = std::min(want, near.size());
       if (n < near.size()) std::nth_element(near.begin(), near.begin() + long(n), near.end());
@@ -237,6 +303,7 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
     const double lo = i * cell_ - kSlack, hi = (i + 1) * cell_ + kSlack, q = query(axis);
     return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
   };
+  Reader reader(*this);
   auto visit = [&](int x, int y, int z) {
     // A full list rejects every point not nearer than its last: a cell wholly beyond that
     // cannot change it (exact, as in Nearest).
@@ -244,10 +311,9 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
       const double gx = gap(x, 0), gy = gap(y, 1), gz = gap(z, 2);
       if (gx * gx + gy * gy + gz * gz > best.back().first) return;
     }
-    const Cell* cell = Find({x, y, z});
-    if (!cell) return;
-    for (size_t i = 0; i < cell->points.size(); ++i)
-      Offer(&best, want, (cell->points[i] - query).squaredNorm(), cell->slots[i]);
+    const auto [first, last] = reader.Cell(x, y, z);
+    for (const Entry* e = first; e != last; ++e)
+      Offer(&best, want, (e->p - query).squaredNorm(), e->slot);
   };
   for (int R = 0;; ++R) {
     // The shell of cells at Chebyshev distance R from the query's cell, within the bounds.

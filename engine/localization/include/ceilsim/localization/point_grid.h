@@ -33,32 +33,51 @@ class PointGrid {
   void KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32_t>* slots) const;
 
  private:
-  struct Cell {
-    std::vector<Eigen::Vector3d> points;
-    std::vector<uint32_t> slots;
+  // Storage (docs/localization.md "Contiguous cells"): cells are grouped in blocks of
+  // 4 x 4 x 4, found through one open-addressing table of block keys, each block holding its 64
+  // cells' spans; a cell's points (with their slots) lie contiguously in one shared pool, in a
+  // span of capacity 4, 8, 16, ... that moves to a larger one when full. A query's 3 x 3 x 3
+  // neighbourhood then costs one or a few table probes and reads each cell's points in one run.
+  struct Entry {
+    Eigen::Vector3d p;
+    uint32_t slot;
+  };
+  struct Span {
+    uint32_t begin = 0, count = 0, capacity = 0;  // in pool_
+  };
+  static constexpr int kBlockBits = 2;  // 4 cells a side
+  static constexpr int kBlockCells = 1 << (3 * kBlockBits);
+  struct Block {
+    Span cells[kBlockCells];
   };
   struct Where {
-    uint32_t cell = kNone;
-    uint32_t index = 0;
+    uint32_t cell = kNone;  // block * kBlockCells + cell in block
+    uint32_t index = 0;     // within the cell's span
   };
+  // Reads cells one after another, keeping the last block found (a box walked with z innermost
+  // mostly stays in one block).
+  class Reader;
   static constexpr uint32_t kNone = 0xffffffffu;
   static constexpr uint64_t kEmptyKey = ~uint64_t(0);  // no packed key has all bits set
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;
   static uint64_t Pack(const Eigen::Vector3i& c);
-  const Cell* Find(const Eigen::Vector3i& c) const;
-  // Open addressing (linear probing, at most half full) from a packed cell key to its index
-  // in cells_: a search reads up to 27 cells, so the lookup must be cheap.
   static size_t Hash(uint64_t key);
-  uint32_t FindIndex(uint64_t key) const;
-  uint32_t Insert(const Eigen::Vector3i& c);  // the cell's index, creating it when absent
+  uint32_t FindBlock(uint64_t key) const;       // kNone when absent
+  uint32_t InsertBlock(const Eigen::Vector3i& b);  // the block's index, creating it when absent
+  Span& SpanOf(uint32_t cell) { return blocks_[cell / kBlockCells].cells[cell % kBlockCells]; }
+  Eigen::Vector3i CellCoords(uint32_t cell) const;
+  void Grow(Span* span);  // moves the span to one of twice its capacity (4 when empty)
 
   double cell_, inv_;
-  std::vector<std::pair<uint64_t, uint32_t>> table_;  // (key, cell index); kEmptyKey: free
+  std::vector<std::pair<uint64_t, uint32_t>> table_;  // (block key, block index); kEmptyKey: free
   size_t mask_ = 0;
-  std::vector<Cell> cells_;
-  std::vector<Eigen::Vector3i> cell_coords_;  // per cell
-  std::vector<Where> where_;                  // per slot
+  std::vector<Block> blocks_;
+  std::vector<Eigen::Vector3i> block_coords_;  // per block
+  std::vector<Entry> pool_;
+  std::vector<std::vector<uint32_t>> free_;  // per capacity class (4 << class): free spans' begins
+  std::vector<Where> where_;                 // per slot
   size_t size_ = 0;
+  bool bounded_ = false;  // lo_, hi_ hold the first cell occupied since Clear()
   Eigen::Vector3i lo_ = Eigen::Vector3i::Zero(), hi_ = Eigen::Vector3i::Zero();  // occupied cells
 };
 
