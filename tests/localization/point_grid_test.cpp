@@ -149,7 +149,7 @@ TEST(PointGridTest, CellsAcrossBlockEdgesAndSpansThatGrowAndShrink) {
   // Refilled: slot 10 comes back, slot 5 moves to another block (x = 1.1 m, cell 4, block 1).
   g.Set(10, {0.2, 0.125, 0.0});
   g.Set(5, {1.1, 0.125, 0.125});
-  EXPECT_EQ(g.Nearest({0.2, 0.125, 0.1}, 0.2, &d2), 10);  // 0.1 m (slot 6: 0.177 m)
+  EXPECT_EQ(g.Nearest({0.2, 0.125, 0.1}, 0.2, &d2), 10);   // 0.1 m (slot 6: 0.177 m)
   EXPECT_EQ(g.Nearest({1.0, 0.125, 0.125}, 0.2, &d2), 5);  // 0.1 m; slots 8 and 9 0.125 m
   EXPECT_NEAR(d2, 0.01, 1e-15);
   EXPECT_TRUE(g.Contains(5));

@@ -126,6 +126,13 @@ class PointGrid::Reader {
   const Block* block_ = nullptr;
 };
 
+double PointGrid::CellGap(const Eigen::Vector3d& query, int i, int axis) const {
+  constexpr double kSlack = 1e-7;  // m: far above the rounding of p / cell at any map size
+  if (i <= -kLimit || i >= kLimit) return 0.0;  // clamped edge cells hold far points too
+  const double lo = i * cell_ - kSlack, hi = (i + 1) * cell_ + kSlack, q = query(axis);
+  return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
+}
+
 bool PointGrid::Contains(uint32_t slot) const {
   return slot < where_.size() && where_[slot].cell != kNone;
 }
@@ -230,12 +237,7 @@ int64_t PointGrid::Nearest(const Eigen::Vector3d& query, double max_distance,
   const Eigen::Vector3i home = CellOf(query);
   const bool home_in = (home.array() >= a.array()).all() && (home.array() <= b.array()).all();
   if (home_in) scan(home.x(), home.y(), home.z());
-  constexpr double kSlack = 1e-7;  // m: far above the rounding of p / cell at any map size
-  auto gap = [&](int i, int axis) {
-    if (i <= -kLimit || i >= kLimit) return 0.0;
-    const double lo = i * cell_ - kSlack, hi = (i + 1) * cell_ + kSlack, q = query(axis);
-    return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
-  };
+  auto gap = [&](int i, int axis) { return CellGap(query, i, axis); };
   for (int x = a.x(); x <= b.x(); ++x) {
     const double gx = gap(x, 0), gx2 = gx * gx;
     if (gx2 > best) continue;
@@ -272,24 +274,53 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
     }
     const bool whole = (c.array() - 1 <= lo_.array()).all() && (c.array() + 1 >= hi_.array()).all();
     const double limit = whole ? std::numeric_limits<double>::infinity() : cover * cover;
-    thread_local std::vector<std::pair<double, uint32_t>> near;
-    near.clear();
+    // A tighter first radius: this thread's last fast-path k-th squared distance, widened by
+    // kGuessMargin (queries come grouped by cell, so the density is alike). When at least
+    // `want` points lie within it, they are the k nearest (every point within it lies in the
+    // block, as guess < limit); otherwise the block is read again up to `limit`. Only the
+    // work depends on the guess, never the answer.
+    constexpr double kGuessMargin = 1.5;
+    thread_local double guess = 0.0;
+    thread_local std::vector<std::pair<double, uint32_t>> near_buffer;
+    std::vector<std::pair<double, uint32_t>>& near = near_buffer;
     const Eigen::Vector3i a = (c.array() - 1).matrix().cwiseMax(lo_),
                           b = (c.array() + 1).matrix().cwiseMin(hi_);
-    Reader reader(*this);
-    for (int x = a.x(); x <= b.x(); ++x)
-      for (int y = a.y(); y <= b.y(); ++y)
-        for (int z = a.z(); z <= b.z(); ++z) {
-          const auto [first, last] = reader.Cell(x, y, z);
-          for (const Entry* e = first; e != last; ++e) {
-            const double d2 = (e->p - query).squaredNorm();
-            if (d2 < limit) near.emplace_back(d2, e->slot);
+    auto collect = [&](double bound) {
+      near.clear();
+      Reader reader(*this);
+      for (int x = a.x(); x <= b.x(); ++x) {
+        const double gx = CellGap(query, x, 0), gx2 = gx * gx;
+        if (!(gx2 < bound)) continue;
+        for (int y = a.y(); y <= b.y(); ++y) {
+          const double gy = CellGap(query, y, 1), gxy2 = gx2 + gy * gy;
+          if (!(gxy2 < bound)) continue;
+          for (int z = a.z(); z <= b.z(); ++z) {
+            const double gz = CellGap(query, z, 2);
+            if (!(gxy2 + gz * gz < bound)) continue;  // the cell lies wholly beyond the bound
+            const auto [first, last] = reader.Cell(x, y, z);
+            for (const Entry* e = first; e != last; ++e) {
+              const double d2 = (e->p - query).squaredNorm();
+              if (d2 < bound) near.emplace_back(d2, e->slot);
+            }
           }
         }
-    if (near.size() >= want || whole) {
+      }
+    };
+    const double guessed = guess;
+    bool done = false;
+    if (guessed > 0.0 && guessed < limit) {
+      collect(guessed);
+      done = near.size() >= want;
+    }
+    if (!done) {
+      collect(limit);
+      done = near.size() >= want || whole;
+    }
+    if (done) {
       const size_t n = std::min(want, near.size());
       if (n < near.size()) std::nth_element(near.begin(), near.begin() + long(n), near.end());
       std::sort(near.begin(), near.begin() + long(n));
+      if (n == want) guess = kGuessMargin * near[n - 1].first;
       slots->reserve(n);
       for (size_t i = 0; i < n; ++i) slots->push_back(near[i].second);
       return;
@@ -297,12 +328,7 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
   }
   std::vector<std::pair<double, uint32_t>> best;
   best.reserve(want + 1);
-  constexpr double kSlack = 1e-7;  // m, as in Nearest
-  auto gap = [&](int i, int axis) {
-    if (i <= -kLimit || i >= kLimit) return 0.0;
-    const double lo = i * cell_ - kSlack, hi = (i + 1) * cell_ + kSlack, q = query(axis);
-    return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
-  };
+  auto gap = [&](int i, int axis) { return CellGap(query, i, axis); };
   Reader reader(*this);
   auto visit = [&](int x, int y, int z) {
     // A full list rejects every point not nearer than its last: a cell wholly beyond that

@@ -75,7 +75,23 @@ void VoxelTarget::Integrate(const std::vector<VoxelObservation>& observations) {
   ++frame_;
   std::vector<uint32_t> touched;
   touched.reserve(observations.size());
-  for (const VoxelObservation& o : observations) {
+  // The voxel table and the voxels are far larger than the caches and a frame's keys hit them
+  // at random: the table entry of observation i + 2d and the voxel of observation i + d are
+  // asked for ahead (hints only: the loop below does the same work in the same order).
+  constexpr size_t kAhead = 8;
+  const size_t n = observations.size();
+  for (size_t i = 0; i < std::min(n, 2 * kAhead); ++i) slot_of_key_->Prefetch(observations[i].key);
+  for (size_t i = 0; i < n; ++i) {
+    if (i + 2 * kAhead < n) slot_of_key_->Prefetch(observations[i + 2 * kAhead].key);
+    if (i + kAhead < n) {
+      const uint32_t ahead = slot_of_key_->Find(observations[i + kAhead].key);
+      if (ahead < voxels_.size()) {
+        const char* v = reinterpret_cast<const char*>(&voxels_[ahead]);
+        __builtin_prefetch(v);
+        __builtin_prefetch(v + sizeof(Voxel) - 1);
+      }
+    }
+    const VoxelObservation& o = observations[i];
     if (!(o.weight > 0.0) || !o.point.allFinite()) continue;
     bool fresh = false;
     const uint32_t slot = slot_of_key_->FindOrInsert(o.key, uint32_t(voxels_.size()), &fresh);
@@ -122,11 +138,17 @@ void VoxelTarget::Integrate(const std::vector<VoxelObservation>& observations) {
   const auto t1 = std::chrono::steady_clock::now();
   EstimatePlanes(refresh);
   timing_.planes_ms = MsSince(t1);
-  for (uint32_t s : touched) {
-    if (voxels_[s].count_at_plane != voxels_[s].count) UpdatePlanePoint(s);  // not estimated now
-    points_[s] = Project(s);
-    point_grid_.Set(s, points_[s]);
-  }
+  // Each touched voxel once (the stamps and the pending flags see to it), each writing only its
+  // own plane point and target point: split over threads in fixed chunks, the same bytes for any
+  // thread count. The grid then takes the points in order.
+  parallel::ForEachChunk(touched.size(), 1024, options_.threads, [&](size_t, size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const uint32_t s = touched[i];
+      if (voxels_[s].count_at_plane != voxels_[s].count) UpdatePlanePoint(s);  // not estimated now
+      points_[s] = Project(s);
+    }
+  });
+  for (uint32_t s : touched) point_grid_.Set(s, points_[s]);
   timing_.integrate_ms = MsSince(t0) - timing_.planes_ms;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "ceilsim/core/error.h"
+#include "ceilsim/core/parallel_chunks.h"
 #include "ceilsim/landmarks/landmark_association.h"
 #include "ceilsim/landmarks/landmark_pose.h"
 #include "ceilsim/localization/motion_prior.h"
@@ -543,11 +544,25 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
   frame_slot.Clear();
   FrameCells cells;
   std::vector<uint64_t> keys;
+  // Each point's map voxel key (kEmpty beyond max_range), in fixed chunks on 2 threads: a key
+  // depends on its point alone, so any thread count gives the same keys. The sums below stay in
+  // point order.
+  std::vector<uint64_t>& point_keys = scratch_keys_;
+  point_keys.resize(body_points.size());
+  parallel::ForEachChunk(body_points.size(), 4096, 2, [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3d& b = body_points[i];
+      point_keys[i] = b.norm() <= settings_.max_range
+                          ? localization::PackedVoxelKey(T * b, settings_.map_voxel)
+                          : CellHashTable::kEmpty;
+    }
+  });
   uint64_t last_key = CellHashTable::kEmpty;  // as in PrepareSource
   uint32_t last_at = 0;
-  for (const Eigen::Vector3d& b : body_points) {
-    if (!(b.norm() <= settings_.max_range)) continue;
-    const uint64_t key = localization::PackedVoxelKey(T * b, settings_.map_voxel);
+  for (size_t i = 0; i < body_points.size(); ++i) {
+    const uint64_t key = point_keys[i];
+    if (key == CellHashTable::kEmpty) continue;
+    const Eigen::Vector3d& b = body_points[i];
     bool fresh = false;
     const uint32_t at =
         key == last_key ? last_at

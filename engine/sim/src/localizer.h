@@ -88,6 +88,7 @@ class Localizer {
                      std::vector<Eigen::Vector3d>* normals = nullptr) const;
   // Scratch of PrepareSource and AddToMap (voxel key -> index in first-seen order), reused.
   mutable CellHashTable scratch_slots_;
+  std::vector<uint64_t> scratch_keys_;  // AddToMap's per-point voxel keys
   // The camera's unit rays per pixel (RegistrationPoints).
   mutable UnitRayTable rays_;
   std::unique_ptr<localization::FrameToFrame> f2f_;

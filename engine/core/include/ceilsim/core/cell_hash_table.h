@@ -40,6 +40,9 @@ class CellHashTable {
       if (slots_[s].key == kEmpty) return kNone;
     }
   }
+  // Asks the processor to load the cache line where key's probe starts (a hint: no effect on
+  // any result). A loop over keys prefetches a few keys ahead to overlap the misses.
+  void Prefetch(uint64_t key) const { __builtin_prefetch(&slots_[Slot(key)]); }
   // The value for key, inserting `value` first when the key is absent.
   uint32_t& FindOrInsert(uint64_t key, uint32_t value, bool* inserted);
   // Removes key if present; returns whether it was.

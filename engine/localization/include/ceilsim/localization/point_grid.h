@@ -62,10 +62,13 @@ class PointGrid {
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;
   static uint64_t Pack(const Eigen::Vector3i& c);
   static size_t Hash(uint64_t key);
-  uint32_t FindBlock(uint64_t key) const;       // kNone when absent
+  uint32_t FindBlock(uint64_t key) const;          // kNone when absent
   uint32_t InsertBlock(const Eigen::Vector3i& b);  // the block's index, creating it when absent
   Span& SpanOf(uint32_t cell) { return blocks_[cell / kBlockCells].cells[cell % kBlockCells]; }
   Eigen::Vector3i CellCoords(uint32_t cell) const;
+  // The distance from the query to cell i's slab along axis (0 inside it), less a small slack
+  // against rounding: never more than the distance to any point stored in that slab.
+  double CellGap(const Eigen::Vector3d& query, int i, int axis) const;
   void Grow(Span* span);  // moves the span to one of twice its capacity (4 when empty)
 
   double cell_, inv_;
