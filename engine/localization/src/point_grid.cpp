@@ -21,6 +21,15 @@ int ClampedFloor(double v) {
   return int(f);
 }
 
+// The distance from q to cell i's slab [i cell, (i + 1) cell) along one axis (0 inside it), less
+// a small slack against rounding: never more than the distance to any point stored in the slab.
+inline double SlabGap(double q, int i, double cell) {
+  constexpr double kSlack = 1e-7;  // m: far above the rounding of p / cell at any map size
+  if (i <= -kLimit || i >= kLimit) return 0.0;  // clamped edge cells hold far points too
+  const double lo = i * cell - kSlack, hi = (i + 1) * cell + kSlack;
+  return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
+}
+
 // (squared distance, slot) pairs kept sorted, at most k.
 void Offer(std::vector<std::pair<double, uint32_t>>* best, size_t k, double d2, uint32_t slot) {
   const std::pair<double, uint32_t> item(d2, slot);
@@ -126,13 +135,6 @@ class PointGrid::Reader {
   const Block* block_ = nullptr;
 };
 
-double PointGrid::CellGap(const Eigen::Vector3d& query, int i, int axis) const {
-  constexpr double kSlack = 1e-7;  // m: far above the rounding of p / cell at any map size
-  if (i <= -kLimit || i >= kLimit) return 0.0;  // clamped edge cells hold far points too
-  const double lo = i * cell_ - kSlack, hi = (i + 1) * cell_ + kSlack, q = query(axis);
-  return q < lo ? lo - q : (q > hi ? q - hi : 0.0);
-}
-
 bool PointGrid::Contains(uint32_t slot) const {
   return slot < where_.size() && where_[slot].cell != kNone;
 }
@@ -237,7 +239,7 @@ int64_t PointGrid::Nearest(const Eigen::Vector3d& query, double max_distance,
   const Eigen::Vector3i home = CellOf(query);
   const bool home_in = (home.array() >= a.array()).all() && (home.array() <= b.array()).all();
   if (home_in) scan(home.x(), home.y(), home.z());
-  auto gap = [&](int i, int axis) { return CellGap(query, i, axis); };
+  auto gap = [&](int i, int axis) { return SlabGap(query(axis), i, cell_); };
   for (int x = a.x(); x <= b.x(); ++x) {
     const double gx = gap(x, 0), gx2 = gx * gx;
     if (gx2 > best) continue;
@@ -289,13 +291,13 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
       near.clear();
       Reader reader(*this);
       for (int x = a.x(); x <= b.x(); ++x) {
-        const double gx = CellGap(query, x, 0), gx2 = gx * gx;
+        const double gx = SlabGap(query.x(), x, cell_), gx2 = gx * gx;
         if (!(gx2 < bound)) continue;
         for (int y = a.y(); y <= b.y(); ++y) {
-          const double gy = CellGap(query, y, 1), gxy2 = gx2 + gy * gy;
+          const double gy = SlabGap(query.y(), y, cell_), gxy2 = gx2 + gy * gy;
           if (!(gxy2 < bound)) continue;
           for (int z = a.z(); z <= b.z(); ++z) {
-            const double gz = CellGap(query, z, 2);
+            const double gz = SlabGap(query.z(), z, cell_);
             if (!(gxy2 + gz * gz < bound)) continue;  // the cell lies wholly beyond the bound
             const auto [first, last] = reader.Cell(x, y, z);
             for (const Entry* e = first; e != last; ++e) {
@@ -328,7 +330,7 @@ void PointGrid::KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32
   }
   std::vector<std::pair<double, uint32_t>> best;
   best.reserve(want + 1);
-  auto gap = [&](int i, int axis) { return CellGap(query, i, axis); };
+  auto gap = [&](int i, int axis) { return SlabGap(query(axis), i, cell_); };
   Reader reader(*this);
   auto visit = [&](int x, int y, int z) {
     // A full list rejects every point not nearer than its last: a cell wholly beyond that

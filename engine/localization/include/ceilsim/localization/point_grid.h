@@ -66,9 +66,6 @@ class PointGrid {
   uint32_t InsertBlock(const Eigen::Vector3i& b);  // the block's index, creating it when absent
   Span& SpanOf(uint32_t cell) { return blocks_[cell / kBlockCells].cells[cell % kBlockCells]; }
   Eigen::Vector3i CellCoords(uint32_t cell) const;
-  // The distance from the query to cell i's slab along axis (0 inside it), less a small slack
-  // against rounding: never more than the distance to any point stored in that slab.
-  double CellGap(const Eigen::Vector3d& query, int i, int axis) const;
   void Grow(Span* span);  // moves the span to one of twice its capacity (4 when empty)
 
   double cell_, inv_;
