@@ -209,9 +209,11 @@ std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m)
     std::vector<Eigen::Vector3d>& part = parts[c];
     const size_t i0 = size_t(row) * W;
     for (int u = 0; u < W; ++u)
-      if (range.data[i0 + u] > 0.0f && !e[u]) part.push_back(double(range.data[i0 + u]) * rays[i0 + u]);
+      if (range.data[i0 + u] > 0.0f && !e[u])
+        part.push_back(double(range.data[i0 + u]) * rays[i0 + u]);
   });
-  for (const std::vector<Eigen::Vector3d>& part : parts) out.insert(out.end(), part.begin(), part.end());
+  for (const std::vector<Eigen::Vector3d>& part : parts)
+    out.insert(out.end(), part.begin(), part.end());
   return out;
 }
 
