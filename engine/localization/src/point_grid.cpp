@@ -106,6 +106,7 @@ inline uint32_t InBlock(int x, int y, int z) {
 }  // namespace
 
 Eigen::Vector3i PointGrid::CellCoords(uint32_t cell) const {
+  static_assert(kBlockBits == 2 && kBlockCells == 64, "BlockOf and InBlock assume 4 cells a side");
   const Eigen::Vector3i& b = block_coords_[cell / kBlockCells];
   const int i = int(cell % kBlockCells);
   return {b.x() * kSide + (i >> 4), b.y() * kSide + ((i >> 2) & 3), b.z() * kSide + (i & 3)};

@@ -160,60 +160,35 @@ std::vector<Eigen::Vector3d> Localizer::RegistrationPoints(const Measurement& m)
   // Depth discontinuities: neighbouring valid pixels whose ranges differ by more than
   // max(0.05 m, 3 % of the range). Pixels within `margin` of one carry the sensor's edge
   // artefacts (flying pixels, lateral jitter) and view-dependent silhouettes: dropped.
-  // Each stage below is a function of its input pixels alone (a pixel is an edge when it jumps
-  // to any of its four neighbours; the dilations take the maximum over a window), so rows are
-  // split over 2 threads in fixed chunks and the points of each chunk appended in chunk order:
-  // the same points in the same (pixel) order for any thread count.
   const int W = m.range.width, H = m.range.height;
   const float* raw = m.range.data.data();
+  std::vector<uint8_t> edge(size_t(W) * H, 0);
   auto jump = [&](float a, float b) {
     return a > 0.0f && b > 0.0f && std::abs(a - b) > std::max(0.05f, 0.03f * std::min(a, b));
   };
-  constexpr size_t kRows = 16;
-  auto rows = [&](const auto& fn) {
-    parallel::ForEachChunk(size_t(H), kRows, 2, [&](size_t c, size_t begin, size_t end) {
-      for (size_t row = begin; row < end; ++row) fn(c, int(row));
-    });
-  };
-  std::vector<uint8_t>& edge = scratch_edge_;
-  std::vector<uint8_t>& tmp = scratch_dilated_;
-  edge.assign(size_t(W) * H, 0);
-  tmp.assign(size_t(W) * H, 0);
-  rows([&](size_t, int row) {
+  for (int row = 0; row < H; ++row)
     for (int u = 0; u < W; ++u) {
       const size_t i = size_t(row) * W + u;
       const float r = raw[i];
-      edge[i] = (u + 1 < W && jump(r, raw[i + 1])) || (u > 0 && jump(raw[i - 1], r)) ||
-                (row + 1 < H && jump(r, raw[i + size_t(W)])) ||
-                (row > 0 && jump(raw[i - size_t(W)], r));
+      if (u + 1 < W && jump(r, raw[i + 1])) edge[i] = edge[i + 1] = 1;
+      if (row + 1 < H && jump(r, raw[i + size_t(W)])) edge[i] = edge[i + size_t(W)] = 1;
     }
-  });
   // Dilate by `margin` (separable: rows, then columns).
-  rows([&](size_t, int row) {
-    const uint8_t* e = edge.data() + size_t(row) * W;
-    uint8_t* t = tmp.data() + size_t(row) * W;
+  std::vector<uint8_t> tmp(edge.size(), 0);
+  for (int row = 0; row < H; ++row)
     for (int u = 0; u < W; ++u)
-      if (e[u])
-        for (int d = std::max(0, u - margin); d <= std::min(W - 1, u + margin); ++d) t[d] = 1;
-  });
-  const size_t chunks = parallel::ChunkCount(size_t(H), kRows);
-  std::vector<std::vector<Eigen::Vector3d>> parts(chunks);
-  rows([&](size_t c, int row) {
-    // The column dilation of this row, then its kept pixels back-projected.
-    uint8_t* e = edge.data() + size_t(row) * W;
-    std::fill(e, e + W, 0);
-    for (int d = std::max(0, row - margin); d <= std::min(H - 1, row + margin); ++d) {
-      const uint8_t* t = tmp.data() + size_t(d) * W;
-      for (int u = 0; u < W; ++u) e[u] |= t[u];
-    }
-    std::vector<Eigen::Vector3d>& part = parts[c];
-    const size_t i0 = size_t(row) * W;
+      if (edge[size_t(row) * W + u])
+        for (int d = std::max(0, u - margin); d <= std::min(W - 1, u + margin); ++d)
+          tmp[size_t(row) * W + d] = 1;
+  std::fill(edge.begin(), edge.end(), 0);
+  for (int row = 0; row < H; ++row)
     for (int u = 0; u < W; ++u)
-      if (range.data[i0 + u] > 0.0f && !e[u])
-        part.push_back(double(range.data[i0 + u]) * rays[i0 + u]);
-  });
-  for (const std::vector<Eigen::Vector3d>& part : parts)
-    out.insert(out.end(), part.begin(), part.end());
+      if (tmp[size_t(row) * W + u])
+        for (int d = std::max(0, row - margin); d <= std::min(H - 1, row + margin); ++d)
+          edge[size_t(d) * W + u] = 1;
+  // The valid pixels of the smoothed image away from every edge, back-projected in pixel order.
+  for (size_t i = 0; i < range.data.size(); ++i)
+    if (range.data[i] > 0.0f && !edge[i]) out.push_back(double(range.data[i]) * rays[i]);
   return out;
 }
 

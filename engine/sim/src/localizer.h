@@ -88,9 +88,8 @@ class Localizer {
                      std::vector<Eigen::Vector3d>* normals = nullptr) const;
   // Scratch of PrepareSource and AddToMap (voxel key -> index in first-seen order), reused.
   mutable CellHashTable scratch_slots_;
-  std::vector<uint64_t> scratch_keys_;                           // AddToMap's per-point voxel keys
-  mutable std::vector<uint8_t> scratch_edge_, scratch_dilated_;  // RegistrationPoints' masks
-  mutable std::vector<uint64_t> scratch_source_keys_;            // PrepareSource's voxel keys
+  std::vector<uint64_t> scratch_keys_;                 // AddToMap's per-point voxel keys
+  mutable std::vector<uint64_t> scratch_source_keys_;  // PrepareSource's voxel keys
   // The camera's unit rays per pixel (RegistrationPoints).
   mutable UnitRayTable rays_;
   std::unique_ptr<localization::FrameToFrame> f2f_;

@@ -33,8 +33,8 @@ class PointGrid {
   void KNearest(const Eigen::Vector3d& query, int k, std::vector<uint32_t>* slots) const;
 
  private:
-  // Storage (docs/localization.md "Contiguous cells"): cells are grouped in blocks of
-  // 4 x 4 x 4, found through one open-addressing table of block keys, each block holding its 64
+  // Storage (docs/localization.md "The ICP target's upkeep, part 3"): cells are grouped in blocks
+  // of 4 x 4 x 4, found through one open-addressing table of block keys, each block holding its 64
   // cells' spans; a cell's points (with their slots) lie contiguously in one shared pool, in a
   // span of capacity 4, 8, 16, ... that moves to a larger one when full. A query's 3 x 3 x 3
   // neighbourhood then costs one or a few table probes and reads each cell's points in one run.
