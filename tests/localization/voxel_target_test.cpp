@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <utility>
 
 #include "ceilsim/core/error.h"
 #include "ceilsim/localization/registration.h"
+#include "ceilsim/localization/target_index.h"
 #include "ceilsim/localization/voxel_downsample.h"
 
 namespace ceilsim::localization {
@@ -203,6 +207,55 @@ TEST(VoxelTargetTest, SeenVoxelsTakeNewObservationsOnlyEveryUpdateEveryFrames) {
   now.Integrate({Obs({0.01, 0.01, 0.01})});
   now.Integrate({Obs({0.02, 0.01, 0.01}, 3.0)});
   EXPECT_NEAR(now.points()[0].x(), 0.0175, 1e-15);
+}
+
+// The target against its definition, computed by brute force: each voxel's 20 nearest centroids
+// (by squared distance, then slot), PcaNormal over them in that order, no normal above the
+// crease threshold, the centroid projected onto the plane through their mean. A room corner
+// (floor and two walls, centroids jittered within their voxels) integrated in two frames, the
+// second moving every centroid and refreshing every plane: the grid's storage (blocks, spans
+// that grow and move) and KNearest's guessed radius must give these bytes exactly.
+TEST(VoxelTargetTest, PointsAndNormalsAreTheirDefinitionByBruteForce) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.2, 0.8);  // within the voxel
+  auto corner = [&] {
+    std::vector<VoxelObservation> obs;
+    for (int i = 0; i < 16; ++i)
+      for (int j = 0; j < 16; ++j) {
+        obs.push_back(Obs({kVoxel * (i + u(rng)), kVoxel * (j + u(rng)), kVoxel * u(rng)}));
+        if (j < 10) {
+          obs.push_back(Obs({kVoxel * (i + u(rng)), kVoxel * u(rng), kVoxel * (j + 1 + u(rng))}));
+          obs.push_back(Obs({kVoxel * u(rng), kVoxel * (i + u(rng)), kVoxel * (j + 1 + u(rng))}));
+        }
+      }
+    return obs;
+  };
+  VoxelTargetOptions o;
+  o.crease_noise_factor = 0.0;  // the reference needs no per-voxel noise then
+  VoxelTarget t(o);
+  t.Integrate(corner());
+  t.Integrate(corner());  // every voxel seen again: count 2 = 2 x 1, so every plane anew
+  const std::vector<Eigen::Vector3d>& c = t.centroids();
+  ASSERT_EQ(c.size(), 256u + 160u + 160u - 10u);  // floor, two walls sharing their corner column
+  size_t creases = 0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    std::vector<std::pair<double, size_t>> all;
+    for (size_t j = 0; j < c.size(); ++j) all.emplace_back((c[j] - c[i]).squaredNorm(), j);
+    std::sort(all.begin(), all.end());
+    std::vector<size_t> nb;
+    for (size_t a = 0; a < 20; ++a) nb.push_back(all[a].second);
+    double variation = 0.0;
+    Eigen::Vector3d n = PcaNormal(c, nb, &variation, 0.0);
+    if (variation > o.max_surface_variation) n.setZero(), ++creases;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (size_t j : nb) mean += c[j];
+    mean /= 20.0;
+    const Eigen::Vector3d p = n.isZero() ? c[i] : Eigen::Vector3d(c[i] - n * n.dot(c[i] - mean));
+    ASSERT_EQ(t.normals()[i], n) << "voxel " << i;
+    ASSERT_EQ(t.points()[i], p) << "voxel " << i;
+  }
+  EXPECT_GT(creases, 0u);  // the corner's edges
+  EXPECT_LT(creases, c.size() / 2);
 }
 
 TEST(VoxelTargetTest, BadOptionsNameTheField) {
