@@ -148,6 +148,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     scenario.motions = planned.motions;
   }
   Simulation sim(scenario, std::move(world));
+  sim.OverlapScoring(true);  // the scoring of frame k beside step k + 1: the same scores
   RelocalizationLoopOptions lo;
   lo.relocalizer.seed = scenario.seed;
   RelocalizationLoop loop(lo);
@@ -192,6 +193,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     Inject(sim, injections, done);
     progress.Update(done);
   }
+  sim.FinishScoring();  // the last frames' scoring, and every frame's timings.scoring
   progress.Finish();
   const bool interrupted = StopRequested();
   if (interrupted)

@@ -424,6 +424,13 @@ void Localizer::DetectOnly(const Measurement& m, const Eigen::Isometry3d& pose) 
   current_landmarks_ = DetectLandmarks(m, DetectorFor(pose));
 }
 
+std::vector<Landmark> Localizer::Detect(const Measurement& m, const Eigen::Isometry3d& pose,
+                                        int threads) {
+  DetectorOptions o = DetectorFor(pose);
+  o.threads = threads;
+  return DetectLandmarks(m, o);
+}
+
 LocalizationReport Localizer::CorrectWithLandmarks(const Measurement& m, Eigen::Isometry3d* pose) {
   LocalizationReport rep;
   last_prediction_ = *pose;  // the odometry's, before the landmark fit moves it

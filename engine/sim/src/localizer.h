@@ -39,6 +39,10 @@ class Localizer {
   const std::vector<Landmark>& landmarks() const { return current_landmarks_; }
   // Detects without correcting (for scoring when the mode does not use landmarks).
   void DetectOnly(const Measurement& m, const Eigen::Isometry3d& pose);
+  // What DetectOnly detects, without the localizer: any thread may call it (the same
+  // landmarks for any thread count).
+  static std::vector<Landmark> Detect(const Measurement& m, const Eigen::Isometry3d& pose,
+                                      int threads);
   // Ends the frame: the final pose becomes the reference of the next landmark step.
   void EndFrame(const Eigen::Isometry3d& final_pose);
   // Adds a frame inserted into the map with pose T to the registration target.

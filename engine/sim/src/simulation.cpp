@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -17,6 +18,7 @@
 #include "ceilsim/sensor/range_camera.h"
 #include "ceilsim/world/world_loader.h"
 #include "localizer.h"
+#include "scoring_queue.h"
 
 namespace ceilsim {
 namespace {
@@ -43,6 +45,31 @@ struct Simulation::Impl {
   UnitRayTable backproject_rays;          // the step's back-projection (Measure)
   std::vector<eval::TrueCorner> corners;  // the world's true corners
   LandmarkTotals landmarks;
+  // Scoring beside the next step (OverlapScoring): the queue, the detections of the last
+  // scored frame (what last_landmarks() shows then) and each finished frame's scoring time.
+  std::unique_ptr<ScoringQueue> queue;
+  std::vector<Landmark> scored_landmarks;
+  std::mutex timings_mutex;
+  std::vector<std::pair<size_t, double>> scoring_ms;  // (frames_ index, ms), in frame order
+
+  // What the scoring of one frame needs, copied, so that it can run beside the next step.
+  struct ScoreInput {
+    Pose true_pose;
+    Eigen::Isometry3d estimate;  // T(world <- camera body) the robot inserted the frame at
+    CameraOptions camera;        // the frame's, `threads` as the scoring should use
+    double voxel = 0.0;          // map.threshold: the seen-surface voxel
+    ImageF range;                // the robot's own (noisy) image
+    bool score_landmarks = false;
+    bool detect = false;                 // detect here (else `landmarks` are the step's)
+    std::vector<Landmark> landmarks;     // body frame
+  };
+  // The noiseless view, the seen-surface record and (every landmark_score_every frames) the
+  // landmark score of one frame; returns the detections scored (body frame).
+  void Score(const World& world, ScoreInput& in);
+  void RecordSeenSurface(const World& world, const Pose& true_pose, const ImageF& exact,
+                         const CameraIntrinsics& K, double r, int threads);
+  void ScoreLandmarks(const Pose& true_pose, const ImageF& exact, const CameraIntrinsics& K,
+                      const std::vector<Landmark>& landmarks);
 };
 
 Simulation::Simulation(const Scenario& scenario)
@@ -53,11 +80,15 @@ Simulation::Simulation(const Scenario& scenario, World world)
   Init();
 }
 
-Simulation::~Simulation() = default;
+Simulation::~Simulation() {
+  if (impl_) impl_->queue.reset();  // waits for the scoring jobs: they read *world_
+}
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::Init() {
+  const bool overlap = impl_ && impl_->queue;
+  if (impl_) FinishScoring();
   scenario_.Validate();
   if (scenario_.tour && scenario_.world != "default")
     throw InputError(scenario_.source +
@@ -71,6 +102,7 @@ void Simulation::Init() {
                      std::to_string(scenario_.robot_radius) + " m");
   map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   impl_ = std::make_unique<Impl>();
+  if (overlap) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth);
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
   if (scenario_.localization.icp_target_fused) localizer_->SetFusedMap(&map_->surfels());
   impl_->corners = eval::ExtractTrueCorners(*world_);
@@ -247,17 +279,44 @@ const FrameRecord& Simulation::Measure() {
   last_points_world_.resize(body.size());
   for (size_t i = 0; i < body.size(); ++i) last_points_world_[i] = T * body[i];
   const auto t4 = Clock::now();
-  // The noiseless view of the same pose (what the sensor could have seen), for scoring.
-  const ImageF exact = scenario_.camera.noise.AnyOn()
-                           ? RenderRangeExact(*world_, true_pose, scenario_.camera)
-                           : last_.range;
-  RecordSeenSurface(true_pose, exact);
   if (!mapping_paused_ && !external && !map_->fused()) RecordReportRanges(body, T);
-  if (landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0)
-    ScoreLandmarks(true_pose, exact, T);
+  Impl::ScoreInput in;
+  in.true_pose = true_pose;
+  in.estimate = T;
+  in.camera = scenario_.camera;
+  in.voxel = scenario_.map.threshold;
+  in.score_landmarks =
+      landmark_score_every_ > 0 && frame_counter_ % uint64_t(landmark_score_every_) == 0;
+  const LocalizationMode mode = scenario_.localization.mode;
+  const bool step_detects = mode == LocalizationMode::kLandmarks || mode == LocalizationMode::kBoth;
   ++frame_counter_;
-  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3),           Ms(t3, t4),
-                 Ms(t0, t4), target_ms,  Ms(t4, Clock::now()), map_ms};
+  double scoring_ms = 0.0;
+  if (impl_->queue) {
+    // Beside the next step, on one thread (every part gives the same bytes for any count).
+    in.camera.threads = 1;
+    in.range = last_.range;
+    in.detect = in.score_landmarks && !step_detects;
+    if (in.score_landmarks && step_detects) in.landmarks = localizer_->landmarks();
+    Impl* impl = impl_.get();
+    const World* world = world_.get();
+    const size_t index = frames_.size();
+    impl->queue->Submit([impl, world, index, in = std::move(in)]() mutable {
+      const auto s0 = Clock::now();
+      impl->Score(*world, in);
+      const double ms = Ms(s0, Clock::now());
+      const std::lock_guard<std::mutex> lock(impl->timings_mutex);
+      impl->scoring_ms.push_back({index, ms});
+    });
+  } else {
+    // The detector runs on the robot's own image; in the landmark modes the step did it.
+    if (in.score_landmarks && !step_detects) localizer_->DetectOnly(last_, T);
+    if (in.score_landmarks) in.landmarks = localizer_->landmarks();
+    in.range = scenario_.camera.noise.AnyOn() ? ImageF() : last_.range;
+    impl_->Score(*world_, in);
+    scoring_ms = Ms(t4, Clock::now());
+  }
+  rec.timings = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4),
+                 Ms(t0, t4), target_ms,  scoring_ms, map_ms};
   rec.truth = true_pose;
   rec.estimate = robot_.EstimatedCameraPose();
   rec.online = rec.estimate;
@@ -335,44 +394,57 @@ void Simulation::RecordReportRanges(const std::vector<Eigen::Vector3d>& body,
   }
 }
 
-void Simulation::RecordSeenSurface(const Pose& true_pose, const ImageF& exact) {
+void Simulation::Impl::Score(const World& world, ScoreInput& in) {
+  const CameraIntrinsics& K = in.camera.intrinsics;
+  // The noiseless view of the same pose (what the sensor could have seen).
+  const ImageF exact =
+      in.camera.noise.AnyOn() ? RenderRangeExact(world, in.true_pose, in.camera) : in.range;
+  RecordSeenSurface(world, in.true_pose, exact, K, in.voxel, in.camera.threads);
+  if (!in.score_landmarks) return;
+  if (in.detect) {
+    Measurement m;
+    m.intrinsics = K;
+    m.range = std::move(in.range);
+    in.landmarks = Localizer::Detect(m, in.estimate, in.camera.threads);
+  }
+  ScoreLandmarks(in.true_pose, exact, K, in.landmarks);
+  scored_landmarks = std::move(in.landmarks);
+}
+
+void Simulation::Impl::RecordSeenSurface(const World& w, const Pose& true_pose,
+                                         const ImageF& exact, const CameraIntrinsics& K, double r,
+                                         int threads) {
   const Eigen::Isometry3d T = true_pose.ToIsometry();
-  const double r = scenario_.map.threshold;
-  const CameraIntrinsics& K = scenario_.camera.intrinsics;
-  std::vector<Eigen::Vector3d>& rays = impl_->rays;
-  const CameraIntrinsics& built = impl_->rays_for;
+  const CameraIntrinsics& built = rays_for;
   if (rays.size() != size_t(exact.width) * size_t(exact.height) || built.width != K.width ||
       built.height != K.height || built.hfov != K.hfov) {
     rays.resize(size_t(exact.width) * size_t(exact.height));
     for (int row = 0; row < exact.height; ++row)
       for (int u = 0; u < exact.width; ++u)
         rays[size_t(row) * size_t(exact.width) + size_t(u)] = K.UnitRay(u, row);
-    impl_->rays_for = K;
+    rays_for = K;
   }
-  if (!impl_->seen || impl_->seen->voxel() != r) {
+  if (!seen || seen->voxel() != r) {
     // Every hit lies in the world's bounds (outside the grid, below the floor and above the
     // ceiling is filled); voxels outside them would still be kept, only slower.
-    const World& w = *world_;
     Eigen::Vector3d lo(w.origin.x(), w.origin.y(), std::min(w.floor_min, w.floor));
     Eigen::Vector3d hi(w.origin.x() + w.Extent().x(), w.origin.y() + w.Extent().y(), w.ceiling);
     for (const VoxelObject& o : w.objects) lo = lo.cwiseMin(o.position), hi = hi.cwiseMax(o.Max());
-    impl_->seen = std::make_unique<eval::SeenSurface>(r, lo, hi);
+    seen = std::make_unique<eval::SeenSurface>(r, lo, hi);
   }
-  impl_->seen->AddImage(exact, rays, T, scenario_.camera.threads);
+  seen->AddImage(exact, rays, T, threads);
 }
 
-void Simulation::ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
-                                const Eigen::Isometry3d& estimate) {
-  const LocalizationMode mode = scenario_.localization.mode;
-  if (mode != LocalizationMode::kLandmarks && mode != LocalizationMode::kBoth)
-    localizer_->DetectOnly(last_, estimate);
+void Simulation::Impl::ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
+                                      const CameraIntrinsics& K,
+                                      const std::vector<Landmark>& found) {
   // The detector is scored, not the pose: detections go to the world with the TRUE pose.
   const Eigen::Isometry3d T = true_pose.ToIsometry();
   std::vector<Eigen::Vector3d> detected;
-  for (const Landmark& l : localizer_->landmarks()) detected.push_back(T * l.point);
-  const auto visible = eval::VisibleCorners(impl_->corners, true_pose, last_.intrinsics, exact);
+  for (const Landmark& l : found) detected.push_back(T * l.point);
+  const auto visible = eval::VisibleCorners(corners, true_pose, K, exact);
   const eval::LandmarkScore s = eval::MatchLandmarks(detected, visible, 0.1);
-  LandmarkTotals& t = impl_->landmarks;
+  LandmarkTotals& t = landmarks;
   ++t.frames;
   t.detections += detected.size();
   t.true_positives += s.true_positives;
@@ -381,8 +453,40 @@ void Simulation::ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
   t.matched += s.matched_corners;
 }
 
-const std::vector<Landmark>& Simulation::last_landmarks() const { return localizer_->landmarks(); }
-const LandmarkTotals& Simulation::landmark_totals() const { return impl_->landmarks; }
+void Simulation::OverlapScoring(bool on) {
+  FinishScoring();
+  if (on && !impl_->queue) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth);
+  if (!on) impl_->queue.reset();
+}
+
+bool Simulation::overlapped_scoring() const { return impl_->queue != nullptr; }
+
+void Simulation::WaitScoring() const {
+  if (impl_->queue) impl_->queue->Wait();
+}
+
+void Simulation::FinishScoring() {
+  WaitScoring();
+  std::vector<std::pair<size_t, double>> done;
+  {
+    const std::lock_guard<std::mutex> lock(impl_->timings_mutex);
+    done.swap(impl_->scoring_ms);
+  }
+  for (const auto& [index, ms] : done)
+    if (index < frames_.size()) frames_[index].timings.scoring = ms;
+}
+
+const std::vector<Landmark>& Simulation::last_landmarks() const {
+  const LocalizationMode mode = scenario_.localization.mode;
+  if (!impl_->queue || mode == LocalizationMode::kLandmarks || mode == LocalizationMode::kBoth)
+    return localizer_->landmarks();
+  WaitScoring();
+  return impl_->scored_landmarks;
+}
+const LandmarkTotals& Simulation::landmark_totals() const {
+  WaitScoring();
+  return impl_->landmarks;
+}
 
 const FrameRecord& Simulation::Step(const Motion& m) {
   switch (m.kind) {
@@ -446,6 +550,8 @@ LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body
 }
 
 void Simulation::ResetLocalizer() {
+  FinishScoring();
+  impl_->scored_landmarks.clear();
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
   if (scenario_.localization.icp_target_fused) localizer_->SetFusedMap(&map_->surfels());
   graph_records_.clear();
@@ -464,6 +570,7 @@ int Simulation::loop_closures() const {
 }
 
 void Simulation::ResetMap() {
+  FinishScoring();
   map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   open_frame_ = false;
   open_body_.clear();
@@ -485,6 +592,7 @@ void Simulation::ResetRobot() {
 
 void Simulation::LoadWorld(const std::string& path_or_default) {
   World w = LoadWorldOrDefault(path_or_default);  // throws before anything changes
+  FinishScoring();  // the scoring jobs read the world
   const Scenario old = scenario_;
   Scenario s = scenario_;
   s.world = path_or_default;
@@ -541,6 +649,7 @@ void Simulation::SetLocalization(const LocalizationSettings& l) {
 }
 
 Simulation::MapScore Simulation::ScoreMap() const {
+  WaitScoring();
   MapScore s;
   std::vector<Eigen::Vector3d> pts;
   std::vector<double> ranges;

@@ -167,6 +167,16 @@ class Simulation {
     size_t unbanded = 0;
   };
   MapScore ScoreMap() const;
+  // Scoring beside the next step (docs/evaluation.md "Scoring beside the next step"): with it
+  // on, a frame's ground-truth scoring (noiseless view, seen surface, landmark score) runs on
+  // a thread of its own, frames in order, up to kScoringDepth frames behind the step; every
+  // score is the same as without it. ScoreMap, landmark_totals and last_landmarks wait for it;
+  // FinishScoring also fills the frames' timings.scoring (call it before reading them).
+  static constexpr size_t kScoringDepth = 4;
+  void OverlapScoring(bool on);
+  bool overlapped_scoring() const;
+  void WaitScoring() const;
+  void FinishScoring();
   // Trajectories in TUM form (camera optical frame).
   std::vector<StampedPose> TrueTrajectory() const;
   std::vector<StampedPose> OdometryTrajectory() const;
@@ -182,18 +192,16 @@ class Simulation {
   void InsertOpenFrame(const Eigen::Isometry3d& T);  // kExternal: the open frame at T
   LocalizationReport Localize(const std::vector<Eigen::Vector3d>& body_points);
   void ResetLocalizer();
-  void RecordSeenSurface(const Pose& true_pose, const ImageF& exact);
   // map.method report: the nearest range inserted into each voxel (MapScore::bands).
   void RecordReportRanges(const std::vector<Eigen::Vector3d>& body, const Eigen::Isometry3d& T);
-  void ScoreLandmarks(const Pose& true_pose, const ImageF& exact,
-                      const Eigen::Isometry3d& estimate);
   double FreeDistance(const PlanarPose& from, double distance) const;
   bool DiscFree(double x, double y) const;
 
   Scenario scenario_;
+  // Before world_: a move assignment replaces impl_ (whose scoring jobs read *world_) first.
+  std::unique_ptr<Impl> impl_;
   std::unique_ptr<World> world_;
   std::unique_ptr<PointMap> map_;
-  std::unique_ptr<Impl> impl_;
   std::unique_ptr<Localizer> localizer_;
   bool lost_ = false;
   bool mapping_paused_ = false;
