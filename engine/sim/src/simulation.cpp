@@ -60,8 +60,8 @@ struct Simulation::Impl {
     double voxel = 0.0;          // map.threshold: the seen-surface voxel
     ImageF range;                // the robot's own (noisy) image
     bool score_landmarks = false;
-    bool detect = false;                 // detect here (else `landmarks` are the step's)
-    std::vector<Landmark> landmarks;     // body frame
+    bool detect = false;              // detect here (else `landmarks` are the step's)
+    std::vector<Landmark> landmarks;  // body frame
   };
   // The noiseless view, the seen-surface record and (every landmark_score_every frames) the
   // landmark score of one frame; returns the detections scored (body frame).
@@ -411,9 +411,8 @@ void Simulation::Impl::Score(const World& world, ScoreInput& in) {
   scored_landmarks = std::move(in.landmarks);
 }
 
-void Simulation::Impl::RecordSeenSurface(const World& w, const Pose& true_pose,
-                                         const ImageF& exact, const CameraIntrinsics& K, double r,
-                                         int threads) {
+void Simulation::Impl::RecordSeenSurface(const World& w, const Pose& true_pose, const ImageF& exact,
+                                         const CameraIntrinsics& K, double r, int threads) {
   const Eigen::Isometry3d T = true_pose.ToIsometry();
   const CameraIntrinsics& built = rays_for;
   if (rays.size() != size_t(exact.width) * size_t(exact.height) || built.width != K.width ||
@@ -592,7 +591,7 @@ void Simulation::ResetRobot() {
 
 void Simulation::LoadWorld(const std::string& path_or_default) {
   World w = LoadWorldOrDefault(path_or_default);  // throws before anything changes
-  FinishScoring();  // the scoring jobs read the world
+  FinishScoring();                                // the scoring jobs read the world
   const Scenario old = scenario_;
   Scenario s = scenario_;
   s.world = path_or_default;
