@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iostream>
 
 #include "ceilsim/core/atomic_file.h"
@@ -203,13 +204,17 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  WritePly(out + "/map.ply", sim.map().ToCloud());
-  WriteTum(out + "/trajectory_true.txt", sim.TrueTrajectory());
-  WriteTum(out + "/trajectory_odom.txt", sim.OdometryTrajectory());
-  WriteTum(out + "/trajectory_est.txt", sim.EstimatedTrajectory());
-  if (!tum.empty()) WriteTumExport(sim, depths, tum);
-
+  // The files on a thread of their own while the map is scored: both only read the finished
+  // run (docs/evaluation.md "The end of a run").
+  std::future<void> written = std::async(std::launch::async, [&] {
+    WritePly(out + "/map.ply", sim.map().ToCloud());
+    WriteTum(out + "/trajectory_true.txt", sim.TrueTrajectory());
+    WriteTum(out + "/trajectory_odom.txt", sim.OdometryTrajectory());
+    WriteTum(out + "/trajectory_est.txt", sim.EstimatedTrajectory());
+    if (!tum.empty()) WriteTumExport(sim, depths, tum);
+  });
   const RunFigures fig = MeasureRun(sim);
+  written.get();  // a write error is thrown here
   const Simulation::MapScore& score = fig.score;
   const MapStatistics& stats = fig.stats;
   JsonObject m = RunMetricsHead(sim, fig, wall_s, interrupted);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <vector>
 
 #include "ceilsim/core/error.h"
@@ -87,8 +88,11 @@ RunFigures MeasureRun(const Simulation& sim) {
   f.step_ms = Median(total_ms);
   f.target_ms = Median(target);
   f.scoring_ms = Median(scoring);
+  // The map's statistics beside its score (both only read the map).
+  std::future<MapStatistics> stats =
+      std::async(std::launch::async, [&sim] { return sim.map().Statistics(); });
   f.score = sim.ScoreMap();
-  f.stats = sim.map().Statistics();
+  f.stats = stats.get();
   return f;
 }
 

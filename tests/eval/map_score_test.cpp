@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -39,6 +40,32 @@ TEST(MapAccuracy, SurfaceDistancesAreTheSameBytesForAnyThreadCount) {
   for (size_t i = 0; i < pts.size(); ++i) ASSERT_EQ(one[i], w.SurfaceDistance(pts[i], 0.5)) << i;
   for (const int threads : {2, 3, 0})
     EXPECT_EQ(SurfaceDistances(w, pts, 0.5, threads), one) << threads;
+}
+
+TEST(MapAccuracy, PercentilesAreTheRanksOfTheSortedDistances) {
+  // p95 / p99 = the ceil(p n)-th smallest distance (1-based). Hand case: 1..20 in a shuffled
+  // order: ceil(0.95 * 20) = 19, ceil(0.99 * 20) = 20.
+  std::vector<double> d;
+  for (int i = 1; i <= 20; ++i) d.push_back(double((i * 7) % 20 + 1));
+  MapAccuracyResult r = SummarizeDistances(d);
+  EXPECT_EQ(r.p95, 19.0);
+  EXPECT_EQ(r.p99, 20.0);
+  EXPECT_EQ(r.max, 20.0);
+  EXPECT_EQ(r.mean, 10.5);
+  r = SummarizeDistances({0.25});  // one value: every rank is it
+  EXPECT_EQ(r.p95, 0.25);
+  EXPECT_EQ(r.p99, 0.25);
+  // Against a full sort on random data with many ties, sizes 2 to 5000.
+  std::mt19937 rng(7);
+  for (const size_t n : {2u, 3u, 19u, 20u, 21u, 100u, 101u, 4999u, 5000u}) {
+    std::vector<double> v(n);
+    for (double& x : v) x = double(rng() % 97) * 0.001;
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const MapAccuracyResult s = SummarizeDistances(v);
+    EXPECT_EQ(s.p95, sorted[size_t(std::ceil(0.95 * double(n))) - 1]) << n;
+    EXPECT_EQ(s.p99, sorted[size_t(std::ceil(0.99 * double(n))) - 1]) << n;
+  }
 }
 
 TEST(Completeness, ShareOfSamplesNearTheMap) {

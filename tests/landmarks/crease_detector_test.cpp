@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "ceilsim/core/error.h"
@@ -19,8 +20,8 @@ const Eigen::Vector2d kEdge(3.0, 0.2);
 
 // Two walls at +-45 degrees to the view meeting in a concave (room-inside) vertical edge.
 test::RayCast ConcaveCorner() {
-  return test::ConvexRoom({{{kS, kS, 0}, kS * (kEdge.x() + kEdge.y())},
-                           {{kS, -kS, 0}, kS * (kEdge.x() - kEdge.y())}});
+  return test::ConvexRoom(
+      {{{kS, kS, 0}, kS * (kEdge.x() + kEdge.y())}, {{kS, -kS, 0}, kS * (kEdge.x() - kEdge.y())}});
 }
 // The same edge pointing towards the camera: a solid wedge.
 test::RayCast ConvexCorner() {
@@ -59,8 +60,8 @@ TEST(CreaseDetector, ConcaveCornerGivesOneLandmarkPerHeightBandOnTheEdge) {
 TEST(CreaseDetector, OneLandmarkPerClusterLiesWithinTwoCentimetresOfTheEdge) {
   CreaseOptions o;
   o.band_height = 0.0;
-  for (const auto& [name, scene, convex] :
-       {std::tuple{"concave", ConcaveCorner(), false}, std::tuple{"convex", ConvexCorner(), true}}) {
+  for (const auto& [name, scene, convex] : {std::tuple{"concave", ConcaveCorner(), false},
+                                            std::tuple{"convex", ConvexCorner(), true}}) {
     const std::vector<Landmark> found = DetectCreaseLandmarks(Shoot(scene), o);
     ASSERT_EQ(found.size(), 1u) << name;
     EXPECT_LT(test::DistanceToVertical(found[0].point, kEdge), 0.02) << name;
@@ -249,6 +250,52 @@ TEST(CreaseDetector, SameLandmarksForAnyThreadCount) {
       }
     }
   EXPECT_GE(total, 15u);  // the scenes do hold corners
+}
+
+TEST(CreaseDetector, SkippingCoplanarWindowsGivesTheSameLandmarks) {
+  // The corner, wedge and panel scenes under the Kinect-like corruption at three jitter levels
+  // and several seeds, smoothed as DetectLandmarks does: with and without skip_coplanar the
+  // same landmarks bit for bit, while most fits are skipped.
+  const test::RayCast scenes[] = {ConcaveCorner(), ConvexCorner(), PanelBeforeSlantedWall(),
+                                  FlatWall()};
+  size_t total = 0;
+  CreaseStats with{}, without{};
+  for (const test::RayCast& scene : scenes)
+    for (const double jitter : {0.0, 0.5, 1.0})
+      for (uint64_t seed = 1; seed <= 3; ++seed) {
+        Measurement m = test::RenderJittered(CameraIntrinsics{}, {}, scene, jitter, seed);
+        test::AddFlyingPixels(&m, 0.1, seed);
+        test::AddKinectDepthNoise(&m, seed);
+        const DetectorOptions d;
+        const Measurement smoothed{m.intrinsics, SmoothRange(m.range, d.smoothing, 1)};
+        CreaseOptions o = d.crease;
+        o.skip_coplanar = false;
+        CreaseStats a, b;
+        const std::vector<Landmark> one = DetectCreaseLandmarks(smoothed, o, 1, &a);
+        o.skip_coplanar = true;
+        const std::vector<Landmark> got = DetectCreaseLandmarks(smoothed, o, 2, &b);
+        EXPECT_EQ(a.coplanar_skips, 0u);
+        EXPECT_EQ(a.crease_pixels, b.crease_pixels);
+        without.fits += a.fits, with.fits += b.fits, with.coplanar_skips += b.coplanar_skips;
+        with.crease_pixels += b.crease_pixels;
+        total += one.size();
+        ASSERT_EQ(got.size(), one.size()) << "jitter " << jitter << " seed " << seed;
+        for (size_t i = 0; i < got.size(); ++i) {
+          EXPECT_EQ(got[i].u, one[i].u);
+          EXPECT_EQ(got[i].row, one[i].row);
+          EXPECT_EQ(got[i].point, one[i].point);
+          EXPECT_EQ(got[i].descriptor[0], one[i].descriptor[0]);
+          EXPECT_EQ(got[i].descriptor[1], one[i].descriptor[1]);
+          EXPECT_EQ(got[i].direction, one[i].direction);
+          EXPECT_EQ(got[i].score, one[i].score);
+          EXPECT_EQ(got[i].convex, one[i].convex);
+        }
+      }
+  EXPECT_GE(total, 20u);                                   // the scenes do hold corners
+  EXPECT_GT(with.coplanar_skips, with.crease_pixels / 2);  // most pixels need no fit
+  EXPECT_LT(2 * with.fits, without.fits);
+  std::printf("skipped %zu of %zu crease pixels; fits %zu against %zu\n", with.coplanar_skips,
+              with.crease_pixels, with.fits, without.fits);
 }
 
 TEST(CreaseDetector, DetectLandmarksDispatchesAndValidates) {

@@ -43,13 +43,18 @@ MapAccuracyResult SummarizeDistances(std::vector<double> distances) {
   }
   r.mean = sum / double(distances.size());
   r.rmse = std::sqrt(sum2 / double(distances.size()));
-  std::sort(distances.begin(), distances.end());
+  // The k-th smallest by selection, not a sort: the same values (an order statistic does not
+  // depend on how the others are ordered). p99's rank is at or above p95's, so p95 is then
+  // selected among the values below it.
   auto rank = [&](double p) {
     const size_t k = size_t(std::ceil(p * double(distances.size())));
-    return distances[std::clamp<size_t>(k, 1, distances.size()) - 1];
+    return std::clamp<size_t>(k, 1, distances.size()) - 1;
   };
-  r.p95 = rank(0.95);
-  r.p99 = rank(0.99);
+  const size_t k95 = rank(0.95), k99 = rank(0.99);
+  std::nth_element(distances.begin(), distances.begin() + long(k99), distances.end());
+  r.p99 = distances[k99];
+  std::nth_element(distances.begin(), distances.begin() + long(k95), distances.begin() + long(k99));
+  r.p95 = distances[k95];
   return r;
 }
 

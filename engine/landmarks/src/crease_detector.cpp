@@ -137,6 +137,47 @@ Plane FitPlane(const std::array<double, MomentTable::kChannels>& s) {
   return p;
 }
 
+// Whether two windows' FitPlane normals provably fold by less than `max_fold` (rad), from
+// their moments and any unit vector n, without an eigen solve (docs/landmarks.md "Coplanar
+// windows without a fit"). For a window's covariance C with eigenvalues l0 <= l1 <= l2 and
+// unit eigenvector e0 of l0: q = n^T C n >= l0 (n.e0)^2 + l1 (1 - (n.e0)^2) >= l1 sin^2 t,
+// t the angle between n and the line of e0, and c1 (the sum of C's principal 2x2 minors)
+// = l0 l1 + l0 l2 + l1 l2 <= q tr + l1 tr gives l1 >= c1 / tr - q, so
+// sin^2 t <= q / (c1 / tr - q). FitPlane turns e0 towards the camera (normal . centroid <= 0):
+// when n . centroid < 0 and cos t |n . c| > sin t |c| that is the side within t of n. Both
+// windows then have normals within t_a and t_b of n, so they fold by at most t_a + t_b.
+// Every bound is asked with a wide margin (the gap l1 - l0 at least 1e-6 tr, a fold bound
+// 1e-3 rad under max_fold) for the rounding of these sums and of the solver.
+bool FoldsLess(const std::array<double, MomentTable::kChannels>& a,
+               const std::array<double, MomentTable::kChannels>& b, const Eigen::Vector3d& n,
+               double max_fold) {
+  auto within = [&n](const std::array<double, MomentTable::kChannels>& s, double* angle) {
+    const double count = s[0];
+    if (!(count >= 3.0)) return false;
+    const Eigen::Vector3d c = Eigen::Vector3d(s[1], s[2], s[3]) / count;
+    const double xx = s[4] / count - c.x() * c.x(), xy = s[5] / count - c.x() * c.y();
+    const double xz = s[6] / count - c.x() * c.z(), yy = s[7] / count - c.y() * c.y();
+    const double yz = s[8] / count - c.y() * c.z(), zz = s[9] / count - c.z() * c.z();
+    const double tr = xx + yy + zz;
+    if (!(tr > 0.0)) return false;
+    const double q = std::max(0.0, n.x() * (xx * n.x() + xy * n.y() + xz * n.z()) +
+                                       n.y() * (xy * n.x() + yy * n.y() + yz * n.z()) +
+                                       n.z() * (xz * n.x() + yz * n.y() + zz * n.z()));
+    const double c1 = xx * yy - xy * xy + xx * zz - xz * xz + yy * zz - yz * yz;
+    const double l1 = c1 / tr - q;  // a lower bound of the middle eigenvalue
+    if (!(l1 - q >= 1e-6 * tr)) return false;
+    const double sin2 = q / l1;
+    if (!(sin2 < 0.25)) return false;  // t < 30 deg
+    const double sin_t = std::sqrt(sin2), cos_t = std::sqrt(1.0 - sin2);
+    const double nc = n.dot(c);
+    if (!(nc < 0.0 && cos_t * -nc > sin_t * c.norm() * (1.0 + 1e-6) + 1e-12)) return false;
+    *angle = std::asin(std::min(1.0, sin_t));
+    return true;
+  };
+  double ta = 0.0, tb = 0.0;
+  return within(a, &ta) && within(b, &tb) && ta + tb < max_fold - 1e-3;
+}
+
 // Score of a silhouette candidate: the hidden face's fold is unknown; a right angle is typical.
 constexpr double kSilhouetteScore = 1.5707963267948966;
 
@@ -184,7 +225,7 @@ ImageF RemoveUnsupported(const ImageF& range, const CreaseOptions& o) {
 }  // namespace
 
 std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& o,
-                                            int threads) {
+                                            int threads, CreaseStats* stats) {
   const ImageF cleaned = RemoveUnsupported(m.range, o);
   const ImageF& range = cleaned;
   const int W = range.width, H = range.height;
@@ -239,10 +280,12 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
   constexpr size_t kRowsPerChunk = 8;
   std::vector<std::vector<Candidate>> found_in(
       parallel::ChunkCount(size_t(scan_rows), kRowsPerChunk));
+  std::vector<CreaseStats> stats_in(found_in.size());
   parallel::ForEachChunk(
       size_t(scan_rows), kRowsPerChunk, parallel::ResolveThreads(threads),
       [&](size_t chunk, size_t k0, size_t k1) {
         std::vector<Candidate>& candidates = found_in[chunk];
+        CreaseStats& counted = stats_in[chunk];
         // The planes of the last windows, by first column: a crease's right window is the left one
         // of the pixel w + 1 columns on, and FitPlane is a pure function of the window's moments.
         struct Fitted {
@@ -253,11 +296,20 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
         for (int row = h + int(k0); row < h + int(k1); ++row) {
           const int r0 = row - h, r1 = row + h;
           for (Fitted& slot : fitted) slot.u0 = -1;
+          // The normal of the row's last fitted window: the n of FoldsLess.
+          Eigen::Vector3d last_normal = Eigen::Vector3d::Zero();
           auto fit = [&](int u0, int u1) -> const Plane& {
             Fitted& slot = fitted[size_t(u0) & 63];
-            if (slot.u0 != u0 || slot.u1 != u1)
+            if (slot.u0 != u0 || slot.u1 != u1) {
               slot.u0 = u0, slot.u1 = u1, slot.plane = FitPlane(moments.Box(u0, u1, r0, r1));
+              if (slot.plane.normal.allFinite()) last_normal = slot.plane.normal;
+              ++counted.fits;
+            }
             return slot.plane;
+          };
+          auto cached = [&](int u0, int u1) {
+            const Fitted& slot = fitted[size_t(u0) & 63];
+            return slot.u0 == u0 && slot.u1 == u1;
           };
           // A side window of `width` columns starting next to the centre is usable when its pixels
           // and the pairs linking them to the centre hold no invalid pixel and no depth jump.
@@ -295,7 +347,16 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
 
             Candidate c;
             bool found = false;
-            if (wl > 0 && wr > 0) {
+            // Both windows provably fold by less than min_angle: no crease here, and the
+            // fits would change nothing (FitPlane is a pure function of the window).
+            const bool coplanar =
+                wl > 0 && wr > 0 && o.skip_coplanar && last_normal.squaredNorm() > 0.5 &&
+                !(cached(u - wl, u - 1) && cached(u + 1, u + wr)) &&
+                FoldsLess(moments.Box(u - wl, u - 1, r0, r1), moments.Box(u + 1, u + wr, r0, r1),
+                          last_normal, o.min_angle);
+            counted.crease_pixels += wl > 0 && wr > 0;
+            counted.coplanar_skips += coplanar;
+            if (wl > 0 && wr > 0 && !coplanar) {
               // A crease: both sides continuous with the centre.
               const Plane left = fit(u - wl, u - 1);
               const Plane right = left.rms <= planar_tol ? fit(u + 1, u + wr) : left;
@@ -410,6 +471,14 @@ std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOp
           }
         }
       });
+  if (stats) {
+    *stats = {};
+    for (const CreaseStats& c : stats_in) {
+      stats->crease_pixels += c.crease_pixels;
+      stats->fits += c.fits;
+      stats->coplanar_skips += c.coplanar_skips;
+    }
+  }
   std::vector<Candidate> candidates;
   std::vector<int> at(N, -1);  // candidate index per pixel
   for (const std::vector<Candidate>& list : found_in)

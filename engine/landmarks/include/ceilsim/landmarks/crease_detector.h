@@ -74,12 +74,22 @@ struct CreaseOptions {
   // under Kinect noise: 0.25 m gave precision 0.79 instead of 0.89 on the tour).
   double min_cluster_length = 0.5;
   double band_height = 0.25;  // m; 0 = one landmark per cluster (at its middle)
+  // Skips the two plane fits of a pixel whose side windows provably fold by less than
+  // min_angle (docs/landmarks.md "Coplanar windows without a fit"): the same landmarks, fewer
+  // eigen solves. Off only to test that.
+  bool skip_coplanar = true;
   void Validate(const std::string& what) const;
+};
+
+// What the candidate scan did (for tests and benchmarks): pixels whose two side windows were
+// both usable, plane fits computed, and pixels whose fits skip_coplanar spared.
+struct CreaseStats {
+  size_t crease_pixels = 0, fits = 0, coplanar_skips = 0;
 };
 
 // Runs on m.range as given (no smoothing). Rows are scanned on `threads` threads (0 = every
 // core); the landmarks do not depend on the count.
 std::vector<Landmark> DetectCreaseLandmarks(const Measurement& m, const CreaseOptions& options,
-                                            int threads = 1);
+                                            int threads = 1, CreaseStats* stats = nullptr);
 
 }  // namespace ceilsim
