@@ -129,6 +129,7 @@ void Inject(Simulation& sim, const std::vector<Injection>& injections, size_t st
 int Run(const std::string& scenario_path, const std::string& out, const std::string& tum,
         const std::vector<std::string>& kidnaps, const std::vector<std::string>& losts,
         bool relocalize, const std::string& world_path) {
+  const auto t_start = std::chrono::steady_clock::now();
   CatchStopSignals();  // Ctrl-C / SIGTERM from here on: stop after the frame, write what is done
   Scenario scenario = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
   const std::vector<Injection> injections = ParseInjections(kidnaps, losts);
@@ -165,6 +166,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   const size_t total = sim.ScriptLength();
   size_t done = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const double startup_s = std::chrono::duration<double>(t0 - t_start).count();
   sim.Measure();  // the first view, before any motion
   if (!tum.empty())
     depths.push_back(RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
@@ -201,8 +203,8 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     std::fprintf(stderr,
                  "ceilsim run: stopped by %s after %zu of %zu steps; writing what is done\n",
                  StopSignal() == SIGINT ? "SIGINT" : "SIGTERM", done, total);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t_end = std::chrono::steady_clock::now();
+  const double wall_s = std::chrono::duration<double>(t_end - t0).count();
 
   // The files on a thread of their own while the map is scored: both only read the finished
   // run (docs/evaluation.md "The end of a run").
@@ -274,9 +276,26 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
       fig.render_ms, fig.backproject_ms, fig.localize_ms, fig.insert_ms);
   std::printf(
-      "                  of insert the map %.2f ms, the ICP target %.2f ms; scoring after the "
-      "step %.2f ms\n",
-      fig.map_insert_ms, fig.target_ms, fig.scoring_ms);
+      "                  of insert the map %.2f ms, the ICP target %.2f ms; scoring %.2f ms "
+      "(%s)\n",
+      fig.map_insert_ms, fig.target_ms, fig.scoring_ms,
+      sim.overlapped_scoring() ? "beside the next step" : "after the step");
+  {
+    // Where a frame's wall time goes (docs/evaluation.md "The run's own time"): the step's
+    // mean, the scoring's (on its own thread beside the next step) and the rest of the loop.
+    double step_ms = 0.0, scoring_ms = 0.0;
+    for (const FrameRecord& f : sim.frames()) {
+      step_ms += f.timings.total;
+      scoring_ms += f.timings.scoring;
+    }
+    const double n = double(std::max<size_t>(1, sim.frames().size()));
+    const double frame_ms = 1000.0 * wall_s / n;
+    std::printf(
+        "  loop (mean)     %.2f ms a frame: the step %.2f ms, scoring beside it %.2f ms, the "
+        "rest %.2f ms; start-up %.2f s, end %.2f s\n",
+        frame_ms, step_ms / n, scoring_ms / n, frame_ms - step_ms / n, startup_s,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_end).count());
+  }
   PrintRunReport(sim);
   for (const RelocalizationEvent& e : loop.events())
     std::printf(

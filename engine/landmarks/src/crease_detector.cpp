@@ -146,8 +146,9 @@ Plane FitPlane(const std::array<double, MomentTable::kChannels>& s) {
 // sin^2 t <= q / (c1 / tr - q). FitPlane turns e0 towards the camera (normal . centroid <= 0):
 // when n . centroid < 0 and cos t |n . c| > sin t |c| that is the side within t of n. Both
 // windows then have normals within t_a and t_b of n, so they fold by at most t_a + t_b.
-// Every bound is asked with a wide margin (the gap l1 - l0 at least 1e-6 tr, a fold bound
-// 1e-3 rad under max_fold) for the rounding of these sums and of the solver.
+// Every bound is asked with a wide margin (the gap l1 - l0 at least 1e-6 tr, |n . c| 1e-6 |c|
+// beyond the side test, a fold bound 1e-3 rad under max_fold) for the rounding of these sums
+// and of the solver.
 bool FoldsLess(const std::array<double, MomentTable::kChannels>& a,
                const std::array<double, MomentTable::kChannels>& b, const Eigen::Vector3d& n,
                double max_fold) {
@@ -170,7 +171,7 @@ bool FoldsLess(const std::array<double, MomentTable::kChannels>& a,
     if (!(sin2 < 0.25)) return false;  // t < 30 deg
     const double sin_t = std::sqrt(sin2), cos_t = std::sqrt(1.0 - sin2);
     const double nc = n.dot(c);
-    if (!(nc < 0.0 && cos_t * -nc > sin_t * c.norm() * (1.0 + 1e-6) + 1e-12)) return false;
+    if (!(nc < 0.0 && cos_t * -nc > (sin_t + 1e-6) * c.norm())) return false;
     *angle = std::asin(std::min(1.0, sin_t));
     return true;
   };

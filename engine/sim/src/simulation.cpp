@@ -652,9 +652,21 @@ Simulation::MapScore Simulation::ScoreMap() const {
   MapScore s;
   std::vector<Eigen::Vector3d> pts;
   std::vector<double> ranges;
-  for (const MapPoint& p : map_->Points()) {
-    pts.push_back(p.position);
-    ranges.push_back(p.range);
+  if (map_->fused()) {
+    // PointMap::Points' positions and ranges (its fused path copies exactly these from the
+    // same surfels, in the same order), without its copy of every other field.
+    const std::vector<SurfelValue> surfels = map_->surfels().Surfels();
+    pts.reserve(surfels.size());
+    ranges.reserve(surfels.size());
+    for (const SurfelValue& v : surfels) {
+      pts.push_back(v.position);
+      ranges.push_back(v.range);
+    }
+  } else {
+    for (const MapPoint& p : map_->Points()) {
+      pts.push_back(p.position);
+      ranges.push_back(p.range);
+    }
   }
   const std::vector<double> d = eval::SurfaceDistances(*world_, pts, 0.5);
   const eval::MapAccuracyResult a = eval::SummarizeDistances(d);
