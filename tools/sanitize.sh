@@ -32,7 +32,7 @@ for kind in "${kinds[@]}"; do
       # Mesa's llvmpipe threads synchronize inside the uninstrumented libOSMesa (tools/tsan.supp).
       export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp"
       # The parts with threads of their own.
-      filter=(-R 'Guard|ConnectionLimiter|Web|web|Render|Parallel|Thread|Relocaliz|Frame|e2e|Serve|Sweep|Slurm|Bytes')
+      filter=(-R 'Guard|ConnectionLimiter|Web|web|Render|Parallel|Thread|Relocaliz|Frame|e2e|Serve|Sweep|Slurm|Bytes|Scoring')
       ;;
     *) echo "tools/sanitize.sh: '$kind' is not asan or tsan" >&2; exit 2 ;;
   esac

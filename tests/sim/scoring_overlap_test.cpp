@@ -2,6 +2,7 @@
 // each step, and ScoringQueue runs its jobs in order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
@@ -34,6 +35,19 @@ TEST(ScoringQueue, RunsJobsInOrderOnOneThreadAndWaits) {
   for (int i = 0; i < 20; ++i) EXPECT_EQ(order[size_t(i)], i);
   EXPECT_EQ(most.load(), 1);
 }
+
+#if defined(__linux__)
+TEST(ScoringQueue, ItsThreadRunsAtTheNiceValueAboveTheCallers) {
+  const auto nice_now = [] { return getpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid))); };
+  const int caller = nice_now();
+  int seen = -100;
+  ScoringQueue q(1, 3);
+  q.Submit([&] { seen = nice_now(); });
+  q.Wait();
+  EXPECT_EQ(seen, std::min(19, caller + 3));
+  EXPECT_EQ(nice_now(), caller);  // the caller's own is unchanged
+}
+#endif
 
 TEST(ScoringQueue, AFailedJobIsRethrownOnceAndDropsTheJobsAfterIt) {
   ScoringQueue q(8);

@@ -12,11 +12,20 @@
 #include <mutex>
 #include <thread>
 
+#if defined(__linux__)
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace ceilsim {
 
 class ScoringQueue {
  public:
-  explicit ScoringQueue(size_t depth) : depth_(depth < 1 ? 1 : depth) {}
+  // `nice` (Linux: the thread's own nice value, raised from the process's; 0 = as the caller)
+  // lets the robot's step take a core first whenever both want it, so the jobs fill the time
+  // the step leaves idle. Only when the jobs run, never what they compute, depends on it.
+  explicit ScoringQueue(size_t depth, int nice = 0) : depth_(depth < 1 ? 1 : depth), nice_(nice) {}
   ScoringQueue(const ScoringQueue&) = delete;
   ScoringQueue& operator=(const ScoringQueue&) = delete;
   ~ScoringQueue() {
@@ -56,6 +65,12 @@ class ScoringQueue {
     std::rethrow_exception(e);
   }
   void Work() {
+#if defined(__linux__)
+    if (nice_ > 0) {  // best effort: a thread may always lower its own priority
+      const int tid = int(syscall(SYS_gettid));
+      (void)setpriority(PRIO_PROCESS, id_t(tid), getpriority(PRIO_PROCESS, id_t(tid)) + nice_);
+    }
+#endif
     std::unique_lock<std::mutex> lock(m_);
     for (;;) {
       wake_.wait(lock, [this] { return stop_ || !jobs_.empty(); });
@@ -81,6 +96,7 @@ class ScoringQueue {
   }
 
   const size_t depth_;
+  const int nice_;
   std::mutex m_;
   std::condition_variable wake_, idle_;
   std::deque<std::function<void()>> jobs_;

@@ -102,7 +102,7 @@ void Simulation::Init() {
                      std::to_string(scenario_.robot_radius) + " m");
   map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   impl_ = std::make_unique<Impl>();
-  if (overlap) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth);
+  if (overlap) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth, kScoringNice);
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
   if (scenario_.localization.icp_target_fused) localizer_->SetFusedMap(&map_->surfels());
   impl_->corners = eval::ExtractTrueCorners(*world_);
@@ -454,7 +454,8 @@ void Simulation::Impl::ScoreLandmarks(const Pose& true_pose, const ImageF& exact
 
 void Simulation::OverlapScoring(bool on) {
   FinishScoring();
-  if (on && !impl_->queue) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth);
+  if (on && !impl_->queue)
+    impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth, kScoringNice);
   if (!on) impl_->queue.reset();
 }
 

@@ -172,7 +172,9 @@ class Simulation {
   // a thread of its own, frames in order, up to kScoringDepth frames behind the step; every
   // score is the same as without it. ScoreMap, landmark_totals and last_landmarks wait for it;
   // FinishScoring also fills the frames' timings.scoring (call it before reading them).
+  // The scoring thread runs at nice +kScoringNice (Linux), so the step's threads come first.
   static constexpr size_t kScoringDepth = 4;
+  static constexpr int kScoringNice = 10;
   void OverlapScoring(bool on);
   bool overlapped_scoring() const;
   void WaitScoring() const;
