@@ -128,8 +128,10 @@ void Inject(Simulation& sim, const std::vector<Injection>& injections, size_t st
 
 int Run(const std::string& scenario_path, const std::string& out, const std::string& tum,
         const std::vector<std::string>& kidnaps, const std::vector<std::string>& losts,
-        bool relocalize, const std::string& world_path) {
+        bool relocalize, const std::string& world_path, const std::string& scoring) {
   const auto t_start = std::chrono::steady_clock::now();
+  if (scoring != "beside" && scoring != "after")
+    throw InputError("--scoring '" + scoring + "': expected beside or after");
   CatchStopSignals();  // Ctrl-C / SIGTERM from here on: stop after the frame, write what is done
   Scenario scenario = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
   const std::vector<Injection> injections = ParseInjections(kidnaps, losts);
@@ -150,7 +152,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     scenario.motions = planned.motions;
   }
   Simulation sim(scenario, std::move(world));
-  sim.OverlapScoring(true);  // the scoring of frame k beside step k + 1: the same scores
+  sim.OverlapScoring(scoring == "beside");  // frame k's scoring beside step k + 1: same scores
   RelocalizationLoopOptions lo;
   lo.relocalizer.seed = scenario.seed;
   RelocalizationLoop loop(lo);
@@ -336,7 +338,15 @@ const VerbRegistration kRun{
        sub.add_option("--lost", *losts, "STEP: after script step STEP tell the robot it is lost");
        sub.add_flag("--no-relocalize", *no_reloc,
                     "Do not detect being lost nor relocalize (docs/relocalization.md)");
-       return [=] { return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc, *world); };
+       auto scoring = std::make_shared<std::string>("beside");
+       sub.add_option("--scoring", *scoring,
+                      "beside: each frame's ground-truth scoring on a thread of its own beside "
+                      "the next step; after: after each step (the same scores either way; "
+                      "docs/evaluation.md)")
+           ->capture_default_str();
+       return [=] {
+         return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc, *world, *scoring);
+       };
      },
      "Run a scenario headless: map, trajectories and metrics"}};
 

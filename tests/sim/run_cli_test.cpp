@@ -6,6 +6,8 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 #include "../common/cli_run.h"
 #include "ceilsim/core/io.h"
@@ -95,6 +97,35 @@ TEST(RunCliTest, SigtermWritesWhatIsDone) {
   EXPECT_EQ(ceilsim::ReadPly((out / "map.ply").string()).points.empty(), false);
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".part-"), std::string::npos) << e.path();
+}
+
+// metrics.json without its timing lines (wall_time_s, timing_ms.*): what the run computed.
+std::string Scores(const fs::path& metrics) {
+  std::istringstream in(Slurp(metrics));
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.find("\"timing_ms.") == std::string::npos &&
+        line.find("\"wall_time_s\"") == std::string::npos)
+      out += line + "\n";
+  return out;
+}
+
+TEST(RunCliTest, ScoringBesideTheStepGivesTheBytesOfScoringAfterIt) {
+  std::ofstream(TestDir() / "s.yaml") << kScenario;
+  const std::string run = "run --scenario " + (TestDir() / "s.yaml").string() + " --out ";
+  ASSERT_EQ(Ceilsim(run + (TestDir() / "after").string() + " --scoring after"), 0);
+  ASSERT_EQ(Ceilsim(run + (TestDir() / "beside").string()), 0);  // the default
+  for (const char* f :
+       {"map.ply", "trajectory_true.txt", "trajectory_odom.txt", "trajectory_est.txt"})
+    EXPECT_EQ(Slurp(TestDir() / "after" / f), Slurp(TestDir() / "beside" / f)) << f;
+  const std::string after = Scores(TestDir() / "after" / "metrics.json");
+  EXPECT_EQ(after, Scores(TestDir() / "beside" / "metrics.json"));
+  // The scores are there to compare: two landmark-scored frames (0 and 5), a completeness.
+  EXPECT_NE(after.find("\"landmarks.scored_frames\": 2"), std::string::npos) << after;
+  EXPECT_NE(after.find("\"map.completeness\""), std::string::npos);
+  std::string err;
+  EXPECT_EQ(Ceilsim(run + (TestDir() / "bad").string() + " --scoring sideways", &err), 2);
+  EXPECT_NE(err.find("--scoring 'sideways'"), std::string::npos) << err;
 }
 
 TEST(RunCliTest, BadInputExitsWithTwoAndOneLine) {
