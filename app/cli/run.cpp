@@ -128,10 +128,13 @@ void Inject(Simulation& sim, const std::vector<Injection>& injections, size_t st
 
 int Run(const std::string& scenario_path, const std::string& out, const std::string& tum,
         const std::vector<std::string>& kidnaps, const std::vector<std::string>& losts,
-        bool relocalize, const std::string& world_path, const std::string& scoring) {
+        bool relocalize, const std::string& world_path, const std::string& scoring,
+        int scoring_nice) {
   const auto t_start = std::chrono::steady_clock::now();
   if (scoring != "beside" && scoring != "after")
     throw InputError("--scoring '" + scoring + "': expected beside or after");
+  if (scoring_nice < 0 || scoring_nice > 19)
+    throw InputError("--scoring-nice " + std::to_string(scoring_nice) + ": expected 0..19");
   CatchStopSignals();  // Ctrl-C / SIGTERM from here on: stop after the frame, write what is done
   Scenario scenario = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
   const std::vector<Injection> injections = ParseInjections(kidnaps, losts);
@@ -152,7 +155,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     scenario.motions = planned.motions;
   }
   Simulation sim(scenario, std::move(world));
-  sim.OverlapScoring(scoring == "beside");  // frame k's scoring beside step k + 1: same scores
+  sim.OverlapScoring(scoring == "beside", scoring_nice);  // frame k beside step k + 1
   RelocalizationLoopOptions lo;
   lo.relocalizer.seed = scenario.seed;
   RelocalizationLoop loop(lo);
@@ -344,8 +347,14 @@ const VerbRegistration kRun{
                       "the next step; after: after each step (the same scores either way; "
                       "docs/evaluation.md)")
            ->capture_default_str();
+       auto scoring_nice = std::make_shared<int>(0);
+       sub.add_option("--scoring-nice", *scoring_nice,
+                      "0..19: the scoring thread's nice value above the process's (with "
+                      "--scoring beside; the step's threads then take a core first)")
+           ->capture_default_str();
        return [=] {
-         return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc, *world, *scoring);
+         return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc, *world, *scoring,
+                    *scoring_nice);
        };
      },
      "Run a scenario headless: map, trajectories and metrics"}};

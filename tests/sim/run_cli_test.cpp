@@ -115,17 +115,22 @@ TEST(RunCliTest, ScoringBesideTheStepGivesTheBytesOfScoringAfterIt) {
   const std::string run = "run --scenario " + (TestDir() / "s.yaml").string() + " --out ";
   ASSERT_EQ(Ceilsim(run + (TestDir() / "after").string() + " --scoring after"), 0);
   ASSERT_EQ(Ceilsim(run + (TestDir() / "beside").string()), 0);  // the default
+  ASSERT_EQ(Ceilsim(run + (TestDir() / "niced").string() + " --scoring-nice 10"), 0);
   for (const char* f :
        {"map.ply", "trajectory_true.txt", "trajectory_odom.txt", "trajectory_est.txt"})
     EXPECT_EQ(Slurp(TestDir() / "after" / f), Slurp(TestDir() / "beside" / f)) << f;
   const std::string after = Scores(TestDir() / "after" / "metrics.json");
   EXPECT_EQ(after, Scores(TestDir() / "beside" / "metrics.json"));
+  EXPECT_EQ(after, Scores(TestDir() / "niced" / "metrics.json"));
+  EXPECT_EQ(Slurp(TestDir() / "after" / "map.ply"), Slurp(TestDir() / "niced" / "map.ply"));
   // The scores are there to compare: two landmark-scored frames (0 and 5), a completeness.
   EXPECT_NE(after.find("\"landmarks.scored_frames\": 2"), std::string::npos) << after;
   EXPECT_NE(after.find("\"map.completeness\""), std::string::npos);
   std::string err;
   EXPECT_EQ(Ceilsim(run + (TestDir() / "bad").string() + " --scoring sideways", &err), 2);
   EXPECT_NE(err.find("--scoring 'sideways'"), std::string::npos) << err;
+  EXPECT_EQ(Ceilsim(run + (TestDir() / "bad").string() + " --scoring-nice 20", &err), 2);
+  EXPECT_NE(err.find("--scoring-nice 20"), std::string::npos) << err;
 }
 
 TEST(RunCliTest, BadInputExitsWithTwoAndOneLine) {

@@ -48,6 +48,7 @@ struct Simulation::Impl {
   // Scoring beside the next step (OverlapScoring): the queue, the detections of the last
   // scored frame (what last_landmarks() shows then) and each finished frame's scoring time.
   std::unique_ptr<ScoringQueue> queue;
+  int scoring_nice = 0;
   std::vector<Landmark> scored_landmarks;
   std::mutex timings_mutex;
   std::vector<std::pair<size_t, double>> scoring_ms;  // (frames_ index, ms), in frame order
@@ -88,6 +89,7 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::Init() {
   const bool overlap = impl_ && impl_->queue;
+  const int nice = impl_ ? impl_->scoring_nice : 0;
   if (impl_) FinishScoring();
   scenario_.Validate();
   if (scenario_.tour && scenario_.world != "default")
@@ -102,7 +104,8 @@ void Simulation::Init() {
                      std::to_string(scenario_.robot_radius) + " m");
   map_ = std::make_unique<PointMap>(ResolvedMapOptions(scenario_));
   impl_ = std::make_unique<Impl>();
-  if (overlap) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth, kScoringNice);
+  impl_->scoring_nice = nice;
+  if (overlap) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth, nice);
   localizer_ = std::make_unique<Localizer>(scenario_.localization);
   if (scenario_.localization.icp_target_fused) localizer_->SetFusedMap(&map_->surfels());
   impl_->corners = eval::ExtractTrueCorners(*world_);
@@ -452,11 +455,11 @@ void Simulation::Impl::ScoreLandmarks(const Pose& true_pose, const ImageF& exact
   t.matched += s.matched_corners;
 }
 
-void Simulation::OverlapScoring(bool on) {
+void Simulation::OverlapScoring(bool on, int nice) {
   FinishScoring();
-  if (on && !impl_->queue)
-    impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth, kScoringNice);
-  if (!on) impl_->queue.reset();
+  impl_->queue.reset();
+  impl_->scoring_nice = nice;
+  if (on) impl_->queue = std::make_unique<ScoringQueue>(kScoringDepth, nice);
 }
 
 bool Simulation::overlapped_scoring() const { return impl_->queue != nullptr; }

@@ -172,10 +172,10 @@ class Simulation {
   // a thread of its own, frames in order, up to kScoringDepth frames behind the step; every
   // score is the same as without it. ScoreMap, landmark_totals and last_landmarks wait for it;
   // FinishScoring also fills the frames' timings.scoring (call it before reading them).
-  // The scoring thread runs at nice +kScoringNice (Linux), so the step's threads come first.
+  // `nice` (Linux, 0..19): the scoring thread's nice value above the process's, so that the
+  // step's threads take a core first when both want it (never changes what is computed).
   static constexpr size_t kScoringDepth = 4;
-  static constexpr int kScoringNice = 10;
-  void OverlapScoring(bool on);
+  void OverlapScoring(bool on, int nice = 0);
   bool overlapped_scoring() const;
   void WaitScoring() const;
   void FinishScoring();
