@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iostream>
 
 #include "ceilsim/core/atomic_file.h"
@@ -127,7 +128,13 @@ void Inject(Simulation& sim, const std::vector<Injection>& injections, size_t st
 
 int Run(const std::string& scenario_path, const std::string& out, const std::string& tum,
         const std::vector<std::string>& kidnaps, const std::vector<std::string>& losts,
-        bool relocalize, const std::string& world_path) {
+        bool relocalize, const std::string& world_path, const std::string& scoring,
+        int scoring_nice) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (scoring != "beside" && scoring != "after")
+    throw InputError("--scoring '" + scoring + "': expected beside or after");
+  if (scoring_nice < 0 || scoring_nice > 19)
+    throw InputError("--scoring-nice " + std::to_string(scoring_nice) + ": expected 0..19");
   CatchStopSignals();  // Ctrl-C / SIGTERM from here on: stop after the frame, write what is done
   Scenario scenario = scenario_path.empty() ? DefaultScenario() : LoadScenario(scenario_path);
   const std::vector<Injection> injections = ParseInjections(kidnaps, losts);
@@ -148,6 +155,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     scenario.motions = planned.motions;
   }
   Simulation sim(scenario, std::move(world));
+  sim.OverlapScoring(scoring == "beside", scoring_nice);  // frame k beside step k + 1
   RelocalizationLoopOptions lo;
   lo.relocalizer.seed = scenario.seed;
   RelocalizationLoop loop(lo);
@@ -163,6 +171,7 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
   const size_t total = sim.ScriptLength();
   size_t done = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const double startup_s = std::chrono::duration<double>(t0 - t_start).count();
   sim.Measure();  // the first view, before any motion
   if (!tum.empty())
     depths.push_back(RangeToDepth(sim.last_measurement().intrinsics, sim.last_measurement().range));
@@ -192,22 +201,27 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     Inject(sim, injections, done);
     progress.Update(done);
   }
+  sim.FinishScoring();  // the last frames' scoring, and every frame's timings.scoring
   progress.Finish();
   const bool interrupted = StopRequested();
   if (interrupted)
     std::fprintf(stderr,
                  "ceilsim run: stopped by %s after %zu of %zu steps; writing what is done\n",
                  StopSignal() == SIGINT ? "SIGINT" : "SIGTERM", done, total);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t_end = std::chrono::steady_clock::now();
+  const double wall_s = std::chrono::duration<double>(t_end - t0).count();
 
-  WritePly(out + "/map.ply", sim.map().ToCloud());
-  WriteTum(out + "/trajectory_true.txt", sim.TrueTrajectory());
-  WriteTum(out + "/trajectory_odom.txt", sim.OdometryTrajectory());
-  WriteTum(out + "/trajectory_est.txt", sim.EstimatedTrajectory());
-  if (!tum.empty()) WriteTumExport(sim, depths, tum);
-
+  // The files on a thread of their own while the map is scored: both only read the finished
+  // run (docs/evaluation.md "The end of a run").
+  std::future<void> written = std::async(std::launch::async, [&] {
+    WritePly(out + "/map.ply", sim.map().ToCloud());
+    WriteTum(out + "/trajectory_true.txt", sim.TrueTrajectory());
+    WriteTum(out + "/trajectory_odom.txt", sim.OdometryTrajectory());
+    WriteTum(out + "/trajectory_est.txt", sim.EstimatedTrajectory());
+    if (!tum.empty()) WriteTumExport(sim, depths, tum);
+  });
   const RunFigures fig = MeasureRun(sim);
+  written.get();  // a write error is thrown here
   const Simulation::MapScore& score = fig.score;
   const MapStatistics& stats = fig.stats;
   JsonObject m = RunMetricsHead(sim, fig, wall_s, interrupted);
@@ -267,9 +281,26 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
       "  step (median)   render %.2f ms, back-project %.2f ms, localize %.2f ms, insert %.2f ms\n",
       fig.render_ms, fig.backproject_ms, fig.localize_ms, fig.insert_ms);
   std::printf(
-      "                  of insert the map %.2f ms, the ICP target %.2f ms; scoring after the "
-      "step %.2f ms\n",
-      fig.map_insert_ms, fig.target_ms, fig.scoring_ms);
+      "                  of insert the map %.2f ms, the ICP target %.2f ms; scoring %.2f ms "
+      "(%s)\n",
+      fig.map_insert_ms, fig.target_ms, fig.scoring_ms,
+      sim.overlapped_scoring() ? "beside the next step" : "after the step");
+  {
+    // Where a frame's wall time goes (docs/evaluation.md "The run's own time"): the step's
+    // mean, the scoring's (on its own thread beside the next step) and the rest of the loop.
+    double step_ms = 0.0, scoring_ms = 0.0;
+    for (const FrameRecord& f : sim.frames()) {
+      step_ms += f.timings.total;
+      scoring_ms += f.timings.scoring;
+    }
+    const double n = double(std::max<size_t>(1, sim.frames().size()));
+    const double frame_ms = 1000.0 * wall_s / n;
+    std::printf(
+        "  loop (mean)     %.2f ms a frame: the step %.2f ms, scoring beside it %.2f ms, the "
+        "rest %.2f ms; start-up %.2f s, end %.2f s\n",
+        frame_ms, step_ms / n, scoring_ms / n, frame_ms - step_ms / n, startup_s,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_end).count());
+  }
   PrintRunReport(sim);
   for (const RelocalizationEvent& e : loop.events())
     std::printf(
@@ -310,7 +341,21 @@ const VerbRegistration kRun{
        sub.add_option("--lost", *losts, "STEP: after script step STEP tell the robot it is lost");
        sub.add_flag("--no-relocalize", *no_reloc,
                     "Do not detect being lost nor relocalize (docs/relocalization.md)");
-       return [=] { return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc, *world); };
+       auto scoring = std::make_shared<std::string>("beside");
+       sub.add_option("--scoring", *scoring,
+                      "beside: each frame's ground-truth scoring on a thread of its own beside "
+                      "the next step; after: after each step (the same scores either way; "
+                      "docs/evaluation.md)")
+           ->capture_default_str();
+       auto scoring_nice = std::make_shared<int>(0);
+       sub.add_option("--scoring-nice", *scoring_nice,
+                      "0..19: the scoring thread's nice value above the process's (with "
+                      "--scoring beside; the step's threads then take a core first)")
+           ->capture_default_str();
+       return [=] {
+         return Run(*scenario, *out, *tum, *kidnaps, *losts, !*no_reloc, *world, *scoring,
+                    *scoring_nice);
+       };
      },
      "Run a scenario headless: map, trajectories and metrics"}};
 
