@@ -231,17 +231,25 @@ namespace {
 // faces east (the east wall 3.5 m ahead fixes x).
 struct GateRun {
   Simulation sim;
-  explicit GateRun(double sigmas) : sim(Gated(sigmas), BoxWithPillar()) {
+  // yaw_ungated: the explorer's gate (ceilsim explore), whose yaw floor is half a turn.
+  explicit GateRun(double sigmas, bool keeps_yaw = false, bool yaw_ungated = false)
+      : sim(Gated(sigmas, keeps_yaw, yaw_ungated), BoxWithPillar()) {
     sim.Measure();
     for (int i = 0; i < 36; ++i) sim.Step({Motion::Kind::kTurn, Deg2Rad(10.0), {}});
   }
-  static Scenario Gated(double sigmas) {
+  static Scenario Gated(double sigmas, bool keeps_yaw, bool yaw_ungated) {
     Scenario s = Loop(LocalizationMode::kIcp);
     s.odometry = OdometryNoise{};
     s.localization.max_correction_sigmas = sigmas;
+    s.localization.gate_keeps_yaw = keeps_yaw;
+    if (yaw_ungated) s.localization.correction_floor_rad = kPi;
     return s;
   }
   double ErrorX() const { return sim.robot().Estimate().x - sim.true_pose().x; }
+  double ErrorY() const { return sim.robot().Estimate().y - sim.true_pose().y; }
+  double ErrorYawDeg() const {
+    return Rad2Deg(WrapAngle(sim.robot().Estimate().yaw - sim.true_pose().yaw));
+  }
   double Error() const {
     const PlanarPose t = sim.true_pose(), e = sim.robot().Estimate();
     return std::hypot(t.x - e.x, t.y - e.y);
@@ -284,6 +292,46 @@ TEST(OdometryGateTest, CorrectionsWithinTheFloorsAlwaysPass) {
   const FrameRecord& f = g.sim.Measure();
   EXPECT_TRUE(f.localization.accepted) << f.localization.message;
   EXPECT_LT(g.Error(), 0.004);  // corrected (the target's planes lag by a few mm)
+}
+
+// A turn's yaw error with a position error beyond the gate (docs/navigation.md, "The gate and
+// the yaw"; the corridor plan's doorway, steps 343-355): 3 deg and 3 cm, what an in-place turn
+// with the odometry's 2 deg/rad and a scan that moved the position leave. The registration
+// moves the position by ~3 cm at a prior of ~1 mm: refused. Before gate_keeps_yaw the yaw
+// error went with it, and the refused frame entered the map at that yaw.
+TEST(OdometryGateTest, RefusingThePositionKeptTheTurnsYawError) {
+  GateRun g(3.0, false, true);
+  ASSERT_LT(g.Error(), 0.002);
+  const double x0 = g.ErrorX(), yaw0 = g.ErrorYawDeg();
+  g.sim.InjectOdometryError(0.03, 0.0, Deg2Rad(3.0));
+  const FrameRecord& f = g.sim.Measure();
+  EXPECT_FALSE(f.localization.accepted) << f.localization.message;
+  EXPECT_TRUE(f.localization.gated);
+  EXPECT_NEAR(g.ErrorYawDeg(), yaw0 + 3.0, 1e-9);  // odometry kept whole
+  EXPECT_NEAR(g.ErrorX(), x0 + 0.03, 1e-9);
+  std::printf("gate, yaw not kept: correction %.4f m %.3f deg (%.1f sigma)\n",
+              f.localization.correction_m, Rad2Deg(f.localization.correction_yaw),
+              f.localization.correction_sigmas);
+  // The correction the scan asked for takes back the yaw and the position (to the target's lag).
+  EXPECT_NEAR(Rad2Deg(f.localization.correction_yaw), -3.0, 0.3);
+  EXPECT_GT(f.localization.correction_m, 0.015);
+}
+
+TEST(OdometryGateTest, WithGateKeepsYawTheYawIsTakenAndThePositionHeld) {
+  GateRun g(3.0, true, true);
+  ASSERT_LT(g.Error(), 0.002);
+  const double x0 = g.ErrorX(), y0 = g.ErrorY();
+  g.sim.InjectOdometryError(0.03, 0.0, Deg2Rad(3.0));
+  const FrameRecord& f = g.sim.Measure();
+  // Taken, with the position held exactly at the prediction and the yaw the scan's.
+  EXPECT_TRUE(f.localization.accepted) << f.localization.message;
+  EXPECT_TRUE(f.localization.gated);
+  EXPECT_NE(f.localization.message.find("position refused"), std::string::npos)
+      << f.localization.message;
+  EXPECT_NEAR(g.ErrorX(), x0 + 0.03, 1e-9);
+  EXPECT_NEAR(g.ErrorY(), y0, 1e-9);
+  std::printf("gate keeps yaw: yaw error after %.3f deg\n", g.ErrorYawDeg());
+  EXPECT_LT(std::abs(g.ErrorYawDeg()), 0.3);
 }
 
 }  // namespace

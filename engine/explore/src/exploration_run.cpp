@@ -82,9 +82,10 @@ ExploreResult RunExploration(
       const LocalizationReport& l = sim.frames().back().localization;
       std::fprintf(stderr,
                    "truth %d error %.3f m %.2f deg: fitness %.2f rmse %.4f degenerate %d "
-                   "info %.1f sigma %.3f m%s%s\n",
+                   "info %.1f sigma %.3f m %.2f deg correction %.3f m %.2f deg %.1f sigma%s%s\n",
                    ex.steps(), error(), Rad2Deg(WrapAngle(e.yaw - t.yaw)), l.fitness, l.rmse,
-                   l.degenerate, l.information_min, l.position_sigma,
+                   l.degenerate, l.information_min, l.position_sigma, Rad2Deg(l.yaw_sigma),
+                   l.correction_m, Rad2Deg(l.correction_yaw), l.correction_sigmas,
                    l.accepted ? "" : " refused: ", l.accepted ? "" : l.message.c_str());
     }
     if (sim.bumps() != bumps) {

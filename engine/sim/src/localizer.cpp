@@ -361,6 +361,12 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   rep.degenerate = r.degenerate_directions;
   rep.accepted = v.accepted;
   rep.message = v.accepted ? "" : "registration refused: " + v.reason + "; keeping odometry";
+  // The information the scan gave over x, y, yaw (for the covariance below): all of it, or
+  // the yaw's alone when the gate held the position (gate_keeps_yaw).
+  Eigen::Matrix3d scan_information;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) scan_information(a, b) = r.information(idx[a], idx[b]) / unit;
+  Eigen::Isometry3d corrected = r.pose;
   if (v.accepted && settings_.motion_prior && settings_.max_correction_sigmas > 0.0 &&
       has_previous_final_) {
     // The odometry gate (scenario.h): the correction from the prediction against the prior.
@@ -374,9 +380,13 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
     const double m = std::sqrt(std::max(0.0, dp.dot(P.topLeftCorner<2, 2>().ldlt().solve(dp))));
     const double my = std::abs(d.z()) / std::sqrt(std::max(P(2, 2), 1e-20));
     const double k = settings_.max_correction_sigmas;
-    if ((m > k && dp.norm() > settings_.correction_floor_m) ||
-        (my > k && std::abs(d.z()) > settings_.correction_floor_rad)) {
+    rep.correction_m = dp.norm();
+    rep.correction_yaw = d.z();
+    rep.correction_sigmas = m;
+    const bool position_refused = m > k && dp.norm() > settings_.correction_floor_m;
+    if (position_refused || (my > k && std::abs(d.z()) > settings_.correction_floor_rad)) {
       rep.accepted = false;
+      rep.gated = position_refused;
       char why[160];
       std::snprintf(why, sizeof why,
                     "registration refused: it moves the odometry prediction %.3f m %.2f deg, "
@@ -384,8 +394,44 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
                     dp.norm(), Rad2Deg(d.z()), m, my);
       rep.message = why;
     }
+    if (position_refused && settings_.gate_keeps_yaw &&
+        !(my > k && std::abs(d.z()) > settings_.correction_floor_rad)) {
+      // The position stays the prediction's; the yaw is the scan's, registered again with the
+      // position held there (a stiff prior on x and y alone): the yaw that explains the scan
+      // from where odometry says the robot is, not the yaw of the slid pose.
+      localization::RegistrationOptions held = o;
+      const double stiff = 1e9 * std::max(1.0, o.prior_information.cwiseAbs().maxCoeff());
+      for (int a : {0, 1})
+        for (int b = 0; b < 6; ++b)
+          held.prior_information(a, b) = held.prior_information(b, a) = 0.0;
+      held.prior_information(0, 0) = held.prior_information(1, 1) = stiff;
+      held.prior_information(5, 5) = o.prior_information(5, 5);
+      // The degeneracy-aware update would hold directions that mix the position with the yaw
+      // (a wall's along direction and the yaw, say) at the prediction, and with the position
+      // held that holds the yaw: off; the yaw's own information decides.
+      held.degeneracy_threshold = 0.0;
+      const localization::RegistrationResult y =
+          localization::Register(source, weights, normals, *target, *pose, held);
+      const localization::GuardVerdict vy = localization::CheckRegistration(y, g);
+      if (vy.accepted) {
+        corrected = *pose;
+        corrected.linear() = y.pose.linear();
+        rep.accepted = true;
+        rep.fitness = y.fitness;
+        rep.rmse = y.inlier_rmse;
+        const Eigen::Matrix3d ry = y.pose.linear() * pose->linear().transpose();
+        char why[200];
+        std::snprintf(why, sizeof why,
+                      "position refused: the registration moves the odometry prediction %.3f "
+                      "m, %.1f sigma; its yaw with the position held taken (%.2f deg)",
+                      dp.norm(), m, Rad2Deg(std::atan2(ry(1, 0), ry(0, 0))));
+        rep.message = why;
+        scan_information.setZero();
+        scan_information(2, 2) = y.information(5, 5) / unit;
+      }
+    }
   }
-  if (rep.accepted) *pose = r.pose;
+  if (rep.accepted) *pose = corrected;
   // Drive steps (no turn) whose yaw the scan fixed teach the drift: the whole correction of
   // the raw odometry's yaw per metre driven. Turns add their own random error: left out.
   if (settings_.calibrate_yaw_drift && rep.accepted && step_distance > 0.02 &&
@@ -397,12 +443,7 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
   rep.yaw_drift = YawDrift();
   // The estimate's covariance after the step: the prediction's, less what the scan told.
   Eigen::Matrix3d post = P;
-  if (rep.accepted) {
-    Eigen::Matrix3d I;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) I(a, b) = r.information(idx[a], idx[b]) / unit;
-    post = localization::FuseInformation(P, I);
-  }
+  if (rep.accepted) post = localization::FuseInformation(P, scan_information);
   cov_ = post;
   cov_updated_ = true;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(post.topLeftCorner<2, 2>());

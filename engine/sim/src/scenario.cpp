@@ -355,6 +355,8 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
       l.Number("correction_floor_deg", &deg, 0, 180);
       s.localization.correction_floor_rad = Deg2Rad(deg);
     }
+    l.Get("gate_keeps_yaw", &s.localization.gate_keeps_yaw);
+    l.Get("gated_frames_in_target", &s.localization.gated_frames_in_target);
     l.Get("depth_weighting", &s.localization.depth_weighting);
     l.Number("depth_sigma_a", &s.localization.depth_sigma_a, 0, 1);
     l.Number("depth_sigma_b", &s.localization.depth_sigma_b, 0, 1);
@@ -623,7 +625,9 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Value << s.localization.degeneracy_threshold << YAML::Key << "max_correction_sigmas"
     << YAML::Value << s.localization.max_correction_sigmas << YAML::Key << "correction_floor_m"
     << YAML::Value << s.localization.correction_floor_m << YAML::Key << "correction_floor_deg"
-    << YAML::Value << Rad2Deg(s.localization.correction_floor_rad) << YAML::Key << "depth_weighting"
+    << YAML::Value << Rad2Deg(s.localization.correction_floor_rad) << YAML::Key << "gate_keeps_yaw"
+    << YAML::Value << s.localization.gate_keeps_yaw << YAML::Key << "gated_frames_in_target"
+    << YAML::Value << s.localization.gated_frames_in_target << YAML::Key << "depth_weighting"
     << YAML::Value << s.localization.depth_weighting << YAML::Key << "depth_sigma_a" << YAML::Value
     << s.localization.depth_sigma_a << YAML::Key << "depth_sigma_b" << YAML::Value
     << s.localization.depth_sigma_b << YAML::Key << "depth_sigma_c" << YAML::Value

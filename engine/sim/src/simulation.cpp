@@ -240,7 +240,10 @@ const FrameRecord& Simulation::Measure() {
     map_->InsertFrame(body, T, last_.intrinsics);
     const auto m1 = Clock::now();
     map_ms = Ms(m0, m1);
-    localizer_->AddToMap(registration_points, T);
+    // A frame whose position the odometry gate refused stays out of the ICP target when the
+    // scenario says so (LocalizationSettings::gated_frames_in_target).
+    if (!rec.localization.gated || scenario_.localization.gated_frames_in_target)
+      localizer_->AddToMap(registration_points, T);
     target_ms = Ms(m1, Clock::now());
   }
   localizer_->EndFrame(T);
@@ -439,6 +442,10 @@ LocalizationReport Simulation::Localize(const std::vector<Eigen::Vector3d>& body
       rep.position_sigma = icp.position_sigma;
       rep.yaw_sigma = icp.yaw_sigma;
       rep.yaw_drift = icp.yaw_drift;
+      rep.correction_m = icp.correction_m;
+      rep.correction_yaw = icp.correction_yaw;
+      rep.correction_sigmas = icp.correction_sigmas;
+      rep.gated = icp.gated;
     }
     if (icp.accepted) robot_.SetEstimateFromCamera(T);
   }

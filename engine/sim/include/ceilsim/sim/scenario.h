@@ -148,6 +148,16 @@ struct LocalizationSettings {
   double max_correction_sigmas = 0.0;
   double correction_floor_m = 0.015;                   // m: corrections this small always pass
   double correction_floor_rad = 0.017453292519943295;  // rad (1 deg)
+  // What the gate does with a registration it refuses for its position (docs/navigation.md,
+  // "The gate and the yaw"): false = the robot keeps odometry whole; true = the scan is
+  // registered again with the position held at the prediction, and that registration's yaw is
+  // taken when the guard accepts it (the position stays odometry's). A turn's own yaw error
+  // (2 deg/rad) otherwise stays whenever the scan that would correct it also moves the
+  // position by more than the gate allows.
+  bool gate_keeps_yaw = false;
+  // Frames whose position the gate refused go into the ICP target too (true) or not (false:
+  // their position is odometry's, which the scan contradicted).
+  bool gated_frames_in_target = true;
   // Each source point and map observation weighs as its inverse depth variance from the
   // robot's belief of its sensor, sigma(z) = a + b (z - c)^2 (the Kinect v1 figures by
   // default), relative to residual_sigma; false: every point weighs 1.

@@ -39,6 +39,13 @@ struct LocalizationReport {
   // the position along its worst direction (m) and of the yaw (rad); 0 when not tracked.
   double position_sigma = 0.0, yaw_sigma = 0.0;
   double yaw_drift = 0.0;  // rad per metre: the odometry yaw drift the robot has learned (ICP)
+  // The registration's move from the odometry prediction (ICP with the odometry gate on):
+  // position (m), yaw (rad), and how many sigmas of the motion prior the gate found it; 0 when
+  // not computed.
+  double correction_m = 0.0, correction_yaw = 0.0, correction_sigmas = 0.0;
+  // The odometry gate refused the registration's position (the yaw may still have been taken,
+  // LocalizationSettings::gate_keeps_yaw; then `accepted` is true).
+  bool gated = false;
   std::string message;
 };
 
