@@ -334,5 +334,96 @@ TEST(OdometryGateTest, WithGateKeepsYawTheYawIsTakenAndThePositionHeld) {
   EXPECT_LT(std::abs(g.ErrorYawDeg()), 0.3);
 }
 
+// The corridor plan's case on a hand-made world: a corridor 8 m long and 1.6 m wide (y 0.2 to
+// 1.8 m), a 1 m door in its north wall (x 3.5 to 4.5 m) into a 3 x 2.2 m room. The robot turns a
+// full circle in the corridor in front of the door (mapping both), then faces east down the
+// corridor, where the view is two walls and the far end (its axis poorly fixed).
+World CorridorWithDoor() {
+  World w;
+  w.cols = 340;  // 8.5 m
+  w.rows = 180;  // 4.5 m
+  w.scale = 0.025;
+  w.wall.assign(size_t(w.cols) * w.rows, 1);
+  auto clear = [&](double x0, double y0, double x1, double y1) {
+    for (int iy = int(y0 / w.scale); iy < int(y1 / w.scale); ++iy)
+      for (int ix = int(x0 / w.scale); ix < int(x1 / w.scale); ++ix)
+        w.wall[size_t(iy) * w.cols + ix] = 0;
+  };
+  clear(0.2, 0.2, 8.2, 1.8);  // the corridor
+  clear(2.5, 1.9, 5.5, 4.1);  // the room (its south wall 0.1 m thick)
+  clear(3.5, 1.8, 4.5, 1.9);  // the door
+  w.source = "corridor with door";
+  w.Finalize();
+  return w;
+}
+
+struct CorridorGateRun {
+  Simulation sim;
+  explicit CorridorGateRun(bool keeps_yaw) : sim(Setup(keeps_yaw), CorridorWithDoor()) {
+    sim.Measure();
+    for (int i = 0; i < 36; ++i) sim.Step({Motion::Kind::kTurn, Deg2Rad(10.0), {}});
+  }
+  static Scenario Setup(bool keeps_yaw) {
+    Scenario s = GateRun::Gated(3.0, keeps_yaw, true);
+    s.world = "corridor with door";
+    s.start = {4.0, 1.0, 0.0};
+    return s;
+  }
+  double ErrorX() const { return sim.robot().Estimate().x - sim.true_pose().x; }
+  double ErrorY() const { return sim.robot().Estimate().y - sim.true_pose().y; }
+  double ErrorYawDeg() const {
+    return Rad2Deg(WrapAngle(sim.robot().Estimate().yaw - sim.true_pose().yaw));
+  }
+};
+
+// 2.5 deg of yaw and 4 cm along the corridor: the scan's correction moves the position beyond
+// the gate. Without gate_keeps_yaw the yaw error stays, and stays after more frames (the
+// refused frame entered the map at that yaw); with it, the yaw is the scan's at once and the
+// position is held where odometry put it.
+TEST(OdometryGateTest, InACorridorTheOldGateKeptTheWrongYaw) {
+  CorridorGateRun g(false);
+  ASSERT_LT(std::hypot(g.ErrorX(), g.ErrorY()), 0.003);
+  ASSERT_LT(std::abs(g.ErrorYawDeg()), 0.1);
+  const double yaw0 = g.ErrorYawDeg();
+  g.sim.InjectOdometryError(0.04, 0.0, Deg2Rad(2.5));
+  const FrameRecord& f = g.sim.Measure();
+  EXPECT_FALSE(f.localization.accepted) << f.localization.message;
+  EXPECT_TRUE(f.localization.gated);
+  EXPECT_NEAR(g.ErrorYawDeg(), yaw0 + 2.5, 1e-9);
+  for (int i = 0; i < 5; ++i) g.sim.Measure();
+  std::printf("corridor, old gate: yaw error after 5 more frames %.3f deg\n", g.ErrorYawDeg());
+  EXPECT_GT(g.ErrorYawDeg(), 2.3);  // measured 2.494 deg: the scans agree with the map now
+}
+
+TEST(OdometryGateTest, InACorridorTheYawIsTakenWithThePositionHeld) {
+  CorridorGateRun g(true);
+  const double x0 = g.ErrorX(), y0 = g.ErrorY();
+  g.sim.InjectOdometryError(0.04, 0.0, Deg2Rad(2.5));
+  const FrameRecord& f = g.sim.Measure();
+  EXPECT_TRUE(f.localization.accepted) << f.localization.message;
+  EXPECT_TRUE(f.localization.gated) << f.localization.message;
+  EXPECT_NEAR(g.ErrorX(), x0 + 0.04, 1e-9);
+  EXPECT_NEAR(g.ErrorY(), y0, 1e-9);
+  std::printf("corridor, gate keeps yaw: %s; yaw error %.3f deg\n", f.localization.message.c_str(),
+              g.ErrorYawDeg());
+  EXPECT_LT(std::abs(g.ErrorYawDeg()), 0.3);
+}
+
+// An agreement no turn can reach (more than the whole scan): the refused position takes the
+// yaw with it again, exactly odometry.
+TEST(OdometryGateTest, AYawThatDoesNotExplainMoreOfTheScanIsNotTaken) {
+  Scenario s = CorridorGateRun::Setup(true);
+  s.localization.gate_yaw_agreement = 1.0;
+  Simulation sim(s, CorridorWithDoor());
+  sim.Measure();
+  for (int i = 0; i < 36; ++i) sim.Step({Motion::Kind::kTurn, Deg2Rad(10.0), {}});
+  const double yaw0 = Rad2Deg(WrapAngle(sim.robot().Estimate().yaw - sim.true_pose().yaw));
+  sim.InjectOdometryError(0.04, 0.0, Deg2Rad(2.5));
+  const FrameRecord& f = sim.Measure();
+  EXPECT_FALSE(f.localization.accepted) << f.localization.message;
+  EXPECT_NEAR(Rad2Deg(WrapAngle(sim.robot().Estimate().yaw - sim.true_pose().yaw)), yaw0 + 2.5,
+              1e-9);
+}
+
 }  // namespace
 }  // namespace ceilsim

@@ -86,7 +86,8 @@ ExploreResult RunExploration(
                    ex.steps(), error(), Rad2Deg(WrapAngle(e.yaw - t.yaw)), l.fitness, l.rmse,
                    l.degenerate, l.information_min, l.position_sigma, Rad2Deg(l.yaw_sigma),
                    l.correction_m, Rad2Deg(l.correction_yaw), l.correction_sigmas,
-                   l.accepted ? "" : " refused: ", l.accepted ? "" : l.message.c_str());
+                   l.accepted && !l.gated ? "" : " refused: ",
+                   l.accepted && !l.gated ? "" : l.message.c_str());
     }
     if (sim.bumps() != bumps) {
       bumps = sim.bumps();

@@ -413,18 +413,31 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
       const localization::RegistrationResult y =
           localization::Register(source, weights, normals, *target, *pose, held);
       const localization::GuardVerdict vy = localization::CheckRegistration(y, g);
-      if (vy.accepted) {
+      // The scan's agreement: the share of its points within 3 residual sigmas of the map at
+      // the prediction and at the prediction turned to that yaw. The yaw is taken only when it
+      // explains gate_yaw_agreement more of the scan (a registration that slid to a wrong
+      // minimum turns the scan away from the map: corridor and rooms plans, seed 1).
+      Eigen::Isometry3d held_pose = *pose;
+      held_pose.linear() = y.pose.linear();
+      const double tight = 3.0 * settings_.residual_sigma;
+      const double fit_pred =
+          localization::EvaluateRegistration(source, *target, *pose, tight).fitness;
+      const double fit_held =
+          localization::EvaluateRegistration(source, *target, held_pose, tight).fitness;
+      if (vy.accepted && fit_held >= fit_pred + settings_.gate_yaw_agreement) {
         corrected = *pose;
         corrected.linear() = y.pose.linear();
         rep.accepted = true;
         rep.fitness = y.fitness;
         rep.rmse = y.inlier_rmse;
         const Eigen::Matrix3d ry = y.pose.linear() * pose->linear().transpose();
-        char why[200];
+        char why[300];
         std::snprintf(why, sizeof why,
                       "position refused: the registration moves the odometry prediction %.3f "
-                      "m, %.1f sigma; its yaw with the position held taken (%.2f deg)",
-                      dp.norm(), m, Rad2Deg(std::atan2(ry(1, 0), ry(0, 0))));
+                      "m, %.1f sigma; its yaw with the position held taken (%.2f deg: %.0f %% of "
+                      "the scan within %.0f mm, %.0f %% at the prediction)",
+                      dp.norm(), m, Rad2Deg(std::atan2(ry(1, 0), ry(0, 0))), 100.0 * fit_held,
+                      1000.0 * tight, 100.0 * fit_pred);
         rep.message = why;
         scan_information.setZero();
         scan_information(2, 2) = y.information(5, 5) / unit;

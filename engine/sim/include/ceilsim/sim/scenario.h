@@ -155,6 +155,9 @@ struct LocalizationSettings {
   // (2 deg/rad) otherwise stays whenever the scan that would correct it also moves the
   // position by more than the gate allows.
   bool gate_keeps_yaw = false;
+  // ...and only when, turned to that yaw, this much more of the scan (a share of its points)
+  // lies within 3 residual_sigma of the map than at the prediction.
+  double gate_yaw_agreement = 0.02;
   // Frames whose position the gate refused go into the ICP target too (true) or not (false:
   // their position is odometry's, which the scan contradicted).
   bool gated_frames_in_target = true;
