@@ -63,6 +63,11 @@ Scenario ExploreScenario() {
   // house ran with 3-4 deg of yaw error the scans could not take back).
   s.localization.max_correction_sigmas = 3.0;
   s.localization.correction_floor_rad = kPi;
+  // A position the gate refuses no longer takes the scan's yaw with it (docs/navigation.md "The
+  // gate and the yaw"): the corridor plan turned in its doorways with 2-4 deg of the odometry's
+  // turn error, the scans that would have taken it back moved the position 2.5-5 cm at a prior
+  // of 1 mm, and the refused frames drew the map at that yaw (66.9 % -> 96.8 %, seed 1).
+  s.localization.gate_keeps_yaw = true;
   return s;
 }
 
