@@ -394,7 +394,10 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
                     dp.norm(), Rad2Deg(d.z()), m, my);
       rep.message = why;
     }
-    if (position_refused && settings_.gate_keeps_yaw &&
+    // Only from a registration the scan fully constrained: where it left directions to
+    // odometry (a lone wall, a view of floor), its yaw is no evidence either (corpus office,
+    // seed 1, step 1192: two directions degenerate, the held yaw 15.6 deg off).
+    if (position_refused && settings_.gate_keeps_yaw && r.degenerate_directions == 0 &&
         !(my > k && std::abs(d.z()) > settings_.correction_floor_rad)) {
       // The position stays the prediction's; the yaw is the scan's, registered again with the
       // position held there (a stiff prior on x and y alone): the yaw that explains the scan
@@ -424,20 +427,24 @@ LocalizationReport Localizer::Correct(const std::vector<Eigen::Vector3d>& body_p
           localization::EvaluateRegistration(source, *target, *pose, tight).fitness;
       const double fit_held =
           localization::EvaluateRegistration(source, *target, held_pose, tight).fitness;
-      if (vy.accepted && fit_held >= fit_pred + settings_.gate_yaw_agreement) {
+      // And the yaw must be the refused registration's own, within gate_yaw_consistency:
+      // holding the position may move the minimum a little, not to another one.
+      const Eigen::Matrix3d ry = y.pose.linear() * pose->linear().transpose();
+      const double held_yaw = std::atan2(ry(1, 0), ry(0, 0));
+      if (vy.accepted && fit_held >= fit_pred + settings_.gate_yaw_agreement &&
+          std::abs(WrapAngle(held_yaw - d.z())) <= settings_.gate_yaw_consistency_rad) {
         corrected = *pose;
         corrected.linear() = y.pose.linear();
         rep.accepted = true;
         rep.fitness = y.fitness;
         rep.rmse = y.inlier_rmse;
-        const Eigen::Matrix3d ry = y.pose.linear() * pose->linear().transpose();
         char why[300];
         std::snprintf(why, sizeof why,
                       "position refused: the registration moves the odometry prediction %.3f "
                       "m, %.1f sigma; its yaw with the position held taken (%.2f deg: %.0f %% of "
                       "the scan within %.0f mm, %.0f %% at the prediction)",
-                      dp.norm(), m, Rad2Deg(std::atan2(ry(1, 0), ry(0, 0))), 100.0 * fit_held,
-                      1000.0 * tight, 100.0 * fit_pred);
+                      dp.norm(), m, Rad2Deg(held_yaw), 100.0 * fit_held, 1000.0 * tight,
+                      100.0 * fit_pred);
         rep.message = why;
         scan_information.setZero();
         scan_information(2, 2) = y.information(5, 5) / unit;

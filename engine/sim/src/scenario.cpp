@@ -357,6 +357,11 @@ Scenario FromYaml(const YAML::Node& root, const std::string& file) {
     }
     l.Get("gate_keeps_yaw", &s.localization.gate_keeps_yaw);
     l.Number("gate_yaw_agreement", &s.localization.gate_yaw_agreement, -1, 1);
+    if (l.Has("gate_yaw_consistency_deg")) {
+      double deg = 0.0;
+      l.Number("gate_yaw_consistency_deg", &deg, 0, 180);
+      s.localization.gate_yaw_consistency_rad = Deg2Rad(deg);
+    }
     l.Get("gated_frames_in_target", &s.localization.gated_frames_in_target);
     l.Get("depth_weighting", &s.localization.depth_weighting);
     l.Number("depth_sigma_a", &s.localization.depth_sigma_a, 0, 1);
@@ -628,12 +633,13 @@ std::string ScenarioToYaml(const Scenario& s) {
     << YAML::Value << s.localization.correction_floor_m << YAML::Key << "correction_floor_deg"
     << YAML::Value << Rad2Deg(s.localization.correction_floor_rad) << YAML::Key << "gate_keeps_yaw"
     << YAML::Value << s.localization.gate_keeps_yaw << YAML::Key << "gate_yaw_agreement"
-    << YAML::Value << s.localization.gate_yaw_agreement << YAML::Key << "gated_frames_in_target"
-    << YAML::Value << s.localization.gated_frames_in_target << YAML::Key << "depth_weighting"
-    << YAML::Value << s.localization.depth_weighting << YAML::Key << "depth_sigma_a" << YAML::Value
-    << s.localization.depth_sigma_a << YAML::Key << "depth_sigma_b" << YAML::Value
-    << s.localization.depth_sigma_b << YAML::Key << "depth_sigma_c" << YAML::Value
-    << s.localization.depth_sigma_c;
+    << YAML::Value << s.localization.gate_yaw_agreement << YAML::Key << "gate_yaw_consistency_deg"
+    << YAML::Value << Rad2Deg(s.localization.gate_yaw_consistency_rad) << YAML::Key
+    << "gated_frames_in_target" << YAML::Value << s.localization.gated_frames_in_target << YAML::Key
+    << "depth_weighting" << YAML::Value << s.localization.depth_weighting << YAML::Key
+    << "depth_sigma_a" << YAML::Value << s.localization.depth_sigma_a << YAML::Key
+    << "depth_sigma_b" << YAML::Value << s.localization.depth_sigma_b << YAML::Key
+    << "depth_sigma_c" << YAML::Value << s.localization.depth_sigma_c;
   e << YAML::Key << "target_update_every" << YAML::Value << s.localization.target_update_every
     << YAML::Key << "icp_target" << YAML::Value
     << (s.localization.icp_target_fused ? "fused" : "voxel") << YAML::EndMap;

@@ -158,6 +158,9 @@ struct LocalizationSettings {
   // ...and only when, turned to that yaw, this much more of the scan (a share of its points)
   // lies within 3 residual_sigma of the map than at the prediction.
   double gate_yaw_agreement = 0.02;
+  // ...and only when it is within this of the refused registration's own yaw correction, and
+  // that registration had no degenerate direction.
+  double gate_yaw_consistency_rad = 0.017453292519943295;  // rad (1 deg)
   // Frames whose position the gate refused go into the ICP target too (true) or not (false:
   // their position is odometry's, which the scan contradicted).
   bool gated_frames_in_target = true;
