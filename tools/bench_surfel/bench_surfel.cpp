@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     for (int rep = 0; rep < repeat; ++rep) {
       SurfelMap map(options);
       std::vector<double> ms;
-      std::vector<std::vector<double>> stages(6);
+      std::vector<std::vector<double>> stages(7);
       double cpu = 0.0;
       for (const Frame& f : frames) {
         const std::vector<Eigen::Vector3d> body = BackProject(Measurement{K, f.range});
@@ -143,8 +143,9 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const SurfelFrameStats st = map.InsertFrame(body, f.pose, K);
         const SurfelMap::StageTimes& t = map.LastStageTimes();
-        const double lap[6] = {t.prepare, t.project, t.splat, t.measure, t.gather, t.update};
-        for (int k = 0; k < 6; ++k) stages[size_t(k)].push_back(lap[k]);
+        const double lap[7] = {t.prepare, t.project, t.splat, t.measure,
+                               t.merge,   t.gather,  t.update};
+        for (int k = 0; k < 7; ++k) stages[size_t(k)].push_back(lap[k]);
         if (rep == 0) {
           sum.received += st.received;
           sum.merged += st.merged;
@@ -179,9 +180,9 @@ int main(int argc, char** argv) {
     std::printf("insertion a frame (best of %d): median %.3f ms, p90 %.3f ms, mean %.3f ms\n",
                 repeat, Quantile(best, 0.5), Quantile(best, 0.9), best_total / double(best.size()));
     std::printf("CPU time a frame, all threads: %.3f ms\n", best_cpu / double(best.size()));
-    const char* names[6] = {"prepare", "project", "splat", "measure", "gather", "update"};
+    const char* names[7] = {"prepare", "project", "splat", "measure", "merge", "gather", "update"};
     std::printf("stages, median ms (SurfelMap::LastStageTimes):");
-    for (int k = 0; k < 6; ++k)
+    for (int k = 0; k < 7; ++k)
       std::printf(" %s %.3f", names[k], Quantile(best_stages[size_t(k)], 0.5));
     std::printf("\n");
     std::printf("map: %zu surfels (%zu confirmed), %.1f MB, %.1f bytes a confirmed surfel\n",

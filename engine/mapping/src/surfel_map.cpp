@@ -28,6 +28,12 @@ constexpr uint8_t kRadiusMask = 0x3F;
 constexpr uint8_t kNovel = 0x40;  // made from measurements that met no surfel near them
 constexpr uint8_t kKept = 0x80;   // timed out novel and consistent: confirmed single-view
 
+// What Merge did to a surfel, for its block's counts (SurfelMap::Touched::event).
+constexpr uint8_t kMoved = 1;           // merged into: its position moved
+constexpr uint8_t kConfirmedNow = 2;    // merged into and confirmed by it
+constexpr uint8_t kUnconfirmedNow = 4;  // seen through: lost its confirmation
+constexpr uint8_t kDiedNow = 8;         // seen through: removed
+
 // A pixel's code after the measurement pass (Slot::c): the type in bits 30-31, flags, and the
 // index into vis_ of the surfel it met in bits 0-23.
 constexpr uint32_t kTypeShift = 30;
@@ -169,8 +175,7 @@ void SurfelMap::Clear() {
   num_surfels_ = num_confirmed_ = 0;
   frame_ = 0;
   vis_.clear();
-  acc_.clear();
-  acc_of_.clear();
+  for (std::vector<Touched>& c : chunk_touched_) c.clear();
   fresh_.clear();
   fresh_index_.Clear();
 }
@@ -185,10 +190,15 @@ void SurfelMap::Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) cons
                                         double(s.p[2]) - 16384.0);
 }
 
-void SurfelMap::Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const {
-  const Eigen::Vector3d q = (p - b->index.cast<double>() * kBlockSide) / kStep;
-  for (int a = 0; a < 3; ++a) {  // a surfel may drift a quarter block out of its block
+void SurfelMap::EncodePosition(const Block& b, const Eigen::Vector3d& p, Packed* s) const {
+  const Eigen::Vector3d q = (p - b.index.cast<double>() * kBlockSide) / kStep;
+  for (int a = 0; a < 3; ++a)  // a surfel may drift a quarter block out of its block
     s->p[a] = uint16_t(std::clamp(RoundHalfAway(std::clamp(q[a], -1e6, 1e6)) + 16384L, 0L, 65535L));
+}
+
+void SurfelMap::Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const {
+  EncodePosition(*b, p, s);
+  for (int a = 0; a < 3; ++a) {
     b->lo[a] = std::min(b->lo[a], s->p[a]);
     b->hi[a] = std::max(b->hi[a], s->p[a]);
   }
@@ -637,30 +647,14 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
   }
 }
 
-// In pixel order: the merges summed per surfel, the violations flagged, and the pixels that
-// merged nowhere binned on a grid of side surfel_size into new surfels.
+// The pixels that merged nowhere, in pixel order, binned on a grid of side surfel_size into new
+// surfels.
 void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
                        SurfelFrameStats* st) {
   const int W = K.width, H = K.height;
   const double f = K.Focal();
   const Eigen::Matrix3d R = world_from_body.linear();
   const Eigen::Vector3d t = world_from_body.translation();
-  if (acc_of_.capacity() > vis_.size() + vis_.size() / 8 + 256)
-    std::vector<uint32_t>().swap(acc_of_);
-  acc_of_.assign(vis_.size(), kNone);
-  // About as many surfels merge as in the last frame: room for a sixteenth more.
-  const size_t last = acc_.size();
-  acc_.clear();
-  acc_.reserve(last + last / 16);
-  auto accum = [&](uint32_t vi) -> Accum& {
-    uint32_t& ai = acc_of_[vi];
-    if (ai == kNone) {
-      ai = uint32_t(acc_.size());
-      acc_.emplace_back();
-      acc_.back().vis = vi;
-    }
-    return acc_[ai];
-  };
   const size_t last_fresh = fresh_.size();
   fresh_.clear();
   fresh_.reserve(last_fresh + last_fresh / 8);
@@ -671,30 +665,13 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
   uint32_t last_fi = 0;
   for (size_t k = 0; k < npix; ++k) {
     const Slot& px = slots_[k];
-    const uint32_t type = px.c >> kTypeShift;
-    if (type == kSkip) continue;
+    if ((px.c >> kTypeShift) != kNewType) continue;
     const Eigen::Vector3d P = pts_[k].cast<double>();
     const double r0 = rng_[k];
     const Eigen::Vector3d n = DecodeNormal32(px.b);
     const double cos_i = std::max(1e-6, -n.dot(P) / r0);
     const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
     const float w = px.a;
-    if (type == kMergeType) {
-      const uint32_t vi = px.c & kVisMask;
-      Accum& a = accum(vi);
-      const Eigen::Vector3f d = P.cast<float>() - vis_[vi].pc;
-      a.swd += w * d;
-      a.swn += w * n.cast<float>();
-      a.sw += w;
-      a.radius = std::min(a.radius, MeasuredRadiusCode(radius));
-      a.range = std::min(a.range, RangeCode(r0));
-      ++st->merged;
-      continue;
-    }
-    if (px.c & kViolatedBit) {
-      accum(px.c & kVisMask).violated = true;
-      ++st->violations;
-    }
     const Eigen::Vector3d pw = R * P + t, nw = R * n;
     const Eigen::Vector3i key(FastFloor(pw.x() * inv_bin_), FastFloor(pw.y() * inv_bin_),
                               FastFloor(pw.z() * inv_bin_));
@@ -724,52 +701,123 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
   }
 }
 
+// Per surfel in view, in parallel over fixed chunks of vis_: its frame's merges summed and
+// applied, or its violation. A pixel's surfel is the one that won it in the splat, so a surfel's
+// pixels lie in its splat box: scanning the box row by row sums its merges in pixel order.
 // The weighted mean of the surfel and the frame's measurements merged into it (ElasticFusion
 // eq. 5-6, with the weight 1/sigma^2 for their confidence): p' = (W p + sum w q) / (W + sum w),
 // W = 1/sigma_s^2, the normal likewise, the radius the smallest. A surfel seen through and not
-// merged in the same frame loses a confirmation; unconfirmed, it is removed.
-void SurfelMap::Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats* st) {
-  (void)st;
+// merged in the same frame loses a confirmation; unconfirmed, it is removed. Each surfel writes
+// only its own storage; what the blocks count (bounds, confirmations, the dead) is updated after,
+// in chunk order.
+void SurfelMap::Merge(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
+                      SurfelFrameStats* st) {
+  const int W = K.width;
+  const double f = K.Focal();
   const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
   const uint32_t timeout = uint32_t(options_.fused.timeout_frames);
   const Eigen::Matrix3d R = world_from_body.linear();
-  for (const Accum& a : acc_) {  // each surfel once: the order does not matter
-    const uint32_t id = vis_[a.vis].id;
-    Block& b = blocks_[id >> kSlotBits];
-    Packed& s = b.s[id & (kMaxSlots - 1)];
-    const bool was = Confirmed(s);
-    if (a.sw > 0.0f) {
-      Eigen::Vector3d p;
-      Decode(b, s, &p);
-      const double sigma = FromBf16(s.sigma);
-      const double Ws = 1.0 / (sigma * sigma), sum = Ws + double(a.sw);
-      p += R * (a.swd.cast<double>() / sum);
-      Encode(&b, p, &s);
-      const Eigen::Vector3d ns = DecodeNormal12(s.n).cast<double>();
-      EncodeNormal12((Ws * ns + R * a.swn.cast<double>()).normalized(), s.n);
-      s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
-      s.bits = uint8_t((s.bits & ~kRadiusMask) | std::min(uint8_t(s.bits & kRadiusMask), a.radius));
-      s.range = std::min(s.range, a.range);
-      if (s.count < 255) ++s.count;
-      if (!was && Confirmed(s)) {
+  const size_t chunk = 256;
+  const size_t chunks = parallel::ChunkCount(vis_.size(), chunk);
+  if (chunk_touched_.size() < chunks) chunk_touched_.resize(chunks);
+  std::vector<size_t> merged(chunks, 0), violations(chunks, 0);
+  ForEachChunk(vis_.size(), chunk, threads_, [&](size_t c, size_t i0, size_t i1) {
+    std::vector<Touched>& out = chunk_touched_[c];
+    out.clear();
+    for (size_t i = i0; i < i1; ++i) {
+      const Visible& vs = vis_[i];
+      Eigen::Vector3f swd = Eigen::Vector3f::Zero();  // sum of w (q - pc)
+      Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
+      float sw = 0.0f;
+      uint8_t radius_code = 0xFF, range_code = 0xFF;
+      bool violated = false;
+      for (int v = vs.v0; v <= vs.v1; ++v) {
+        const size_t row = size_t(v) * size_t(W);
+        for (int u = vs.u0; u <= vs.u1; ++u) {
+          const size_t k = row + size_t(u);
+          const Slot& px = slots_[k];
+          if ((px.c & kVisMask) != i) continue;
+          const uint32_t type = px.c >> kTypeShift;
+          if (type == kNewType && (px.c & kViolatedBit)) {
+            violated = true;
+            ++violations[c];
+            continue;
+          }
+          if (type != kMergeType) continue;
+          const Eigen::Vector3d P = pts_[k].cast<double>();
+          const double r0 = rng_[k];
+          const Eigen::Vector3d n = DecodeNormal32(px.b);
+          const double cos_i = std::max(1e-6, -n.dot(P) / r0);
+          const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
+          const float w = px.a;
+          const Eigen::Vector3f d = P.cast<float>() - vs.pc;
+          swd += w * d;
+          swn += w * n.cast<float>();
+          sw += w;
+          radius_code = std::min(radius_code, MeasuredRadiusCode(radius));
+          range_code = std::min(range_code, RangeCode(r0));
+          ++merged[c];
+        }
+      }
+      if (sw == 0.0f && !violated) continue;
+      Block& b = blocks_[vs.id >> kSlotBits];
+      Packed& s = b.s[vs.id & (kMaxSlots - 1)];
+      const bool was = Confirmed(s);
+      uint8_t event = 0;
+      if (sw > 0.0f) {
+        Eigen::Vector3d p;
+        Decode(b, s, &p);
+        const double sigma = FromBf16(s.sigma);
+        const double Ws = 1.0 / (sigma * sigma), sum = Ws + double(sw);
+        p += R * (swd.cast<double>() / sum);
+        EncodePosition(b, p, &s);
+        const Eigen::Vector3d ns = DecodeNormal12(s.n).cast<double>();
+        EncodeNormal12((Ws * ns + R * swn.cast<double>()).normalized(), s.n);
+        s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
+        s.bits =
+            uint8_t((s.bits & ~kRadiusMask) | std::min(uint8_t(s.bits & kRadiusMask), radius_code));
+        s.range = std::min(s.range, range_code);
+        if (s.count < 255) ++s.count;
+        event = kMoved;
+        if (!was && Confirmed(s)) event |= kConfirmedNow;
+      } else {  // seen through, not merged
+        s.bits &= uint8_t(~(kNovel | kKept));
+        if (s.count >= confirm)
+          --s.count;
+        else
+          s.count = 0;  // an unconfirmed or kept single-view surfel: contradicted
+        if (was && !Confirmed(s)) {
+          event |= kUnconfirmedNow;
+          s.first = uint16_t(frame_);  // a new chance of timeout_frames
+        }
+        if (s.count == 0) event |= kDiedNow;
+      }
+      out.push_back({vs.id, event});
+    }
+  });
+  for (size_t c = 0; c < chunks; ++c) {
+    st->merged += merged[c];
+    st->violations += violations[c];
+    for (const Touched& t : chunk_touched_[c]) {
+      Block& b = blocks_[t.id >> kSlotBits];
+      if (t.event & kMoved) {
+        const Packed& s = b.s[t.id & (kMaxSlots - 1)];
+        for (int a = 0; a < 3; ++a) {
+          b.lo[a] = std::min(b.lo[a], s.p[a]);
+          b.hi[a] = std::max(b.hi[a], s.p[a]);
+        }
+      }
+      if (t.event & kConfirmedNow) {
         ++num_confirmed_;
         --b.tentative;
       }
-      continue;
+      if (t.event & kUnconfirmedNow) {
+        --num_confirmed_;
+        ++b.tentative;
+        b.expiry = std::min(b.expiry, frame_ + timeout);
+      }
+      if (t.event & kDiedNow) ++b.dead;
     }
-    // Seen through, not merged.
-    s.bits &= uint8_t(~(kNovel | kKept));
-    if (s.count >= confirm)
-      --s.count;
-    else
-      s.count = 0;  // an unconfirmed or kept single-view surfel: contradicted
-    if (was && !Confirmed(s)) {
-      --num_confirmed_;
-      ++b.tentative;
-      s.first = uint16_t(frame_);  // a new chance of timeout_frames
-      b.expiry = std::min(b.expiry, frame_ + timeout);
-    }
-    if (s.count == 0) ++b.dead;
   }
 }
 
@@ -804,56 +852,71 @@ void SurfelMap::Create(SurfelFrameStats* st) {
 }
 
 // Removes the dead surfels and the unconfirmed ones older than timeout_frames (keeping, with
-// keep_novel, the novel ones whose sigma is small enough). Only blocks with something due.
+// keep_novel, the novel ones whose sigma is small enough). Only blocks with something due; blocks
+// in parallel (each touches only its own surfels), their counts summed in chunk order.
 void SurfelMap::Sweep(SurfelFrameStats* st) {
   const FusedMapOptions& fo = options_.fused;
   const uint16_t now = uint16_t(frame_);
   const uint32_t timeout = uint32_t(fo.timeout_frames);
   const float keep_sigma = float(fo.keep_max_sigma);
-  for (Block& b : blocks_) {
-    if (b.dead == 0 && (b.tentative == 0 || frame_ < b.expiry)) continue;
-    size_t out = 0;
-    uint32_t expiry = kNever;
-    for (int a = 0; a < 3; ++a) {
-      b.lo[a] = 65535;
-      b.hi[a] = 0;
-    }
-    for (size_t i = 0; i < b.s.size(); ++i) {
-      Packed s = b.s[i];
-      bool remove = s.count == 0;
-      if (!remove && !Confirmed(s)) {
-        const uint32_t age = uint16_t(now - s.first);
-        if (age >= timeout) {
-          if (fo.keep_novel && (s.bits & kNovel) && FromBf16(s.sigma) <= keep_sigma) {
-            s.bits |= kKept;
-            --b.tentative;
-            ++num_confirmed_;
-            ++st->kept;
-          } else {
-            remove = true;
-          }
-        } else {
-          expiry = std::min(expiry, frame_ + (timeout - age));
-        }
-      }
-      if (remove) {
-        --b.tentative;  // a dead surfel is unconfirmed
-        --num_surfels_;
-        ++st->removed;
-        continue;
-      }
+  struct Counts {
+    size_t removed = 0, kept = 0;
+  };
+  const size_t chunk = 64;
+  const size_t chunks = parallel::ChunkCount(blocks_.size(), chunk);
+  std::vector<Counts> counts(chunks);
+  ForEachChunk(blocks_.size(), chunk, threads_, [&](size_t c, size_t b0, size_t b1) {
+    Counts& n = counts[c];
+    for (size_t bi = b0; bi < b1; ++bi) {
+      Block& b = blocks_[bi];
+      if (b.dead == 0 && (b.tentative == 0 || frame_ < b.expiry)) continue;
+      size_t out = 0;
+      uint32_t expiry = kNever;
       for (int a = 0; a < 3; ++a) {
-        b.lo[a] = std::min(b.lo[a], s.p[a]);
-        b.hi[a] = std::max(b.hi[a], s.p[a]);
+        b.lo[a] = 65535;
+        b.hi[a] = 0;
       }
-      b.s[out++] = s;
+      for (size_t i = 0; i < b.s.size(); ++i) {
+        Packed s = b.s[i];
+        bool remove = s.count == 0;
+        if (!remove && !Confirmed(s)) {
+          const uint32_t age = uint16_t(now - s.first);
+          if (age >= timeout) {
+            if (fo.keep_novel && (s.bits & kNovel) && FromBf16(s.sigma) <= keep_sigma) {
+              s.bits |= kKept;
+              --b.tentative;
+              ++n.kept;
+            } else {
+              remove = true;
+            }
+          } else {
+            expiry = std::min(expiry, frame_ + (timeout - age));
+          }
+        }
+        if (remove) {
+          --b.tentative;  // a dead surfel is unconfirmed
+          ++n.removed;
+          continue;
+        }
+        for (int a = 0; a < 3; ++a) {
+          b.lo[a] = std::min(b.lo[a], s.p[a]);
+          b.hi[a] = std::max(b.hi[a], s.p[a]);
+        }
+        b.s[out++] = s;
+      }
+      b.s.resize(out);
+      // Removed surfels give their memory back (a block that held many unconfirmed ones would
+      // otherwise keep its peak capacity).
+      if (b.s.capacity() > out + out / 4 + 16) b.s.shrink_to_fit();
+      b.dead = 0;
+      b.expiry = expiry;
     }
-    b.s.resize(out);
-    // Removed surfels give their memory back (a block that held many unconfirmed ones would
-    // otherwise keep its peak capacity).
-    if (b.s.capacity() > out + out / 4 + 16) b.s.shrink_to_fit();
-    b.dead = 0;
-    b.expiry = expiry;
+  });
+  for (const Counts& n : counts) {
+    num_surfels_ -= n.removed;
+    num_confirmed_ += n.kept;
+    st->removed += n.removed;
+    st->kept += n.kept;
   }
 }
 
@@ -953,16 +1016,18 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   // 3. Each pixel's measurement, then merges, violations and new surfels.
   Measure(K, &st);
   lap(&stage_ms_.measure);
+  Merge(world_from_body, K, &st);
+  lap(&stage_ms_.merge);
   Gather(world_from_body, K, &st);
   lap(&stage_ms_.gather);
-  Apply(world_from_body, &st);
   Create(&st);
   Sweep(&st);
   lap(&stage_ms_.update);
   // The surfels in view and the new surfels of a frame vary: give back what a frame with many
   // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
   // few thousand).
-  if (acc_.capacity() > acc_.size() + acc_.size() / 8 + 256) acc_.shrink_to_fit();
+  for (std::vector<Touched>& c : chunk_touched_)
+    if (c.capacity() > c.size() + c.size() / 8 + 64) c.shrink_to_fit();
   if (band_items_.capacity() > band_items_.size() + band_items_.size() / 8 + 256)
     band_items_.shrink_to_fit();
   if (fresh_.capacity() > fresh_.size() + fresh_.size() / 4 + 256) {
@@ -976,16 +1041,17 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
 size_t SurfelMap::ScratchBytes() const {
   size_t bytes = fresh_index_.Bytes() + kHeapBlockOverhead;
   bytes +=
-      acc_of_.capacity() * sizeof(uint32_t) + pts_.capacity() * sizeof(Eigen::Vector3f) +
-      rng_.capacity() * sizeof(float) +
+      pts_.capacity() * sizeof(Eigen::Vector3f) + rng_.capacity() * sizeof(float) +
       (tile_max_.capacity() + tile_raw_.capacity() + coarse_max_.capacity()) * sizeof(float) +
       slots_.capacity() * sizeof(Slot) + vis_.capacity() * sizeof(Visible) +
-      acc_.capacity() * sizeof(Accum) +
       (band_start_.capacity() + band_items_.capacity() + band_fill_.capacity()) * sizeof(uint32_t) +
       fresh_.capacity() * sizeof(NewSurfel) + 12 * kHeapBlockOverhead;
   bytes += chunk_vis_.capacity() * sizeof(std::vector<Visible>) + kHeapBlockOverhead;
   for (const std::vector<Visible>& c : chunk_vis_)
     if (c.capacity() > 0) bytes += c.capacity() * sizeof(Visible) + kHeapBlockOverhead;
+  bytes += chunk_touched_.capacity() * sizeof(std::vector<Touched>) + kHeapBlockOverhead;
+  for (const std::vector<Touched>& c : chunk_touched_)
+    if (c.capacity() > 0) bytes += c.capacity() * sizeof(Touched) + kHeapBlockOverhead;
   return bytes;
 }
 

@@ -23,9 +23,9 @@
 //     along its ray is novel.
 // Surfels not confirmed within timeout_frames are removed, except (keep_novel) novel ones never
 // seen through whose sigma is at most keep_max_sigma: they are kept as single-view surface.
-// Steps 1-3 run on `threads` threads over fixed chunks (image rows, blocks), each writing only
-// its own outputs; what depends on order (sums, new surfels) runs in pixel order: the same
-// frames give the same bytes whatever the thread count.
+// Steps 1-3 run on `threads` threads over fixed chunks (image rows, blocks, surfels in view),
+// each writing only its own outputs; what depends on order (new surfels, the blocks' counts)
+// runs in pixel or chunk order: the same frames give the same bytes whatever the thread count.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
@@ -91,10 +91,10 @@ class SurfelMap {
   size_t LastVisible() const { return vis_.size(); }
   // Wall time of the stages of the last InsertFrame, ms (docs/mapping.md, "A frame, step by
   // step"): the frame's pixels and depth tiles (1), the surfels in view (3), the splat (4), the
-  // measurements (1, 2, 5), the merges and new-surfel bins in pixel order (5, 7), the update of
-  // the map (merges applied, new surfels, sweep: 6-8).
+  // measurements (1, 2, 5), the merges summed and applied per surfel in view (5, 6), the
+  // new-surfel bins in pixel order (7), the update of the map (new surfels, sweep: 7-8).
   struct StageTimes {
-    double prepare = 0, project = 0, splat = 0, measure = 0, gather = 0, update = 0;
+    double prepare = 0, project = 0, splat = 0, measure = 0, merge = 0, gather = 0, update = 0;
   };
   const StageTimes& LastStageTimes() const { return stage_ms_; }
   // Of LastVisible()'s frame: surfels rejected as occluded before their normal was decoded.
@@ -138,14 +138,9 @@ class SurfelMap {
     uint32_t id;             // block << kSlotBits | slot
   };
   static_assert(sizeof(Visible) == 40);
-  struct Accum {  // the frame's measurements merged into a visible surfel (camera frame)
-    Eigen::Vector3f swd = Eigen::Vector3f::Zero();  // sum of w (q - pc)
-    Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
-    float sw = 0.0f;
-    uint32_t vis = 0;       // index into vis_
-    uint8_t radius = 0xFF;  // smallest radius code of the merged (RadiusCode)
-    uint8_t range = 0xFF;   // smallest range code of the merged (RangeCode)
-    bool violated = false;
+  struct Touched {  // a surfel in view that Merge merged into or saw through
+    uint32_t id;    // block << kSlotBits | slot
+    uint8_t event;  // what happened to it (surfel_map.cpp: kMoved, kConfirmedNow, ...)
   };
   struct Slot {  // a pixel: during the splat (depth, d2, vis), then the measurement
     float a;     // splat: depth of the winning surfel; measurement: weight
@@ -169,14 +164,16 @@ class SurfelMap {
   // RadiusCode of a measurement's radius as a float (what the merges keep).
   uint8_t MeasuredRadiusCode(double radius) const;
   void Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const;
-  void Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const;
-  uint32_t BlockOf(const Eigen::Vector3d& p);  // creates the block if needed
+  void EncodePosition(const Block& b, const Eigen::Vector3d& p, Packed* s) const;
+  void Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const;  // and grows b's bounds
+  uint32_t BlockOf(const Eigen::Vector3d& p);                        // creates the block if needed
   void Project(const Eigen::Isometry3d& camera_from_world, const CameraIntrinsics& K);
   void Splat(const CameraIntrinsics& K);
   void Measure(const CameraIntrinsics& K, SurfelFrameStats* st);
+  void Merge(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
+             SurfelFrameStats* st);
   void Gather(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
               SurfelFrameStats* st);
-  void Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats* st);
   void Create(SurfelFrameStats* st);
   void Sweep(SurfelFrameStats* st);
 
@@ -202,9 +199,8 @@ class SurfelMap {
   std::vector<float> coarse_max_;     // ... in each 32 x 32 tile
   std::vector<Slot> slots_;           // per pixel
   std::vector<Visible> vis_;          // surfels in view
-  std::vector<Accum> acc_;            // the surfels in view merged into or seen through
-  std::vector<uint32_t> acc_of_;      // per vis_: index into acc_, or none
-  std::vector<std::vector<Visible>> chunk_vis_;  // per block chunk, concatenated into vis_
+  std::vector<std::vector<Touched>> chunk_touched_;  // per chunk of vis_: what Merge did
+  std::vector<std::vector<Visible>> chunk_vis_;      // per block chunk, concatenated into vis_
   std::vector<uint32_t> band_start_, band_items_, band_fill_;  // vis_ entries by band of rows
   std::vector<NewSurfel> fresh_;
   CellHashTable fresh_index_;                               // grid voxel -> index into fresh_
