@@ -383,6 +383,91 @@ TEST(SurfelMap, ObliqueWallSeenAgainIsNotDuplicated) {
   EXPECT_LE(double(removed), 0.01 * double(first));
 }
 
+// The merges of a frame worked out per surfel: the plane x = 4 m without noise, where each 2 cm
+// surfel sees one pixel (PlaneErrorShrinksAsSigmaOverSqrtN), then the same rays 5 mm longer
+// (within the 4.2 cm gate), then 10 cm longer (beyond it), then again. Frame 2: every pixel
+// merges into its own surfel, which moves along its ray to the weighted mean,
+// x = 4 + 0.005 ray.x w / (1 / sigma_1^2 + w) with w = 1 / (sigma ray.x)^2 (to the 0.1 % the
+// offset tilts the normal), and its sigma falls by sqrt(2). Frame 3: every pixel sees through
+// its surfel (confirmed by two frames): all 768 lose their confirmation, 768 novel surfels start
+// 10 cm behind. Frame 4: the first surfels, seen through again, are removed; the pixels still
+// meet them first, so 768 more start behind. The same for 1, 2 and 3 threads.
+TEST(SurfelMap, MergesOfAFrameWorkedOutPerSurfel) {
+  const CameraIntrinsics K = SmallCamera();
+  const double d = 4.0, sigma = 0.01;
+  const size_t pixels = size_t(K.width) * size_t(K.height);
+  auto offset = [&](double delta) {
+    return [K, d, delta](int u, int v) { return d / K.UnitRay(u, v).x() + delta; };
+  };
+  const double f = K.Focal();
+  auto ray_of = [&](const Vector3d& p) {  // the unit ray of the pixel a point projects to
+    const int u = int(std::lround(K.width / 2.0 - f * p.y() / p.x() - 0.5));
+    const int v = int(std::lround(K.height / 2.0 - f * p.z() / p.x() - 0.5));
+    return K.UnitRay(u, v);
+  };
+  std::vector<std::vector<SurfelValue>> maps;
+  for (const int threads : {1, 2, 3}) {
+    PointMapOptions o = FusedOptions(sigma);
+    o.fused.threads = threads;
+    SurfelMap map(o);
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    SurfelFrameStats st = map.InsertFrame(Frame(K, offset(0.0), 0.0, 1, 0), I, K);
+    EXPECT_EQ(st.created, pixels);
+    EXPECT_EQ(st.merged, 0u);
+    const std::vector<SurfelValue> first = map.Surfels(true);
+    ASSERT_EQ(first.size(), pixels);
+    for (const SurfelValue& s : first) {  // sigma along the normal, as bfloat16 (8 bits)
+      EXPECT_NEAR(s.position.x(), d, 1e-5);
+      EXPECT_NEAR(s.sigma, sigma * ray_of(s.position).x(), 0.004 * s.sigma);
+    }
+    st = map.InsertFrame(Frame(K, offset(0.005), 0.0, 1, 1), I, K);
+    EXPECT_EQ(st.merged, pixels);
+    EXPECT_EQ(st.created, 0u);
+    EXPECT_EQ(st.violations, 0u);
+    EXPECT_EQ(st.conflicting, 0u);
+    EXPECT_EQ(map.NumConfirmed(), pixels);
+    const std::vector<SurfelValue> second = map.Surfels(true);
+    ASSERT_EQ(second.size(), pixels);
+    for (size_t i = 0; i < pixels; ++i) {
+      const SurfelValue& s = second[i];
+      const Vector3d ray = ray_of(s.position);
+      const double W1 = 1.0 / (first[i].sigma * first[i].sigma);
+      const double w = 1.0 / (sigma * ray.x() * sigma * ray.x());
+      const double x = d + 0.005 * ray.x() * w / (W1 + w);
+      EXPECT_NEAR(s.position.x(), x, 1.5e-5) << i;
+      EXPECT_NEAR((s.position - (s.position.x() / ray.x()) * ray).norm(), 0.0, 1.5e-5) << i;
+      EXPECT_NEAR(s.sigma, 1.0 / std::sqrt(W1 + w), 0.005 * s.sigma) << i;
+      EXPECT_NEAR(s.sigma * std::sqrt(2.0), first[i].sigma, 0.01 * first[i].sigma) << i;
+      EXPECT_EQ(s.count, 2u);
+    }
+    st = map.InsertFrame(Frame(K, offset(0.10), 0.0, 1, 2), I, K);
+    EXPECT_EQ(st.merged, 0u);
+    EXPECT_EQ(st.violations, pixels);
+    EXPECT_EQ(st.created, pixels);
+    EXPECT_EQ(st.removed, 0u);
+    EXPECT_EQ(map.NumConfirmed(), 0u);
+    EXPECT_EQ(map.NumSurfels(), 2 * pixels);
+    st = map.InsertFrame(Frame(K, offset(0.10), 0.0, 1, 3), I, K);
+    EXPECT_EQ(st.violations, pixels);
+    EXPECT_EQ(st.removed, pixels);
+    EXPECT_EQ(st.created, pixels);
+    EXPECT_EQ(map.NumSurfels(), 2 * pixels);
+    for (const SurfelValue& s : map.Surfels(true)) {
+      const Vector3d ray = ray_of(s.position);
+      EXPECT_NEAR(s.position.norm(), d / ray.x() + 0.10, 1e-4);
+      EXPECT_EQ(s.count, 1u);
+    }
+    maps.push_back(map.Surfels(true));
+  }
+  for (size_t t = 1; t < maps.size(); ++t) {
+    ASSERT_EQ(maps[t].size(), maps[0].size());
+    for (size_t i = 0; i < maps[0].size(); ++i) {
+      EXPECT_EQ(maps[t][i].position, maps[0][i].position);
+      EXPECT_EQ(maps[t][i].sigma, maps[0][i].sigma);
+    }
+  }
+}
+
 // Same frames, same bytes, whatever the thread count: the synthetic furnished room, six poses.
 TEST(SurfelMap, SameSurfelsWithOneTwoOrThreeThreads) {
   CameraIntrinsics K;

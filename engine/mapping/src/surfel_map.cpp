@@ -136,6 +136,18 @@ inline uint32_t EncodeNormal32(const Eigen::Vector3d& n) {
   const uint32_t iy = uint32_t(std::clamp(y, -1.0, 1.0) * 32767.0 + 32767.5);
   return ix | (iy << 16);
 }
+inline uint32_t EncodeNormal32(const Eigen::Vector3f& n) {
+  const float l1 = std::abs(n.x()) + std::abs(n.y()) + std::abs(n.z());
+  float x = n.x() / l1, y = n.y() / l1;
+  if (n.z() < 0) {
+    const float ox = x, oy = y;
+    x = (1.0f - std::abs(oy)) * (ox >= 0 ? 1.0f : -1.0f);
+    y = (1.0f - std::abs(ox)) * (oy >= 0 ? 1.0f : -1.0f);
+  }
+  const uint32_t ix = uint32_t(std::clamp(x, -1.0f, 1.0f) * 32767.0f + 32767.5f);  // >= 0: rounds
+  const uint32_t iy = uint32_t(std::clamp(y, -1.0f, 1.0f) * 32767.0f + 32767.5f);
+  return ix | (iy << 16);
+}
 inline Eigen::Vector3d DecodeNormal32(uint32_t c) {
   const float x = float((double(c & 0xFFFF) - 32767.0) / 32767.0);
   const float y = float((double(c >> 16) - 32767.0) / 32767.0);
@@ -515,14 +527,18 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
   const FusedMapOptions& fo = options_.fused;
   const SensorBelief& sb = fo.sensor;
   const int W = K.width, H = K.height;
-  const double f = K.Focal();
+  const float f = float(K.Focal());
   const int s = fo.normal_stride;
-  const double cos_incidence = std::cos(fo.max_incidence);
-  const double tan_consistent = std::min(std::tan(fo.max_incidence), 3.0);
-  const double cos_normal = std::cos(fo.max_normal_angle);
-  const double lateral_angle = sb.lateral_px / f;
-  const double k_gate = fo.gate_sigmas;
-  const double novel_distance = 2.0 * size_;
+  const float cos_incidence = float(std::cos(fo.max_incidence));
+  const float tan_consistent = float(std::min(std::tan(fo.max_incidence), 3.0));
+  const float cos_normal = float(std::cos(fo.max_normal_angle));
+  const float lateral_angle = float(sb.lateral_px / K.Focal());
+  const float k_gate = float(fo.gate_sigmas);
+  const float novel_distance = float(2.0 * size_);
+  const float axial_a = float(sb.axial_a), axial_b = float(sb.axial_b);
+  const float axial_c = float(sb.axial_c), quant = float(sb.quant_coefficient);
+  const float min_sigma2 = float(sb.min_sigma * sb.min_sigma);
+  const float stride_angle = float(s) / f;
   const size_t rows_per_chunk = 8;
   const size_t chunks = parallel::ChunkCount(size_t(H), rows_per_chunk);
   std::vector<size_t> unusable(chunks, 0), conflicting(chunks, 0);
@@ -530,71 +546,71 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
     auto point = [&](int u, int v) -> const Eigen::Vector3f& {
       return pts_[size_t(v) * size_t(W) + size_t(u)];
     };
-    auto range = [&](int u, int v) { return double(rng_[size_t(v) * size_t(W) + size_t(u)]); };
+    auto range = [&](int u, int v) { return rng_[size_t(v) * size_t(W) + size_t(u)]; };
     for (int v = int(row0); v < int(row1); ++v) {
       for (int u = 0; u < W; ++u) {
         Slot& px = slots_[size_t(v) * size_t(W) + size_t(u)];
         const uint32_t vi = px.c;
         px.c = kSkip << kTypeShift;
-        const double r0 = range(u, v);
-        if (!(r0 > 0.0)) continue;
-        const Eigen::Vector3d P = point(u, v).cast<double>();
-        const Eigen::Vector3d ray = P / r0;
-        const double depth = P.x();
-        const double ax = sb.axial_a + sb.axial_b * (depth - sb.axial_c) * (depth - sb.axial_c);
-        const double q = sb.quant_coefficient * depth * depth;
-        const double base2 = ax * ax + q * q / 12.0 + sb.min_sigma * sb.min_sigma;
+        const float r0 = range(u, v);
+        if (!(r0 > 0.0f)) continue;
+        const Eigen::Vector3f& P = point(u, v);
+        const Eigen::Vector3f ray = P / r0;
+        const float depth = P.x();
+        const float ax = axial_a + axial_b * (depth - axial_c) * (depth - axial_c);
+        const float q = quant * depth * depth;
+        const float base2 = ax * ax + q * q * (1.0f / 12.0f) + min_sigma2;
         // Neighbours on the same surface: within 3 sigma plus the step a surface tilted up to
         // ~72 deg makes over the stride.
-        const double tol = 3.0 * std::sqrt(2.0 * base2) + r0 * s / f * tan_consistent;
+        const float tol = 3.0f * std::sqrt(2.0f * base2) + r0 * stride_angle * tan_consistent;
         // The difference along one image axis: between the neighbours `s` away on both sides,
         // or at the image border between the pixel and the pixel 2 s inside; false when the
         // pixel is not consistent with them (a depth edge, or a flying pixel off their line).
         auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H; };
         // One side alone: the pixel and the pixels `step` and 2 `step` away on that side, the
         // middle one on the line through the other two; the difference over 2 step.
-        auto one_sided = [&](int du, int dv, int sign, int step, Eigen::Vector3d* d) {
+        auto one_sided = [&](int du, int dv, int sign, int step, Eigen::Vector3f* d) {
           const int u1 = u + sign * du * step, v1 = v + sign * dv * step;
           const int u2 = u + 2 * sign * du * step, v2 = v + 2 * sign * dv * step;
           if (!inside(u1, v1) || !inside(u2, v2)) return false;
-          const double r1 = range(u1, v1), r2 = range(u2, v2);
-          if (!(r1 > 0.0) || !(r2 > 0.0)) return false;
+          const float r1 = range(u1, v1), r2 = range(u2, v2);
+          if (!(r1 > 0.0f) || !(r2 > 0.0f)) return false;
           if (std::abs(r1 - r0) > tol || std::abs(r2 - r1) > tol) return false;
-          if (std::abs(r0 - 2.0 * r1 + r2) > tol) return false;
-          *d = double(sign) * (point(u2, v2).cast<double>() - P);
+          if (std::abs(r0 - 2.0f * r1 + r2) > tol) return false;
+          *d = float(sign) * (point(u2, v2) - P);
           return true;
         };
         // The difference along one image axis: between the neighbours `s` away on both sides;
         // at the image border or a depth edge, along the one side that is consistent (`s`,
         // then 1 pixel: a thin leg or the rim of an object); false when no side is (a flying
         // pixel lies off both surfaces it blends).
-        auto axis = [&](int du, int dv, Eigen::Vector3d* d) {
+        auto axis = [&](int du, int dv, Eigen::Vector3f* d) {
           const int um = u - du * s, vm = v - dv * s, up = u + du * s, vp = v + dv * s;
           if (inside(um, vm) && inside(up, vp)) {
-            const double rm = range(um, vm), rp = range(up, vp);
-            if (rm > 0.0 && rp > 0.0 && std::abs(rm - r0) <= tol && std::abs(rp - r0) <= tol &&
-                std::abs(rm + rp - 2.0 * r0) <= tol) {
-              *d = (point(up, vp) - point(um, vm)).cast<double>();
+            const float rm = range(um, vm), rp = range(up, vp);
+            if (rm > 0.0f && rp > 0.0f && std::abs(rm - r0) <= tol && std::abs(rp - r0) <= tol &&
+                std::abs(rm + rp - 2.0f * r0) <= tol) {
+              *d = point(up, vp) - point(um, vm);
               return true;
             }
           }
           return one_sided(du, dv, 1, s, d) || one_sided(du, dv, -1, s, d) ||
                  (s > 1 && (one_sided(du, dv, 1, 1, d) || one_sided(du, dv, -1, 1, d)));
         };
-        Eigen::Vector3d dx, dy;
+        Eigen::Vector3f dx, dy;
         if (!axis(-1, 0, &dx) || !axis(0, -1, &dy)) {  // +u is -y (left), +v is -z (up)
           ++unusable[c];
           continue;
         }
-        Eigen::Vector3d nb = dx.cross(dy);
-        const double nn = nb.norm();
-        if (!(nn > 0.0)) {
+        Eigen::Vector3f nb = dx.cross(dy);
+        const float nn = nb.norm();
+        if (!(nn > 0.0f)) {
           ++unusable[c];
           continue;
         }
         nb /= nn;
         if (nb.dot(ray) > 0) nb = -nb;
-        const double cos_i = -nb.dot(ray);
+        const float cos_i = -nb.dot(ray);
         if (cos_i < cos_incidence) {
           ++unusable[c];
           continue;
@@ -602,28 +618,29 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         // Range sigma along the ray: axial and quantisation on the depth, and the lateral
         // displacement of the ray, which on a surface tilted by theta moves the range by
         // r * dphi * tan(theta).
-        const double tan_i = std::sqrt(std::max(0.0, 1.0 - cos_i * cos_i)) / cos_i;
-        const double lat = r0 * lateral_angle * tan_i;
-        const double sigma_ray2 = base2 + lat * lat;
+        const float tan_i = std::sqrt(std::max(0.0f, 1.0f - cos_i * cos_i)) / cos_i;
+        const float lat = r0 * lateral_angle * tan_i;
+        const float sigma_ray2 = base2 + lat * lat;
         // Weight from the sigma along the normal, the error the map is scored by.
-        const double w = 1.0 / (sigma_ray2 * cos_i * cos_i);
+        const float w = 1.0f / (sigma_ray2 * cos_i * cos_i);
         uint32_t code = kNewType << kTypeShift;
         if (vi != kNoVis) {
           const Visible& vs = vis_[vi];
-          const Eigen::Vector3d ps = vs.pc.cast<double>(), ns = vs.nc.cast<double>();
-          const double rs = radius_[vs.radius], sigma_s = FromBf16(vs.sigma);
-          const double denom = ns.dot(ray);
-          const double den = std::max(std::abs(denom), 0.25);
-          const double ts = std::abs(denom) >= 0.25 ? ns.dot(ps) / denom : ps.dot(ray);
-          const double lateral = (ts * ray - ps).norm();
-          double gap = std::abs(r0 - ps.norm());
-          if (lateral <= 1.5 * rs) {
-            const double delta = r0 - ts;
+          const Eigen::Vector3f& ps = vs.pc;
+          const Eigen::Vector3f& ns = vs.nc;
+          const float rs = radius_[vs.radius], sigma_s = FromBf16(vs.sigma);
+          const float denom = ns.dot(ray);
+          const float den = std::max(std::abs(denom), 0.25f);
+          const float ts = std::abs(denom) >= 0.25f ? ns.dot(ps) / denom : ps.dot(ray);
+          const float lateral = (ts * ray - ps).norm();
+          float gap = std::abs(r0 - ps.norm());
+          if (lateral <= 1.5f * rs) {
+            const float delta = r0 - ts;
             gap = std::abs(delta);
-            const double gate = k_gate * std::sqrt(sigma_ray2 + (sigma_s / den) * (sigma_s / den));
+            const float gate = k_gate * std::sqrt(sigma_ray2 + (sigma_s / den) * (sigma_s / den));
             if (std::abs(delta) <= gate) {
               if (ns.dot(nb) >= cos_normal) {
-                px.a = float(w);
+                px.a = w;
                 px.b = EncodeNormal32(nb);
                 px.c = (kMergeType << kTypeShift) | vi;
               } else {
@@ -635,7 +652,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
           }
           if (gap <= novel_distance) code |= kNearBit;
         }
-        px.a = float(w);
+        px.a = w;
         px.b = EncodeNormal32(nb);
         px.c = code;
       }
