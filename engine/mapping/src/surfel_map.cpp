@@ -154,6 +154,12 @@ inline Eigen::Vector3d DecodeNormal32(uint32_t c) {
   return FromOctahedral(x, y).cast<double>().normalized();
 }
 
+inline Eigen::Vector3f DecodeNormal32f(uint32_t c) {
+  const float x = float((double(c & 0xFFFF) - 32767.0) / 32767.0);
+  const float y = float((double(c >> 16) - 32767.0) / 32767.0);
+  return FromOctahedral(x, y).normalized();
+}
+
 inline uint8_t RangeCode(double range) {
   return uint8_t(std::min(255L, RoundHalfAway(std::min(range / 0.05, 1e6))));
 }
@@ -175,10 +181,10 @@ uint8_t SurfelMap::RadiusCode(double radius) const {
   return uint8_t(std::clamp(code, 0L, 63L));
 }
 
-uint8_t SurfelMap::MeasuredRadiusCode(double radius) const {
-  if (radius == size_) return code_max_;  // clamped (most pixels beyond ~1.3 m)
-  if (radius == 0.6 * size_) return code_min_;
-  return RadiusCode(double(float(radius)));
+uint8_t SurfelMap::MeasuredRadiusCode(float radius) const {
+  if (radius >= float(size_)) return code_max_;  // clamped (most pixels beyond ~1.3 m)
+  if (radius <= float(0.6 * size_)) return code_min_;
+  return RadiusCode(double(radius));
 }
 
 void SurfelMap::Clear() {
@@ -623,6 +629,9 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         const float sigma_ray2 = base2 + lat * lat;
         // Weight from the sigma along the normal, the error the map is scored by.
         const float w = 1.0f / (sigma_ray2 * cos_i * cos_i);
+        // The radius of its footprint (1.5 pixels on the surface) and the range, as codes.
+        px.radius = MeasuredRadiusCode(1.5f * r0 / (f * cos_i));
+        px.range = RangeCode(r0);
         uint32_t code = kNewType << kTypeShift;
         if (vi != kNoVis) {
           const Visible& vs = vis_[vi];
@@ -669,7 +678,6 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
 void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
                        SurfelFrameStats* st) {
   const int W = K.width, H = K.height;
-  const double f = K.Focal();
   const Eigen::Matrix3d R = world_from_body.linear();
   const Eigen::Vector3d t = world_from_body.translation();
   const size_t last_fresh = fresh_.size();
@@ -684,10 +692,7 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     const Slot& px = slots_[k];
     if ((px.c >> kTypeShift) != kNewType) continue;
     const Eigen::Vector3d P = pts_[k].cast<double>();
-    const double r0 = rng_[k];
     const Eigen::Vector3d n = DecodeNormal32(px.b);
-    const double cos_i = std::max(1e-6, -n.dot(P) / r0);
-    const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
     const float w = px.a;
     const Eigen::Vector3d pw = R * P + t, nw = R * n;
     const Eigen::Vector3i key(FastFloor(pw.x() * inv_bin_), FastFloor(pw.y() * inv_bin_),
@@ -712,15 +717,14 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     ns.sum_wd += w * (pl - ns.p0);
     ns.sum_wn += w * nw.cast<float>();
     ns.sum_w += w;
-    ns.radius = std::min(ns.radius, MeasuredRadiusCode(radius));
-    ns.range = std::min(ns.range, RangeCode(r0));
+    ns.radius = std::min(ns.radius, px.radius);
+    ns.range = std::min(ns.range, px.range);
     ns.near = ns.near || (px.c & kNearBit);
   }
 }
 
-// Per surfel in view, in parallel over fixed chunks of vis_: its frame's merges summed and
-// applied, or its violation. A pixel's surfel is the one that won it in the splat, so a surfel's
-// pixels lie in its splat box: scanning the box row by row sums its merges in pixel order.
+// Per surfel in view, in parallel over fixed chunks of vis_: its frame's merges summed (in pixel
+// order) and applied, or its violation.
 // The weighted mean of the surfel and the frame's measurements merged into it (ElasticFusion
 // eq. 5-6, with the weight 1/sigma^2 for their confidence): p' = (W p + sum w q) / (W + sum w),
 // W = 1/sigma_s^2, the normal likewise, the radius the smallest. A surfel seen through and not
@@ -729,11 +733,31 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
 // in chunk order.
 void SurfelMap::Merge(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
                       SurfelFrameStats* st) {
-  const int W = K.width;
-  const double f = K.Focal();
   const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
   const uint32_t timeout = uint32_t(options_.fused.timeout_frames);
   const Eigen::Matrix3d R = world_from_body.linear();
+  // The pixels that merged into or saw through each surfel, in pixel order (a counting sort;
+  // the splat's band lists are free again): pixel_start_[i + 1] .. pixel_start_[i + 2] before
+  // the fill, pixel_start_[i] .. pixel_start_[i + 1] after it.
+  const size_t npix = size_t(K.width) * size_t(K.height);
+  auto surfel_of = [&](uint32_t c) -> uint32_t {
+    const uint32_t type = c >> kTypeShift;
+    if (type == kMergeType || (type == kNewType && (c & kViolatedBit))) return c & kVisMask;
+    return kNone;
+  };
+  std::vector<uint32_t>& start = band_start_;
+  std::vector<uint32_t>& items = band_items_;
+  start.assign(vis_.size() + 2, 0);
+  for (size_t k = 0; k < npix; ++k) {
+    const uint32_t i = surfel_of(slots_[k].c);
+    if (i != kNone) ++start[i + 2];
+  }
+  for (size_t i = 2; i < start.size(); ++i) start[i] += start[i - 1];
+  items.resize(start.back());
+  for (size_t k = 0; k < npix; ++k) {
+    const uint32_t i = surfel_of(slots_[k].c);
+    if (i != kNone) items[start[i + 1]++] = uint32_t(k);
+  }
   const size_t chunk = 256;
   const size_t chunks = parallel::ChunkCount(vis_.size(), chunk);
   if (chunk_touched_.size() < chunks) chunk_touched_.resize(chunks);
@@ -748,33 +772,21 @@ void SurfelMap::Merge(const Eigen::Isometry3d& world_from_body, const CameraIntr
       float sw = 0.0f;
       uint8_t radius_code = 0xFF, range_code = 0xFF;
       bool violated = false;
-      for (int v = vs.v0; v <= vs.v1; ++v) {
-        const size_t row = size_t(v) * size_t(W);
-        for (int u = vs.u0; u <= vs.u1; ++u) {
-          const size_t k = row + size_t(u);
-          const Slot& px = slots_[k];
-          if ((px.c & kVisMask) != i) continue;
-          const uint32_t type = px.c >> kTypeShift;
-          if (type == kNewType && (px.c & kViolatedBit)) {
-            violated = true;
-            ++violations[c];
-            continue;
-          }
-          if (type != kMergeType) continue;
-          const Eigen::Vector3d P = pts_[k].cast<double>();
-          const double r0 = rng_[k];
-          const Eigen::Vector3d n = DecodeNormal32(px.b);
-          const double cos_i = std::max(1e-6, -n.dot(P) / r0);
-          const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
-          const float w = px.a;
-          const Eigen::Vector3f d = P.cast<float>() - vs.pc;
-          swd += w * d;
-          swn += w * n.cast<float>();
-          sw += w;
-          radius_code = std::min(radius_code, MeasuredRadiusCode(radius));
-          range_code = std::min(range_code, RangeCode(r0));
-          ++merged[c];
+      for (uint32_t it = start[i]; it < start[i + 1]; ++it) {
+        const uint32_t k = items[it];
+        const Slot& px = slots_[k];
+        if ((px.c >> kTypeShift) != kMergeType) {
+          violated = true;
+          ++violations[c];
+          continue;
         }
+        const float w = px.a;
+        swd += w * (pts_[k] - vs.pc);
+        swn += w * DecodeNormal32f(px.b);
+        sw += w;
+        radius_code = std::min(radius_code, px.radius);
+        range_code = std::min(range_code, px.range);
+        ++merged[c];
       }
       if (sw == 0.0f && !violated) continue;
       Block& b = blocks_[vs.id >> kSlotBits];

@@ -146,7 +146,10 @@ class SurfelMap {
     float a;     // splat: depth of the winning surfel; measurement: weight
     uint32_t b;  // splat: squared distance to its centre (float bits); measurement: normal
     uint32_t c;  // splat: index into vis_; measurement: code (see surfel_map.cpp)
+    uint8_t radius, range;  // measurement: its radius and range codes (RadiusCode, RangeCode)
+    uint16_t unused;
   };
+  static_assert(sizeof(Slot) == 16);
   struct NewSurfel {  // a new surfel's measurements of this frame (offsets from p0)
     Eigen::Vector3f p0 = Eigen::Vector3f::Zero();      // first measurement, relative to origin_
     Eigen::Vector3f sum_wd = Eigen::Vector3f::Zero();  // sum of w (p - p0)
@@ -161,8 +164,8 @@ class SurfelMap {
   // The code (0 .. 63) of a radius (0.6 .. 1 surfel_size): monotonic, so the code of the
   // smallest radius is the smallest code.
   uint8_t RadiusCode(double radius) const;
-  // RadiusCode of a measurement's radius as a float (what the merges keep).
-  uint8_t MeasuredRadiusCode(double radius) const;
+  // RadiusCode of a measurement's radius, clamped to 0.6 .. 1 surfel_size (float).
+  uint8_t MeasuredRadiusCode(float radius) const;
   void Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) const;
   void EncodePosition(const Block& b, const Eigen::Vector3d& p, Packed* s) const;
   void Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const;  // and grows b's bounds
@@ -201,7 +204,8 @@ class SurfelMap {
   std::vector<Visible> vis_;          // surfels in view
   std::vector<std::vector<Touched>> chunk_touched_;  // per chunk of vis_: what Merge did
   std::vector<std::vector<Visible>> chunk_vis_;      // per block chunk, concatenated into vis_
-  std::vector<uint32_t> band_start_, band_items_, band_fill_;  // vis_ entries by band of rows
+  // vis_ entries by band of rows (the splat), then the pixels of each vis_ entry (Merge).
+  std::vector<uint32_t> band_start_, band_items_, band_fill_;
   std::vector<NewSurfel> fresh_;
   CellHashTable fresh_index_;                               // grid voxel -> index into fresh_
   Eigen::Vector3d fresh_origin_ = Eigen::Vector3d::Zero();  // the frame's camera position
