@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "ceilsim/core/parallel_chunks.h"
 
@@ -54,6 +57,15 @@ using V4f = float __attribute__((vector_size(16)));
 using V4i = int32_t __attribute__((vector_size(16)));
 constexpr V4f kLanes = {0.0f, 1.0f, 2.0f, 3.0f};
 constexpr V4i kLaneIndex = {0, 1, 2, 3};
+
+// The square roots of four floats, each correctly rounded (IEEE 754), as std::sqrt's.
+inline V4f Sqrt4(V4f x) {
+#if defined(__SSE2__)
+  return V4f(_mm_sqrt_ps(__m128(x)));
+#else
+  return V4f{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+#endif
+}
 
 // std::lround (halves away from zero) without the libm call, for |x| < 2^62: x minus its
 // truncation is exact (Sterbenz), so the comparison with 1/2 decides as lround does.
@@ -446,12 +458,16 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
     const int r0 = int(band) * kBandRows, r1 = std::min(H, r0 + kBandRows) - 1;
     // The band's pixels during the splat (a few tens of kB, in cache); only the winner goes
     // to slots_.
-    struct SplatPixel {
-      float depth, d2;
-      uint32_t vis;
-      float sigma;
-    };
-    std::vector<SplatPixel> band_px(size_t(r1 - r0 + 1) * size_t(W) + 3, {inf, 0.0f, kNoVis, 0.0f});
+    // Per pixel (one array each, so that four pixels load and store as one register): the
+    // depth of its winner, the squared distance to the winner's centre, its index into vis_ and
+    // its sigma; 3 pixels of padding past the band.
+    const size_t band_pixels = size_t(r1 - r0 + 1) * size_t(W);
+    std::vector<float> band_f(3 * (band_pixels + 3), 0.0f);
+    std::vector<uint32_t> band_vis(band_pixels + 3, kNoVis);
+    float* const px_depth = band_f.data();
+    float* const px_d2 = px_depth + band_pixels + 3;
+    float* const px_sigma = px_d2 + band_pixels + 3;
+    std::fill(px_depth, px_depth + band_pixels + 3, inf);
     for (uint32_t it = band_start_[band]; it < band_start_[band + 1]; ++it) {
       const uint32_t i = band_items_[it];
       const Visible& s = vis_[i];
@@ -475,18 +491,22 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
             const float d2 = (q - s.pc).squaredNorm();
             if (d2 > r2) continue;
             const float depth = q.x();
-            SplatPixel& px = band_px[size_t(v - r0) * size_t(W) + size_t(u)];
-            if (px.vis != kNoVis) {
-              const float tol = 2.0f * std::sqrt(sigma * sigma + px.sigma * px.sigma) + 0.001f;
-              if (depth > px.depth + tol) continue;
-              if (depth >= px.depth - tol && d2 >= px.d2) continue;
+            const size_t j = size_t(v - r0) * size_t(W) + size_t(u);
+            if (band_vis[j] != kNoVis) {
+              const float tol =
+                  2.0f * std::sqrt(sigma * sigma + px_sigma[j] * px_sigma[j]) + 0.001f;
+              if (depth > px_depth[j] + tol) continue;
+              if (depth >= px_depth[j] - tol && d2 >= px_d2[j]) continue;
             }
-            px = {depth, d2, i, sigma};
+            px_depth[j] = depth;
+            px_d2[j] = d2;
+            band_vis[j] = i;
+            px_sigma[j] = sigma;
           }
         continue;
       }
       for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v) {
-        SplatPixel* row = &band_px[size_t(v - r0) * size_t(W)];
+        const size_t row = size_t(v - r0) * size_t(W);
         const float dz = cy - (float(v) + 0.5f), nzdz = nz * dz;
         for (int u = s.u0; u <= s.u1; u += 4) {
           const V4f dy = cx - ((float(u) + kLanes) + 0.5f);
@@ -496,15 +516,14 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
           const V4f d2 = ex * ex + (ey * ey + ez * ez);
           const V4f depth = t * f;
           // The pixels' current winners (the buffer has 3 pixels of padding past the band).
-          SplatPixel* p = row + u;
-          const V4f pd = {p[0].depth, p[1].depth, p[2].depth, p[3].depth};
-          const V4f pd2 = {p[0].d2, p[1].d2, p[2].d2, p[3].d2};
-          const V4i pv = {int32_t(p[0].vis), int32_t(p[1].vis), int32_t(p[2].vis),
-                          int32_t(p[3].vis)};
-          const V4f ps = {p[0].sigma, p[1].sigma, p[2].sigma, p[3].sigma};
-          const V4f s2 = sigma * sigma + ps * ps;
-          const V4f root = {std::sqrt(s2[0]), std::sqrt(s2[1]), std::sqrt(s2[2]), std::sqrt(s2[3])};
-          const V4f tol = 2.0f * root + 0.001f;
+          const size_t j = row + size_t(u);
+          V4f pd, pd2, ps;
+          V4i pv;
+          std::memcpy(&pd, px_depth + j, sizeof(pd));
+          std::memcpy(&pd2, px_d2 + j, sizeof(pd2));
+          std::memcpy(&pv, band_vis.data() + j, sizeof(pv));
+          std::memcpy(&ps, px_sigma + j, sizeof(ps));
+          const V4f tol = 2.0f * Sqrt4(sigma * sigma + ps * ps) + 0.001f;
           // Nearer wins; within the tolerance of one depth, the nearer centre (no branch on
           // the lanes: their pattern is not predictable).
           const V4i lose =
@@ -514,15 +533,17 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
           const V4i nd2_bits = (take & V4i(d2)) | (~take & V4i(pd2));
           const V4i nv = (take & int32_t(i)) | (~take & pv);
           const V4i ns_bits = (take & V4i(V4f{sigma, sigma, sigma, sigma})) | (~take & V4i(ps));
-          const V4f new_depth = V4f(nd_bits), new_d2 = V4f(nd2_bits), new_s = V4f(ns_bits);
-          for (int j = 0; j < 4; ++j) p[j] = {new_depth[j], new_d2[j], uint32_t(nv[j]), new_s[j]};
+          std::memcpy(px_depth + j, &nd_bits, sizeof(nd_bits));
+          std::memcpy(px_d2 + j, &nd2_bits, sizeof(nd2_bits));
+          std::memcpy(band_vis.data() + j, &nv, sizeof(nv));
+          std::memcpy(px_sigma + j, &ns_bits, sizeof(ns_bits));
         }
       }
     }
     for (int v = r0; v <= r1; ++v)
       for (int u = 0; u < W; ++u)
         slots_[size_t(v) * size_t(W) + size_t(u)].c =
-            band_px[size_t(v - r0) * size_t(W) + size_t(u)].vis;
+            band_vis[size_t(v - r0) * size_t(W) + size_t(u)];
   });
 }
 
