@@ -131,11 +131,18 @@ inline void EncodeNormal12(const Eigen::Vector3d& n, uint8_t out[3]) {
   out[1] = uint8_t((ix >> 8) | ((iy & 0xF) << 4));
   out[2] = uint8_t(iy >> 4);
 }
+// The octahedral coordinate of each 12-bit field value, float((v - 2047) / 2047.0).
+struct Oct12Table {
+  float value[4096];
+  Oct12Table() {
+    for (int v = 0; v < 4096; ++v) value[v] = float((double(v) - kOct12) / kOct12);
+  }
+};
+const Oct12Table kOct12Table;
 inline Eigen::Vector3f DecodeNormal12Unnormalized(const uint8_t in[3]) {
   const uint32_t ix = uint32_t(in[0]) | (uint32_t(in[1] & 0xF) << 8);
   const uint32_t iy = uint32_t(in[1] >> 4) | (uint32_t(in[2]) << 4);
-  return FromOctahedral(float((double(ix) - kOct12) / kOct12),
-                        float((double(iy) - kOct12) / kOct12));
+  return FromOctahedral(kOct12Table.value[ix], kOct12Table.value[iy]);
 }
 inline Eigen::Vector3f DecodeNormal12(const uint8_t in[3]) {
   return DecodeNormal12Unnormalized(in).normalized();
@@ -1036,13 +1043,15 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   const int cw = (W + kCoarse - 1) / kCoarse, ch = (H + kCoarse - 1) / kCoarse;
   tile_raw_.assign(size_t(tw) * size_t(th), -1.0f);
   coarse_max_.assign(size_t(cw) * size_t(ch), -1.0f);
-  for (int v = 0; v < H; ++v)
-    for (int u = 0; u < W; ++u) {
-      const float d = pts_[size_t(v) * size_t(W) + size_t(u)].x();
-      if (!(d > 0.0f)) continue;
-      float& t = tile_raw_[size_t(v / kTile) * size_t(tw) + size_t(u / kTile)];
-      t = std::max(t, d);
-    }
+  ForEachChunk(size_t(th), 1, threads_, [&](size_t ty, size_t, size_t) {  // rows of tiles
+    for (int v = int(ty) * kTile; v < std::min(H, (int(ty) + 1) * kTile); ++v)
+      for (int u = 0; u < W; ++u) {
+        const float d = pts_[size_t(v) * size_t(W) + size_t(u)].x();
+        if (!(d > 0.0f)) continue;
+        float& t = tile_raw_[ty * size_t(tw) + size_t(u / kTile)];
+        t = std::max(t, d);
+      }
+  });
   tile_max_.assign(tile_raw_.size(), -1.0f);
   for (int ty = 0; ty < th; ++ty)
     for (int tx = 0; tx < tw; ++tx) {
