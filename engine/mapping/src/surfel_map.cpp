@@ -589,7 +589,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         const float r0 = range(u, v);
         if (!(r0 > 0.0f)) continue;
         const Eigen::Vector3f& P = point(u, v);
-        const Eigen::Vector3f ray = P / r0;
+        const Eigen::Vector3f ray = P * (1.0f / r0);
         const float depth = P.x();
         const float ax = axial_a + axial_b * (depth - axial_c) * (depth - axial_c);
         const float q = quant * depth * depth;
@@ -642,7 +642,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
           ++unusable[c];
           continue;
         }
-        nb /= nn;
+        nb *= 1.0f / nn;
         if (nb.dot(ray) > 0) nb = -nb;
         const float cos_i = -nb.dot(ray);
         if (cos_i < cos_incidence) {
