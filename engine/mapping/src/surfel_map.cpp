@@ -179,8 +179,9 @@ inline Eigen::Vector3f DecodeNormal32f(uint32_t c) {
   return FromOctahedral(x, y).normalized();
 }
 
-inline uint8_t RangeCode(double range) {
-  return uint8_t(std::min(255L, RoundHalfAway(std::min(range / 0.05, 1e6))));
+// A range in 0.05 m steps (0 .. 255).
+inline uint8_t RangeCode(float range) {
+  return uint8_t(std::min(255L, RoundHalfAway(std::min(range * 20.0f, 1e6f))));
 }
 
 }  // namespace
@@ -573,6 +574,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
   const float axial_c = float(sb.axial_c), quant = float(sb.quant_coefficient);
   const float min_sigma2 = float(sb.min_sigma * sb.min_sigma);
   const float stride_angle = float(s) / f;
+  const float size_max = float(size_);  // footprints beyond: the largest radius code
   const size_t rows_per_chunk = 8;
   const size_t chunks = parallel::ChunkCount(size_t(H), rows_per_chunk);
   std::vector<size_t> unusable(chunks, 0), conflicting(chunks, 0);
@@ -658,7 +660,8 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         // Weight from the sigma along the normal, the error the map is scored by.
         const float w = 1.0f / (sigma_ray2 * cos_i * cos_i);
         // The radius of its footprint (1.5 pixels on the surface) and the range, as codes.
-        px.radius = MeasuredRadiusCode(1.5f * r0 / (f * cos_i));
+        const float footprint = 1.5f * r0 / (f * cos_i);
+        px.radius = footprint >= size_max ? code_max_ : MeasuredRadiusCode(footprint);
         px.range = RangeCode(r0);
         uint32_t code = kNewType << kTypeShift;
         if (vi != kNoVis) {
