@@ -31,19 +31,21 @@ constexpr uint8_t kRadiusMask = 0x3F;
 constexpr uint8_t kNovel = 0x40;  // made from measurements that met no surfel near them
 constexpr uint8_t kKept = 0x80;   // timed out novel and consistent: confirmed single-view
 
-// What Merge did to a surfel, for its block's counts (SurfelMap::Touched::event).
+// What Merge did to a surfel in view, for its block's counts (SurfelMap::Visible::event).
 constexpr uint8_t kMoved = 1;           // merged into: its position moved
 constexpr uint8_t kConfirmedNow = 2;    // merged into and confirmed by it
 constexpr uint8_t kUnconfirmedNow = 4;  // seen through: lost its confirmation
 constexpr uint8_t kDiedNow = 8;         // seen through: removed
 
-// A pixel's code after the measurement pass (Slot::c): the type in bits 30-31, flags, and the
-// index into vis_ of the surfel it met in bits 0-23.
+// A pixel's code after the measurement pass (Slot::c): the type in bits 30-31, flags, its
+// radius code in bits 22-27 and the index into vis_ of the surfel it met in bits 0-21; Slot::b
+// holds its normal in 2 x 12 bits (bits 0-23) and its range code (bits 24-31).
 constexpr uint32_t kTypeShift = 30;
 constexpr uint32_t kSkip = 0, kMergeType = 1, kNewType = 2;
 constexpr uint32_t kViolatedBit = 1u << 29;  // it saw through vis (a new surfel behind it)
 constexpr uint32_t kNearBit = 1u << 28;      // it met a surfel within 2 surfel_size in range
-constexpr uint32_t kVisMask = (1u << 24) - 1;
+constexpr uint32_t kRadiusShift = 22;
+constexpr uint32_t kVisMask = (1u << 22) - 1;
 constexpr uint32_t kNoVis = kVisMask;     // during the splat: no surfel in the pixel
 constexpr size_t kMaxVisible = kVisMask;  // surfels in view beyond this are not projected
 
@@ -147,15 +149,9 @@ inline Eigen::Vector3f DecodeNormal12Unnormalized(const uint8_t in[3]) {
 inline Eigen::Vector3f DecodeNormal12(const uint8_t in[3]) {
   return DecodeNormal12Unnormalized(in).normalized();
 }
-// A pixel's normal in 32 bits (two 16-bit octahedral fields).
-inline uint32_t EncodeNormal32(const Eigen::Vector3d& n) {
-  double x, y;
-  Octahedral(n, &x, &y);
-  const uint32_t ix = uint32_t(std::clamp(x, -1.0, 1.0) * 32767.0 + 32767.5);  // >= 0: rounds
-  const uint32_t iy = uint32_t(std::clamp(y, -1.0, 1.0) * 32767.0 + 32767.5);
-  return ix | (iy << 16);
-}
-inline uint32_t EncodeNormal32(const Eigen::Vector3f& n) {
+// A pixel's normal in 24 bits (two 12-bit octahedral fields, as EncodeNormal12), unnormalized
+// when decoded.
+inline uint32_t EncodeNormal24(const Eigen::Vector3f& n) {
   const float l1 = std::abs(n.x()) + std::abs(n.y()) + std::abs(n.z());
   float x = n.x() / l1, y = n.y() / l1;
   if (n.z() < 0) {
@@ -163,20 +159,13 @@ inline uint32_t EncodeNormal32(const Eigen::Vector3f& n) {
     x = (1.0f - std::abs(oy)) * (ox >= 0 ? 1.0f : -1.0f);
     y = (1.0f - std::abs(ox)) * (oy >= 0 ? 1.0f : -1.0f);
   }
-  const uint32_t ix = uint32_t(std::clamp(x, -1.0f, 1.0f) * 32767.0f + 32767.5f);  // >= 0: rounds
-  const uint32_t iy = uint32_t(std::clamp(y, -1.0f, 1.0f) * 32767.0f + 32767.5f);
-  return ix | (iy << 16);
+  const float k = float(kOct12);
+  const uint32_t ix = uint32_t(RoundHalfAway(std::clamp(x, -1.0f, 1.0f) * k + k));
+  const uint32_t iy = uint32_t(RoundHalfAway(std::clamp(y, -1.0f, 1.0f) * k + k));
+  return ix | (iy << 12);
 }
-inline Eigen::Vector3d DecodeNormal32(uint32_t c) {
-  const float x = float((double(c & 0xFFFF) - 32767.0) / 32767.0);
-  const float y = float((double(c >> 16) - 32767.0) / 32767.0);
-  return FromOctahedral(x, y).cast<double>().normalized();
-}
-
-inline Eigen::Vector3f DecodeNormal32f(uint32_t c) {
-  const float x = float((double(c & 0xFFFF) - 32767.0) / 32767.0);
-  const float y = float((double(c >> 16) - 32767.0) / 32767.0);
-  return FromOctahedral(x, y).normalized();
+inline Eigen::Vector3f DecodeNormal24(uint32_t c) {
+  return FromOctahedral(kOct12Table.value[c & 0xFFF], kOct12Table.value[(c >> 12) & 0xFFF]);
 }
 
 // A range in 0.05 m steps (0 .. 255).
@@ -213,7 +202,6 @@ void SurfelMap::Clear() {
   num_surfels_ = num_confirmed_ = 0;
   frame_ = 0;
   vis_.clear();
-  for (std::vector<Touched>& c : chunk_touched_) c.clear();
   fresh_.clear();
   fresh_index_.Clear();
 }
@@ -415,6 +403,7 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         v.v0 = int16_t(sv0);
         v.v1 = int16_t(sv1);
         v.id = (uint32_t(bi) << kSlotBits) | slot;
+        v.event = 0;
         out.push_back(v);
       }
     }
@@ -661,9 +650,10 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         const float w = 1.0f / (sigma_ray2 * cos_i * cos_i);
         // The radius of its footprint (1.5 pixels on the surface) and the range, as codes.
         const float footprint = 1.5f * r0 / (f * cos_i);
-        px.radius = footprint >= size_max ? code_max_ : MeasuredRadiusCode(footprint);
-        px.range = RangeCode(r0);
-        uint32_t code = kNewType << kTypeShift;
+        const uint8_t radius_code =
+            footprint >= size_max ? code_max_ : MeasuredRadiusCode(footprint);
+        const uint32_t normal = EncodeNormal24(nb) | (uint32_t(RangeCode(r0)) << 24);
+        uint32_t code = (kNewType << kTypeShift) | (uint32_t(radius_code) << kRadiusShift);
         if (vi != kNoVis) {
           const Visible& vs = vis_[vi];
           const Eigen::Vector3f& ps = vs.pc;
@@ -681,8 +671,8 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
             if (std::abs(delta) <= gate) {
               if (ns.dot(nb) >= cos_normal) {
                 px.a = w;
-                px.b = EncodeNormal32(nb);
-                px.c = (kMergeType << kTypeShift) | vi;
+                px.b = normal;
+                px.c = (kMergeType << kTypeShift) | (uint32_t(radius_code) << kRadiusShift) | vi;
               } else {
                 ++conflicting[c];
               }
@@ -693,7 +683,7 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
           if (gap <= novel_distance) code |= kNearBit;
         }
         px.a = w;
-        px.b = EncodeNormal32(nb);
+        px.b = normal;
         px.c = code;
       }
     }
@@ -723,7 +713,7 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     const Slot& px = slots_[k];
     if ((px.c >> kTypeShift) != kNewType) continue;
     const Eigen::Vector3d P = pts_[k].cast<double>();
-    const Eigen::Vector3d n = DecodeNormal32(px.b);
+    const Eigen::Vector3d n = DecodeNormal24(px.b).normalized().cast<double>();
     const float w = px.a;
     const Eigen::Vector3d pw = R * P + t, nw = R * n;
     const Eigen::Vector3i key(FastFloor(pw.x() * inv_bin_), FastFloor(pw.y() * inv_bin_),
@@ -748,8 +738,8 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     ns.sum_wd += w * (pl - ns.p0);
     ns.sum_wn += w * nw.cast<float>();
     ns.sum_w += w;
-    ns.radius = std::min(ns.radius, px.radius);
-    ns.range = std::min(ns.range, px.range);
+    ns.radius = std::min(ns.radius, uint8_t((px.c >> kRadiusShift) & kRadiusMask));
+    ns.range = std::min(ns.range, uint8_t(px.b >> 24));
     ns.near = ns.near || (px.c & kNearBit);
   }
 }
@@ -791,13 +781,10 @@ void SurfelMap::Merge(const Eigen::Isometry3d& world_from_body, const CameraIntr
   }
   const size_t chunk = 256;
   const size_t chunks = parallel::ChunkCount(vis_.size(), chunk);
-  if (chunk_touched_.size() < chunks) chunk_touched_.resize(chunks);
   std::vector<size_t> merged(chunks, 0), violations(chunks, 0);
   ForEachChunk(vis_.size(), chunk, threads_, [&](size_t c, size_t i0, size_t i1) {
-    std::vector<Touched>& out = chunk_touched_[c];
-    out.clear();
     for (size_t i = i0; i < i1; ++i) {
-      const Visible& vs = vis_[i];
+      Visible& vs = vis_[i];
       Eigen::Vector3f swd = Eigen::Vector3f::Zero();  // sum of w (q - pc)
       Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
       float sw = 0.0f;
@@ -813,10 +800,10 @@ void SurfelMap::Merge(const Eigen::Isometry3d& world_from_body, const CameraIntr
         }
         const float w = px.a;
         swd += w * (pts_[k] - vs.pc);
-        swn += w * DecodeNormal32f(px.b);
+        swn += w * DecodeNormal24(px.b).normalized();
         sw += w;
-        radius_code = std::min(radius_code, px.radius);
-        range_code = std::min(range_code, px.range);
+        radius_code = std::min(radius_code, uint8_t((px.c >> kRadiusShift) & kRadiusMask));
+        range_code = std::min(range_code, uint8_t(px.b >> 24));
         ++merged[c];
       }
       if (sw == 0.0f && !violated) continue;
@@ -852,32 +839,33 @@ void SurfelMap::Merge(const Eigen::Isometry3d& world_from_body, const CameraIntr
         }
         if (s.count == 0) event |= kDiedNow;
       }
-      out.push_back({vs.id, event});
+      vs.event = event;
     }
   });
   for (size_t c = 0; c < chunks; ++c) {
     st->merged += merged[c];
     st->violations += violations[c];
-    for (const Touched& t : chunk_touched_[c]) {
-      Block& b = blocks_[t.id >> kSlotBits];
-      if (t.event & kMoved) {
-        const Packed& s = b.s[t.id & (kMaxSlots - 1)];
-        for (int a = 0; a < 3; ++a) {
-          b.lo[a] = std::min(b.lo[a], s.p[a]);
-          b.hi[a] = std::max(b.hi[a], s.p[a]);
-        }
+  }
+  for (const Visible& t : vis_) {  // in vis_ order
+    if (t.event == 0) continue;
+    Block& b = blocks_[t.id >> kSlotBits];
+    if (t.event & kMoved) {
+      const Packed& s = b.s[t.id & (kMaxSlots - 1)];
+      for (int a = 0; a < 3; ++a) {
+        b.lo[a] = std::min(b.lo[a], s.p[a]);
+        b.hi[a] = std::max(b.hi[a], s.p[a]);
       }
-      if (t.event & kConfirmedNow) {
-        ++num_confirmed_;
-        --b.tentative;
-      }
-      if (t.event & kUnconfirmedNow) {
-        --num_confirmed_;
-        ++b.tentative;
-        b.expiry = std::min(b.expiry, frame_ + timeout);
-      }
-      if (t.event & kDiedNow) ++b.dead;
     }
+    if (t.event & kConfirmedNow) {
+      ++num_confirmed_;
+      --b.tentative;
+    }
+    if (t.event & kUnconfirmedNow) {
+      --num_confirmed_;
+      ++b.tentative;
+      b.expiry = std::min(b.expiry, frame_ + timeout);
+    }
+    if (t.event & kDiedNow) ++b.dead;
   }
 }
 
@@ -1088,8 +1076,6 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   // The surfels in view and the new surfels of a frame vary: give back what a frame with many
   // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
   // few thousand).
-  for (std::vector<Touched>& c : chunk_touched_)
-    if (c.capacity() > c.size() + c.size() / 8 + 64) c.shrink_to_fit();
   if (band_items_.capacity() > band_items_.size() + band_items_.size() / 8 + 256)
     band_items_.shrink_to_fit();
   if (fresh_.capacity() > fresh_.size() + fresh_.size() / 4 + 256) {
@@ -1111,9 +1097,6 @@ size_t SurfelMap::ScratchBytes() const {
   bytes += chunk_vis_.capacity() * sizeof(std::vector<Visible>) + kHeapBlockOverhead;
   for (const std::vector<Visible>& c : chunk_vis_)
     if (c.capacity() > 0) bytes += c.capacity() * sizeof(Visible) + kHeapBlockOverhead;
-  bytes += chunk_touched_.capacity() * sizeof(std::vector<Touched>) + kHeapBlockOverhead;
-  for (const std::vector<Touched>& c : chunk_touched_)
-    if (c.capacity() > 0) bytes += c.capacity() * sizeof(Touched) + kHeapBlockOverhead;
   return bytes;
 }
 

@@ -134,22 +134,18 @@ class SurfelMap {
     Eigen::Vector3f pc, nc;  // camera (body) frame position and unit normal
     uint16_t sigma;          // bfloat16, as stored
     uint8_t radius;          // radius code, as stored (radius_[code] in metres)
+    uint8_t event;           // what Merge did to it (surfel_map.cpp: kMoved, kConfirmedNow, ...)
     int16_t u0, u1, v0, v1;  // the pixels its splat covers
     uint32_t id;             // block << kSlotBits | slot
   };
   static_assert(sizeof(Visible) == 40);
-  struct Touched {  // a surfel in view that Merge merged into or saw through
-    uint32_t id;    // block << kSlotBits | slot
-    uint8_t event;  // what happened to it (surfel_map.cpp: kMoved, kConfirmedNow, ...)
-  };
   struct Slot {  // a pixel: during the splat (depth, d2, vis), then the measurement
     float a;     // splat: depth of the winning surfel; measurement: weight
-    uint32_t b;  // splat: squared distance to its centre (float bits); measurement: normal
-    uint32_t c;  // splat: index into vis_; measurement: code (see surfel_map.cpp)
-    uint8_t radius, range;  // measurement: its radius and range codes (RadiusCode, RangeCode)
-    uint16_t unused;
+    uint32_t b;  // splat: squared distance to its centre (float bits); measurement: normal and
+                 // range code (see surfel_map.cpp)
+    uint32_t c;  // splat: index into vis_; measurement: code and radius code
   };
-  static_assert(sizeof(Slot) == 16);
+  static_assert(sizeof(Slot) == 12);
   struct NewSurfel {  // a new surfel's measurements of this frame (offsets from p0)
     Eigen::Vector3f p0 = Eigen::Vector3f::Zero();      // first measurement, relative to origin_
     Eigen::Vector3f sum_wd = Eigen::Vector3f::Zero();  // sum of w (p - p0)
@@ -202,8 +198,7 @@ class SurfelMap {
   std::vector<float> coarse_max_;     // ... in each 32 x 32 tile
   std::vector<Slot> slots_;           // per pixel
   std::vector<Visible> vis_;          // surfels in view
-  std::vector<std::vector<Touched>> chunk_touched_;  // per chunk of vis_: what Merge did
-  std::vector<std::vector<Visible>> chunk_vis_;      // per block chunk, concatenated into vis_
+  std::vector<std::vector<Visible>> chunk_vis_;  // per block chunk, concatenated into vis_
   // vis_ entries by band of rows (the splat), then the pixels of each vis_ entry (Merge).
   std::vector<uint32_t> band_start_, band_items_, band_fill_;
   std::vector<NewSurfel> fresh_;
