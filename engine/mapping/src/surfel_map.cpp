@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "ceilsim/core/parallel_chunks.h"
 
@@ -28,13 +31,21 @@ constexpr uint8_t kRadiusMask = 0x3F;
 constexpr uint8_t kNovel = 0x40;  // made from measurements that met no surfel near them
 constexpr uint8_t kKept = 0x80;   // timed out novel and consistent: confirmed single-view
 
-// A pixel's code after the measurement pass (Slot::c): the type in bits 30-31, flags, and the
-// index into vis_ of the surfel it met in bits 0-23.
+// What Merge did to a surfel in view, for its block's counts (SurfelMap::Visible::event).
+constexpr uint8_t kMoved = 1;           // merged into: its position moved
+constexpr uint8_t kConfirmedNow = 2;    // merged into and confirmed by it
+constexpr uint8_t kUnconfirmedNow = 4;  // seen through: lost its confirmation
+constexpr uint8_t kDiedNow = 8;         // seen through: removed
+
+// A pixel's code after the measurement pass (Slot::c): the type in bits 30-31, flags, its
+// radius code in bits 22-27 and the index into vis_ of the surfel it met in bits 0-21; Slot::b
+// holds its normal in 2 x 12 bits (bits 0-23) and its range code (bits 24-31).
 constexpr uint32_t kTypeShift = 30;
 constexpr uint32_t kSkip = 0, kMergeType = 1, kNewType = 2;
 constexpr uint32_t kViolatedBit = 1u << 29;  // it saw through vis (a new surfel behind it)
 constexpr uint32_t kNearBit = 1u << 28;      // it met a surfel within 2 surfel_size in range
-constexpr uint32_t kVisMask = (1u << 24) - 1;
+constexpr uint32_t kRadiusShift = 22;
+constexpr uint32_t kVisMask = (1u << 22) - 1;
 constexpr uint32_t kNoVis = kVisMask;     // during the splat: no surfel in the pixel
 constexpr size_t kMaxVisible = kVisMask;  // surfels in view beyond this are not projected
 
@@ -48,6 +59,15 @@ using V4f = float __attribute__((vector_size(16)));
 using V4i = int32_t __attribute__((vector_size(16)));
 constexpr V4f kLanes = {0.0f, 1.0f, 2.0f, 3.0f};
 constexpr V4i kLaneIndex = {0, 1, 2, 3};
+
+// The square roots of four floats, each correctly rounded (IEEE 754), as std::sqrt's.
+inline V4f Sqrt4(V4f x) {
+#if defined(__SSE2__)
+  return V4f(_mm_sqrt_ps(__m128(x)));
+#else
+  return V4f{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+#endif
+}
 
 // std::lround (halves away from zero) without the libm call, for |x| < 2^62: x minus its
 // truncation is exact (Sterbenz), so the comparison with 1/2 decides as lround does.
@@ -113,31 +133,44 @@ inline void EncodeNormal12(const Eigen::Vector3d& n, uint8_t out[3]) {
   out[1] = uint8_t((ix >> 8) | ((iy & 0xF) << 4));
   out[2] = uint8_t(iy >> 4);
 }
+// The octahedral coordinate of each 12-bit field value, float((v - 2047) / 2047.0).
+struct Oct12Table {
+  float value[4096];
+  Oct12Table() {
+    for (int v = 0; v < 4096; ++v) value[v] = float((double(v) - kOct12) / kOct12);
+  }
+};
+const Oct12Table kOct12Table;
 inline Eigen::Vector3f DecodeNormal12Unnormalized(const uint8_t in[3]) {
   const uint32_t ix = uint32_t(in[0]) | (uint32_t(in[1] & 0xF) << 8);
   const uint32_t iy = uint32_t(in[1] >> 4) | (uint32_t(in[2]) << 4);
-  return FromOctahedral(float((double(ix) - kOct12) / kOct12),
-                        float((double(iy) - kOct12) / kOct12));
+  return FromOctahedral(kOct12Table.value[ix], kOct12Table.value[iy]);
 }
 inline Eigen::Vector3f DecodeNormal12(const uint8_t in[3]) {
   return DecodeNormal12Unnormalized(in).normalized();
 }
-// A pixel's normal in 32 bits (two 16-bit octahedral fields).
-inline uint32_t EncodeNormal32(const Eigen::Vector3d& n) {
-  double x, y;
-  Octahedral(n, &x, &y);
-  const uint32_t ix = uint32_t(std::clamp(x, -1.0, 1.0) * 32767.0 + 32767.5);  // >= 0: rounds
-  const uint32_t iy = uint32_t(std::clamp(y, -1.0, 1.0) * 32767.0 + 32767.5);
-  return ix | (iy << 16);
+// A pixel's normal in 24 bits (two 12-bit octahedral fields, as EncodeNormal12), unnormalized
+// when decoded.
+inline uint32_t EncodeNormal24(const Eigen::Vector3f& n) {
+  const float l1 = std::abs(n.x()) + std::abs(n.y()) + std::abs(n.z());
+  float x = n.x() / l1, y = n.y() / l1;
+  if (n.z() < 0) {
+    const float ox = x, oy = y;
+    x = (1.0f - std::abs(oy)) * (ox >= 0 ? 1.0f : -1.0f);
+    y = (1.0f - std::abs(ox)) * (oy >= 0 ? 1.0f : -1.0f);
+  }
+  const float k = float(kOct12);
+  const uint32_t ix = uint32_t(RoundHalfAway(std::clamp(x, -1.0f, 1.0f) * k + k));
+  const uint32_t iy = uint32_t(RoundHalfAway(std::clamp(y, -1.0f, 1.0f) * k + k));
+  return ix | (iy << 12);
 }
-inline Eigen::Vector3d DecodeNormal32(uint32_t c) {
-  const float x = float((double(c & 0xFFFF) - 32767.0) / 32767.0);
-  const float y = float((double(c >> 16) - 32767.0) / 32767.0);
-  return FromOctahedral(x, y).cast<double>().normalized();
+inline Eigen::Vector3f DecodeNormal24(uint32_t c) {
+  return FromOctahedral(kOct12Table.value[c & 0xFFF], kOct12Table.value[(c >> 12) & 0xFFF]);
 }
 
-inline uint8_t RangeCode(double range) {
-  return uint8_t(std::min(255L, RoundHalfAway(std::min(range / 0.05, 1e6))));
+// A range in 0.05 m steps (0 .. 255).
+inline uint8_t RangeCode(float range) {
+  return uint8_t(std::min(255L, RoundHalfAway(std::min(range * 20.0f, 1e6f))));
 }
 
 }  // namespace
@@ -157,10 +190,10 @@ uint8_t SurfelMap::RadiusCode(double radius) const {
   return uint8_t(std::clamp(code, 0L, 63L));
 }
 
-uint8_t SurfelMap::MeasuredRadiusCode(double radius) const {
-  if (radius == size_) return code_max_;  // clamped (most pixels beyond ~1.3 m)
-  if (radius == 0.6 * size_) return code_min_;
-  return RadiusCode(double(float(radius)));
+uint8_t SurfelMap::MeasuredRadiusCode(float radius) const {
+  if (radius >= float(size_)) return code_max_;  // clamped (most pixels beyond ~1.3 m)
+  if (radius <= float(0.6 * size_)) return code_min_;
+  return RadiusCode(double(radius));
 }
 
 void SurfelMap::Clear() {
@@ -169,8 +202,6 @@ void SurfelMap::Clear() {
   num_surfels_ = num_confirmed_ = 0;
   frame_ = 0;
   vis_.clear();
-  acc_.clear();
-  acc_of_.clear();
   fresh_.clear();
   fresh_index_.Clear();
 }
@@ -185,10 +216,15 @@ void SurfelMap::Decode(const Block& b, const Packed& s, Eigen::Vector3d* p) cons
                                         double(s.p[2]) - 16384.0);
 }
 
-void SurfelMap::Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const {
-  const Eigen::Vector3d q = (p - b->index.cast<double>() * kBlockSide) / kStep;
-  for (int a = 0; a < 3; ++a) {  // a surfel may drift a quarter block out of its block
+void SurfelMap::EncodePosition(const Block& b, const Eigen::Vector3d& p, Packed* s) const {
+  const Eigen::Vector3d q = (p - b.index.cast<double>() * kBlockSide) / kStep;
+  for (int a = 0; a < 3; ++a)  // a surfel may drift a quarter block out of its block
     s->p[a] = uint16_t(std::clamp(RoundHalfAway(std::clamp(q[a], -1e6, 1e6)) + 16384L, 0L, 65535L));
+}
+
+void SurfelMap::Encode(Block* b, const Eigen::Vector3d& p, Packed* s) const {
+  EncodePosition(*b, p, s);
+  for (int a = 0; a < 3; ++a) {
     b->lo[a] = std::min(b->lo[a], s->p[a]);
     b->hi[a] = std::max(b->hi[a], s->p[a]);
   }
@@ -367,6 +403,7 @@ void SurfelMap::Project(const Eigen::Isometry3d& camera_from_world, const Camera
         v.v0 = int16_t(sv0);
         v.v1 = int16_t(sv1);
         v.id = (uint32_t(bi) << kSlotBits) | slot;
+        v.event = 0;
         out.push_back(v);
       }
     }
@@ -418,12 +455,16 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
     const int r0 = int(band) * kBandRows, r1 = std::min(H, r0 + kBandRows) - 1;
     // The band's pixels during the splat (a few tens of kB, in cache); only the winner goes
     // to slots_.
-    struct SplatPixel {
-      float depth, d2;
-      uint32_t vis;
-      float sigma;
-    };
-    std::vector<SplatPixel> band_px(size_t(r1 - r0 + 1) * size_t(W) + 3, {inf, 0.0f, kNoVis, 0.0f});
+    // Per pixel (one array each, so that four pixels load and store as one register): the
+    // depth of its winner, the squared distance to the winner's centre, its index into vis_ and
+    // its sigma; 3 pixels of padding past the band.
+    const size_t band_pixels = size_t(r1 - r0 + 1) * size_t(W);
+    std::vector<float> band_f(3 * (band_pixels + 3), 0.0f);
+    std::vector<uint32_t> band_vis(band_pixels + 3, kNoVis);
+    float* const px_depth = band_f.data();
+    float* const px_d2 = px_depth + band_pixels + 3;
+    float* const px_sigma = px_d2 + band_pixels + 3;
+    std::fill(px_depth, px_depth + band_pixels + 3, inf);
     for (uint32_t it = band_start_[band]; it < band_start_[band + 1]; ++it) {
       const uint32_t i = band_items_[it];
       const Visible& s = vis_[i];
@@ -447,18 +488,22 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
             const float d2 = (q - s.pc).squaredNorm();
             if (d2 > r2) continue;
             const float depth = q.x();
-            SplatPixel& px = band_px[size_t(v - r0) * size_t(W) + size_t(u)];
-            if (px.vis != kNoVis) {
-              const float tol = 2.0f * std::sqrt(sigma * sigma + px.sigma * px.sigma) + 0.001f;
-              if (depth > px.depth + tol) continue;
-              if (depth >= px.depth - tol && d2 >= px.d2) continue;
+            const size_t j = size_t(v - r0) * size_t(W) + size_t(u);
+            if (band_vis[j] != kNoVis) {
+              const float tol =
+                  2.0f * std::sqrt(sigma * sigma + px_sigma[j] * px_sigma[j]) + 0.001f;
+              if (depth > px_depth[j] + tol) continue;
+              if (depth >= px_depth[j] - tol && d2 >= px_d2[j]) continue;
             }
-            px = {depth, d2, i, sigma};
+            px_depth[j] = depth;
+            px_d2[j] = d2;
+            band_vis[j] = i;
+            px_sigma[j] = sigma;
           }
         continue;
       }
       for (int v = std::max(int(s.v0), r0); v <= std::min(int(s.v1), r1); ++v) {
-        SplatPixel* row = &band_px[size_t(v - r0) * size_t(W)];
+        const size_t row = size_t(v - r0) * size_t(W);
         const float dz = cy - (float(v) + 0.5f), nzdz = nz * dz;
         for (int u = s.u0; u <= s.u1; u += 4) {
           const V4f dy = cx - ((float(u) + kLanes) + 0.5f);
@@ -468,15 +513,14 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
           const V4f d2 = ex * ex + (ey * ey + ez * ez);
           const V4f depth = t * f;
           // The pixels' current winners (the buffer has 3 pixels of padding past the band).
-          SplatPixel* p = row + u;
-          const V4f pd = {p[0].depth, p[1].depth, p[2].depth, p[3].depth};
-          const V4f pd2 = {p[0].d2, p[1].d2, p[2].d2, p[3].d2};
-          const V4i pv = {int32_t(p[0].vis), int32_t(p[1].vis), int32_t(p[2].vis),
-                          int32_t(p[3].vis)};
-          const V4f ps = {p[0].sigma, p[1].sigma, p[2].sigma, p[3].sigma};
-          const V4f s2 = sigma * sigma + ps * ps;
-          const V4f root = {std::sqrt(s2[0]), std::sqrt(s2[1]), std::sqrt(s2[2]), std::sqrt(s2[3])};
-          const V4f tol = 2.0f * root + 0.001f;
+          const size_t j = row + size_t(u);
+          V4f pd, pd2, ps;
+          V4i pv;
+          std::memcpy(&pd, px_depth + j, sizeof(pd));
+          std::memcpy(&pd2, px_d2 + j, sizeof(pd2));
+          std::memcpy(&pv, band_vis.data() + j, sizeof(pv));
+          std::memcpy(&ps, px_sigma + j, sizeof(ps));
+          const V4f tol = 2.0f * Sqrt4(sigma * sigma + ps * ps) + 0.001f;
           // Nearer wins; within the tolerance of one depth, the nearer centre (no branch on
           // the lanes: their pattern is not predictable).
           const V4i lose =
@@ -486,15 +530,17 @@ void SurfelMap::Splat(const CameraIntrinsics& K) {
           const V4i nd2_bits = (take & V4i(d2)) | (~take & V4i(pd2));
           const V4i nv = (take & int32_t(i)) | (~take & pv);
           const V4i ns_bits = (take & V4i(V4f{sigma, sigma, sigma, sigma})) | (~take & V4i(ps));
-          const V4f new_depth = V4f(nd_bits), new_d2 = V4f(nd2_bits), new_s = V4f(ns_bits);
-          for (int j = 0; j < 4; ++j) p[j] = {new_depth[j], new_d2[j], uint32_t(nv[j]), new_s[j]};
+          std::memcpy(px_depth + j, &nd_bits, sizeof(nd_bits));
+          std::memcpy(px_d2 + j, &nd2_bits, sizeof(nd2_bits));
+          std::memcpy(band_vis.data() + j, &nv, sizeof(nv));
+          std::memcpy(px_sigma + j, &ns_bits, sizeof(ns_bits));
         }
       }
     }
     for (int v = r0; v <= r1; ++v)
       for (int u = 0; u < W; ++u)
         slots_[size_t(v) * size_t(W) + size_t(u)].c =
-            band_px[size_t(v - r0) * size_t(W) + size_t(u)].vis;
+            band_vis[size_t(v - r0) * size_t(W) + size_t(u)];
   });
 }
 
@@ -505,14 +551,19 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
   const FusedMapOptions& fo = options_.fused;
   const SensorBelief& sb = fo.sensor;
   const int W = K.width, H = K.height;
-  const double f = K.Focal();
+  const float f = float(K.Focal());
   const int s = fo.normal_stride;
-  const double cos_incidence = std::cos(fo.max_incidence);
-  const double tan_consistent = std::min(std::tan(fo.max_incidence), 3.0);
-  const double cos_normal = std::cos(fo.max_normal_angle);
-  const double lateral_angle = sb.lateral_px / f;
-  const double k_gate = fo.gate_sigmas;
-  const double novel_distance = 2.0 * size_;
+  const float cos_incidence = float(std::cos(fo.max_incidence));
+  const float tan_consistent = float(std::min(std::tan(fo.max_incidence), 3.0));
+  const float cos_normal = float(std::cos(fo.max_normal_angle));
+  const float lateral_angle = float(sb.lateral_px / K.Focal());
+  const float k_gate = float(fo.gate_sigmas);
+  const float novel_distance = float(2.0 * size_);
+  const float axial_a = float(sb.axial_a), axial_b = float(sb.axial_b);
+  const float axial_c = float(sb.axial_c), quant = float(sb.quant_coefficient);
+  const float min_sigma2 = float(sb.min_sigma * sb.min_sigma);
+  const float stride_angle = float(s) / f;
+  const float size_max = float(size_);  // footprints beyond: the largest radius code
   const size_t rows_per_chunk = 8;
   const size_t chunks = parallel::ChunkCount(size_t(H), rows_per_chunk);
   std::vector<size_t> unusable(chunks, 0), conflicting(chunks, 0);
@@ -520,71 +571,71 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
     auto point = [&](int u, int v) -> const Eigen::Vector3f& {
       return pts_[size_t(v) * size_t(W) + size_t(u)];
     };
-    auto range = [&](int u, int v) { return double(rng_[size_t(v) * size_t(W) + size_t(u)]); };
+    auto range = [&](int u, int v) { return rng_[size_t(v) * size_t(W) + size_t(u)]; };
     for (int v = int(row0); v < int(row1); ++v) {
       for (int u = 0; u < W; ++u) {
         Slot& px = slots_[size_t(v) * size_t(W) + size_t(u)];
         const uint32_t vi = px.c;
         px.c = kSkip << kTypeShift;
-        const double r0 = range(u, v);
-        if (!(r0 > 0.0)) continue;
-        const Eigen::Vector3d P = point(u, v).cast<double>();
-        const Eigen::Vector3d ray = P / r0;
-        const double depth = P.x();
-        const double ax = sb.axial_a + sb.axial_b * (depth - sb.axial_c) * (depth - sb.axial_c);
-        const double q = sb.quant_coefficient * depth * depth;
-        const double base2 = ax * ax + q * q / 12.0 + sb.min_sigma * sb.min_sigma;
+        const float r0 = range(u, v);
+        if (!(r0 > 0.0f)) continue;
+        const Eigen::Vector3f& P = point(u, v);
+        const Eigen::Vector3f ray = P * (1.0f / r0);
+        const float depth = P.x();
+        const float ax = axial_a + axial_b * (depth - axial_c) * (depth - axial_c);
+        const float q = quant * depth * depth;
+        const float base2 = ax * ax + q * q * (1.0f / 12.0f) + min_sigma2;
         // Neighbours on the same surface: within 3 sigma plus the step a surface tilted up to
         // ~72 deg makes over the stride.
-        const double tol = 3.0 * std::sqrt(2.0 * base2) + r0 * s / f * tan_consistent;
+        const float tol = 3.0f * std::sqrt(2.0f * base2) + r0 * stride_angle * tan_consistent;
         // The difference along one image axis: between the neighbours `s` away on both sides,
         // or at the image border between the pixel and the pixel 2 s inside; false when the
         // pixel is not consistent with them (a depth edge, or a flying pixel off their line).
         auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H; };
         // One side alone: the pixel and the pixels `step` and 2 `step` away on that side, the
         // middle one on the line through the other two; the difference over 2 step.
-        auto one_sided = [&](int du, int dv, int sign, int step, Eigen::Vector3d* d) {
+        auto one_sided = [&](int du, int dv, int sign, int step, Eigen::Vector3f* d) {
           const int u1 = u + sign * du * step, v1 = v + sign * dv * step;
           const int u2 = u + 2 * sign * du * step, v2 = v + 2 * sign * dv * step;
           if (!inside(u1, v1) || !inside(u2, v2)) return false;
-          const double r1 = range(u1, v1), r2 = range(u2, v2);
-          if (!(r1 > 0.0) || !(r2 > 0.0)) return false;
+          const float r1 = range(u1, v1), r2 = range(u2, v2);
+          if (!(r1 > 0.0f) || !(r2 > 0.0f)) return false;
           if (std::abs(r1 - r0) > tol || std::abs(r2 - r1) > tol) return false;
-          if (std::abs(r0 - 2.0 * r1 + r2) > tol) return false;
-          *d = double(sign) * (point(u2, v2).cast<double>() - P);
+          if (std::abs(r0 - 2.0f * r1 + r2) > tol) return false;
+          *d = float(sign) * (point(u2, v2) - P);
           return true;
         };
         // The difference along one image axis: between the neighbours `s` away on both sides;
         // at the image border or a depth edge, along the one side that is consistent (`s`,
         // then 1 pixel: a thin leg or the rim of an object); false when no side is (a flying
         // pixel lies off both surfaces it blends).
-        auto axis = [&](int du, int dv, Eigen::Vector3d* d) {
+        auto axis = [&](int du, int dv, Eigen::Vector3f* d) {
           const int um = u - du * s, vm = v - dv * s, up = u + du * s, vp = v + dv * s;
           if (inside(um, vm) && inside(up, vp)) {
-            const double rm = range(um, vm), rp = range(up, vp);
-            if (rm > 0.0 && rp > 0.0 && std::abs(rm - r0) <= tol && std::abs(rp - r0) <= tol &&
-                std::abs(rm + rp - 2.0 * r0) <= tol) {
-              *d = (point(up, vp) - point(um, vm)).cast<double>();
+            const float rm = range(um, vm), rp = range(up, vp);
+            if (rm > 0.0f && rp > 0.0f && std::abs(rm - r0) <= tol && std::abs(rp - r0) <= tol &&
+                std::abs(rm + rp - 2.0f * r0) <= tol) {
+              *d = point(up, vp) - point(um, vm);
               return true;
             }
           }
           return one_sided(du, dv, 1, s, d) || one_sided(du, dv, -1, s, d) ||
                  (s > 1 && (one_sided(du, dv, 1, 1, d) || one_sided(du, dv, -1, 1, d)));
         };
-        Eigen::Vector3d dx, dy;
+        Eigen::Vector3f dx, dy;
         if (!axis(-1, 0, &dx) || !axis(0, -1, &dy)) {  // +u is -y (left), +v is -z (up)
           ++unusable[c];
           continue;
         }
-        Eigen::Vector3d nb = dx.cross(dy);
-        const double nn = nb.norm();
-        if (!(nn > 0.0)) {
+        Eigen::Vector3f nb = dx.cross(dy);
+        const float nn = nb.norm();
+        if (!(nn > 0.0f)) {
           ++unusable[c];
           continue;
         }
-        nb /= nn;
+        nb *= 1.0f / nn;
         if (nb.dot(ray) > 0) nb = -nb;
-        const double cos_i = -nb.dot(ray);
+        const float cos_i = -nb.dot(ray);
         if (cos_i < cos_incidence) {
           ++unusable[c];
           continue;
@@ -592,30 +643,36 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
         // Range sigma along the ray: axial and quantisation on the depth, and the lateral
         // displacement of the ray, which on a surface tilted by theta moves the range by
         // r * dphi * tan(theta).
-        const double tan_i = std::sqrt(std::max(0.0, 1.0 - cos_i * cos_i)) / cos_i;
-        const double lat = r0 * lateral_angle * tan_i;
-        const double sigma_ray2 = base2 + lat * lat;
+        const float tan_i = std::sqrt(std::max(0.0f, 1.0f - cos_i * cos_i)) / cos_i;
+        const float lat = r0 * lateral_angle * tan_i;
+        const float sigma_ray2 = base2 + lat * lat;
         // Weight from the sigma along the normal, the error the map is scored by.
-        const double w = 1.0 / (sigma_ray2 * cos_i * cos_i);
-        uint32_t code = kNewType << kTypeShift;
+        const float w = 1.0f / (sigma_ray2 * cos_i * cos_i);
+        // The radius of its footprint (1.5 pixels on the surface) and the range, as codes.
+        const float footprint = 1.5f * r0 / (f * cos_i);
+        const uint8_t radius_code =
+            footprint >= size_max ? code_max_ : MeasuredRadiusCode(footprint);
+        const uint32_t normal = EncodeNormal24(nb) | (uint32_t(RangeCode(r0)) << 24);
+        uint32_t code = (kNewType << kTypeShift) | (uint32_t(radius_code) << kRadiusShift);
         if (vi != kNoVis) {
           const Visible& vs = vis_[vi];
-          const Eigen::Vector3d ps = vs.pc.cast<double>(), ns = vs.nc.cast<double>();
-          const double rs = radius_[vs.radius], sigma_s = FromBf16(vs.sigma);
-          const double denom = ns.dot(ray);
-          const double den = std::max(std::abs(denom), 0.25);
-          const double ts = std::abs(denom) >= 0.25 ? ns.dot(ps) / denom : ps.dot(ray);
-          const double lateral = (ts * ray - ps).norm();
-          double gap = std::abs(r0 - ps.norm());
-          if (lateral <= 1.5 * rs) {
-            const double delta = r0 - ts;
+          const Eigen::Vector3f& ps = vs.pc;
+          const Eigen::Vector3f& ns = vs.nc;
+          const float rs = radius_[vs.radius], sigma_s = FromBf16(vs.sigma);
+          const float denom = ns.dot(ray);
+          const float den = std::max(std::abs(denom), 0.25f);
+          const float ts = std::abs(denom) >= 0.25f ? ns.dot(ps) / denom : ps.dot(ray);
+          const float lateral = (ts * ray - ps).norm();
+          float gap = std::abs(r0 - ps.norm());
+          if (lateral <= 1.5f * rs) {
+            const float delta = r0 - ts;
             gap = std::abs(delta);
-            const double gate = k_gate * std::sqrt(sigma_ray2 + (sigma_s / den) * (sigma_s / den));
+            const float gate = k_gate * std::sqrt(sigma_ray2 + (sigma_s / den) * (sigma_s / den));
             if (std::abs(delta) <= gate) {
               if (ns.dot(nb) >= cos_normal) {
-                px.a = float(w);
-                px.b = EncodeNormal32(nb);
-                px.c = (kMergeType << kTypeShift) | vi;
+                px.a = w;
+                px.b = normal;
+                px.c = (kMergeType << kTypeShift) | (uint32_t(radius_code) << kRadiusShift) | vi;
               } else {
                 ++conflicting[c];
               }
@@ -625,8 +682,8 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
           }
           if (gap <= novel_distance) code |= kNearBit;
         }
-        px.a = float(w);
-        px.b = EncodeNormal32(nb);
+        px.a = w;
+        px.b = normal;
         px.c = code;
       }
     }
@@ -637,30 +694,13 @@ void SurfelMap::Measure(const CameraIntrinsics& K, SurfelFrameStats* st) {
   }
 }
 
-// In pixel order: the merges summed per surfel, the violations flagged, and the pixels that
-// merged nowhere binned on a grid of side surfel_size into new surfels.
+// The pixels that merged nowhere, in pixel order, binned on a grid of side surfel_size into new
+// surfels.
 void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
                        SurfelFrameStats* st) {
   const int W = K.width, H = K.height;
-  const double f = K.Focal();
   const Eigen::Matrix3d R = world_from_body.linear();
   const Eigen::Vector3d t = world_from_body.translation();
-  if (acc_of_.capacity() > vis_.size() + vis_.size() / 8 + 256)
-    std::vector<uint32_t>().swap(acc_of_);
-  acc_of_.assign(vis_.size(), kNone);
-  // About as many surfels merge as in the last frame: room for a sixteenth more.
-  const size_t last = acc_.size();
-  acc_.clear();
-  acc_.reserve(last + last / 16);
-  auto accum = [&](uint32_t vi) -> Accum& {
-    uint32_t& ai = acc_of_[vi];
-    if (ai == kNone) {
-      ai = uint32_t(acc_.size());
-      acc_.emplace_back();
-      acc_.back().vis = vi;
-    }
-    return acc_[ai];
-  };
   const size_t last_fresh = fresh_.size();
   fresh_.clear();
   fresh_.reserve(last_fresh + last_fresh / 8);
@@ -671,30 +711,10 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
   uint32_t last_fi = 0;
   for (size_t k = 0; k < npix; ++k) {
     const Slot& px = slots_[k];
-    const uint32_t type = px.c >> kTypeShift;
-    if (type == kSkip) continue;
+    if ((px.c >> kTypeShift) != kNewType) continue;
     const Eigen::Vector3d P = pts_[k].cast<double>();
-    const double r0 = rng_[k];
-    const Eigen::Vector3d n = DecodeNormal32(px.b);
-    const double cos_i = std::max(1e-6, -n.dot(P) / r0);
-    const double radius = std::clamp(1.5 * r0 / (f * cos_i), 0.6 * size_, size_);
+    const Eigen::Vector3d n = DecodeNormal24(px.b).normalized().cast<double>();
     const float w = px.a;
-    if (type == kMergeType) {
-      const uint32_t vi = px.c & kVisMask;
-      Accum& a = accum(vi);
-      const Eigen::Vector3f d = P.cast<float>() - vis_[vi].pc;
-      a.swd += w * d;
-      a.swn += w * n.cast<float>();
-      a.sw += w;
-      a.radius = std::min(a.radius, MeasuredRadiusCode(radius));
-      a.range = std::min(a.range, RangeCode(r0));
-      ++st->merged;
-      continue;
-    }
-    if (px.c & kViolatedBit) {
-      accum(px.c & kVisMask).violated = true;
-      ++st->violations;
-    }
     const Eigen::Vector3d pw = R * P + t, nw = R * n;
     const Eigen::Vector3i key(FastFloor(pw.x() * inv_bin_), FastFloor(pw.y() * inv_bin_),
                               FastFloor(pw.z() * inv_bin_));
@@ -718,58 +738,134 @@ void SurfelMap::Gather(const Eigen::Isometry3d& world_from_body, const CameraInt
     ns.sum_wd += w * (pl - ns.p0);
     ns.sum_wn += w * nw.cast<float>();
     ns.sum_w += w;
-    ns.radius = std::min(ns.radius, MeasuredRadiusCode(radius));
-    ns.range = std::min(ns.range, RangeCode(r0));
+    ns.radius = std::min(ns.radius, uint8_t((px.c >> kRadiusShift) & kRadiusMask));
+    ns.range = std::min(ns.range, uint8_t(px.b >> 24));
     ns.near = ns.near || (px.c & kNearBit);
   }
 }
 
+// Per surfel in view, in parallel over fixed chunks of vis_: its frame's merges summed (in pixel
+// order) and applied, or its violation.
 // The weighted mean of the surfel and the frame's measurements merged into it (ElasticFusion
 // eq. 5-6, with the weight 1/sigma^2 for their confidence): p' = (W p + sum w q) / (W + sum w),
 // W = 1/sigma_s^2, the normal likewise, the radius the smallest. A surfel seen through and not
-// merged in the same frame loses a confirmation; unconfirmed, it is removed.
-void SurfelMap::Apply(const Eigen::Isometry3d& world_from_body, SurfelFrameStats* st) {
-  (void)st;
+// merged in the same frame loses a confirmation; unconfirmed, it is removed. Each surfel writes
+// only its own storage; what the blocks count (bounds, confirmations, the dead) is updated after,
+// in chunk order.
+void SurfelMap::Merge(const Eigen::Isometry3d& world_from_body, const CameraIntrinsics& K,
+                      SurfelFrameStats* st) {
   const uint32_t confirm = uint32_t(options_.fused.confirm_frames);
   const uint32_t timeout = uint32_t(options_.fused.timeout_frames);
   const Eigen::Matrix3d R = world_from_body.linear();
-  for (const Accum& a : acc_) {  // each surfel once: the order does not matter
-    const uint32_t id = vis_[a.vis].id;
-    Block& b = blocks_[id >> kSlotBits];
-    Packed& s = b.s[id & (kMaxSlots - 1)];
-    const bool was = Confirmed(s);
-    if (a.sw > 0.0f) {
-      Eigen::Vector3d p;
-      Decode(b, s, &p);
-      const double sigma = FromBf16(s.sigma);
-      const double Ws = 1.0 / (sigma * sigma), sum = Ws + double(a.sw);
-      p += R * (a.swd.cast<double>() / sum);
-      Encode(&b, p, &s);
-      const Eigen::Vector3d ns = DecodeNormal12(s.n).cast<double>();
-      EncodeNormal12((Ws * ns + R * a.swn.cast<double>()).normalized(), s.n);
-      s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
-      s.bits = uint8_t((s.bits & ~kRadiusMask) | std::min(uint8_t(s.bits & kRadiusMask), a.radius));
-      s.range = std::min(s.range, a.range);
-      if (s.count < 255) ++s.count;
-      if (!was && Confirmed(s)) {
-        ++num_confirmed_;
-        --b.tentative;
+  // The pixels that merged into or saw through each surfel, in pixel order (a counting sort;
+  // the splat's band lists are free again): pixel_start_[i + 1] .. pixel_start_[i + 2] before
+  // the fill, pixel_start_[i] .. pixel_start_[i + 1] after it.
+  const size_t npix = size_t(K.width) * size_t(K.height);
+  auto surfel_of = [&](uint32_t c) -> uint32_t {
+    const uint32_t type = c >> kTypeShift;
+    if (type == kMergeType || (type == kNewType && (c & kViolatedBit))) return c & kVisMask;
+    return kNone;
+  };
+  std::vector<uint32_t>& start = band_start_;
+  std::vector<uint32_t>& items = band_items_;
+  start.assign(vis_.size() + 2, 0);
+  for (size_t k = 0; k < npix; ++k) {
+    const uint32_t i = surfel_of(slots_[k].c);
+    if (i != kNone) ++start[i + 2];
+  }
+  for (size_t i = 2; i < start.size(); ++i) start[i] += start[i - 1];
+  items.resize(start.back());
+  for (size_t k = 0; k < npix; ++k) {
+    const uint32_t i = surfel_of(slots_[k].c);
+    if (i != kNone) items[start[i + 1]++] = uint32_t(k);
+  }
+  const size_t chunk = 256;
+  const size_t chunks = parallel::ChunkCount(vis_.size(), chunk);
+  std::vector<size_t> merged(chunks, 0), violations(chunks, 0);
+  ForEachChunk(vis_.size(), chunk, threads_, [&](size_t c, size_t i0, size_t i1) {
+    for (size_t i = i0; i < i1; ++i) {
+      Visible& vs = vis_[i];
+      Eigen::Vector3f swd = Eigen::Vector3f::Zero();  // sum of w (q - pc)
+      Eigen::Vector3f swn = Eigen::Vector3f::Zero();  // sum of w n
+      float sw = 0.0f;
+      uint8_t radius_code = 0xFF, range_code = 0xFF;
+      bool violated = false;
+      for (uint32_t it = start[i]; it < start[i + 1]; ++it) {
+        const uint32_t k = items[it];
+        const Slot& px = slots_[k];
+        if ((px.c >> kTypeShift) != kMergeType) {
+          violated = true;
+          ++violations[c];
+          continue;
+        }
+        const float w = px.a;
+        swd += w * (pts_[k] - vs.pc);
+        swn += w * DecodeNormal24(px.b).normalized();
+        sw += w;
+        radius_code = std::min(radius_code, uint8_t((px.c >> kRadiusShift) & kRadiusMask));
+        range_code = std::min(range_code, uint8_t(px.b >> 24));
+        ++merged[c];
       }
-      continue;
+      if (sw == 0.0f && !violated) continue;
+      Block& b = blocks_[vs.id >> kSlotBits];
+      Packed& s = b.s[vs.id & (kMaxSlots - 1)];
+      const bool was = Confirmed(s);
+      uint8_t event = 0;
+      if (sw > 0.0f) {
+        Eigen::Vector3d p;
+        Decode(b, s, &p);
+        const double sigma = FromBf16(s.sigma);
+        const double Ws = 1.0 / (sigma * sigma), sum = Ws + double(sw);
+        p += R * (swd.cast<double>() / sum);
+        EncodePosition(b, p, &s);
+        const Eigen::Vector3d ns = DecodeNormal12(s.n).cast<double>();
+        EncodeNormal12((Ws * ns + R * swn.cast<double>()).normalized(), s.n);
+        s.sigma = ToBf16(float(1.0 / std::sqrt(sum)));
+        s.bits =
+            uint8_t((s.bits & ~kRadiusMask) | std::min(uint8_t(s.bits & kRadiusMask), radius_code));
+        s.range = std::min(s.range, range_code);
+        if (s.count < 255) ++s.count;
+        event = kMoved;
+        if (!was && Confirmed(s)) event |= kConfirmedNow;
+      } else {  // seen through, not merged
+        s.bits &= uint8_t(~(kNovel | kKept));
+        if (s.count >= confirm)
+          --s.count;
+        else
+          s.count = 0;  // an unconfirmed or kept single-view surfel: contradicted
+        if (was && !Confirmed(s)) {
+          event |= kUnconfirmedNow;
+          s.first = uint16_t(frame_);  // a new chance of timeout_frames
+        }
+        if (s.count == 0) event |= kDiedNow;
+      }
+      vs.event = event;
     }
-    // Seen through, not merged.
-    s.bits &= uint8_t(~(kNovel | kKept));
-    if (s.count >= confirm)
-      --s.count;
-    else
-      s.count = 0;  // an unconfirmed or kept single-view surfel: contradicted
-    if (was && !Confirmed(s)) {
+  });
+  for (size_t c = 0; c < chunks; ++c) {
+    st->merged += merged[c];
+    st->violations += violations[c];
+  }
+  for (const Visible& t : vis_) {  // in vis_ order
+    if (t.event == 0) continue;
+    Block& b = blocks_[t.id >> kSlotBits];
+    if (t.event & kMoved) {
+      const Packed& s = b.s[t.id & (kMaxSlots - 1)];
+      for (int a = 0; a < 3; ++a) {
+        b.lo[a] = std::min(b.lo[a], s.p[a]);
+        b.hi[a] = std::max(b.hi[a], s.p[a]);
+      }
+    }
+    if (t.event & kConfirmedNow) {
+      ++num_confirmed_;
+      --b.tentative;
+    }
+    if (t.event & kUnconfirmedNow) {
       --num_confirmed_;
       ++b.tentative;
-      s.first = uint16_t(frame_);  // a new chance of timeout_frames
       b.expiry = std::min(b.expiry, frame_ + timeout);
     }
-    if (s.count == 0) ++b.dead;
+    if (t.event & kDiedNow) ++b.dead;
   }
 }
 
@@ -804,56 +900,71 @@ void SurfelMap::Create(SurfelFrameStats* st) {
 }
 
 // Removes the dead surfels and the unconfirmed ones older than timeout_frames (keeping, with
-// keep_novel, the novel ones whose sigma is small enough). Only blocks with something due.
+// keep_novel, the novel ones whose sigma is small enough). Only blocks with something due; blocks
+// in parallel (each touches only its own surfels), their counts summed in chunk order.
 void SurfelMap::Sweep(SurfelFrameStats* st) {
   const FusedMapOptions& fo = options_.fused;
   const uint16_t now = uint16_t(frame_);
   const uint32_t timeout = uint32_t(fo.timeout_frames);
   const float keep_sigma = float(fo.keep_max_sigma);
-  for (Block& b : blocks_) {
-    if (b.dead == 0 && (b.tentative == 0 || frame_ < b.expiry)) continue;
-    size_t out = 0;
-    uint32_t expiry = kNever;
-    for (int a = 0; a < 3; ++a) {
-      b.lo[a] = 65535;
-      b.hi[a] = 0;
-    }
-    for (size_t i = 0; i < b.s.size(); ++i) {
-      Packed s = b.s[i];
-      bool remove = s.count == 0;
-      if (!remove && !Confirmed(s)) {
-        const uint32_t age = uint16_t(now - s.first);
-        if (age >= timeout) {
-          if (fo.keep_novel && (s.bits & kNovel) && FromBf16(s.sigma) <= keep_sigma) {
-            s.bits |= kKept;
-            --b.tentative;
-            ++num_confirmed_;
-            ++st->kept;
-          } else {
-            remove = true;
-          }
-        } else {
-          expiry = std::min(expiry, frame_ + (timeout - age));
-        }
-      }
-      if (remove) {
-        --b.tentative;  // a dead surfel is unconfirmed
-        --num_surfels_;
-        ++st->removed;
-        continue;
-      }
+  struct Counts {
+    size_t removed = 0, kept = 0;
+  };
+  const size_t chunk = 64;
+  const size_t chunks = parallel::ChunkCount(blocks_.size(), chunk);
+  std::vector<Counts> counts(chunks);
+  ForEachChunk(blocks_.size(), chunk, threads_, [&](size_t c, size_t b0, size_t b1) {
+    Counts& n = counts[c];
+    for (size_t bi = b0; bi < b1; ++bi) {
+      Block& b = blocks_[bi];
+      if (b.dead == 0 && (b.tentative == 0 || frame_ < b.expiry)) continue;
+      size_t out = 0;
+      uint32_t expiry = kNever;
       for (int a = 0; a < 3; ++a) {
-        b.lo[a] = std::min(b.lo[a], s.p[a]);
-        b.hi[a] = std::max(b.hi[a], s.p[a]);
+        b.lo[a] = 65535;
+        b.hi[a] = 0;
       }
-      b.s[out++] = s;
+      for (size_t i = 0; i < b.s.size(); ++i) {
+        Packed s = b.s[i];
+        bool remove = s.count == 0;
+        if (!remove && !Confirmed(s)) {
+          const uint32_t age = uint16_t(now - s.first);
+          if (age >= timeout) {
+            if (fo.keep_novel && (s.bits & kNovel) && FromBf16(s.sigma) <= keep_sigma) {
+              s.bits |= kKept;
+              --b.tentative;
+              ++n.kept;
+            } else {
+              remove = true;
+            }
+          } else {
+            expiry = std::min(expiry, frame_ + (timeout - age));
+          }
+        }
+        if (remove) {
+          --b.tentative;  // a dead surfel is unconfirmed
+          ++n.removed;
+          continue;
+        }
+        for (int a = 0; a < 3; ++a) {
+          b.lo[a] = std::min(b.lo[a], s.p[a]);
+          b.hi[a] = std::max(b.hi[a], s.p[a]);
+        }
+        b.s[out++] = s;
+      }
+      b.s.resize(out);
+      // Removed surfels give their memory back (a block that held many unconfirmed ones would
+      // otherwise keep its peak capacity).
+      if (b.s.capacity() > out + out / 4 + 16) b.s.shrink_to_fit();
+      b.dead = 0;
+      b.expiry = expiry;
     }
-    b.s.resize(out);
-    // Removed surfels give their memory back (a block that held many unconfirmed ones would
-    // otherwise keep its peak capacity).
-    if (b.s.capacity() > out + out / 4 + 16) b.s.shrink_to_fit();
-    b.dead = 0;
-    b.expiry = expiry;
+  });
+  for (const Counts& n : counts) {
+    num_surfels_ -= n.removed;
+    num_confirmed_ += n.kept;
+    st->removed += n.removed;
+    st->kept += n.kept;
   }
 }
 
@@ -923,13 +1034,15 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   const int cw = (W + kCoarse - 1) / kCoarse, ch = (H + kCoarse - 1) / kCoarse;
   tile_raw_.assign(size_t(tw) * size_t(th), -1.0f);
   coarse_max_.assign(size_t(cw) * size_t(ch), -1.0f);
-  for (int v = 0; v < H; ++v)
-    for (int u = 0; u < W; ++u) {
-      const float d = pts_[size_t(v) * size_t(W) + size_t(u)].x();
-      if (!(d > 0.0f)) continue;
-      float& t = tile_raw_[size_t(v / kTile) * size_t(tw) + size_t(u / kTile)];
-      t = std::max(t, d);
-    }
+  ForEachChunk(size_t(th), 1, threads_, [&](size_t ty, size_t, size_t) {  // rows of tiles
+    for (int v = int(ty) * kTile; v < std::min(H, (int(ty) + 1) * kTile); ++v)
+      for (int u = 0; u < W; ++u) {
+        const float d = pts_[size_t(v) * size_t(W) + size_t(u)].x();
+        if (!(d > 0.0f)) continue;
+        float& t = tile_raw_[ty * size_t(tw) + size_t(u / kTile)];
+        t = std::max(t, d);
+      }
+  });
   tile_max_.assign(tile_raw_.size(), -1.0f);
   for (int ty = 0; ty < th; ++ty)
     for (int tx = 0; tx < tw; ++tx) {
@@ -953,16 +1066,16 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
   // 3. Each pixel's measurement, then merges, violations and new surfels.
   Measure(K, &st);
   lap(&stage_ms_.measure);
+  Merge(world_from_body, K, &st);
+  lap(&stage_ms_.merge);
   Gather(world_from_body, K, &st);
   lap(&stage_ms_.gather);
-  Apply(world_from_body, &st);
   Create(&st);
   Sweep(&st);
   lap(&stage_ms_.update);
   // The surfels in view and the new surfels of a frame vary: give back what a frame with many
   // more left (the first frame of a map makes tens of thousands of new surfels, later ones a
   // few thousand).
-  if (acc_.capacity() > acc_.size() + acc_.size() / 8 + 256) acc_.shrink_to_fit();
   if (band_items_.capacity() > band_items_.size() + band_items_.size() / 8 + 256)
     band_items_.shrink_to_fit();
   if (fresh_.capacity() > fresh_.size() + fresh_.size() / 4 + 256) {
@@ -976,11 +1089,9 @@ SurfelFrameStats SurfelMap::InsertFrame(const std::vector<Eigen::Vector3d>& body
 size_t SurfelMap::ScratchBytes() const {
   size_t bytes = fresh_index_.Bytes() + kHeapBlockOverhead;
   bytes +=
-      acc_of_.capacity() * sizeof(uint32_t) + pts_.capacity() * sizeof(Eigen::Vector3f) +
-      rng_.capacity() * sizeof(float) +
+      pts_.capacity() * sizeof(Eigen::Vector3f) + rng_.capacity() * sizeof(float) +
       (tile_max_.capacity() + tile_raw_.capacity() + coarse_max_.capacity()) * sizeof(float) +
       slots_.capacity() * sizeof(Slot) + vis_.capacity() * sizeof(Visible) +
-      acc_.capacity() * sizeof(Accum) +
       (band_start_.capacity() + band_items_.capacity() + band_fill_.capacity()) * sizeof(uint32_t) +
       fresh_.capacity() * sizeof(NewSurfel) + 12 * kHeapBlockOverhead;
   bytes += chunk_vis_.capacity() * sizeof(std::vector<Visible>) + kHeapBlockOverhead;
