@@ -11,3 +11,8 @@ ceilsim_test(NAME test_relocalization_kidnap
 # `ceilsim run --kidnap / --lost / --no-relocalize` end to end.
 ceilsim_test(NAME test_relocalization_cli SOURCES run_relocalization_cli_test.cpp DEPS ceilsim_core)
 add_dependencies(test_relocalization_cli ceilsim)
+# Open and repetitive space (issue 13): nothing to register against is not lost; identical
+# rooms are told apart only by the robot's belief.
+ceilsim_test(NAME test_relocalization_open_repetitive
+  SOURCES open_and_repetitive_test.cpp
+  DEPS ceilsim_relocalization ceilsim_sim)

@@ -122,6 +122,8 @@ void RelocalizerOptions::Validate() const {
   Require(hypotheses_checked >= 1, "hypotheses_checked", hypotheses_checked, ">= 1");
   Require(verify_max_contradicted >= 0 && verify_max_contradicted <= 1, "verify_max_contradicted",
           verify_max_contradicted, "in [0, 1]");
+  Require(prior_radius >= 0 && finite(prior_radius), "prior_radius", prior_radius, ">= 0");
+  Require(prior_turn >= 0 && prior_turn <= kPi, "prior_turn", prior_turn, "in [0, pi]");
   Require(threads >= 1, "threads", threads, ">= 1");
 }
 
@@ -320,7 +322,62 @@ void Relocalizer::Reset(uint64_t seed) {
                          options_.distinct_distance, options_.distinct_turn});
   looked_.assign(72, 0);
   odometry_ = {};
+  has_prior_ = false;
+  prior_ = {};
   SpreadUniform(size_t(options_.initial_particles), &particles_);
+}
+
+void Relocalizer::SetPrior(const PlanarPose& belief) {
+  has_prior_ = true;
+  prior_ = belief;
+}
+
+PlanarPose Relocalizer::BestNearPrior(ScanAgreement* agreement) const {
+  *agreement = {};
+  if (!has_prior_ || history_.empty()) return prior_;
+  const std::vector<double> tweaks = BestTweaks(prior_, false, false);
+  struct Scored {
+    PlanarPose pose;
+    double l;
+  };
+  std::vector<Scored> top;  // the 3 best distinct lattice poses (0.3 m or 6 deg apart)
+  const double step = 0.1, yaw_step = Deg2Rad(2.0);
+  const int n = int(std::floor(options_.prior_radius / step + 1e-9));
+  const int nyaw = int(std::floor(options_.prior_turn / yaw_step + 1e-9));
+  for (int a = -nyaw; a <= nyaw; ++a)
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        if (std::hypot(i * step, j * step) > options_.prior_radius + 1e-9) continue;
+        const PlanarPose p{prior_.x + i * step, prior_.y + j * step,
+                           WrapAngle(prior_.yaw + a * yaw_step)};
+        const Scored c{p, SearchLogLikelihood(p, tweaks)};
+        auto close = [&](const Scored& o) {
+          return std::hypot(o.pose.x - p.x, o.pose.y - p.y) < 0.3 &&
+                 std::abs(WrapAngle(o.pose.yaw - p.yaw)) < Deg2Rad(6.0);
+        };
+        auto it = std::find_if(top.begin(), top.end(), close);
+        if (it != top.end()) {
+          if (c.l > it->l) *it = c;
+        } else if (top.size() < 3) {
+          top.push_back(c);
+        } else {
+          auto worst = std::min_element(top.begin(), top.end(),
+                                        [](const Scored& x, const Scored& y) { return x.l < y.l; });
+          if (c.l > worst->l) *worst = c;
+        }
+      }
+  std::stable_sort(top.begin(), top.end(),
+                   [](const Scored& x, const Scored& y) { return x.l > y.l; });
+  PlanarPose best = prior_;
+  double best_score = -1e300;
+  for (const Scored& c : top) {
+    const PlanarPose p = RefineByScans(c.pose, true);
+    const ScanAgreement g = AgreementOfSearch(p);
+    const double score =
+        g.explained_share() - options_.contradiction_weight * g.contradicted_share();
+    if (score > best_score) best_score = score, best = p, *agreement = g;
+  }
+  return best;
 }
 
 void Relocalizer::ApplyMotion(const OdometryReading& odo) {
@@ -663,6 +720,7 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
     ApplyMotion(since_last);
     odometry_ = Compose(odometry_, since_last.distance, since_last.turn);
     for (PlanarPose& t : tracked_) t = Compose(t, since_last.distance, since_last.turn);
+    if (has_prior_) prior_ = Compose(prior_, since_last.distance, since_last.turn);
     lead_.Move(since_last.distance, since_last.turn);
   }
   ScanBeamOptions dense_options = options_.beams;  // the agreement's scan, and the filter's
@@ -724,7 +782,7 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
   step.cluster_mass = clusters[0].mass;
   best_ = step.estimate;
   step.status = RelocalizationStatus::kSearching;
-  char buf[400];
+  char buf[640];
   std::snprintf(buf, sizeof buf, "best cluster holds %.0f %% of the weight",
                 100 * clusters[0].mass);
   step.message = buf;
@@ -818,12 +876,34 @@ RelocalizationStep Relocalizer::Update(const Measurement& m, const OdometryReadi
                   unique ? (lead_.held() ? " (lead held)" : "") : " (not unique)");
     step.message = buf;
     step.hypotheses_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_hyp).count();
-    if (frames_ >= options_.min_frames && unique && agrees) {
+    // The robot's belief first: while its surroundings are not contradicted, nothing beyond
+    // them is taken (RelocalizerOptions::prior_radius).
+    PlanarPose candidate = top.pose;
+    bool try_icp = frames_ >= options_.min_frames && unique && agrees;
+    if (has_prior_ && frames_ >= options_.min_frames) {
+      step.near_prior = BestNearPrior(&step.near_prior_agreement);
+      step.near_prior_checked = true;
+      const ScanAgreement& na = step.near_prior_agreement;
+      if (na.contradicted_share() <= options_.verify_max_contradicted) {
+        step.prior_held = true;
+        try_icp = na.explained_share() >= options_.verify_min_explained &&
+                  step.view >= options_.found_min_view;
+        candidate = step.near_prior;
+        std::snprintf(buf, sizeof buf,
+                      "%s; near the belief (%.2f, %.2f, %.1f deg) explained %.1f %%, "
+                      "contradicted %.1f %%: nothing beyond it is taken",
+                      step.message.c_str(), step.near_prior.x, step.near_prior.y,
+                      Rad2Deg(step.near_prior.yaw), 100 * na.explained_share(),
+                      100 * na.contradicted_share());
+        step.message = buf;
+      }
+    }
+    if (try_icp) {
       // ICP of the current frame from the refined pose (ICP costs more than the rest). The
       // directions the frame does not constrain (one wall seen) stay at the refined pose,
       // which all the search's frames constrain.
       const auto t_icp = Clock::now();
-      const PlanarPose start = RefineOnDensity(top.pose);
+      const PlanarPose start = RefineOnDensity(candidate);
       step.refined = start;
       Pose guess;
       guess.position = {start.x, start.y, sensor_height_};

@@ -31,6 +31,15 @@ void RelocalizationLoopOptions::Validate() const {
   if (check_beams < 3)
     throw InputError("relocalization_loop.check_beams = " + std::to_string(check_beams) +
                      ": must be >= 3");
+  if (!(support_distance > 0.0 && std::isfinite(support_distance)))
+    throw InputError("relocalization_loop.support_distance = " + std::to_string(support_distance) +
+                     ": must be > 0");
+  if (!(min_supported >= 0.0 && min_supported <= 1.0))
+    throw InputError("relocalization_loop.min_supported = " + std::to_string(min_supported) +
+                     ": must be in [0, 1]");
+  if (min_check_beams < 1)
+    throw InputError("relocalization_loop.min_check_beams = " + std::to_string(min_check_beams) +
+                     ": must be >= 1");
   detector.Validate();
   relocalizer.Validate();
 }
@@ -59,6 +68,7 @@ void RelocalizationLoop::Reset() {
   detector_.Reset();
   verdict_ = {};
   check_ = {};
+  supported_share_ = 0.0;
   snapshot_ = current_ = {};
   snapshot_map_.Clear();
   snapshot_stale_ = false;
@@ -91,24 +101,36 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
   // down a corridor or across a hall longer than max_range) says nothing about being lost. Its
   // report has attempted set and fitness 0; counted as a collapsed registration, three such
   // frames in a row made an explorer "lost" 2.6 cm from the truth (docs/navigation.md).
-  const bool registered = l.attempted && l.message.rfind("too few points", 0) != 0;
-  verdict_ = detector_.Update(registered, l.fitness, l.rmse);
-  if (verdict_.lost) {
-    StartSearch(sim, "registration collapsed: " + verdict_.reason);
-    return state_;
-  }
-  const bool suspect = registered && (verdict_.bad_frame || l.fitness < options_.suspect_fitness);
+  bool registered = l.attempted && l.message.rfind("too few points", 0) != 0;
+  const bool suspect =
+      registered &&
+      (relocalization::JudgeRegistration(l.fitness, l.rmse, options_.detector).bad_frame ||
+       l.fitness < options_.suspect_fitness);
   if (suspect) {
-    check_ = CheckAgainstMap(sim);
+    check_ = CheckAgainstMap(sim, &supported_share_);
     ++checks_;
-    if (check_.beams >= 20 && check_.contradicted_share() >= options_.max_contradicted) {
+    if (check_.beams >= size_t(options_.min_check_beams) &&
+        check_.contradicted_share() >= options_.max_contradicted) {
       char why[160];
       std::snprintf(why, sizeof why,
                     "scan contradicts the map: %.0f %% of %zu beams cross its walls (fitness %.2f)",
                     100.0 * check_.contradicted_share(), check_.beams, l.fitness);
+      verdict_ = detector_.Update(true, l.fitness, l.rmse);
       StartSearch(sim, why);
       return state_;
     }
+    // Nothing to register against (unmapped space, only floor in view): dead reckoning, not
+    // a collapse (the open hall of 2026-12-22: "lost" although odometry alone was right).
+    if (check_.beams < size_t(options_.min_check_beams) ||
+        supported_share_ < options_.min_supported) {
+      registered = false;
+      ++unsupported_;
+    }
+  }
+  verdict_ = detector_.Update(registered, l.fitness, l.rmse);
+  if (verdict_.lost) {
+    StartSearch(sim, "registration collapsed: " + verdict_.reason);
+    return state_;
   }
   const int index = sim.frames().back().index;
   if (!suspect && verdict_.streak == 0 &&
@@ -134,7 +156,9 @@ const PointCloud& RelocalizationLoop::MapForSearch(const Simulation& sim) {
   return current_;
 }
 
-relocalization::ScanAgreement RelocalizationLoop::CheckAgainstMap(const Simulation& sim) const {
+relocalization::ScanAgreement RelocalizationLoop::CheckAgainstMap(const Simulation& sim,
+                                                                  double* supported) const {
+  *supported = 0.0;
   const relocalization::RelocalizerOptions& ro = options_.relocalizer;
   const PointCloud fresh = snapshot_frame_ < 0 ? sim.map().ToCloud() : PointCloud{};
   const PointCloud& map = snapshot_frame_ < 0 ? fresh : Snapshot();
@@ -154,7 +178,14 @@ relocalization::ScanAgreement RelocalizationLoop::CheckAgainstMap(const Simulati
   bo.max_beams = options_.check_beams;
   const std::vector<Eigen::Vector2d> beams =
       relocalization::ScanBeams(sim.last_measurement(), sim.robot().SensorPitch(), bo);
-  return relocalization::CheckScan(field, solid, beams, sim.robot().Estimate(), ro.agreement);
+  const PlanarPose e = sim.robot().Estimate();
+  const double c = std::cos(e.yaw), s = std::sin(e.yaw);
+  size_t near = 0;
+  for (const Eigen::Vector2d& b : beams)
+    near += field.Distance(e.x + c * b.x() - s * b.y(), e.y + s * b.x() + c * b.y()) <=
+            options_.support_distance;
+  if (!beams.empty()) *supported = double(near) / double(beams.size());
+  return relocalization::CheckScan(field, solid, beams, e, ro.agreement);
 }
 
 void RelocalizationLoop::StartSearch(Simulation& sim, const std::string& cause) {
@@ -182,6 +213,8 @@ void RelocalizationLoop::StartSearch(Simulation& sim, const std::string& cause) 
   events_.back().compute_ms +=
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   reloc_->Reset(ro.seed * 1000003u + uint64_t(e.frame));
+  search_prior_ = options_.use_prior && !sim.lost();
+  if (search_prior_) reloc_->SetPrior(sim.robot().Estimate());
   UpdateSearch(sim);
 }
 
@@ -216,6 +249,7 @@ void RelocalizationLoop::UpdateSearch(Simulation& sim) {
       sim.PauseMapping(false);  // given up: the robot maps again (it stays lost)
     } else {                    // start over: new particles, the current frame first
       reloc_->Reset(options_.relocalizer.seed * 1000003u + uint64_t(f.index));
+      if (search_prior_) reloc_->SetPrior(sim.robot().Estimate());
       search_frames_ = 0;
       UpdateSearch(sim);
     }

@@ -121,7 +121,18 @@ struct RelocalizerOptions {
   double verify_max_rmse = 0.07;    // m
   double verify_max_shift = 0.3;    // m: ICP may move the refined pose at most this far...
   double verify_max_turn = 0.1745;  // rad: ...and turn it at most this much
-  int threads = 2;                  // result independent of it
+  // Consistency with the robot's own belief (SetPrior: the estimate when it became lost, moved
+  // by the odometry). From min_frames on, the best place within prior_radius / prior_turn of
+  // the belief is refined on the search's scans (BestNearPrior). When its scans are NOT
+  // contradicted there (<= verify_max_contradicted of the beams) the robot may well be where
+  // it believes: a place beyond the belief is not taken however well it scores (repeated
+  // racks, identical rooms, a partial map that holds an image of the truth better than the
+  // truth's own surroundings); the near place is taken when it agrees (explained >=
+  // verify_min_explained, the view, and ICP as below), else the search goes on. Only when the
+  // belief is contradicted (the robot cannot be there: a kidnap) may the search go global.
+  double prior_radius = 1.5;  // m
+  double prior_turn = 0.349;  // rad (20 deg)
+  int threads = 2;            // result independent of it
   uint64_t seed = 1;
   // Throws InputError naming the field.
   void Validate() const;
@@ -153,10 +164,14 @@ struct RelocalizationStep {
   double filter_ms = 0.0, hypotheses_ms = 0.0, icp_ms = 0.0;  // parts of compute_ms
   int hypotheses = 0;                                         // refined and scored this frame
   double best_score = 0.0;                                    // the best hypothesis's score...
-  double runner_up_score = 0.0;  // ...and the best distinct other's (-1 when there is none)
-  PlanarPose runner_up;          // that distinct other (when there is one)
-  bool lead_held = false;        // the best's place led by sustained_margin this and last frame
-  std::string message;           // why not found yet (or the ICP figures)
+  double runner_up_score = 0.0;     // ...and the best distinct other's (-1 when there is none)
+  PlanarPose runner_up;             // that distinct other (when there is one)
+  bool lead_held = false;           // the best's place led by sustained_margin this and last frame
+  bool near_prior_checked = false;  // the belief's surroundings were scored this frame:
+  PlanarPose near_prior;            // their best place
+  ScanAgreement near_prior_agreement;
+  bool prior_held = false;  // the belief was not contradicted: nothing beyond it was taken
+  std::string message;      // why not found yet (or the ICP figures)
   double compute_ms = 0.0;
 };
 
@@ -174,7 +189,17 @@ class Relocalizer {
   Relocalizer& operator=(Relocalizer&&) noexcept;
 
   // Starts a new global search (particles spread over the free space), e.g. when told lost.
+  // Forgets the prior.
   void Reset(uint64_t seed);
+  // The robot's belief of its pose at the next Update's frame (after Reset, before the first
+  // Update): see RelocalizerOptions::prior_radius. Without it the search is global.
+  void SetPrior(const PlanarPose& belief);
+  bool has_prior() const { return has_prior_; }
+  const PlanarPose& prior() const { return prior_; }  // moved by the odometry to the last frame
+  // The best place within prior_radius / prior_turn of the prior at the last frame: a 0.1 m /
+  // 2 deg lattice on the search's likelihood, the 3 best distinct ones refined (RefineByScans)
+  // and scored like the hypotheses; *agreement their agreement. Needs a prior and a frame.
+  PlanarPose BestNearPrior(ScanAgreement* agreement) const;
   // One frame: moves the particles by the odometry since the previous Update (ignored on the
   // first), weighs them by the measurement, checks convergence (and ICP), resamples.
   RelocalizationStep Update(const Measurement& m, const OdometryReading& since_last);
@@ -247,6 +272,8 @@ class Relocalizer {
   SustainedLead lead_;               // the best's lead over consecutive frames
   std::vector<uint8_t> looked_;      // 72 bins of 5 deg: where the camera has looked
   PlanarPose odometry_;              // integrated since Reset
+  bool has_prior_ = false;
+  PlanarPose prior_;
   Rng rng_{1};
   int frames_ = 0;
   double w_slow_ = 0.0, w_fast_ = 0.0;

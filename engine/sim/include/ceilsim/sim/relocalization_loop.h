@@ -34,10 +34,24 @@ struct RelocalizationLoopOptions {
   double suspect_fitness = 0.5;
   double max_contradicted = 0.2;
   int check_beams = 180;
+  // Nothing to register against is not a collapse. A weak frame whose checked scan lands
+  // mostly where the map holds nothing (fewer than min_supported of its beams end within
+  // support_distance of a mapped obstacle, or fewer than min_check_beams beams in the band:
+  // a view of unmapped space or only of floor) is a dead-reckoning frame: the robot keeps
+  // odometry and its growing uncertainty, and the frame leaves the detector's streak as it is.
+  // A collapse (the scan lands on mapped structure and does not fit it) still counts.
+  double support_distance = 1.0;  // m
+  double min_supported = 0.5;
+  int min_check_beams = 20;
   relocalization::RelocalizerOptions relocalizer;  // robot_radius: the scenario's
-  double recovery_turn = kPi / 5;                  // rad (36 deg) turned in place per frame
-  int max_frames = 20;   // frames of one search; then it starts over (another seed)
-  int max_searches = 3;  // searches before the loop gives up (the robot stays lost)
+  // The search starts from the robot's belief (Relocalizer::SetPrior: the estimate when it
+  // became lost; not when told lost, which says the belief is worthless): a place beyond
+  // relocalizer.prior_radius of it is taken only when the belief's surroundings contradict
+  // the scans (repeated space: racks, identical rooms).
+  bool use_prior = true;
+  double recovery_turn = kPi / 5;  // rad (36 deg) turned in place per frame
+  int max_frames = 20;             // frames of one search; then it starts over (another seed)
+  int max_searches = 3;            // searches before the loop gives up (the robot stays lost)
   // Throws InputError naming `relocalization_loop.<field>`.
   void Validate() const;
 };
@@ -82,13 +96,18 @@ class RelocalizationLoop {
   // The last suspect frame's check: beams, explained, contradicted (0 beams: none yet).
   const relocalization::ScanAgreement& last_check() const { return check_; }
   int checks() const { return checks_; }  // suspect frames checked against the map
+  // Of the last check's beams, the share ending within support_distance of a mapped obstacle.
+  double last_supported_share() const { return supported_share_; }
+  // Weak frames with nothing in the map to register against (not counted as collapsed).
+  int unsupported_frames() const { return unsupported_; }
   // Forget the search (another world, a reset robot).
   void Reset();
 
  private:
   void StartSearch(Simulation& sim, const std::string& cause);
-  // The last frame's scan at the estimate against the current map.
-  relocalization::ScanAgreement CheckAgainstMap(const Simulation& sim) const;
+  // The last frame's scan at the estimate against the current map; *supported: the share of
+  // its beams ending within support_distance of a mapped obstacle.
+  relocalization::ScanAgreement CheckAgainstMap(const Simulation& sim, double* supported) const;
   const PointCloud& MapForSearch(const Simulation& sim);
   void UpdateSearch(Simulation& sim);
 
@@ -97,6 +116,8 @@ class RelocalizationLoop {
   relocalization::LostVerdict verdict_;
   relocalization::ScanAgreement check_;
   int checks_ = 0;
+  double supported_share_ = 0.0;
+  int unsupported_ = 0;
   // The map at the last good snapshot frame, copied as a PointMap (an assignment that reuses
   // its storage; ToCloud's sort is paid only when a check or a search reads it), its cloud
   // made on first use, and scratch.
@@ -113,6 +134,7 @@ class RelocalizationLoop {
   size_t frames_seen_ = 0;  // sim.frames().size() at the last Observe/Recover
   Pose last_odometry_;      // the dead-reckoning camera pose of the search's last frame
   int search_frames_ = 0, searches_ = 0;
+  bool search_prior_ = false;  // this episode's searches start from the belief
 };
 
 }  // namespace ceilsim
