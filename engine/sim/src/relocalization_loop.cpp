@@ -121,8 +121,11 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
     }
     // Nothing to register against (unmapped space, only floor in view): dead reckoning, not
     // a collapse (the open hall of 2026-12-22: "lost" although odometry alone was right).
+    // So is a registration whose information is degenerate in every direction it solves for
+    // (the localizer left them all to odometry: a far pillar, a patch of floor).
+    const int directions = sim.scenario().localization.planar ? 3 : 6;
     if (check_.beams < size_t(options_.min_check_beams) ||
-        supported_share_ < options_.min_supported) {
+        supported_share_ < options_.min_supported || l.degenerate >= directions) {
       registered = false;
       ++unsupported_;
     }

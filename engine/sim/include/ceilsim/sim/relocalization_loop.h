@@ -39,6 +39,8 @@ struct RelocalizationLoopOptions {
   // support_distance of a mapped obstacle, or fewer than min_check_beams beams in the band:
   // a view of unmapped space or only of floor) is a dead-reckoning frame: the robot keeps
   // odometry and its growing uncertainty, and the frame leaves the detector's streak as it is.
+  // So is a registration degenerate in every direction it solves for (LocalizationReport::
+  // degenerate: 3 when planar, else 6).
   // A collapse (the scan lands on mapped structure and does not fit it) still counts.
   double support_distance = 1.0;  // m
   double min_supported = 0.5;
