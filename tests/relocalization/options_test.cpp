@@ -41,6 +41,8 @@ TEST(RelocalizerOptionsTest, EachBadValueNamesItsField) {
       {[](RelocalizerOptions& o) { o.free_reach = -0.1; }, "relocalization.free_reach = -0.1"},
       {[](RelocalizerOptions& o) { o.sustained_margin = -0.01; },
        "relocalization.sustained_margin"},
+      {[](RelocalizerOptions& o) { o.prior_radius = -1.0; }, "relocalization.prior_radius = -1"},
+      {[](RelocalizerOptions& o) { o.prior_turn = 4.0; }, "relocalization.prior_turn = 4"},
   };
   for (const auto& c : cases) {
     const std::string msg = ErrorOf(c.change);

@@ -242,6 +242,19 @@ TEST(RelocalizationLoopOptionsTest, BadValuesNameTheField) {
   o = {};
   o.check_beams = 2;
   EXPECT_NE(message(o).find("relocalization_loop.check_beams = 2"), std::string::npos);
+  o = {};
+  o.support_distance = 0.0;
+  EXPECT_NE(message(o).find("relocalization_loop.support_distance = 0"), std::string::npos);
+  o = {};
+  o.min_supported = 1.5;
+  EXPECT_NE(message(o).find("relocalization_loop.min_supported = 1.5"), std::string::npos);
+  o = {};
+  o.min_check_beams = 0;
+  EXPECT_NE(message(o).find("relocalization_loop.min_check_beams = 0"), std::string::npos);
+  o = {};
+  o.relocalizer.prior_radius = -1.0;
+  EXPECT_NE(message(o).find("relocalization.prior_radius = -1"), std::string::npos)
+      << message(o);
 }
 
 }  // namespace
