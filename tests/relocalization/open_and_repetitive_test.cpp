@@ -275,7 +275,7 @@ SlipOutcome SlipInTheWestRoom(bool use_prior) {
 TEST(TwinRoomsLoopTest, ASlipIsRelocalizedInTheRightRoom) {
   // The first frame after the slip: 89 % of its 38 beams cross mapped walls at the estimate:
   // lost at once. The search starts from the belief (0.98 m, 15 deg off the truth, within
-  // prior_radius 1.5 m and prior_turn 20 deg): the truth's surroundings explain every scan and
+  // prior_radius 1.5 m and prior_turn 30 deg): the truth's surroundings explain every scan and
   // contradict none, so the twin room, 4.1 m east, which explains them as well, is never
   // taken; found when the view reaches 300 deg (8 frames: 65 deg + 7 x 36 deg).
   const SlipOutcome with = SlipInTheWestRoom(true);

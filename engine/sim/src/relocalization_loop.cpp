@@ -37,6 +37,12 @@ void RelocalizationLoopOptions::Validate() const {
   if (!(min_supported >= 0.0 && min_supported <= 1.0))
     throw InputError("relocalization_loop.min_supported = " + std::to_string(min_supported) +
                      ": must be in [0, 1]");
+  if (!(max_dead_reckoning_m >= 0.0 && std::isfinite(max_dead_reckoning_m)))
+    throw InputError("relocalization_loop.max_dead_reckoning_m = " +
+                     std::to_string(max_dead_reckoning_m) + ": must be >= 0");
+  if (!(max_dead_reckoning_yaw >= 0.0 && max_dead_reckoning_yaw <= kPi))
+    throw InputError("relocalization_loop.max_dead_reckoning_yaw = " +
+                     std::to_string(Rad2Deg(max_dead_reckoning_yaw)) + " deg: must be in [0, 180]");
   if (min_check_beams < 1)
     throw InputError("relocalization_loop.min_check_beams = " + std::to_string(min_check_beams) +
                      ": must be >= 1");
@@ -69,6 +75,7 @@ void RelocalizationLoop::Reset() {
   verdict_ = {};
   check_ = {};
   supported_share_ = 0.0;
+  AnchorDeadReckoning();
   snapshot_ = current_ = {};
   snapshot_map_.Clear();
   snapshot_stale_ = false;
@@ -135,6 +142,30 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
     StartSearch(sim, "registration collapsed: " + verdict_.reason);
     return state_;
   }
+  if (registered && l.accepted && !verdict_.bad_frame) {
+    AnchorDeadReckoning();
+  } else {  // dead reckoning over this frame's motion (the robot's own odometry belief)
+    const LocalizationSettings& b = sim.scenario().localization;
+    const PlanarPose& d = sim.frames().back().odometry_delta;
+    const double driven = std::hypot(d.x, d.y);
+    dr_position_ += b.motion_distance_sigma * driven + driven * DeadReckoningYaw();
+    dr_distance_ += driven;
+    dr_turn_var_ += std::pow(b.motion_turn_sigma * std::abs(d.yaw), 2);
+    dr_drift_ += b.motion_yaw_per_m * driven;
+    const bool far =
+        options_.max_dead_reckoning_m > 0.0 && dr_position_ > options_.max_dead_reckoning_m;
+    const bool turned = options_.max_dead_reckoning_yaw > 0.0 &&
+                        DeadReckoningYaw() > options_.max_dead_reckoning_yaw;
+    if (far || turned) {
+      char why[160];
+      std::snprintf(why, sizeof why,
+                    "dead reckoning too uncertain: %.2f m, %.1f deg (1 sigma) over %.1f m since "
+                    "the last registration",
+                    dr_position_, Rad2Deg(DeadReckoningYaw()), dr_distance_);
+      StartSearch(sim, why);
+      return state_;
+    }
+  }
   const int index = sim.frames().back().index;
   if (!suspect && verdict_.streak == 0 &&
       (snapshot_frame_ < 0 || index - snapshot_frame_ >= options_.snapshot_every)) {
@@ -144,6 +175,8 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
   }
   return state_;
 }
+
+double RelocalizationLoop::DeadReckoningYaw() const { return dr_drift_ + std::sqrt(dr_turn_var_); }
 
 const PointCloud& RelocalizationLoop::Snapshot() const {
   if (snapshot_stale_) {
@@ -242,6 +275,7 @@ void RelocalizationLoop::UpdateSearch(Simulation& sim) {
     sim.ClearLost();
     sim.PauseMapping(false);
     detector_.Reset();
+    AnchorDeadReckoning();
     verdict_ = {};
     e.found = true;
     e.pose = p;

@@ -131,7 +131,7 @@ struct RelocalizerOptions {
   // verify_min_explained, the view, and ICP as below), else the search goes on. Only when the
   // belief is contradicted (the robot cannot be there: a kidnap) may the search go global.
   double prior_radius = 1.5;  // m
-  double prior_turn = 0.349;  // rad (20 deg)
+  double prior_turn = 0.524;  // rad (30 deg)
   int threads = 2;            // result independent of it
   uint64_t seed = 1;
   // Throws InputError naming the field.

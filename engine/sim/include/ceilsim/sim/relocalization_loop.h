@@ -45,6 +45,16 @@ struct RelocalizationLoopOptions {
   double support_distance = 1.0;  // m
   double min_supported = 0.5;
   int min_check_beams = 20;
+  // Dead reckoning's growing uncertainty: since the last frame whose registration was accepted
+  // with something to register against, the robot's own odometry belief
+  // (localization.motion_distance_sigma, motion_turn_sigma, motion_yaw_per_m) gives a yaw
+  // sigma (the per-metre drift adds linearly, the turn noise in quadrature) and a position
+  // sigma (distance noise plus the yaw sigma over each metre driven). Beyond either bound the
+  // robot is uncertain enough to look around and re-anchor: a search starts from its belief
+  // (use_prior; its region, relocalizer.prior_radius / prior_turn, covers 3 sigma of them).
+  // 0: off.
+  double max_dead_reckoning_m = 0.5;
+  double max_dead_reckoning_yaw = 0.1745;          // rad (10 deg)
   relocalization::RelocalizerOptions relocalizer;  // robot_radius: the scenario's
   // The search starts from the robot's belief (Relocalizer::SetPrior: the estimate when it
   // became lost; not when told lost, which says the belief is worthless): a place beyond
@@ -102,6 +112,9 @@ class RelocalizationLoop {
   double last_supported_share() const { return supported_share_; }
   // Weak frames with nothing in the map to register against (not counted as collapsed).
   int unsupported_frames() const { return unsupported_; }
+  // Dead reckoning since the last anchored frame: 1-sigma position (m) and yaw (rad).
+  double dead_reckoning_sigma_m() const { return dr_position_; }
+  double dead_reckoning_sigma_yaw() const { return DeadReckoningYaw(); }
   // Forget the search (another world, a reset robot).
   void Reset();
 
@@ -120,6 +133,11 @@ class RelocalizationLoop {
   int checks_ = 0;
   double supported_share_ = 0.0;
   int unsupported_ = 0;
+  // Dead reckoning since the last anchored frame: metres driven, the turn noise's variance,
+  // the yaw drift's share (rad), the position sigma (m).
+  double dr_distance_ = 0.0, dr_turn_var_ = 0.0, dr_drift_ = 0.0, dr_position_ = 0.0;
+  double DeadReckoningYaw() const;
+  void AnchorDeadReckoning() { dr_distance_ = dr_turn_var_ = dr_drift_ = dr_position_ = 0.0; }
   // The map at the last good snapshot frame, copied as a PointMap (an assignment that reuses
   // its storage; ToCloud's sort is paid only when a check or a search reads it), its cloud
   // made on first use, and scratch.
