@@ -11,6 +11,7 @@
 #include "ceilsim/relocalization/relocalizer.h"
 #include "ceilsim/sim/relocalization_loop.h"
 #include "ceilsim/sim/simulation.h"
+#include "l_room.h"
 #include "test_worlds.h"
 
 namespace ceilsim {
@@ -296,6 +297,51 @@ TEST(TwinRoomsLoopTest, ASlipIsRelocalizedInTheRightRoom) {
   EXPECT_EQ(without.events[0].frames, 60);
   EXPECT_EQ(without.state, LoopState::kGaveUp);
   EXPECT_GT(without.error, 0.9);
+}
+
+TEST(DeadReckoningTest, ItsUncertaintyGrowsUntilTheRobotLooksAround) {
+  // Registration range 0.5 m at (3.0, 2.0) in the L-room: nothing within it (the pillar's
+  // corner is 0.85 m away, the floor enters the view 1.45 m out), so no frame registers and
+  // the robot dead-reckons. Turns of 60 deg in place: by its own odometry belief (2 deg per
+  // radian turned) the yaw sigma after n turns is 0.0349066 x 1.0472 x sqrt(n) rad =
+  // 2.0944 deg x sqrt(n): 9.82 deg after 22 turns, 10.04 deg after 23, beyond the 10 deg bound.
+  // Odometry-only localization never searches on its own (only when told lost).
+  for (const LocalizationMode mode : {LocalizationMode::kIcp, LocalizationMode::kOdometry}) {
+    Scenario s = IcpQuiet("L-room");
+    s.localization.mode = mode;
+    s.localization.max_range = 0.5;
+    Simulation sim(s, relocalization::LRoom());
+    Place(sim, {3.0, 2.0, 0.0});
+    sim.Measure();
+    RelocalizationLoop loop(Small());
+    ASSERT_EQ(loop.Observe(sim), LoopState::kTracking);
+    for (int k = 1; k <= 30; ++k) {
+      sim.Step(Motion{Motion::Kind::kTurn, kPi / 3, {}});
+      const LoopState state = loop.Observe(sim);
+      if (mode == LocalizationMode::kOdometry) {
+        ASSERT_EQ(state, LoopState::kTracking) << "turn " << k;
+        EXPECT_EQ(loop.dead_reckoning_sigma_yaw(), 0.0);
+        continue;
+      }
+      if (k < 23) {
+        ASSERT_EQ(state, LoopState::kTracking) << "turn " << k;
+        EXPECT_NEAR(Rad2Deg(loop.dead_reckoning_sigma_yaw()), 2.0944 * std::sqrt(double(k)), 1e-3)
+            << "turn " << k;
+        EXPECT_EQ(loop.dead_reckoning_sigma_m(), 0.0);
+        continue;
+      }
+      ASSERT_EQ(state, LoopState::kLost) << "turn " << k;
+      ASSERT_EQ(loop.events().size(), 1u);
+      EXPECT_EQ(loop.events()[0].cause.rfind(
+                    "dead reckoning too uncertain: 0.00 m, 10.0 deg (1 sigma) over 0.0 m", 0),
+                0u)
+          << loop.events()[0].cause;
+      break;
+    }
+    if (mode == LocalizationMode::kOdometry) {
+      EXPECT_TRUE(loop.events().empty());
+    }
+  }
 }
 
 }  // namespace

@@ -252,9 +252,15 @@ TEST(RelocalizationLoopOptionsTest, BadValuesNameTheField) {
   o.min_check_beams = 0;
   EXPECT_NE(message(o).find("relocalization_loop.min_check_beams = 0"), std::string::npos);
   o = {};
-  o.relocalizer.prior_radius = -1.0;
-  EXPECT_NE(message(o).find("relocalization.prior_radius = -1"), std::string::npos)
+  o.max_dead_reckoning_m = -0.5;
+  EXPECT_NE(message(o).find("relocalization_loop.max_dead_reckoning_m = -0.5"), std::string::npos);
+  o = {};
+  o.max_dead_reckoning_yaw = 4.0;
+  EXPECT_NE(message(o).find("relocalization_loop.max_dead_reckoning_yaw = 229"), std::string::npos)
       << message(o);
+  o = {};
+  o.relocalizer.prior_radius = -1.0;
+  EXPECT_NE(message(o).find("relocalization.prior_radius = -1"), std::string::npos) << message(o);
 }
 
 }  // namespace

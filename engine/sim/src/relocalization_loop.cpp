@@ -142,8 +142,10 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
     StartSearch(sim, "registration collapsed: " + verdict_.reason);
     return state_;
   }
-  if (registered && l.accepted && !verdict_.bad_frame) {
-    AnchorDeadReckoning();
+  const LocalizationMode mode = sim.scenario().localization.mode;
+  const bool icp = mode == LocalizationMode::kIcp || mode == LocalizationMode::kBoth;
+  if (!icp || (registered && l.accepted && !verdict_.bad_frame)) {
+    AnchorDeadReckoning();  // (without registration only told lost starts a search)
   } else {  // dead reckoning over this frame's motion (the robot's own odometry belief)
     const LocalizationSettings& b = sim.scenario().localization;
     const PlanarPose& d = sim.frames().back().odometry_delta;
