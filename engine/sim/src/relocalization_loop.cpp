@@ -31,6 +31,21 @@ void RelocalizationLoopOptions::Validate() const {
   if (check_beams < 3)
     throw InputError("relocalization_loop.check_beams = " + std::to_string(check_beams) +
                      ": must be >= 3");
+  if (!(support_distance > 0.0 && std::isfinite(support_distance)))
+    throw InputError("relocalization_loop.support_distance = " + std::to_string(support_distance) +
+                     ": must be > 0");
+  if (!(min_supported >= 0.0 && min_supported <= 1.0))
+    throw InputError("relocalization_loop.min_supported = " + std::to_string(min_supported) +
+                     ": must be in [0, 1]");
+  if (!(max_dead_reckoning_m >= 0.0 && std::isfinite(max_dead_reckoning_m)))
+    throw InputError("relocalization_loop.max_dead_reckoning_m = " +
+                     std::to_string(max_dead_reckoning_m) + ": must be >= 0");
+  if (!(max_dead_reckoning_yaw >= 0.0 && max_dead_reckoning_yaw <= kPi))
+    throw InputError("relocalization_loop.max_dead_reckoning_yaw = " +
+                     std::to_string(Rad2Deg(max_dead_reckoning_yaw)) + " deg: must be in [0, 180]");
+  if (min_check_beams < 1)
+    throw InputError("relocalization_loop.min_check_beams = " + std::to_string(min_check_beams) +
+                     ": must be >= 1");
   detector.Validate();
   relocalizer.Validate();
 }
@@ -59,6 +74,8 @@ void RelocalizationLoop::Reset() {
   detector_.Reset();
   verdict_ = {};
   check_ = {};
+  supported_share_ = 0.0;
+  AnchorDeadReckoning();
   snapshot_ = current_ = {};
   snapshot_map_.Clear();
   snapshot_stale_ = false;
@@ -91,21 +108,62 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
   // down a corridor or across a hall longer than max_range) says nothing about being lost. Its
   // report has attempted set and fitness 0; counted as a collapsed registration, three such
   // frames in a row made an explorer "lost" 2.6 cm from the truth (docs/navigation.md).
-  const bool registered = l.attempted && l.message.rfind("too few points", 0) != 0;
+  bool registered = l.attempted && l.message.rfind("too few points", 0) != 0;
+  const bool suspect =
+      registered &&
+      (relocalization::JudgeRegistration(l.fitness, l.rmse, options_.detector).bad_frame ||
+       l.fitness < options_.suspect_fitness);
+  if (suspect) {
+    check_ = CheckAgainstMap(sim, &supported_share_);
+    ++checks_;
+    if (check_.beams >= size_t(options_.min_check_beams) &&
+        check_.contradicted_share() >= options_.max_contradicted) {
+      char why[160];
+      std::snprintf(why, sizeof why,
+                    "scan contradicts the map: %.0f %% of %zu beams cross its walls (fitness %.2f)",
+                    100.0 * check_.contradicted_share(), check_.beams, l.fitness);
+      verdict_ = detector_.Update(true, l.fitness, l.rmse);
+      StartSearch(sim, why);
+      return state_;
+    }
+    // Nothing to register against (unmapped space, only floor in view): dead reckoning, not
+    // a collapse (the open hall of 2026-12-22: "lost" although odometry alone was right).
+    // So is a registration whose information is degenerate in every direction it solves for
+    // (the localizer left them all to odometry: a far pillar, a patch of floor).
+    const int directions = sim.scenario().localization.planar ? 3 : 6;
+    if (check_.beams < size_t(options_.min_check_beams) ||
+        supported_share_ < options_.min_supported || l.degenerate >= directions) {
+      registered = false;
+      ++unsupported_;
+    }
+  }
   verdict_ = detector_.Update(registered, l.fitness, l.rmse);
   if (verdict_.lost) {
     StartSearch(sim, "registration collapsed: " + verdict_.reason);
     return state_;
   }
-  const bool suspect = registered && (verdict_.bad_frame || l.fitness < options_.suspect_fitness);
-  if (suspect) {
-    check_ = CheckAgainstMap(sim);
-    ++checks_;
-    if (check_.beams >= 20 && check_.contradicted_share() >= options_.max_contradicted) {
+  const LocalizationMode mode = sim.scenario().localization.mode;
+  const bool icp = mode == LocalizationMode::kIcp || mode == LocalizationMode::kBoth;
+  if (!icp || (registered && l.accepted && !verdict_.bad_frame)) {
+    AnchorDeadReckoning();  // (without registration only told lost starts a search)
+  } else {  // dead reckoning over this frame's motion (the robot's own odometry belief)
+    const LocalizationSettings& b = sim.scenario().localization;
+    const PlanarPose& d = sim.frames().back().odometry_delta;
+    const double driven = std::hypot(d.x, d.y);
+    dr_position_ += b.motion_distance_sigma * driven + driven * DeadReckoningYaw();
+    dr_distance_ += driven;
+    dr_turn_var_ += std::pow(b.motion_turn_sigma * std::abs(d.yaw), 2);
+    dr_drift_ += b.motion_yaw_per_m * driven;
+    const bool far =
+        options_.max_dead_reckoning_m > 0.0 && dr_position_ > options_.max_dead_reckoning_m;
+    const bool turned = options_.max_dead_reckoning_yaw > 0.0 &&
+                        DeadReckoningYaw() > options_.max_dead_reckoning_yaw;
+    if (far || turned) {
       char why[160];
       std::snprintf(why, sizeof why,
-                    "scan contradicts the map: %.0f %% of %zu beams cross its walls (fitness %.2f)",
-                    100.0 * check_.contradicted_share(), check_.beams, l.fitness);
+                    "dead reckoning too uncertain: %.2f m, %.1f deg (1 sigma) over %.1f m since "
+                    "the last registration",
+                    dr_position_, Rad2Deg(DeadReckoningYaw()), dr_distance_);
       StartSearch(sim, why);
       return state_;
     }
@@ -119,6 +177,8 @@ LoopState RelocalizationLoop::Observe(Simulation& sim) {
   }
   return state_;
 }
+
+double RelocalizationLoop::DeadReckoningYaw() const { return dr_drift_ + std::sqrt(dr_turn_var_); }
 
 const PointCloud& RelocalizationLoop::Snapshot() const {
   if (snapshot_stale_) {
@@ -134,7 +194,9 @@ const PointCloud& RelocalizationLoop::MapForSearch(const Simulation& sim) {
   return current_;
 }
 
-relocalization::ScanAgreement RelocalizationLoop::CheckAgainstMap(const Simulation& sim) const {
+relocalization::ScanAgreement RelocalizationLoop::CheckAgainstMap(const Simulation& sim,
+                                                                  double* supported) const {
+  *supported = 0.0;
   const relocalization::RelocalizerOptions& ro = options_.relocalizer;
   const PointCloud fresh = snapshot_frame_ < 0 ? sim.map().ToCloud() : PointCloud{};
   const PointCloud& map = snapshot_frame_ < 0 ? fresh : Snapshot();
@@ -154,7 +216,14 @@ relocalization::ScanAgreement RelocalizationLoop::CheckAgainstMap(const Simulati
   bo.max_beams = options_.check_beams;
   const std::vector<Eigen::Vector2d> beams =
       relocalization::ScanBeams(sim.last_measurement(), sim.robot().SensorPitch(), bo);
-  return relocalization::CheckScan(field, solid, beams, sim.robot().Estimate(), ro.agreement);
+  const PlanarPose e = sim.robot().Estimate();
+  const double c = std::cos(e.yaw), s = std::sin(e.yaw);
+  size_t near = 0;
+  for (const Eigen::Vector2d& b : beams)
+    near += field.Distance(e.x + c * b.x() - s * b.y(), e.y + s * b.x() + c * b.y()) <=
+            options_.support_distance;
+  if (!beams.empty()) *supported = double(near) / double(beams.size());
+  return relocalization::CheckScan(field, solid, beams, e, ro.agreement);
 }
 
 void RelocalizationLoop::StartSearch(Simulation& sim, const std::string& cause) {
@@ -182,6 +251,8 @@ void RelocalizationLoop::StartSearch(Simulation& sim, const std::string& cause) 
   events_.back().compute_ms +=
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   reloc_->Reset(ro.seed * 1000003u + uint64_t(e.frame));
+  search_prior_ = options_.use_prior && !sim.lost();
+  if (search_prior_) reloc_->SetPrior(sim.robot().Estimate());
   UpdateSearch(sim);
 }
 
@@ -206,6 +277,7 @@ void RelocalizationLoop::UpdateSearch(Simulation& sim) {
     sim.ClearLost();
     sim.PauseMapping(false);
     detector_.Reset();
+    AnchorDeadReckoning();
     verdict_ = {};
     e.found = true;
     e.pose = p;
@@ -216,6 +288,7 @@ void RelocalizationLoop::UpdateSearch(Simulation& sim) {
       sim.PauseMapping(false);  // given up: the robot maps again (it stays lost)
     } else {                    // start over: new particles, the current frame first
       reloc_->Reset(options_.relocalizer.seed * 1000003u + uint64_t(f.index));
+      if (search_prior_) reloc_->SetPrior(sim.robot().Estimate());
       search_frames_ = 0;
       UpdateSearch(sim);
     }

@@ -34,10 +34,36 @@ struct RelocalizationLoopOptions {
   double suspect_fitness = 0.5;
   double max_contradicted = 0.2;
   int check_beams = 180;
+  // Nothing to register against is not a collapse. A weak frame whose checked scan lands
+  // mostly where the map holds nothing (fewer than min_supported of its beams end within
+  // support_distance of a mapped obstacle, or fewer than min_check_beams beams in the band:
+  // a view of unmapped space or only of floor) is a dead-reckoning frame: the robot keeps
+  // odometry and its growing uncertainty, and the frame leaves the detector's streak as it is.
+  // So is a registration degenerate in every direction it solves for (LocalizationReport::
+  // degenerate: 3 when planar, else 6).
+  // A collapse (the scan lands on mapped structure and does not fit it) still counts.
+  double support_distance = 1.0;  // m
+  double min_supported = 0.5;
+  int min_check_beams = 20;
+  // Dead reckoning's growing uncertainty: since the last frame whose registration was accepted
+  // with something to register against, the robot's own odometry belief
+  // (localization.motion_distance_sigma, motion_turn_sigma, motion_yaw_per_m) gives a yaw
+  // sigma (the per-metre drift adds linearly, the turn noise in quadrature) and a position
+  // sigma (distance noise plus the yaw sigma over each metre driven). Beyond either bound the
+  // robot is uncertain enough to look around and re-anchor: a search starts from its belief
+  // (use_prior; its region, relocalizer.prior_radius / prior_turn, covers 3 sigma of them).
+  // 0: off.
+  double max_dead_reckoning_m = 0.5;
+  double max_dead_reckoning_yaw = 0.1745;          // rad (10 deg)
   relocalization::RelocalizerOptions relocalizer;  // robot_radius: the scenario's
-  double recovery_turn = kPi / 5;                  // rad (36 deg) turned in place per frame
-  int max_frames = 20;   // frames of one search; then it starts over (another seed)
-  int max_searches = 3;  // searches before the loop gives up (the robot stays lost)
+  // The search starts from the robot's belief (Relocalizer::SetPrior: the estimate when it
+  // became lost; not when told lost, which says the belief is worthless): a place beyond
+  // relocalizer.prior_radius of it is taken only when the belief's surroundings contradict
+  // the scans (repeated space: racks, identical rooms).
+  bool use_prior = true;
+  double recovery_turn = kPi / 5;  // rad (36 deg) turned in place per frame
+  int max_frames = 20;             // frames of one search; then it starts over (another seed)
+  int max_searches = 3;            // searches before the loop gives up (the robot stays lost)
   // Throws InputError naming `relocalization_loop.<field>`.
   void Validate() const;
 };
@@ -82,13 +108,21 @@ class RelocalizationLoop {
   // The last suspect frame's check: beams, explained, contradicted (0 beams: none yet).
   const relocalization::ScanAgreement& last_check() const { return check_; }
   int checks() const { return checks_; }  // suspect frames checked against the map
+  // Of the last check's beams, the share ending within support_distance of a mapped obstacle.
+  double last_supported_share() const { return supported_share_; }
+  // Weak frames with nothing in the map to register against (not counted as collapsed).
+  int unsupported_frames() const { return unsupported_; }
+  // Dead reckoning since the last anchored frame: 1-sigma position (m) and yaw (rad).
+  double dead_reckoning_sigma_m() const { return dr_position_; }
+  double dead_reckoning_sigma_yaw() const { return DeadReckoningYaw(); }
   // Forget the search (another world, a reset robot).
   void Reset();
 
  private:
   void StartSearch(Simulation& sim, const std::string& cause);
-  // The last frame's scan at the estimate against the current map.
-  relocalization::ScanAgreement CheckAgainstMap(const Simulation& sim) const;
+  // The last frame's scan at the estimate against the current map; *supported: the share of
+  // its beams ending within support_distance of a mapped obstacle.
+  relocalization::ScanAgreement CheckAgainstMap(const Simulation& sim, double* supported) const;
   const PointCloud& MapForSearch(const Simulation& sim);
   void UpdateSearch(Simulation& sim);
 
@@ -97,6 +131,13 @@ class RelocalizationLoop {
   relocalization::LostVerdict verdict_;
   relocalization::ScanAgreement check_;
   int checks_ = 0;
+  double supported_share_ = 0.0;
+  int unsupported_ = 0;
+  // Dead reckoning since the last anchored frame: metres driven, the turn noise's variance,
+  // the yaw drift's share (rad), the position sigma (m).
+  double dr_distance_ = 0.0, dr_turn_var_ = 0.0, dr_drift_ = 0.0, dr_position_ = 0.0;
+  double DeadReckoningYaw() const;
+  void AnchorDeadReckoning() { dr_distance_ = dr_turn_var_ = dr_drift_ = dr_position_ = 0.0; }
   // The map at the last good snapshot frame, copied as a PointMap (an assignment that reuses
   // its storage; ToCloud's sort is paid only when a check or a search reads it), its cloud
   // made on first use, and scratch.
@@ -113,6 +154,7 @@ class RelocalizationLoop {
   size_t frames_seen_ = 0;  // sim.frames().size() at the last Observe/Recover
   Pose last_odometry_;      // the dead-reckoning camera pose of the search's last frame
   int search_frames_ = 0, searches_ = 0;
+  bool search_prior_ = false;  // this episode's searches start from the belief
 };
 
 }  // namespace ceilsim
