@@ -296,9 +296,10 @@ int Run(const std::string& scenario_path, const std::string& out, const std::str
     const double n = double(std::max<size_t>(1, sim.frames().size()));
     const double frame_ms = 1000.0 * wall_s / n;
     std::printf(
-        "  loop (mean)     %.2f ms a frame: the step %.2f ms, scoring beside it %.2f ms, the "
+        "  loop (mean)     %.2f ms a frame: the step %.2f ms, scoring %s %.2f ms, the "
         "rest %.2f ms; start-up %.2f s, end %.2f s\n",
-        frame_ms, step_ms / n, scoring_ms / n, frame_ms - step_ms / n, startup_s,
+        frame_ms, step_ms / n, sim.overlapped_scoring() ? "beside it" : "after it (in the rest)",
+        scoring_ms / n, frame_ms - step_ms / n, startup_s,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_end).count());
   }
   PrintRunReport(sim);
