@@ -12,30 +12,15 @@
 #include "ceilsim/sim/relocalization_loop.h"
 #include "ceilsim/sim/simulation.h"
 #include "l_room.h"
+#include "loop_fixtures.h"
 #include "test_worlds.h"
 
 namespace ceilsim {
 namespace {
 
-Scenario IcpQuiet(const char* world) {
-  Scenario s = DefaultScenario();
-  s.world = world;
-  s.tour = false;
-  s.camera.intrinsics.width = 160;
-  s.camera.intrinsics.height = 120;
-  s.camera.noise = SensorNoise{};
-  s.odometry = OdometryNoise{};
-  s.localization.mode = LocalizationMode::kIcp;
-  s.start = {1.5, 1.5, 0.0};
-  return s;
-}
+using relocalization::Place;
 
-// Kidnap plus the same error on the estimate: the robot is placed, and knows it (mapping).
-void Place(Simulation& sim, const PlanarPose& p) {
-  sim.Kidnap(p);
-  const PlanarPose e = sim.robot().Estimate();
-  sim.InjectOdometryError(p.x - e.x, p.y - e.y, WrapAngle(p.yaw - e.yaw));
-}
+Scenario IcpQuiet(const char* world) { return relocalization::IcpQuiet(world, {1.5, 1.5, 0.0}); }
 
 RelocalizationLoopOptions Small() {
   RelocalizationLoopOptions o;

@@ -10,29 +10,14 @@
 #include "ceilsim/core/error.h"
 #include "ceilsim/mapping/point_map.h"
 #include "l_room.h"
+#include "loop_fixtures.h"
 
 namespace ceilsim {
 namespace {
 
-Scenario IcpQuiet() {
-  Scenario s = DefaultScenario();
-  s.world = "L-room";
-  s.tour = false;
-  s.camera.intrinsics.width = 160;
-  s.camera.intrinsics.height = 120;
-  s.camera.noise = SensorNoise{};
-  s.odometry = OdometryNoise{};
-  s.localization.mode = LocalizationMode::kIcp;
-  s.start = {1.0, 1.0, 0.0};
-  return s;
-}
+using relocalization::Place;
 
-// Kidnap plus the same error on the estimate: the robot is placed, and knows it (mapping).
-void Place(Simulation& sim, const PlanarPose& p) {
-  sim.Kidnap(p);
-  const PlanarPose e = sim.robot().Estimate();
-  sim.InjectOdometryError(p.x - e.x, p.y - e.y, WrapAngle(p.yaw - e.yaw));
-}
+Scenario IcpQuiet() { return relocalization::IcpQuiet("L-room", {1.0, 1.0, 0.0}); }
 
 void MapTheRoom(Simulation& sim) {
   for (const PlanarPose& p :
