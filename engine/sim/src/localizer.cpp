@@ -17,6 +17,37 @@
 
 namespace ceilsim {
 
+namespace {
+
+// Each point's voxel key, `key_of(point)` (CellHashTable::kEmpty to skip the point), in fixed
+// chunks on 2 threads: a key depends on its point alone, so any thread count gives the same keys.
+template <typename KeyOf>
+void PointKeys(const std::vector<Eigen::Vector3d>& points, KeyOf key_of,
+               std::vector<uint64_t>* keys) {
+  keys->resize(points.size());
+  parallel::ForEachChunk(points.size(), 4096, 2, [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) (*keys)[i] = key_of(points[i]);
+  });
+}
+
+// CellHashTable::FindOrInsert behind the previous point's key: neighbouring pixels mostly share
+// a voxel, so the last key and its index spare the table most lookups (the same index the table
+// would give; `fresh` only when the table inserted).
+struct LastKeyLookup {
+  uint64_t key = CellHashTable::kEmpty;
+  uint32_t at = 0;
+  uint32_t FindOrInsert(CellHashTable& table, uint64_t k, uint32_t next, bool* fresh) {
+    *fresh = false;
+    if (k != key) {
+      at = table.FindOrInsert(k, next, fresh);
+      key = k;
+    }
+    return at;
+  }
+};
+
+}  // namespace
+
 double Localizer::DepthSigma(double depth) const {
   const double dz = std::max(depth, 0.0) - settings_.depth_sigma_c;
   return settings_.depth_sigma_a + settings_.depth_sigma_b * dz * dz;
@@ -41,31 +72,24 @@ void Localizer::PrepareSource(const std::vector<Eigen::Vector3d>& body_points,
   // Per voxel, the sum of (b - first)(b - first)^T: about the voxel's first point, which keeps
   // the covariance's few mm^2 clear of rounding at 5 m.
   std::vector<Eigen::Matrix3d> scatter;
-  // Neighbouring pixels mostly share a voxel: the previous point's key and index spare the
-  // table most lookups (the same index the table would give).
-  // Each point's voxel key (kEmpty when out of range or not finite), on 2 threads in fixed
-  // chunks: a key depends on its point alone. The sums below stay in point order.
+  // Each point's voxel key (kEmpty when out of range or not finite); the sums below stay in
+  // point order.
   std::vector<uint64_t>& point_keys = scratch_source_keys_;
-  point_keys.resize(body_points.size());
-  parallel::ForEachChunk(body_points.size(), 4096, 2, [&](size_t, size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      const Eigen::Vector3d& b = body_points[i];
-      point_keys[i] = !(b.norm() <= settings_.max_range) || !b.allFinite()
-                          ? CellHashTable::kEmpty
-                          : localization::PackedVoxelKey(b, settings_.downsample);
-    }
-  });
-  uint64_t last_key = CellHashTable::kEmpty;
-  uint32_t last_at = 0;
+  PointKeys(
+      body_points,
+      [&](const Eigen::Vector3d& b) {
+        return !(b.norm() <= settings_.max_range) || !b.allFinite()
+                   ? CellHashTable::kEmpty
+                   : localization::PackedVoxelKey(b, settings_.downsample);
+      },
+      &point_keys);
+  LastKeyLookup lookup;
   for (size_t i = 0; i < body_points.size(); ++i) {
     const uint64_t key = point_keys[i];
     if (key == CellHashTable::kEmpty) continue;
     const Eigen::Vector3d& b = body_points[i];
     bool fresh = false;
-    const uint32_t at =
-        key == last_key ? last_at : slot.FindOrInsert(key, uint32_t(first.size()), &fresh);
-    last_key = key;
-    last_at = at;
+    const uint32_t at = lookup.FindOrInsert(slot, key, uint32_t(first.size()), &fresh);
     if (fresh) {
       first.push_back(b);
       sum.push_back(b);
@@ -625,31 +649,24 @@ void Localizer::AddToMap(const std::vector<Eigen::Vector3d>& body_points,
   frame_slot.Clear();
   FrameCells cells;
   std::vector<uint64_t> keys;
-  // Each point's map voxel key (kEmpty beyond max_range), in fixed chunks on 2 threads: a key
-  // depends on its point alone, so any thread count gives the same keys. The sums below stay in
-  // point order.
+  // Each point's map voxel key (kEmpty beyond max_range); the sums below stay in point order.
   std::vector<uint64_t>& point_keys = scratch_keys_;
-  point_keys.resize(body_points.size());
-  parallel::ForEachChunk(body_points.size(), 4096, 2, [&](size_t, size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      const Eigen::Vector3d& b = body_points[i];
-      point_keys[i] = b.norm() <= settings_.max_range
-                          ? localization::PackedVoxelKey(T * b, settings_.map_voxel)
-                          : CellHashTable::kEmpty;
-    }
-  });
-  uint64_t last_key = CellHashTable::kEmpty;  // as in PrepareSource
-  uint32_t last_at = 0;
+  PointKeys(
+      body_points,
+      [&](const Eigen::Vector3d& b) {
+        return b.norm() <= settings_.max_range
+                   ? localization::PackedVoxelKey(T * b, settings_.map_voxel)
+                   : CellHashTable::kEmpty;
+      },
+      &point_keys);
+  LastKeyLookup lookup;
   for (size_t i = 0; i < body_points.size(); ++i) {
     const uint64_t key = point_keys[i];
     if (key == CellHashTable::kEmpty) continue;
     const Eigen::Vector3d& b = body_points[i];
     bool fresh = false;
     const uint32_t at =
-        key == last_key ? last_at
-                        : frame_slot.FindOrInsert(key, uint32_t(cells.centroids.size()), &fresh);
-    last_key = key;
-    last_at = at;
+        lookup.FindOrInsert(frame_slot, key, uint32_t(cells.centroids.size()), &fresh);
     if (fresh) {
       cells.centroids.emplace_back(Eigen::Vector3d::Zero());
       cells.counts.push_back(0);
